@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(VFRay VERSION 0.1.0 LANGUAGES C CXX)
+
+# VFRAY_CORE_ONLY: the kernel library, its tests and vfray-bench, without VTK or
+# ParaView (how it builds on the GPU machine).
+option(VFRAY_CORE_ONLY "Build only the VTK-free kernel library, its tests and vfray-bench" OFF)
+option(VFRAY_ENABLE_CUDA "Compile the CUDA code when nvcc is found" ON)
+option(BUILD_TESTING "Build the tests" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# GLM: its CMake package where installed, else a header folder (VFRAY_GLM_INCLUDE_DIR,
+# for example GLM carried to the GPU machine).
+find_package(glm CONFIG QUIET)
+if(NOT TARGET glm::glm)
+  find_path(VFRAY_GLM_INCLUDE_DIR glm/glm.hpp PATHS ${CMAKE_SOURCE_DIR}/.glm REQUIRED)
+  add_library(glm::glm INTERFACE IMPORTED)
+  set_target_properties(glm::glm PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${VFRAY_GLM_INCLUDE_DIR})
+endif()
+
+set(VFRAY_HAVE_CUDA OFF)
+if(VFRAY_ENABLE_CUDA)
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      # Real code for Turing through Hopper, plus PTX for newer cards.
+      set(CMAKE_CUDA_ARCHITECTURES 75-real 80-real 86-real 89-real 90-real 90-virtual)
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    set(VFRAY_HAVE_CUDA ON)
+  endif()
+endif()
+
+if(NOT VFRAY_CORE_ONLY)
+  # Debian's ParaView 5.11 SDK ships its VTK 9.2 under paraview-5.11/vtk.
+  find_package(VTK CONFIG QUIET
+    COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOParallel RenderingCore
+    HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
+  if(VTK_FOUND)
+    message(STATUS "VF-Ray: VTK ${VTK_VERSION} found")
+  else()
+    message(STATUS "VF-Ray: VTK not found; building the kernel library only")
+  endif()
+endif()
+
+set(VFRAY_WARNINGS -Wall -Wextra)
+
+add_subdirectory(cuda)
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+add_subdirectory(Testing)
+
+message(STATUS "VF-Ray: CUDA ${VFRAY_HAVE_CUDA}, core only ${VFRAY_CORE_ONLY}")

@@ -1,0 +1,228 @@
+// vfray-bench: renders a scene (a snapshot, or a generated mesh) on a backend, prints
+// ms/frame (median after warm-up), bytes/tet, bytes/pixel, rays and tets per ray, and
+// optionally the error against the independent reference renderer; writes the image.
+#include "image_io.h"
+#include "reference_renderer.h"
+
+#include "vfray/error.h"
+#include "vfray/generate.h"
+#include "vfray/render.h"
+#include "vfray/scene.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+const char* kUsage = R"(usage: vfray-bench [options]
+  --snapshot FILE       scene from a snapshot (vfray-convert writes them)
+  --scene NAME          generated scene: default (non-convex C shell), grid (unit cube)
+  --n N                 cells per axis of a generated scene (default 16)
+  --refine K            split every tet into 8, K times
+  --size WxH            image size (default: the scene's, 512x512 for generated)
+  --backend NAME        openmp (the CUDA backend is not built yet)
+  --threads T           OpenMP threads (default: all)
+  --frames N            timed frames (default 10)
+  --warmup N            untimed frames first (default 2)
+  --rotate DEG          azimuth step between frames (default 0.5; 0 keeps the camera)
+  --early X             early-termination opacity (default 0.999)
+  --reference           measure the error against the independent reference renderer
+  --image FILE          write the first frame (.ppm or .pfm)
+  --save-snapshot FILE  write the scene as a snapshot
+)";
+
+struct Args
+{
+  std::string snapshot, scene = "default", image, saveSnapshot, backend = "openmp";
+  int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
+  double rotate = 0.5, early = 0.999;
+  bool reference = false;
+};
+
+Args parse(int argc, char** argv)
+{
+  Args a;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+        throw vfray::Error("option " + k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--snapshot")
+      a.snapshot = value();
+    else if (k == "--scene")
+      a.scene = value();
+    else if (k == "--n")
+      a.n = std::stoi(value());
+    else if (k == "--refine")
+      a.refine = std::stoi(value());
+    else if (k == "--size")
+    {
+      const std::string v = value();
+      if (std::sscanf(v.c_str(), "%dx%d", &a.width, &a.height) != 2)
+        throw vfray::Error("--size takes WxH, got '" + v + "'");
+    }
+    else if (k == "--backend")
+      a.backend = value();
+    else if (k == "--threads")
+      a.threads = std::stoi(value());
+    else if (k == "--frames")
+      a.frames = std::max(1, std::stoi(value()));
+    else if (k == "--warmup")
+      a.warmup = std::max(0, std::stoi(value()));
+    else if (k == "--rotate")
+      a.rotate = std::stod(value());
+    else if (k == "--early")
+      a.early = std::stod(value());
+    else if (k == "--reference")
+      a.reference = true;
+    else if (k == "--image")
+      a.image = value();
+    else if (k == "--save-snapshot")
+      a.saveSnapshot = value();
+    else if (k == "--help" || k == "-h")
+    {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    else
+      throw vfray::Error("unknown option '" + k + "'\n" + kUsage);
+  }
+  return a;
+}
+
+vfray::Scene makeScene(const Args& a, std::string& description)
+{
+  vfray::Scene s;
+  if (!a.snapshot.empty())
+  {
+    s = vfray::readSnapshot(a.snapshot);
+    description = "snapshot " + a.snapshot;
+  }
+  else
+  {
+    if (a.scene == "default")
+      s.mesh = vfray::defaultSceneMesh(a.n);
+    else if (a.scene == "grid")
+      s.mesh = vfray::structuredTets(a.n, a.n, a.n, vfray::HexSplit::Six, vfray::unitCube,
+        [](const glm::dvec3& p) { return std::sin(6.0 * p.x) * std::cos(5.0 * p.y) + p.z; });
+    else
+      throw vfray::Error("unknown scene '" + a.scene + "' (default, grid)");
+    description = "generated " + a.scene + " n=" + std::to_string(a.n);
+    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" ? 0.2f : 0.5f);
+    s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 512, 512);
+  }
+  for (int r = 0; r < a.refine; ++r)
+    s.mesh = vfray::refine8(s.mesh);
+  if (a.refine)
+    description += ", refined x8^" + std::to_string(a.refine);
+  if (a.width > 0)
+  {
+    s.camera.width = a.width;
+    s.camera.height = a.height;
+  }
+  return s;
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    const Args a = parse(argc, argv);
+    if (a.backend != "openmp")
+      throw vfray::Error("backend '" + a.backend + "' is not available in this build (use openmp)");
+    std::string description;
+    vfray::Scene scene = makeScene(a, description);
+    if (!a.saveSnapshot.empty())
+      vfray::writeSnapshot(a.saveSnapshot, scene);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(scene.mesh));
+    const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const vfray::TFTable tf(scene.tf);
+    const auto& st = layout.stats;
+    std::printf("scene: %s\n", description.c_str());
+    std::printf("mesh: %zu points, %zu tets, %zu faces, %zu boundary faces, %zu zero-volume, %zu reoriented\n",
+      st.numPoints, st.numTets, st.numFaces, st.numBoundaryFaces, st.numZeroVolume, st.numReoriented);
+    const int threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+    std::printf("image: %dx%d, backend: openmp (%d threads)\n", scene.camera.width, scene.camera.height, threads);
+    std::printf("layout build: %.1f ms\n", buildMs);
+
+    vfray::RenderOptions opt;
+    opt.numThreads = threads;
+    opt.earlyTermination = float(a.early);
+    vfray::OpenMPRenderer renderer;
+    vfray::Image image, first;
+    vfray::RenderStats stats, firstStats;
+    std::vector<double> times;
+    for (int f = 0; f < a.warmup + a.frames; ++f)
+    {
+      // Rotating the camera a little between frames makes each frame do a full frame's
+      // work; frame 0 (and the image) is the scene's own camera.
+      const vfray::CameraDesc desc = vfray::azimuth(scene.camera, a.rotate * (f % 2));
+      const vfray::Camera cam = vfray::Camera::fromDesc(desc);
+      renderer.render(layout, tf, cam, opt, image, &stats);
+      if (f == 0)
+      {
+        first = image;
+        firstStats = stats;
+      }
+      if (f >= a.warmup)
+        times.push_back(stats.milliseconds);
+    }
+    const double pixels = double(scene.camera.width) * scene.camera.height;
+    std::printf("bytes/tet: %.2f (layout %zu bytes)\n", layout.bytesPerTet(), layout.bytes());
+    std::printf("bytes/pixel: %.2f (frame buffers %zu bytes)\n", double(firstStats.frameBytes) / pixels,
+      firstStats.frameBytes);
+    std::printf("ms/frame: %.2f (median of %d after %d warm-up; min %.2f, max %.2f)\n", median(times), a.frames,
+      a.warmup, *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()));
+    std::printf("rays: %zu hit, %zu entries, %.1f mean tets/ray, %zu truncated, visible faces %zu%s\n",
+      firstStats.raysHit, firstStats.entries,
+      firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0,
+      firstStats.truncatedRays, firstStats.visibleFaces, firstStats.eyeInside ? ", eye inside" : "");
+    std::printf("tet steps/s: %.3g\n", double(stats.tetSteps) / (median(times) * 1e-3));
+
+    if (!a.image.empty())
+    {
+      vfray::writeImage(a.image, first);
+      std::printf("image written: %s\n", a.image.c_str());
+    }
+    if (a.reference)
+    {
+      const auto r0 = std::chrono::steady_clock::now();
+      const vfref::Image ref = vfref::render(scene);
+      const double refS = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+      std::vector<float> ours(4 * first.rgba.size());
+      std::memcpy(ours.data(), first.rgba.data(), ours.size() * sizeof(float));
+      const vfref::ImageError e = vfref::compare(ref.rgba, ours);
+      std::printf("error vs reference: RMSE(RGB) %.3g, max(RGB) %.3g, RMSE(RGBA) %.3g (reference %.1f s)\n",
+        e.rmseRGB, e.maxRGB, e.rmseRGBA, refS);
+    }
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "vfray-bench: %s\n", e.what());
+    return 1;
+  }
+}

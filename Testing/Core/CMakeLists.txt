@@ -1,0 +1,2 @@
+# Unit and image tests of the kernel library (GoogleTest).
+include(GoogleTest)

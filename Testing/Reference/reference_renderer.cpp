@@ -1,0 +1,154 @@
+// Per-pixel driver of the reference renderer and the image error metrics.
+#include "reference_renderer.h"
+
+#include "ref_binning.h"
+#include "ref_camera.h"
+#include "ref_quadrature.h"
+#include "ref_tet.h"
+#include "ref_transfer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <tuple>
+
+namespace vfref
+{
+
+namespace
+{
+/// Past this optical depth the transmittance (< 5e-18) leaves nothing visible.
+constexpr double kOpaqueDepth = 40.0;
+
+struct PixelResult
+{
+  double rgba[4];
+  double depth;
+  int segments;
+};
+
+PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets,
+  const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs)
+{
+  Vec3 origin, dir;
+  cam.ray(i, j, origin, dir);
+  segs.clear();
+  auto test = [&](const Candidate& c) {
+    Segment s;
+    if (c.covers(i, j) && clipRay(tets.geom[c.tet], origin, dir, 0.0, tMax, s))
+    {
+      s.tet = c.tet;
+      segs.push_back(s);
+    }
+  };
+  const std::size_t tile = std::size_t(bins.tileOf(i, j));
+  for (std::size_t k = bins.offsets[tile]; k < bins.offsets[tile + 1]; ++k)
+    test(bins.items[k]);
+  for (const Candidate& c : bins.everywhere)
+    test(c);
+  std::sort(segs.begin(), segs.end(), [](const Segment& a, const Segment& b) {
+    return std::tie(a.tIn, a.tOut, a.tet) < std::tie(b.tIn, b.tOut, b.tet);
+  });
+
+  PixelResult r{ { 0.0, 0.0, 0.0, 0.0 }, std::numeric_limits<double>::infinity(), int(segs.size()) };
+  if (!segs.empty())
+    r.depth = segs.front().tIn;
+  RayAccum acc;
+  double cursor = 0.0;
+  for (const Segment& s : segs)
+  {
+    if (acc.depth > kOpaqueDepth)
+      break;
+    const double t0 = std::max(s.tIn, cursor);
+    if (!(s.tOut > t0))
+      continue;
+    const double len = s.tOut - s.tIn;
+    const double s0 = t0 == s.tIn ? s.sIn : s.sIn + (s.sOut - s.sIn) * ((t0 - s.tIn) / len);
+    integrateStretch(tf, s0, s.sOut, s.tOut - t0, tolerance, acc);
+    cursor = s.tOut;
+  }
+  r.rgba[0] = acc.rgb[0];
+  r.rgba[1] = acc.rgb[1];
+  r.rgba[2] = acc.rgb[2];
+  r.rgba[3] = -std::expm1(-acc.depth);
+  return r;
+}
+} // namespace
+
+Image render(const vfray::Scene& scene, const Options& opt, const std::vector<double>* farT)
+{
+  const RayCamera cam = RayCamera::fromDesc(scene.camera);
+  const TransferEval tf(scene.tf);
+  const int W = cam.width, H = cam.height;
+  const std::size_t numPixels = std::size_t(W) * std::size_t(H);
+  if (farT && farT->size() != numPixels)
+    throw std::invalid_argument("reference render: farT must hold width * height values");
+  if (!(opt.tolerance > 0.0))
+    throw std::invalid_argument("reference render: tolerance must be positive");
+  const TetSet tets = prepareTets(scene.mesh);
+  const TileBins bins = binTets(tets, scene.mesh, cam);
+
+  Image img;
+  img.width = W;
+  img.height = H;
+  img.rgba.assign(4 * numPixels, 0.0);
+  img.depth.assign(numPixels, std::numeric_limits<double>::infinity());
+  img.segments.assign(numPixels, 0);
+
+  const int threads = opt.numThreads > 0 ? opt.numThreads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (int j = 0; j < H; ++j)
+  {
+    std::vector<Segment> segs;
+    for (int i = 0; i < W; ++i)
+    {
+      const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
+      const double tMax = farT ? (*farT)[p] : std::numeric_limits<double>::infinity();
+      const PixelResult r = renderPixel(cam, tf, tets, bins, i, j, tMax, opt.tolerance, segs);
+      std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
+      img.depth[p] = r.depth;
+      img.segments[p] = r.segments;
+    }
+  }
+  return img;
+}
+
+ImageError compare(const std::vector<double>& a, const std::vector<float>& b)
+{
+  if (a.size() != b.size() || a.size() % 4 != 0)
+    throw std::invalid_argument("reference compare: images differ in size (or are not RGBA)");
+  ImageError e{ 0.0, 0.0, 0.0, 0.0 };
+  const std::size_t n = a.size() / 4;
+  if (n == 0)
+    return e;
+  double sumRGB = 0.0, sumA = 0.0;
+  bool nanRGB = false, nanA = false; // a NaN anywhere makes the metrics NaN, never hidden
+  for (std::size_t p = 0; p < n; ++p)
+    for (int c = 0; c < 4; ++c)
+    {
+      const double d = std::fabs(a[4 * p + c] - double(b[4 * p + c]));
+      if (std::isnan(d))
+        (c < 3 ? nanRGB : nanA) = true;
+      if (c < 3)
+      {
+        sumRGB += d * d;
+        e.maxRGB = std::max(e.maxRGB, d);
+      }
+      else
+        sumA += d * d;
+      e.maxRGBA = std::max(e.maxRGBA, d);
+    }
+  e.rmseRGB = std::sqrt(sumRGB / double(3 * n));
+  e.rmseRGBA = std::sqrt((sumRGB + sumA) / double(4 * n));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (nanRGB)
+    e.maxRGB = nan;
+  if (nanRGB || nanA)
+    e.maxRGBA = nan;
+  return e;
+}
+
+} // namespace vfref

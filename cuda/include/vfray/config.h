@@ -1,0 +1,21 @@
+// Compilation switches shared by every per-ray function of the kernel library.
+// This is the only header that tests __CUDACC__: per-ray code is written once and
+// compiled by nvcc for the CUDA backend and by the host compiler for OpenMP.
+#pragma once
+
+#if defined(__CUDACC__)
+#define VFRAY_HD __host__ __device__
+#define VFRAY_DEVICE_CODE 1
+#else
+#define VFRAY_HD
+#define VFRAY_DEVICE_CODE 0
+#endif
+
+// GLM 0.9.9 learns the CUDA version from CUDA_VERSION, which nvcc leaves undefined
+// unless cuda.h is included; include GLM only after this header.
+#if defined(__CUDACC__)
+#include <cuda.h>
+#ifndef GLM_FORCE_CUDA
+#define GLM_FORCE_CUDA
+#endif
+#endif

@@ -1,0 +1,133 @@
+// Per-frame, per-face and per-pixel stages of a frame (paper §4.2-4.4), written once
+// for the OpenMP and CUDA backends:
+//   1. visible faces: boundary faces the rays may enter through (back faces culled),
+//   2. projection: each visible face's screen bounding box,
+//   3. ray casting: pixels inside a face (watertight test, so a pixel on a shared edge
+//      belongs to one face) become entries; each pixel sorts its entries by depth and
+//      traces them front to back, so non-convex meshes composite every interval in
+//      order, with early termination and opaque geometry.
+#pragma once
+
+#include "vfray/camera.h"
+#include "vfray/traverse.h"
+
+namespace vfray
+{
+
+/// Everything the per-pixel stage reads.
+struct FrameParams
+{
+  TraceParams trace;
+  Camera camera;
+  const float* farDepth = nullptr; ///< per pixel t of opaque geometry, or null
+  int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
+  float eyeScalar = 0.0f;
+};
+static_assert(std::is_trivially_copyable_v<FrameParams>);
+
+/// An entry of a ray into the mesh through a boundary face.
+struct Entry
+{
+  float t;
+  uint32_t face; ///< index into extFaces
+
+  VFRAY_HD bool before(const Entry& o) const { return t < o.t || (t == o.t && face < o.face); }
+};
+
+VFRAY_HD inline RayFrame rayFrame(const Camera& c, int i, int j)
+{
+  const Ray ray = c.ray(i, j);
+  return { ray.origin, ray.dir, c.right, c.up };
+}
+
+/// Stage 1: may rays enter through boundary face `ext`? Culls only faces that are
+/// clearly back-facing; the watertight per-pixel test decides the rest.
+VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32_t ext)
+{
+  const uint32_t tet = ext >> 2;
+  if (m.isZeroVolume(tet))
+    return true;
+  const int f = int(ext & 3);
+  const glm::ivec4 ids = m.tets[tet];
+  const glm::vec3 a(m.verts[ids[faceVertex(f, 0)]]), b(m.verts[ids[faceVertex(f, 1)]]),
+    cc(m.verts[ids[faceVertex(f, 2)]]);
+  const glm::vec3 n = faceOutwardSign(f) * glm::cross(b - a, cc - a);
+  const glm::vec3 view = c.parallel ? c.forward : (a + b + cc) * (1.0f / 3.0f) - c.eye;
+  const float d = glm::dot(n, view);
+  return d < 1e-4f * glm::length(n) * glm::length(view);
+}
+
+/// Stage 2: pixel range [x0, x1) x [y0, y1) that may hold centres inside the face;
+/// empty when the face is off screen. A face reaching behind a perspective eye gets the
+/// whole screen.
+VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32_t ext)
+{
+  const uint32_t tet = ext >> 2;
+  const int f = int(ext & 3);
+  const glm::ivec4 ids = m.tets[tet];
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (int k = 0; k < 3; ++k)
+  {
+    glm::vec2 q;
+    if (!c.project(glm::vec3(m.verts[ids[faceVertex(f, k)]]), q))
+      return { 0, 0, c.width, c.height };
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  // Centre k + 0.5 lies in [lo, hi] for k in [ceil(lo - 0.5), floor(hi - 0.5)]; one
+  // pixel of margin on each side absorbs the projection's rounding.
+  const glm::vec2 size(float(c.width), float(c.height));
+  lo = glm::clamp(lo, glm::vec2(-2.0f), size + 2.0f);
+  hi = glm::clamp(hi, glm::vec2(-2.0f), size + 2.0f);
+  const int x0 = math::max(0, int(floorf(lo.x - 0.5f)));
+  const int y0 = math::max(0, int(floorf(lo.y - 0.5f)));
+  const int x1 = math::min(c.width, int(floorf(hi.x - 0.5f)) + 2);
+  const int y1 = math::min(c.height, int(floorf(hi.y - 0.5f)) + 2);
+  return { x0, y0, x1, y1 };
+}
+
+/// Stage 3 for one pixel: sorts its entries (in place) and traces them.
+VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count,
+  glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
+{
+  for (int a = 1; a < count; ++a) // insertion sort: a pixel has few entries
+  {
+    const Entry e = entries[a];
+    int b = a - 1;
+    while (b >= 0 && e.before(entries[b]))
+    {
+      entries[b + 1] = entries[b];
+      --b;
+    }
+    entries[b + 1] = e;
+  }
+  const int pixel = j * F.camera.width + i;
+  const RayFrame r = rayFrame(F.camera, i, j);
+  RayState st;
+  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
+  depth = INFINITY;
+  if (F.eyeTet >= 0)
+  {
+    depth = 0.0f;
+    traceInterval(F.trace, r, uint32_t(F.eyeTet), -1, 0.0f, F.eyeScalar, st);
+  }
+  for (int k = 0; k < count && !st.done; ++k)
+  {
+    const uint32_t ext = F.trace.mesh.extFaces[entries[k].face];
+    float t, s;
+    // Behind a perspective eye is not in view; a parallel ray starting inside the mesh
+    // is integrated from t = 0 on (st.tCursor).
+    if (!boundaryEntry(F.trace.mesh, r, ext, t, s) || (t < 0.0f && !F.camera.parallel))
+      continue;
+    if (depth == INFINITY)
+      depth = math::max(t, 0.0f);
+    if (t >= st.tFar)
+      break;
+    traceInterval(F.trace, r, ext >> 2, int(ext & 3), t, s, st);
+  }
+  rgba = glm::vec4(st.acc.color, 1.0f - st.acc.transmittance);
+  steps = st.steps;
+  truncated = st.truncated;
+}
+
+} // namespace vfray

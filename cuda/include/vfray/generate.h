@@ -1,0 +1,42 @@
+// Generated meshes: tetrahedralized structured grids with analytic fields, and
+// refinement of any mesh by splitting every tet into 8.
+#pragma once
+
+#include "vfray/mesh.h"
+
+#include <functional>
+
+namespace vfray
+{
+
+enum class HexSplit
+{
+  Six,  ///< 6 tets around the main diagonal (Kuhn); conforming with one orientation
+  Five, ///< 5 tets, alternating parity per cell so shared faces match
+};
+
+/// Maps a point of the unit cube [0,1]^3 to world space.
+using GridMap = std::function<glm::dvec3(const glm::dvec3&)>;
+/// Scalar field at a world point.
+using ScalarField = std::function<double(const glm::dvec3&)>;
+
+/// An nx * ny * nz cell structured grid over the unit cube, mapped through `map`,
+/// each hexahedron split into tets, with `field` sampled at the points.
+HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& map,
+  const ScalarField& field);
+
+/// Identity map (the unit cube).
+glm::dvec3 unitCube(const glm::dvec3& p);
+/// A C-shaped thick shell: radius 0.5..1, angle 0..270 degrees, height -0.5..0.5.
+/// Non-convex: rays leave and re-enter it.
+glm::dvec3 cShell(const glm::dvec3& p);
+
+/// The embedded default scene's mesh: the C shell with a smooth analytic field.
+HostMesh defaultSceneMesh(int n);
+
+/// Splits every tet into 8 (edge midpoints; the inner octahedron along its shortest
+/// diagonal). Midpoint scalars are the average, so the piecewise-linear field is
+/// unchanged. Faces stay conforming.
+HostMesh refine8(const HostMesh& mesh);
+
+} // namespace vfray

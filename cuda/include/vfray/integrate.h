@@ -1,0 +1,108 @@
+// Integration of one ray segment inside a tet: the scalar runs linearly from s0 to s1
+// over the length, so the segment is split where it crosses transfer-function nodes;
+// each piece then has linear colour and attenuation and the closed form of psi.h.
+#pragma once
+
+#include "vfray/psi.h"
+#include "vfray/transfer_function.h"
+
+namespace vfray
+{
+
+/// Compensated (Kahan) addition: a ray may add a million tiny contributions, whose
+/// rounding would otherwise pile up in one direction.
+VFRAY_HD inline void kahanAdd(float& sum, float& comp, float x)
+{
+  const float y = x - comp;
+  const float t = sum + y;
+  comp = (t - sum) - y;
+  sum = t;
+}
+
+/// Premultiplied colour and transmittance accumulated front to back along a ray.
+struct RayAccum
+{
+  glm::vec3 color{ 0.0f };
+  float transmittance = 1.0f;
+  glm::vec3 colorComp{ 0.0f };
+  float transmittanceComp = 0.0f;
+
+  /// Composites a segment of colour c and opacity alpha (1 - its transmittance) behind
+  /// what is accumulated.
+  VFRAY_HD void add(const glm::vec3& c, float alpha)
+  {
+    const float t = transmittance;
+    kahanAdd(color.x, colorComp.x, t * c.x);
+    kahanAdd(color.y, colorComp.y, t * c.y);
+    kahanAdd(color.z, colorComp.z, t * c.z);
+    kahanAdd(transmittance, transmittanceComp, -t * alpha);
+  }
+};
+
+/// Colour and attenuation at scalar x in piece k (see TFView::pieceOf).
+VFRAY_HD inline void evalPiece(const TFView& tf, int k, float x, glm::vec3& color, float& tau)
+{
+  if (k < 0 || k + 1 >= tf.numNodes)
+  {
+    const TFNode& n = tf.nodes[k < 0 ? 0 : tf.numNodes - 1];
+    color = n.color;
+    tau = n.tau;
+    return;
+  }
+  const TFNode& lo = tf.nodes[k];
+  const TFNode& hi = tf.nodes[k + 1];
+  const float w = math::clamp((x - lo.s) / (hi.s - lo.s), 0.0f, 1.0f);
+  color = lo.color + w * (hi.color - lo.color);
+  tau = lo.tau + w * (hi.tau - lo.tau);
+}
+
+/// Composites the segment (scalar s0 at its front, s1 at its back, given length) onto
+/// acc. Pieces are visited in increasing scalar: front to back when s1 > s0, back to
+/// front otherwise, with the matching compositing order.
+VFRAY_HD inline void integrateSegment(const TFView& tf, float s0, float s1, float length, RayAccum& acc)
+{
+  if (!(length > 0.0f))
+    return;
+  const bool ascending = s1 > s0;
+  const float lo = ascending ? s0 : s1;
+  const float hi = ascending ? s1 : s0;
+  const float span = hi - lo;
+
+  glm::vec3 segColor(0.0f);
+  float segT = 1.0f, segAlpha = 0.0f;
+  int k = tf.pieceOf(lo);
+  float sa = lo;
+  for (;;)
+  {
+    // At a step several nodes share one scalar: move to the last (the right limit).
+    while (k + 1 < tf.numNodes && !(tf.nodes[k + 1].s > sa))
+      ++k;
+    const bool last = !(k + 1 < tf.numNodes && tf.nodes[k + 1].s < hi);
+    const float sb = last ? hi : tf.nodes[k + 1].s;
+    glm::vec3 ca, cb;
+    float ta, tb;
+    evalPiece(tf, k, sa, ca, ta);
+    evalPiece(tf, k, sb, cb, tb);
+    if (ta > 0.0f || tb > 0.0f)
+    {
+      const float d = span > 0.0f ? length * ((sb - sa) / span) : length;
+      // Travel order: ascending runs sa -> sb, descending sb -> sa.
+      const PieceWeights<float> w =
+        ascending ? pieceWeights(ta * d, tb * d) : pieceWeights(tb * d, ta * d);
+      const glm::vec3 c = ascending ? w.front * ca + w.back * cb : w.front * cb + w.back * ca;
+      if (ascending)
+        segColor += segT * c;
+      else
+        segColor = c + w.transmittance * segColor;
+      segAlpha += segT * w.opacity;
+      segT *= w.transmittance;
+    }
+    if (last)
+      break;
+    sa = sb;
+    ++k;
+  }
+  acc.add(segColor, segAlpha);
+}
+
+} // namespace vfray

@@ -1,0 +1,119 @@
+// Input mesh (host arrays the caller owns) and the compact layout of the paper (§4.1):
+// vertList, tetList, conTet and extFaces, plus a bitset of zero-volume tets.
+#pragma once
+
+#include "vfray/config.h"
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace vfray
+{
+
+/// Face i of a tet is (v_i, v_(i+1)%4, v_(i+2)%4); its opposite vertex is v_(i+3)%4.
+/// The layout stores every tet positively oriented, so faces 1 and 3 wind outward and
+/// faces 0 and 2 inward.
+VFRAY_HD inline int faceVertex(int face, int k)
+{
+  return (face + k) & 3;
+}
+VFRAY_HD inline float faceOutwardSign(int face)
+{
+  return (face & 1) ? 1.0f : -1.0f;
+}
+
+/// A tetrahedral mesh as flat host arrays: xyz per point, one scalar per point, four
+/// point ids per tet. Owned by whoever fills it (a generator, a snapshot, a VTK grid).
+struct HostMesh
+{
+  std::vector<float> points;  ///< 3 per point
+  std::vector<float> scalars; ///< 1 per point
+  std::vector<int64_t> tets;  ///< 4 per tet
+
+  std::size_t numPoints() const { return scalars.size(); }
+  std::size_t numTets() const { return tets.size() / 4; }
+};
+
+/// Non-owning view of the input arrays, so callers with their own storage (VTK) need
+/// not copy into a HostMesh.
+struct MeshArrays
+{
+  const float* points = nullptr;
+  const float* scalars = nullptr;
+  const int64_t* tets = nullptr;
+  std::size_t numPoints = 0;
+  std::size_t numTets = 0;
+};
+
+inline MeshArrays arraysOf(const HostMesh& m)
+{
+  return { m.points.data(), m.scalars.data(), m.tets.data(), m.numPoints(), m.numTets() };
+}
+
+/// What the layout build found, for reports and tests.
+struct LayoutStats
+{
+  std::size_t numPoints = 0;
+  std::size_t numTets = 0;
+  std::size_t numFaces = 0;         ///< distinct triangles
+  std::size_t numBoundaryFaces = 0; ///< triangles of one tet
+  std::size_t numReoriented = 0;    ///< inverted tets whose orientation was flipped
+  std::size_t numZeroVolume = 0;    ///< kept for connectivity, contribute nothing
+  float scalarMin = 0.0f;
+  float scalarMax = 0.0f;
+  glm::vec3 boundsMin{ 0.0f }; ///< axis-aligned bounds of the points
+  glm::vec3 boundsMax{ 0.0f };
+};
+
+/// Trivially copyable view that per-ray code reads (host or device pointers).
+struct MeshView
+{
+  const glm::vec4* verts = nullptr;    ///< x, y, z, scalar
+  const glm::ivec4* tets = nullptr;    ///< 4 vertex ids, positively oriented
+  const glm::ivec4* conTet = nullptr;  ///< per face: (neighbour << 2 | its face), -1 at the boundary
+  const uint32_t* extFaces = nullptr;  ///< (tet << 2 | face) of each boundary face
+  const uint32_t* zeroVolume = nullptr; ///< bit t set when tet t has zero volume
+  uint32_t numTets = 0;
+  uint32_t numExtFaces = 0;
+
+  VFRAY_HD bool isZeroVolume(uint32_t t) const { return (zeroVolume[t >> 5] >> (t & 31)) & 1u; }
+};
+static_assert(std::is_trivially_copyable_v<MeshView>);
+
+/// The compact layout on the host. Move-only: it is large.
+struct Layout
+{
+  std::vector<glm::vec4> vertList;
+  std::vector<glm::ivec4> tetList;
+  std::vector<glm::ivec4> conTet;
+  std::vector<uint32_t> extFaces;
+  std::vector<uint32_t> zeroVolume;
+  LayoutStats stats;
+
+  Layout() = default;
+  Layout(Layout&&) = default;
+  Layout& operator=(Layout&&) = default;
+  Layout(const Layout&) = delete;
+  Layout& operator=(const Layout&) = delete;
+
+  /// Bytes of every array above (what a backend holds on the device for the mesh).
+  std::size_t bytes() const;
+  double bytesPerTet() const { return stats.numTets ? double(bytes()) / double(stats.numTets) : 0.0; }
+  MeshView view() const;
+};
+
+/// Largest tet count the 32-bit encodings of conTet and extFaces address.
+constexpr std::size_t kMaxTets = std::size_t(1) << 29;
+
+/// Validates the input and builds the layout in O(n log n), in parallel. Throws
+/// vfray::Error naming the problem (and the first offending point or cell) for NaN or
+/// infinite coordinates or scalars, out-of-range ids, a vertex repeated in a tet, a face
+/// shared by more than two tets, or an empty mesh.
+Layout buildLayout(const MeshArrays& mesh);
+
+} // namespace vfray

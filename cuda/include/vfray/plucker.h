@@ -1,0 +1,66 @@
+// Watertight ray/edge orientation (Plücker side products). Every edge is evaluated in
+// one canonical direction (lower vertex id first), so the two faces or tets that share
+// it see exactly opposite values and a ray crosses exactly one of them. An exact zero is
+// resolved by a symbolic perturbation of the ray direction (first along tie1, then
+// tie2): the zero stays as the barycentric weight, its sign bit carries the decision.
+#pragma once
+
+#include "vfray/math.h"
+
+#include <glm/glm.hpp>
+
+namespace vfray
+{
+
+/// One ray as per-ray code sees it; vertex positions are taken relative to origin.
+struct RayFrame
+{
+  glm::vec3 origin;
+  glm::vec3 dir;  ///< unit
+  glm::vec3 tie1; ///< perturbation directions, independent of dir
+  glm::vec3 tie2;
+};
+
+/// A side value counts as positive when its sign bit is clear (+0 included).
+VFRAY_HD inline bool positive(float side)
+{
+  return !math::signbit(side);
+}
+
+/// Side of the ray relative to the directed edge ia -> ib, with pa, pb the edge's end
+/// points relative to the ray origin. Positive when the ray passes the edge
+/// counter-clockwise seen along the ray.
+VFRAY_HD inline float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, int ib, const glm::vec3& pb)
+{
+  const bool flip = ib < ia;
+  const glm::vec3 m = flip ? glm::cross(pb, pa) : glm::cross(pa, pb);
+  float s = glm::dot(r.dir, m);
+  if (s == 0.0f)
+  {
+    float tie = glm::dot(r.tie1, m);
+    if (tie == 0.0f)
+      tie = glm::dot(r.tie2, m);
+    s = math::copysign(0.0f, tie);
+  }
+  return flip ? -s : s;
+}
+
+/// Where a ray meets a triangle (a, b, c) from the three side values of its edges
+/// a->b, b->c, c->a, all of one sign: distance along the ray and the interpolated
+/// scalar. Returns false when all weights vanish (the ray lies in the triangle's plane).
+VFRAY_HD inline bool triangleHit(const glm::vec3 p[3], const float sc[3], float wab, float wbc,
+  float wca, const glm::vec3& dir, float& t, float& s)
+{
+  // Barycentric weight of a vertex = side value of the opposite edge.
+  const float ua = math::abs(wbc), ub = math::abs(wca), uc = math::abs(wab);
+  const float sum = ua + ub + uc;
+  if (!(sum > 0.0f))
+    return false;
+  const float inv = 1.0f / sum;
+  const glm::vec3 x = (ua * p[0] + ub * p[1] + uc * p[2]) * inv;
+  t = glm::dot(x, dir);
+  s = (ua * sc[0] + ub * sc[1] + uc * sc[2]) * inv;
+  return true;
+}
+
+} // namespace vfray

@@ -1,0 +1,146 @@
+// Exact emission-absorption over one piece with linear attenuation and linear colour
+// (Williams-Max-Stein; Moreland-Angel's Psi), evaluated stably for every a, b >= 0.
+//
+// With a = tau_front * d, b = tau_back * d and T(u) = exp(-a u - (b - a) u^2 / 2):
+//   zeta = T(1) = exp(-(a + b) / 2),   Psi = integral_0^1 T(u) du,
+//   I = c_front (1 - Psi) + c_back (Psi - zeta).
+// Regimes: a power series for small (a + b); for k = (b - a) / 2 > 0 the scaled
+// complementary error function erfcx, for k < 0 Dawson's integral, both written so
+// every exponent is <= 0; an expansion in k when |k| is tiny against (a + b).
+#pragma once
+
+#include "vfray/math.h"
+
+namespace vfray
+{
+
+template <typename Real>
+struct PieceWeights
+{
+  Real front;         ///< weight of the front colour, 1 - Psi
+  Real back;          ///< weight of the back colour, Psi - zeta
+  Real transmittance; ///< zeta
+  Real opacity;       ///< 1 - zeta, to full relative precision when small
+};
+
+/// erfcx(x) = exp(x^2) erfc(x) for x >= 0, to a few ulps.
+template <typename Real>
+VFRAY_HD inline Real erfcx(Real x)
+{
+  if (x < math::Limits<Real>::erfcxDirect)
+  {
+    // exp(x^2) with the rounding error of x^2 restored through fma.
+    const Real x2 = x * x;
+    const Real x2err = math::fma(x, x, -x2);
+    return math::exp(x2) * math::erfc(x) * (Real(1) + x2err);
+  }
+  // Asymptotic series; at the switch point its next term is below the type's epsilon.
+  const Real z = Real(1) / (Real(2) * x * x);
+  const Real series =
+    Real(1) - z * (Real(1) - Real(3) * z * (Real(1) - Real(5) * z * (Real(1) - Real(7) * z * (Real(1) - Real(9) * z))));
+  return series / (x * Real(1.7724538509055160273));
+}
+
+/// Dawson's integral F(x) = exp(-x^2) integral_0^x exp(t^2) dt for x >= 0 (Rybicki's
+/// exponential sum; spacing 0.4 for float, 0.2 for double).
+template <typename Real>
+VFRAY_HD inline Real dawson(Real x)
+{
+  if (x > Real(50))
+  {
+    // Asymptotic series 1/(2x) sum (2n-1)!! / (2x^2)^n.
+    const Real z = Real(1) / (Real(2) * x * x);
+    return (Real(1) + z * (Real(1) + Real(3) * z * (Real(1) + Real(5) * z * (Real(1) + Real(7) * z)))) /
+      (Real(2) * x);
+  }
+  if (x < Real(0.2))
+  {
+    // Alternating series x * sum (-2 x^2)^n / (2n+1)!!.
+    const Real x2 = x * x;
+    Real term = x, sum = x;
+    for (int n = 1; n <= 8; ++n)
+    {
+      term *= Real(-2) * x2 / Real(2 * n + 1);
+      sum += term;
+    }
+    return sum;
+  }
+  constexpr bool single = sizeof(Real) == sizeof(float);
+  constexpr Real h = single ? Real(0.4) : Real(0.2);
+  constexpr int terms = single ? 6 : 16;
+  const Real c[16] = { Real(0.8521437889662113), Real(0.23692775868212165), Real(0.01831563888873418),
+    Real(0.0003936690406550776), Real(2.352575200009771e-06), Real(3.90893843426485e-09), Real(0),
+    Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0) };
+  const Real cd[16] = { Real(0.9607894391523232), Real(0.697676326071031), Real(0.36787944117144233),
+    Real(0.14085842092104495), Real(0.039163895098987066), Real(0.007907054051593435),
+    Real(0.0011592291739045903), Real(0.00012340980408667956), Real(9.540162873079214e-06),
+    Real(5.355347802793099e-07), Real(2.182957795125478e-08), Real(6.461431773106085e-10),
+    Real(1.3887943864964021e-11), Real(2.167568882618954e-13), Real(2.4565953687921255e-15),
+    Real(2.0217158486953322e-17) };
+  const int n0 = 2 * int(Real(0.5) * x / h + Real(0.5));
+  const Real xp = x - Real(n0) * h;
+  Real e1 = math::exp(Real(2) * xp * h);
+  const Real e2 = e1 * e1;
+  Real d1 = Real(n0 + 1), d2 = d1 - Real(2), sum = Real(0);
+  for (int i = 0; i < terms; ++i, d1 += Real(2), d2 -= Real(2), e1 *= e2)
+    sum += (single ? c[i] : cd[i]) * (e1 / d1 + Real(1) / (d2 * e1));
+  return Real(0.56418958354775628695) * math::exp(-xp * xp) * sum;
+}
+
+/// Weights of one piece. a, b are optical depths (attenuation times length) at its
+/// front and back, >= 0, possibly huge or infinite.
+template <typename Real>
+VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
+{
+  if (!(a >= Real(0)) || !(b >= Real(0)))
+    return { Real(0), Real(0), Real(1), Real(0) }; // NaN or negative: contributes nothing
+  if (!math::isFinite(a) || !math::isFinite(b))
+    return { Real(1), Real(0), Real(0), Real(1) }; // opaque at once: the front colour
+  const Real h = Real(0.5) * (a + b);
+  const Real k = Real(0.5) * (b - a);
+  const Real oneMinusZeta = -math::expm1(-h);
+  const Real zeta = Real(1) - oneMinusZeta;
+
+  if (h < Real(0.05))
+  {
+    // 1 - Psi = integral_0^1 (1 - T(u)) du expanded to total degree 5 in (a, b); the
+    // first term left out is below 2e-10 here.
+    const Real a2 = a * a, b2 = b * b, ab = a * b;
+    const Real d1 = a * Real(1.0 / 3) + b * Real(1.0 / 6);
+    const Real d2 = a2 * Real(1.0 / 15) + ab * Real(3.0 / 40) + b2 * Real(1.0 / 40);
+    const Real d3 = a2 * (a * Real(1.0 / 105) + b * Real(29.0 / 1680)) + b2 * (a * Real(1.0 / 84) + b * Real(1.0 / 336));
+    const Real d4 = a2 * (a2 * Real(1.0 / 945) + ab * Real(65.0 / 24192) + b2 * Real(23.0 / 8064)) +
+      b2 * (ab * Real(5.0 / 3456) + b2 * Real(1.0 / 3456));
+    const Real d5 = a2 * a * (a2 * Real(1.0 / 10395) + ab * Real(281.0 / 887040) + b2 * Real(29.0 / 63360)) +
+      b2 * b * (a2 * Real(67.0 / 190080) + ab * Real(1.0 / 7040) + b2 * Real(1.0 / 42240));
+    Real front = d1 - d2 + d3 - d4 + d5;
+    front = math::clamp(front, Real(0), oneMinusZeta);
+    return { front, oneMinusZeta - front, zeta, oneMinusZeta };
+  }
+
+  Real psi;
+  if (math::abs(k) <= Real(1e-4) * h)
+  {
+    // Psi = M0(a) - k M2(a) + O(k^2), M_n(a) = integral_0^1 u^n exp(-a u) du.
+    const Real ea = math::exp(-a);
+    const Real m0 = -math::expm1(-a) / a;
+    const Real m2 = (Real(2) - ea * (a * a + Real(2) * a + Real(2))) / (a * a * a);
+    psi = m0 - k * m2;
+  }
+  else if (k > Real(0))
+  {
+    const Real rk = math::sqrt(k);
+    const Real x0 = a / (Real(2) * rk), x1 = b / (Real(2) * rk);
+    psi = Real(0.88622692545275801365) / rk * (erfcx(x0) - zeta * erfcx(x1));
+  }
+  else
+  {
+    const Real rm = math::sqrt(-k);
+    const Real y1 = a / (Real(2) * rm), y0 = b / (Real(2) * rm);
+    psi = (dawson(y1) - zeta * dawson(y0)) / rm;
+  }
+  psi = math::clamp(psi, zeta, Real(1));
+  return { Real(1) - psi, psi - zeta, zeta, oneMinusZeta };
+}
+
+} // namespace vfray

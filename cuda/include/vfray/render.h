@@ -1,0 +1,73 @@
+// Host API of a frame: options, output image, counters, and the OpenMP backend.
+#pragma once
+
+#include "vfray/camera.h"
+#include "vfray/frame.h"
+#include "vfray/mesh.h"
+#include "vfray/transfer_function.h"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace vfray
+{
+
+struct RenderOptions
+{
+  /// Opacity at which a ray stops (early ray termination); 1 disables it.
+  float earlyTermination = 0.999f;
+  /// Tet visits per ray; 0: twice the tet count plus 64 (a line crosses a convex cell
+  /// once, so only a broken mesh reaches the bound).
+  uint32_t maxStepsPerRay = 0;
+  /// OpenMP threads; 0: OpenMP's default.
+  int numThreads = 0;
+  /// Per pixel, distance t along the ray to opaque geometry (width * height values), or
+  /// null: rays stop there.
+  const float* farDepth = nullptr;
+};
+
+/// Premultiplied RGBA and the depth t of the first hit (+infinity where none); row 0 at
+/// the bottom.
+struct Image
+{
+  int width = 0;
+  int height = 0;
+  std::vector<glm::vec4> rgba;
+  std::vector<float> depth;
+};
+
+struct RenderStats
+{
+  std::size_t visibleFaces = 0;
+  std::size_t entries = 0;       ///< ray entries into the mesh (pixels inside visible faces)
+  std::size_t raysHit = 0;       ///< pixels whose ray met the mesh
+  std::size_t tetSteps = 0;      ///< tet visits, all rays
+  std::size_t truncatedRays = 0; ///< rays stopped by the step bound (a broken mesh)
+  std::size_t frameBytes = 0;    ///< per-frame working memory (entries, per-pixel lists)
+  bool eyeInside = false;
+  double milliseconds = 0.0;
+};
+
+/// Locates the tet holding a point (the smallest id if several share it), or -1;
+/// gives the interpolated scalar there.
+int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar);
+
+/// The OpenMP backend. Keeps its per-frame buffers between frames.
+class OpenMPRenderer
+{
+public:
+  OpenMPRenderer();
+  ~OpenMPRenderer();
+  OpenMPRenderer(OpenMPRenderer&&) noexcept;
+  OpenMPRenderer& operator=(OpenMPRenderer&&) noexcept;
+
+  void render(const Layout& layout, const TFTable& tf, const Camera& camera,
+    const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
+
+private:
+  struct Buffers;
+  std::unique_ptr<Buffers> B;
+};
+
+} // namespace vfray

@@ -1,0 +1,50 @@
+// A scene: mesh, transfer function and camera (with image size). Read and written as a
+// binary snapshot so that meshes converted where VTK exists reach the GPU machine.
+//
+// Snapshot format, little-endian, version 1:
+//   char[8]  magic "VFRAYSNP"
+//   uint32   version (1)
+//   uint64   numPoints, numTets
+//   float32  points[3 * numPoints]    x, y, z per point
+//   float32  scalars[numPoints]
+//   int64    tets[4 * numTets]         point ids
+//   uint32   numColor;   float32 (s, r, g, b) * numColor
+//   uint32   numOpacity; float32 (s, a) * numOpacity
+//   float32  unitDistance
+//   float64  position[3], focalPoint[3], viewUp[3], viewAngle, parallelScale
+//   uint32   parallel (0 or 1), width, height
+#pragma once
+
+#include "vfray/camera.h"
+#include "vfray/mesh.h"
+#include "vfray/transfer_function.h"
+
+#include <string>
+
+namespace vfray
+{
+
+struct Scene
+{
+  HostMesh mesh;
+  TransferFunction tf;
+  CameraDesc camera;
+};
+
+/// Throw vfray::Error naming the file and what is wrong with it.
+void writeSnapshot(const std::string& path, const Scene& scene);
+Scene readSnapshot(const std::string& path);
+
+/// Axis-aligned bounds (xmin, xmax, ymin, ymax, zmin, zmax) of a mesh's points.
+void meshBounds(const HostMesh& mesh, double bounds[6]);
+
+/// The camera of the acceptance scenes: reset to the bounds, then azimuth and
+/// elevation about the focal point (as vtkCamera does), at the given view angle.
+CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevationDeg,
+  double viewAngle, int width, int height);
+
+/// Blue (0.2, 0.2, 1) -> green (0.2, 1, 0.2) -> red (1, 0.2, 0.2) at min, mid, max of
+/// [smin, smax]; opacity linear 0 -> maxOpacity.
+TransferFunction rainbowTF(float smin, float smax, float maxOpacity, float unitDistance);
+
+} // namespace vfray

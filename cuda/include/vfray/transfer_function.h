@@ -1,0 +1,84 @@
+// Transfer function: piecewise-linear RGB and opacity over the scalar, as VTK's
+// vtkColorTransferFunction and vtkPiecewiseFunction define them (clamped outside the
+// control points). Attenuation = opacity / unitDistance (VTK's unstructured-grid
+// convention). The table merges both functions into one sorted node list; a scalar
+// where either function jumps gets two nodes (left and right limits).
+#pragma once
+
+#include "vfray/config.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+namespace vfray
+{
+
+struct ColorPoint
+{
+  float s, r, g, b;
+};
+struct OpacityPoint
+{
+  float s, a;
+};
+
+/// What the user sets.
+struct TransferFunction
+{
+  std::vector<ColorPoint> color;
+  std::vector<OpacityPoint> opacity;
+  float unitDistance = 1.0f;
+};
+
+/// One node of the merged table: scalar, colour, attenuation (per unit length).
+struct TFNode
+{
+  float s;
+  glm::vec3 color;
+  float tau;
+};
+
+/// Trivially copyable view of the table for per-ray code.
+struct TFView
+{
+  const TFNode* nodes = nullptr;
+  int numNodes = 0;
+
+  /// Index of the last node with s <= x, or -1 below the first node: x lies in the
+  /// piece between nodes k and k + 1 (pieces -1 and numNodes - 1 are the constant
+  /// extensions). Binary search: tables may be long.
+  VFRAY_HD int pieceOf(float x) const
+  {
+    int lo = -1, hi = numNodes - 1;
+    while (lo < hi)
+    {
+      const int mid = (lo + hi + 1) >> 1;
+      if (nodes[mid].s <= x)
+        lo = mid;
+      else
+        hi = mid - 1;
+    }
+    return lo;
+  }
+};
+static_assert(std::is_trivially_copyable_v<TFView>);
+
+/// Host owner of the merged table.
+class TFTable
+{
+public:
+  /// Throws vfray::Error when either function is empty, has a NaN, or the unit
+  /// distance is not positive and finite.
+  explicit TFTable(const TransferFunction& tf);
+
+  TFView view() const { return { Nodes.data(), int(Nodes.size()) }; }
+  const std::vector<TFNode>& nodes() const { return Nodes; }
+
+private:
+  std::vector<TFNode> Nodes;
+};
+
+} // namespace vfray

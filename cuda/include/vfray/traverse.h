@@ -1,0 +1,183 @@
+// Per-ray traversal: from an entry (a boundary face, or the tet holding the eye), walk
+// through conTet, integrating each cell's segment, until the ray leaves the mesh, its
+// far depth is reached, it is opaque enough to stop, or its step bound is spent.
+#pragma once
+
+#include "vfray/integrate.h"
+#include "vfray/mesh.h"
+#include "vfray/plucker.h"
+
+#include <type_traits>
+
+namespace vfray
+{
+
+struct TraceParams
+{
+  MeshView mesh;
+  TFView tf;
+  float stopTransmittance = 0.0f; ///< early termination once T <= this
+  uint32_t maxSteps = 0;          ///< tet visits per ray
+};
+static_assert(std::is_trivially_copyable_v<TraceParams>);
+
+struct RayState
+{
+  RayAccum acc;
+  float tCursor = 0.0f; ///< the ray is integrated up to here; nothing before it again
+  float tFar = 0.0f;    ///< opaque geometry (or infinity)
+  uint32_t steps = 0;
+  bool done = false;      ///< nothing more to add
+  bool truncated = false; ///< stopped by the step bound
+};
+
+/// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
+VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
+{
+  const float ta = math::max(t0, st.tCursor);
+  const float tb = math::min(t1, st.tFar);
+  if (tb > ta)
+  {
+    const float inv = t1 > t0 ? 1.0f / (t1 - t0) : 0.0f;
+    const float sa = s0 + (s1 - s0) * ((ta - t0) * inv);
+    const float sb = s0 + (s1 - s0) * ((tb - t0) * inv);
+    integrateSegment(P.tf, sa, sb, tb - ta, st.acc);
+    st.tCursor = tb;
+    if (st.acc.transmittance <= P.stopTransmittance)
+      st.done = true;
+  }
+  if (t1 >= st.tFar)
+    st.done = true;
+}
+
+/// Loads a tet's vertices relative to the ray origin.
+VFRAY_HD inline void loadTet(const MeshView& m, const RayFrame& r, uint32_t tet, glm::ivec4& ids,
+  glm::vec3 p[4], float s[4])
+{
+  ids = m.tets[tet];
+  for (int k = 0; k < 4; ++k)
+  {
+    const glm::vec4 v = m.verts[ids[k]];
+    p[k] = glm::vec3(v) - r.origin;
+    s[k] = v.w;
+  }
+}
+
+/// The three side values of face f of a loaded tet, along its outward winding.
+VFRAY_HD inline void faceSides(const RayFrame& r, const glm::ivec4& ids, const glm::vec3 p[4], int f,
+  float w[3])
+{
+  const float sg = faceOutwardSign(f);
+  for (int e = 0; e < 3; ++e)
+  {
+    const int i = faceVertex(f, e), j = faceVertex(f, e == 2 ? 0 : e + 1);
+    w[e] = sg * edgeSide(r, ids[i], p[i], ids[j], p[j]);
+  }
+}
+
+/// Tests whether the ray enters the mesh through boundary face `ext` (tet << 2 | face).
+/// On entry gives the distance and the scalar there.
+VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, float& t, float& s)
+{
+  const uint32_t tet = ext >> 2;
+  const int f = int(ext & 3);
+  glm::ivec4 ids;
+  glm::vec3 p[4];
+  float sc[4];
+  loadTet(m, r, tet, ids, p, sc);
+  float w[3];
+  faceSides(r, ids, p, f, w);
+  const bool entering = !positive(w[0]) && !positive(w[1]) && !positive(w[2]);
+  // A zero-volume tet has no outward side: either crossing direction enters it.
+  const bool exiting = positive(w[0]) && positive(w[1]) && positive(w[2]);
+  if (!entering && !(exiting && m.isZeroVolume(tet)))
+    return false;
+  const glm::vec3 fp[3] = { p[faceVertex(f, 0)], p[faceVertex(f, 1)], p[faceVertex(f, 2)] };
+  const float fs[3] = { sc[faceVertex(f, 0)], sc[faceVertex(f, 1)], sc[faceVertex(f, 2)] };
+  return triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t, s);
+}
+
+/// Walks from `tet`, entered through local face `entry` (-1: the ray starts inside, at
+/// t0 with scalar s0), to where the ray leaves the mesh or stops.
+VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint32_t tet, int entry,
+  float t0, float s0, RayState& st)
+{
+  const MeshView& m = P.mesh;
+  for (;;)
+  {
+    if (st.steps >= P.maxSteps)
+    {
+      st.truncated = st.done = true;
+      return;
+    }
+    ++st.steps;
+    glm::ivec4 ids;
+    glm::vec3 p[4];
+    float sc[4];
+    loadTet(m, r, tet, ids, p, sc);
+    const bool flat = m.isZeroVolume(tet);
+
+    // The exit face: the one (not the entry) the ray leaves through, all three sides
+    // positive. Rounding near a vertex can leave none; then the face closest to it.
+    int exitFace = -1, bestFace = -1;
+    float best = 0.0f, w[3] = { 0.0f, 0.0f, 0.0f }, bestW[3] = { 0.0f, 0.0f, 0.0f };
+    for (int f = 0; f < 4; ++f)
+    {
+      if (f == entry)
+        continue;
+      faceSides(r, ids, p, f, w);
+      if (positive(w[0]) && positive(w[1]) && positive(w[2]))
+      {
+        exitFace = f;
+        break;
+      }
+      if (flat && !positive(w[0]) && !positive(w[1]) && !positive(w[2]))
+      {
+        exitFace = f; // a flat tet's faces have no outward side
+        break;
+      }
+      const float score = math::min(w[0], math::min(w[1], w[2]));
+      if (bestFace < 0 || score > best)
+      {
+        best = score;
+        bestFace = f;
+        bestW[0] = math::max(w[0], 0.0f);
+        bestW[1] = math::max(w[1], 0.0f);
+        bestW[2] = math::max(w[2], 0.0f);
+      }
+    }
+    if (exitFace < 0)
+    {
+      exitFace = bestFace;
+      w[0] = bestW[0];
+      w[1] = bestW[1];
+      w[2] = bestW[2];
+    }
+
+    const glm::vec3 fp[3] = { p[faceVertex(exitFace, 0)], p[faceVertex(exitFace, 1)], p[faceVertex(exitFace, 2)] };
+    const float fs[3] = { sc[faceVertex(exitFace, 0)], sc[faceVertex(exitFace, 1)], sc[faceVertex(exitFace, 2)] };
+    float t1 = t0, s1 = s0;
+    if (!triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t1, s1))
+    {
+      t1 = t0;
+      s1 = s0;
+    }
+    t1 = math::max(t1, t0);
+    if (!flat)
+      integrateClipped(P, t0, s0, t1, s1, st);
+    else if (t1 >= st.tFar)
+      st.done = true;
+    if (st.done)
+      return;
+
+    const int next = m.conTet[tet][exitFace];
+    if (next < 0)
+      return; // left the mesh
+    tet = uint32_t(next) >> 2;
+    entry = next & 3;
+    t0 = t1;
+    s0 = s1;
+  }
+}
+
+} // namespace vfray

@@ -1,0 +1,240 @@
+// Validates an input mesh and builds the compact layout: vertList, positively oriented
+// tetList, conTet through a parallel sort of face keys, extFaces, zero-volume bits.
+#include "vfray/error.h"
+#include "vfray/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#if defined(_OPENMP)
+#include <parallel/algorithm>
+#endif
+
+namespace vfray
+{
+namespace
+{
+/// A tet face keyed by its sorted vertex ids.
+struct FaceKey
+{
+  uint32_t v[3];
+  uint32_t tetFace; ///< tet << 2 | face
+
+  bool sameFace(const FaceKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
+  bool operator<(const FaceKey& o) const
+  {
+    if (v[0] != o.v[0])
+      return v[0] < o.v[0];
+    if (v[1] != o.v[1])
+      return v[1] < o.v[1];
+    if (v[2] != o.v[2])
+      return v[2] < o.v[2];
+    return tetFace < o.tetFace;
+  }
+};
+
+template <typename It>
+void parallelSort(It first, It last)
+{
+#if defined(_OPENMP)
+  __gnu_parallel::sort(first, last);
+#else
+  std::sort(first, last);
+#endif
+}
+
+/// Smallest index i in [0, n) with bad(i), or n.
+template <typename Pred>
+std::size_t firstBad(std::size_t n, Pred bad)
+{
+  std::size_t first = n;
+#pragma omp parallel for reduction(min : first) schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i)
+    if (bad(std::size_t(i)))
+      first = std::min(first, std::size_t(i));
+  return first;
+}
+
+std::string tetString(const MeshArrays& m, std::size_t t)
+{
+  std::ostringstream s;
+  s << "tet " << t << " (points " << m.tets[4 * t] << ", " << m.tets[4 * t + 1] << ", "
+    << m.tets[4 * t + 2] << ", " << m.tets[4 * t + 3] << ")";
+  return s.str();
+}
+
+/// Six times the signed volume, in double, and the tet's longest squared edge.
+double orientation(const glm::vec4* v, const glm::ivec4& t, double& longest2)
+{
+  const glm::dvec3 a(v[t.x]), b(v[t.y]), c(v[t.z]), d(v[t.w]);
+  const glm::dvec3 e[6] = { b - a, c - a, d - a, c - b, d - b, d - c };
+  longest2 = 0.0;
+  for (const auto& x : e)
+    longest2 = std::max(longest2, glm::dot(x, x));
+  return glm::dot(e[0], glm::cross(e[1], e[2]));
+}
+} // namespace
+
+std::size_t Layout::bytes() const
+{
+  return vertList.size() * sizeof(glm::vec4) + tetList.size() * sizeof(glm::ivec4) +
+    conTet.size() * sizeof(glm::ivec4) + extFaces.size() * sizeof(uint32_t) +
+    zeroVolume.size() * sizeof(uint32_t);
+}
+
+MeshView Layout::view() const
+{
+  MeshView v;
+  v.verts = vertList.data();
+  v.tets = tetList.data();
+  v.conTet = conTet.data();
+  v.extFaces = extFaces.data();
+  v.zeroVolume = zeroVolume.data();
+  v.numTets = uint32_t(tetList.size());
+  v.numExtFaces = uint32_t(extFaces.size());
+  return v;
+}
+
+Layout buildLayout(const MeshArrays& m)
+{
+  if (m.numPoints == 0 || m.numTets == 0)
+    throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " +
+      std::to_string(m.numTets) + " tets)");
+  if (!m.points || !m.scalars || !m.tets)
+    throw Error("mesh: missing points, scalars or cells");
+  if (m.numTets > kMaxTets)
+    throw Error("mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " +
+      std::to_string(kMaxTets));
+  if (m.numPoints > std::size_t(std::numeric_limits<int32_t>::max()))
+    throw Error("mesh: too many points for 32-bit vertex ids");
+
+  const std::size_t np = m.numPoints, nt = m.numTets;
+  std::size_t bad = firstBad(np, [&](std::size_t i) {
+    return !std::isfinite(m.points[3 * i]) || !std::isfinite(m.points[3 * i + 1]) ||
+      !std::isfinite(m.points[3 * i + 2]);
+  });
+  if (bad < np)
+    throw Error("mesh: point " + std::to_string(bad) + " has a NaN or infinite coordinate");
+  bad = firstBad(np, [&](std::size_t i) { return !std::isfinite(m.scalars[i]); });
+  if (bad < np)
+    throw Error("mesh: the scalar of point " + std::to_string(bad) + " is NaN or infinite");
+  bad = firstBad(nt, [&](std::size_t t) {
+    for (int k = 0; k < 4; ++k)
+      if (m.tets[4 * t + k] < 0 || m.tets[4 * t + k] >= int64_t(np))
+        return true;
+    return false;
+  });
+  if (bad < nt)
+    throw Error("mesh: " + tetString(m, bad) + " has a point id outside [0, " +
+      std::to_string(np) + ")");
+  bad = firstBad(nt, [&](std::size_t t) {
+    const int64_t* v = m.tets + 4 * t;
+    return v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] ||
+      v[2] == v[3];
+  });
+  if (bad < nt)
+    throw Error("mesh: " + tetString(m, bad) + " repeats a point");
+
+  Layout L;
+  L.stats.numPoints = np;
+  L.stats.numTets = nt;
+  L.vertList.resize(np);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
+    L.vertList[i] = { m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2], m.scalars[i] };
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& v : L.vertList)
+  {
+    lo = glm::min(lo, glm::vec3(v));
+    hi = glm::max(hi, glm::vec3(v));
+  }
+  L.stats.boundsMin = lo;
+  L.stats.boundsMax = hi;
+  const auto range = std::minmax_element(m.scalars, m.scalars + np);
+  L.stats.scalarMin = *range.first;
+  L.stats.scalarMax = *range.second;
+
+  // Orientation: flip inverted tets; mark zero-volume ones (relative to the longest edge,
+  // so the test does not depend on the mesh's units).
+  L.tetList.resize(nt);
+  L.zeroVolume.assign((nt + 31) / 32, 0u);
+  std::size_t flipped = 0, zero = 0;
+#pragma omp parallel for reduction(+ : flipped, zero) schedule(static)
+  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+  {
+    const int64_t* v = m.tets + 4 * t;
+    glm::ivec4 tet{ int(v[0]), int(v[1]), int(v[2]), int(v[3]) };
+    double longest2 = 0.0;
+    const double det = orientation(L.vertList.data(), tet, longest2);
+    if (std::fabs(det) <= 1e-10 * longest2 * std::sqrt(longest2))
+    {
+      ++zero;
+#pragma omp atomic
+      L.zeroVolume[t >> 5] |= 1u << (t & 31);
+    }
+    else if (det < 0.0)
+    {
+      std::swap(tet.z, tet.w);
+      ++flipped;
+    }
+    L.tetList[t] = tet;
+  }
+  L.stats.numReoriented = flipped;
+  L.stats.numZeroVolume = zero;
+
+  // Faces: sort keys so the two tets of an interior face are adjacent.
+  std::vector<FaceKey> keys(4 * nt);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+  {
+    const glm::ivec4& tet = L.tetList[t];
+    for (int f = 0; f < 4; ++f)
+    {
+      uint32_t a = uint32_t(tet[faceVertex(f, 0)]), b = uint32_t(tet[faceVertex(f, 1)]),
+               c = uint32_t(tet[faceVertex(f, 2)]);
+      if (a > b)
+        std::swap(a, b);
+      if (b > c)
+        std::swap(b, c);
+      if (a > b)
+        std::swap(a, b);
+      keys[4 * t + f] = { { a, b, c }, uint32_t(t) << 2 | uint32_t(f) };
+    }
+  }
+  parallelSort(keys.begin(), keys.end());
+
+  L.conTet.assign(nt, glm::ivec4(-1));
+  std::size_t faces = 0;
+  for (std::size_t i = 0; i < keys.size();)
+  {
+    std::size_t j = i + 1;
+    while (j < keys.size() && keys[j].sameFace(keys[i]))
+      ++j;
+    ++faces;
+    if (j - i == 1)
+      L.extFaces.push_back(keys[i].tetFace);
+    else if (j - i == 2)
+    {
+      const uint32_t p = keys[i].tetFace, q = keys[i + 1].tetFace;
+      L.conTet[p >> 2][int(p & 3)] = int(q);
+      L.conTet[q >> 2][int(q & 3)] = int(p);
+    }
+    else
+    {
+      std::ostringstream s;
+      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", "
+        << keys[i].v[2] << " is shared by " << (j - i) << " tets (first: tets "
+        << (keys[i].tetFace >> 2) << " and " << (keys[i + 1].tetFace >> 2)
+        << "); a valid mesh shares a face between at most two";
+      throw Error(s.str());
+    }
+    i = j;
+  }
+  L.stats.numFaces = faces;
+  L.stats.numBoundaryFaces = L.extFaces.size();
+  return L;
+}
+
+} // namespace vfray
