@@ -82,7 +82,7 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   FrameParams F;
   F.trace.mesh = layout.view();
   F.trace.tf = tf.view();
-  F.trace.stopTransmittance = 1.0f - opt.earlyTermination;
+  F.trace.stopAlpha = opt.earlyTermination;
   F.trace.maxSteps = opt.maxStepsPerRay ? opt.maxStepsPerRay : uint32_t(std::min<std::size_t>(
     2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
   F.camera = camera;

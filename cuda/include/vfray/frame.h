@@ -125,7 +125,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
       break;
     traceInterval(F.trace, r, ext >> 2, int(ext & 3), t, s, st);
   }
-  rgba = glm::vec4(st.acc.color, 1.0f - st.acc.transmittance);
+  rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
   truncated = st.truncated;
 }

@@ -19,23 +19,26 @@ VFRAY_HD inline void kahanAdd(float& sum, float& comp, float x)
   sum = t;
 }
 
-/// Premultiplied colour and transmittance accumulated front to back along a ray.
+/// Premultiplied colour and opacity accumulated front to back along a ray. Opacity
+/// rather than transmittance is kept so a nearly transparent ray keeps its relative
+/// precision; both sums are compensated.
 struct RayAccum
 {
   glm::vec3 color{ 0.0f };
-  float transmittance = 1.0f;
+  float alpha = 0.0f;
   glm::vec3 colorComp{ 0.0f };
-  float transmittanceComp = 0.0f;
+  float alphaComp = 0.0f;
 
-  /// Composites a segment of colour c and opacity alpha (1 - its transmittance) behind
-  /// what is accumulated.
-  VFRAY_HD void add(const glm::vec3& c, float alpha)
+  VFRAY_HD float transmittance() const { return 1.0f - alpha; }
+
+  /// Composites a segment of colour c and opacity a behind what is accumulated.
+  VFRAY_HD void add(const glm::vec3& c, float a)
   {
-    const float t = transmittance;
+    const float t = transmittance();
     kahanAdd(color.x, colorComp.x, t * c.x);
     kahanAdd(color.y, colorComp.y, t * c.y);
     kahanAdd(color.z, colorComp.z, t * c.z);
-    kahanAdd(transmittance, transmittanceComp, -t * alpha);
+    kahanAdd(alpha, alphaComp, t * a);
   }
 };
 

@@ -36,15 +36,21 @@ VFRAY_HD inline bool isFinite(T x) { return x - x == T(0); }
 /// Largest finite value below which exp(x * x) * erfc(x) is evaluated directly.
 template <typename Real>
 struct Limits;
+/// smallDepth, smallSlope: where psi.h's series in (a, b) and in k = (b - a) / 2 take
+/// over; their truncation error there is below the type's rounding.
 template <>
 struct Limits<float>
 {
   static constexpr float erfcxDirect = 9.0f;
+  static constexpr float smallDepth = 0.05f;
+  static constexpr float smallSlope = 0.05f;
 };
 template <>
 struct Limits<double>
 {
   static constexpr double erfcxDirect = 26.0;
+  static constexpr double smallDepth = 0.005;
+  static constexpr double smallSlope = 0.01;
 };
 } // namespace math
 } // namespace vfray

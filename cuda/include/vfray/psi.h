@@ -4,9 +4,10 @@
 // With a = tau_front * d, b = tau_back * d and T(u) = exp(-a u - (b - a) u^2 / 2):
 //   zeta = T(1) = exp(-(a + b) / 2),   Psi = integral_0^1 T(u) du,
 //   I = c_front (1 - Psi) + c_back (Psi - zeta).
-// Regimes: a power series for small (a + b); for k = (b - a) / 2 > 0 the scaled
+// Regimes: a power series for small (a + b); an expansion in k = (b - a) / 2 when a is
+// close to b (where the closed forms below would cancel); otherwise for k > 0 the scaled
 // complementary error function erfcx, for k < 0 Dawson's integral, both written so
-// every exponent is <= 0; an expansion in k when |k| is tiny against (a + b).
+// every exponent is <= 0.
 #pragma once
 
 #include "vfray/math.h"
@@ -99,12 +100,12 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
   const Real h = Real(0.5) * (a + b);
   const Real k = Real(0.5) * (b - a);
   const Real oneMinusZeta = -math::expm1(-h);
-  const Real zeta = Real(1) - oneMinusZeta;
+  const Real zeta = math::exp(-h);
 
-  if (h < Real(0.05))
+  if (h < math::Limits<Real>::smallDepth)
   {
     // 1 - Psi = integral_0^1 (1 - T(u)) du expanded to total degree 5 in (a, b); the
-    // first term left out is below 2e-10 here.
+    // first term left out is below the type's rounding here.
     const Real a2 = a * a, b2 = b * b, ab = a * b;
     const Real d1 = a * Real(1.0 / 3) + b * Real(1.0 / 6);
     const Real d2 = a2 * Real(1.0 / 15) + ab * Real(3.0 / 40) + b2 * Real(1.0 / 40);
@@ -118,16 +119,58 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
     return { front, oneMinusZeta - front, zeta, oneMinusZeta };
   }
 
-  Real psi;
-  if (math::abs(k) <= Real(1e-4) * h)
+  if (math::abs(k) <= math::Limits<Real>::smallSlope)
   {
-    // Psi = M0(a) - k M2(a) + O(k^2), M_n(a) = integral_0^1 u^n exp(-a u) du.
+    // a close to b: the erfcx/Dawson difference would cancel. Expand in k:
+    // Psi = sum_n (-k)^n / n! M_2n + O(k^6 M12 / 720), M_n = int_0^1 u^n e^(-a u) du.
     const Real ea = math::exp(-a);
-    const Real m0 = -math::expm1(-a) / a;
-    const Real m2 = (Real(2) - ea * (a * a + Real(2) * a + Real(2))) / (a * a * a);
-    psi = m0 - k * m2;
+    Real m[6], f0, b0; // M0, M2, ..., M10; f0 = 1 - M0; b0 = M0 - e^(-a)
+    if (a <= Real(2))
+    {
+      // Power series in a; 26 terms reach double precision for a <= 2.
+      Real term = Real(1); // (-a)^j / j!
+      m[0] = m[1] = m[2] = m[3] = m[4] = m[5] = Real(0);
+      f0 = b0 = Real(0);
+      for (int j = 0; j <= 26; ++j)
+      {
+        for (int n = 0; n < 6; ++n)
+          m[n] += term / Real(2 * n + j + 1);
+        if (j > 0)
+        {
+          f0 -= term / Real(j + 1);           // sum_{j>=1} -(-a)^j / (j+1)!
+          b0 -= term * Real(j) / Real(j + 1); // sum_{j>=1} -(-a)^j j / (j+1)!
+        }
+        term *= -a / Real(j + 1);
+      }
+    }
+    else
+    {
+      // Upward recurrence M_n = (n M_(n-1) - e^(-a)) / a; its error grows as n! / a^n,
+      // which only the small k^n terms see.
+      Real mn = -math::expm1(-a) / a;
+      m[0] = mn;
+      f0 = Real(1) - mn;
+      b0 = mn - ea;
+      for (int n = 1; n <= 10; ++n)
+      {
+        mn = (Real(n) * mn - ea) / a;
+        if ((n & 1) == 0)
+          m[n / 2] = mn;
+      }
+    }
+    Real corr = Real(0), kn = Real(1);
+    for (int n = 1; n <= 5; ++n)
+    {
+      kn *= -k / Real(n);
+      corr += kn * m[n];
+    }
+    const Real front = math::clamp(f0 - corr, Real(0), oneMinusZeta);
+    const Real back = math::clamp(b0 + ea * -math::expm1(-k) + corr, Real(0), oneMinusZeta);
+    return { front, back, zeta, oneMinusZeta };
   }
-  else if (k > Real(0))
+
+  Real psi;
+  if (k > Real(0))
   {
     const Real rk = math::sqrt(k);
     const Real x0 = a / (Real(2) * rk), x1 = b / (Real(2) * rk);

@@ -16,7 +16,7 @@ struct TraceParams
 {
   MeshView mesh;
   TFView tf;
-  float stopTransmittance = 0.0f; ///< early termination once T <= this
+  float stopAlpha = 1.0f;         ///< early termination once the opacity reaches this
   uint32_t maxSteps = 0;          ///< tet visits per ray
 };
 static_assert(std::is_trivially_copyable_v<TraceParams>);
@@ -43,7 +43,7 @@ VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, 
     const float sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     integrateSegment(P.tf, sa, sb, tb - ta, st.acc);
     st.tCursor = tb;
-    if (st.acc.transmittance <= P.stopTransmittance)
+    if (st.acc.alpha >= P.stopAlpha)
       st.done = true;
   }
   if (t1 >= st.tFar)
