@@ -9,3 +9,5 @@ function(vfray_core_test name)
 endfunction()
 
 vfray_core_test(test_integrate)
+vfray_core_test(test_layout)
+vfray_core_test(test_render)

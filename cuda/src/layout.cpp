@@ -75,6 +75,98 @@ double orientation(const glm::vec4* v, const glm::ivec4& t, double& longest2)
     longest2 = std::max(longest2, glm::dot(x, x));
   return glm::dot(e[0], glm::cross(e[1], e[2]));
 }
+/// conTet and extFaces from the tets' face keys, sorted so that the two tets of an
+/// interior face are adjacent. Returns the number of distinct faces.
+std::size_t connectFaces(Layout& L)
+{
+  const std::size_t nt = L.tetList.size();
+  std::vector<FaceKey> keys(4 * nt);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+  {
+    const glm::ivec4& tet = L.tetList[t];
+    for (int f = 0; f < 4; ++f)
+    {
+      uint32_t a = uint32_t(tet[faceVertex(f, 0)]), b = uint32_t(tet[faceVertex(f, 1)]),
+               c = uint32_t(tet[faceVertex(f, 2)]);
+      if (a > b)
+        std::swap(a, b);
+      if (b > c)
+        std::swap(b, c);
+      if (a > b)
+        std::swap(a, b);
+      keys[4 * t + f] = { { a, b, c }, uint32_t(t) << 2 | uint32_t(f) };
+    }
+  }
+  parallelSort(keys.begin(), keys.end());
+
+  L.conTet.assign(nt, glm::ivec4(-1));
+  L.extFaces.clear();
+  std::size_t faces = 0;
+  for (std::size_t i = 0; i < keys.size();)
+  {
+    std::size_t j = i + 1;
+    while (j < keys.size() && keys[j].sameFace(keys[i]))
+      ++j;
+    ++faces;
+    if (j - i == 1)
+      L.extFaces.push_back(keys[i].tetFace);
+    else if (j - i == 2)
+    {
+      const uint32_t p = keys[i].tetFace, q = keys[i + 1].tetFace;
+      L.conTet[p >> 2][int(p & 3)] = int(q);
+      L.conTet[q >> 2][int(q & 3)] = int(p);
+    }
+    else
+    {
+      std::ostringstream s;
+      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", "
+        << keys[i].v[2] << " is shared by " << (j - i) << " tets (first: tets "
+        << (keys[i].tetFace >> 2) << " and " << (keys[i + 1].tetFace >> 2)
+        << "); a valid mesh shares a face between at most two";
+      throw Error(s.str());
+    }
+    i = j;
+  }
+  return faces;
+}
+
+/// Outward normal (unnormalised) of face f of a positively oriented tet.
+glm::dvec3 outwardNormal(const Layout& L, uint32_t tet, int f)
+{
+  const glm::ivec4& v = L.tetList[tet];
+  const glm::dvec3 a(L.vertList[v[faceVertex(f, 0)]]), b(L.vertList[v[faceVertex(f, 1)]]),
+    c(L.vertList[v[faceVertex(f, 2)]]);
+  return double(faceOutwardSign(f)) * glm::cross(b - a, c - a);
+}
+
+/// A zero-volume tet has no orientation of its own. Orient it as the limit of a tet
+/// lifted off its plane away from a proper neighbour, so that traversal and boundary
+/// entries treat it like any other tet. Returns how many were flipped.
+std::size_t orientZeroVolumeTets(Layout& L)
+{
+  const MeshView m = L.view();
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < L.tetList.size(); ++t)
+  {
+    if (!m.isZeroVolume(uint32_t(t)))
+      continue;
+    for (int f = 0; f < 4; ++f)
+    {
+      const int nb = L.conTet[t][f];
+      if (nb < 0 || m.isZeroVolume(uint32_t(nb) >> 2))
+        continue;
+      // Lifted away from the neighbour, the shared face's outward normals are opposite.
+      if (glm::dot(outwardNormal(L, uint32_t(t), f), outwardNormal(L, uint32_t(nb) >> 2, nb & 3)) > 0.0)
+      {
+        std::swap(L.tetList[t].z, L.tetList[t].w);
+        ++flipped;
+      }
+      break;
+    }
+  }
+  return flipped;
+}
 } // namespace
 
 std::size_t Layout::bytes() const
@@ -184,54 +276,9 @@ Layout buildLayout(const MeshArrays& m)
   L.stats.numReoriented = flipped;
   L.stats.numZeroVolume = zero;
 
-  // Faces: sort keys so the two tets of an interior face are adjacent.
-  std::vector<FaceKey> keys(4 * nt);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
-  {
-    const glm::ivec4& tet = L.tetList[t];
-    for (int f = 0; f < 4; ++f)
-    {
-      uint32_t a = uint32_t(tet[faceVertex(f, 0)]), b = uint32_t(tet[faceVertex(f, 1)]),
-               c = uint32_t(tet[faceVertex(f, 2)]);
-      if (a > b)
-        std::swap(a, b);
-      if (b > c)
-        std::swap(b, c);
-      if (a > b)
-        std::swap(a, b);
-      keys[4 * t + f] = { { a, b, c }, uint32_t(t) << 2 | uint32_t(f) };
-    }
-  }
-  parallelSort(keys.begin(), keys.end());
-
-  L.conTet.assign(nt, glm::ivec4(-1));
-  std::size_t faces = 0;
-  for (std::size_t i = 0; i < keys.size();)
-  {
-    std::size_t j = i + 1;
-    while (j < keys.size() && keys[j].sameFace(keys[i]))
-      ++j;
-    ++faces;
-    if (j - i == 1)
-      L.extFaces.push_back(keys[i].tetFace);
-    else if (j - i == 2)
-    {
-      const uint32_t p = keys[i].tetFace, q = keys[i + 1].tetFace;
-      L.conTet[p >> 2][int(p & 3)] = int(q);
-      L.conTet[q >> 2][int(q & 3)] = int(p);
-    }
-    else
-    {
-      std::ostringstream s;
-      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", "
-        << keys[i].v[2] << " is shared by " << (j - i) << " tets (first: tets "
-        << (keys[i].tetFace >> 2) << " and " << (keys[i + 1].tetFace >> 2)
-        << "); a valid mesh shares a face between at most two";
-      throw Error(s.str());
-    }
-    i = j;
-  }
+  std::size_t faces = connectFaces(L);
+  if (orientZeroVolumeTets(L) > 0)
+    faces = connectFaces(L); // face indices of the flipped tets changed
   L.stats.numFaces = faces;
   L.stats.numBoundaryFaces = L.extFaces.size();
   return L;

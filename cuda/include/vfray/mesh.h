@@ -17,7 +17,8 @@ namespace vfray
 
 /// Face i of a tet is (v_i, v_(i+1)%4, v_(i+2)%4); its opposite vertex is v_(i+3)%4.
 /// The layout stores every tet positively oriented, so faces 1 and 3 wind outward and
-/// faces 0 and 2 inward.
+/// faces 0 and 2 inward; a zero-volume tet is oriented as if lifted off its plane away
+/// from a neighbour.
 VFRAY_HD inline int faceVertex(int face, int k)
 {
   return (face + k) & 3;

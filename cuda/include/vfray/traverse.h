@@ -87,11 +87,8 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
   loadTet(m, r, tet, ids, p, sc);
   float w[3];
   faceSides(r, ids, p, f, w);
-  const bool entering = !positive(w[0]) && !positive(w[1]) && !positive(w[2]);
-  // A zero-volume tet has no outward side: either crossing direction enters it.
-  const bool exiting = positive(w[0]) && positive(w[1]) && positive(w[2]);
-  if (!entering && !(exiting && m.isZeroVolume(tet)))
-    return false;
+  if (positive(w[0]) || positive(w[1]) || positive(w[2]))
+    return false; // not entering
   const glm::vec3 fp[3] = { p[faceVertex(f, 0)], p[faceVertex(f, 1)], p[faceVertex(f, 2)] };
   const float fs[3] = { sc[faceVertex(f, 0)], sc[faceVertex(f, 1)], sc[faceVertex(f, 2)] };
   return triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t, s);
@@ -129,11 +126,6 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
       if (positive(w[0]) && positive(w[1]) && positive(w[2]))
       {
         exitFace = f;
-        break;
-      }
-      if (flat && !positive(w[0]) && !positive(w[1]) && !positive(w[2]))
-      {
-        exitFace = f; // a flat tet's faces have no outward side
         break;
       }
       const float score = math::min(w[0], math::min(w[1], w[2]));

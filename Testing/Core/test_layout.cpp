@@ -1,0 +1,183 @@
+// The compact layout: counts on generated meshes, symmetric connectivity, orientation,
+// and a clear error for each kind of bad input.
+#include "vfray/error.h"
+#include "vfray/generate.h"
+#include "vfray/mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace
+{
+vfray::HostMesh grid(int n, vfray::HexSplit split)
+{
+  return vfray::structuredTets(n, n, n, split, vfray::unitCube, [](const glm::dvec3& p) { return p.x; });
+}
+
+void expectThrowWith(const vfray::HostMesh& m, const std::string& needle)
+{
+  try
+  {
+    vfray::buildLayout(vfray::arraysOf(m));
+    ADD_FAILURE() << "no error; expected one mentioning '" << needle << "'";
+  }
+  catch (const vfray::Error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+double signedVolume(const vfray::Layout& L, int t)
+{
+  const glm::ivec4 v = L.tetList[t];
+  const glm::dvec3 a(L.vertList[v.x]), b(L.vertList[v.y]), c(L.vertList[v.z]), d(L.vertList[v.w]);
+  return glm::dot(b - a, glm::cross(c - a, d - a));
+}
+} // namespace
+
+TEST(Layout, StructuredGridCounts)
+{
+  for (auto split : { vfray::HexSplit::Six, vfray::HexSplit::Five })
+  {
+    const int n = 3, per = split == vfray::HexSplit::Six ? 6 : 5;
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(grid(n, split)));
+    const std::size_t tets = std::size_t(per) * n * n * n, boundary = 12 * n * n;
+    EXPECT_EQ(L.stats.numTets, tets);
+    EXPECT_EQ(L.stats.numBoundaryFaces, boundary);
+    EXPECT_EQ(L.stats.numFaces, (4 * tets + boundary) / 2);
+    EXPECT_EQ(L.stats.numZeroVolume, 0u);
+    EXPECT_EQ(L.extFaces.size(), boundary);
+  }
+}
+
+TEST(Layout, ConnectivityIsSymmetricAndTetsPositive)
+{
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(vfray::refine8(grid(2, vfray::HexSplit::Five))));
+  std::size_t boundary = 0;
+  for (std::size_t t = 0; t < L.tetList.size(); ++t)
+  {
+    EXPECT_GT(signedVolume(L, int(t)), 0.0) << "tet " << t;
+    for (int f = 0; f < 4; ++f)
+    {
+      const int nb = L.conTet[t][f];
+      if (nb < 0)
+      {
+        ++boundary;
+        continue;
+      }
+      EXPECT_EQ(L.conTet[nb >> 2][nb & 3], int(t << 2 | f)) << "tet " << t << " face " << f;
+    }
+  }
+  EXPECT_EQ(boundary, L.extFaces.size());
+}
+
+TEST(Layout, RefineSplitsEveryTetIntoEight)
+{
+  const vfray::HostMesh base = grid(2, vfray::HexSplit::Six);
+  const vfray::Layout a = vfray::buildLayout(vfray::arraysOf(base));
+  const vfray::Layout b = vfray::buildLayout(vfray::arraysOf(vfray::refine8(base)));
+  EXPECT_EQ(b.stats.numTets, 8 * a.stats.numTets);
+  EXPECT_EQ(b.stats.numBoundaryFaces, 4 * a.stats.numBoundaryFaces);
+  // One new point per edge; a ball has V - E + F - T = 1.
+  const std::size_t edges = a.stats.numPoints + a.stats.numFaces - a.stats.numTets - 1;
+  EXPECT_EQ(b.stats.numPoints, a.stats.numPoints + edges);
+}
+
+TEST(Layout, InvertedTetsAreReoriented)
+{
+  vfray::HostMesh m = grid(2, vfray::HexSplit::Six);
+  const std::size_t before = vfray::buildLayout(vfray::arraysOf(m)).stats.numReoriented;
+  for (std::size_t t = 0; t < m.numTets(); ++t)
+    std::swap(m.tets[4 * t], m.tets[4 * t + 1]);
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
+  EXPECT_EQ(L.stats.numReoriented, m.numTets() - before);
+  for (std::size_t t = 0; t < L.tetList.size(); ++t)
+    EXPECT_GT(signedVolume(L, int(t)), 0.0);
+}
+
+TEST(Layout, ZeroVolumeTetKeepsConnectivity)
+{
+  // A tet and a flat tet on its face (0, 1, 2): point 4 lies in that face's plane.
+  vfray::HostMesh m;
+  m.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 };
+  m.scalars = { 0, 1, 2, 3, 4 };
+  m.tets = { 0, 1, 2, 3, 0, 1, 2, 4 };
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
+  EXPECT_EQ(L.stats.numZeroVolume, 1u);
+  EXPECT_TRUE(L.view().isZeroVolume(1));
+  EXPECT_FALSE(L.view().isZeroVolume(0));
+  EXPECT_EQ(L.stats.numFaces, 7u);
+  EXPECT_EQ(L.stats.numBoundaryFaces, 6u);
+}
+
+TEST(Layout, SameResultForAnyThreadCount)
+{
+  const vfray::HostMesh m = vfray::refine8(grid(3, vfray::HexSplit::Five));
+  omp_set_num_threads(1);
+  const vfray::Layout a = vfray::buildLayout(vfray::arraysOf(m));
+  omp_set_num_threads(2);
+  const vfray::Layout b = vfray::buildLayout(vfray::arraysOf(m));
+  EXPECT_EQ(a.conTet, b.conTet);
+  EXPECT_EQ(a.extFaces, b.extFaces);
+  EXPECT_EQ(a.tetList, b.tetList);
+}
+
+TEST(Layout, BytesPerTetCountsEveryArray)
+{
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(grid(4, vfray::HexSplit::Six)));
+  const double nt = double(L.stats.numTets);
+  const double expected = (16.0 * L.stats.numPoints + 32.0 * nt + 4.0 * L.stats.numBoundaryFaces +
+                            4.0 * std::ceil(nt / 32.0)) / nt;
+  EXPECT_DOUBLE_EQ(L.bytesPerTet(), expected);
+}
+
+TEST(LayoutErrors, EmptyMesh)
+{
+  vfray::HostMesh m;
+  expectThrowWith(m, "empty");
+  m.points = { 0, 0, 0 };
+  m.scalars = { 0 };
+  expectThrowWith(m, "empty");
+}
+
+TEST(LayoutErrors, NonFiniteCoordinatesAndScalars)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  vfray::HostMesh m = grid(1, vfray::HexSplit::Six);
+  m.points[3 * 5 + 1] = nan;
+  expectThrowWith(m, "point 5 has a NaN or infinite coordinate");
+  m = grid(1, vfray::HexSplit::Six);
+  m.points[3 * 2] = inf;
+  expectThrowWith(m, "point 2 has a NaN or infinite coordinate");
+  m = grid(1, vfray::HexSplit::Six);
+  m.scalars[7] = nan;
+  expectThrowWith(m, "scalar of point 7 is NaN");
+}
+
+TEST(LayoutErrors, OutOfRangeAndRepeatedIds)
+{
+  vfray::HostMesh m = grid(1, vfray::HexSplit::Six);
+  m.tets[4 * 3 + 2] = 8;
+  expectThrowWith(m, "tet 3");
+  m = grid(1, vfray::HexSplit::Six);
+  m.tets[4 * 4 + 1] = -1;
+  expectThrowWith(m, "tet 4");
+  m = grid(1, vfray::HexSplit::Six);
+  m.tets[4 * 2 + 3] = m.tets[4 * 2];
+  expectThrowWith(m, "tet 2");
+  expectThrowWith(m, "repeats a point");
+}
+
+TEST(LayoutErrors, FaceSharedByThreeTets)
+{
+  vfray::HostMesh m;
+  m.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0.5f, 0.5f, 1 };
+  m.scalars = { 0, 0, 0, 0, 0, 0 };
+  m.tets = { 0, 1, 2, 3, 0, 1, 2, 4, 0, 1, 2, 5 };
+  expectThrowWith(m, "shared by 3 tets");
+}

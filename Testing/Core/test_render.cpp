@@ -1,0 +1,348 @@
+// Image tests of the OpenMP backend against the independent reference renderer and
+// against analytic integrals (DESIGN.md stiff cases 6, 9-12 at scene level).
+#include "render_test_util.h"
+#include "ref_camera.h"
+#include "ref_quadrature.h"
+
+#include "vfray/error.h"
+#include "vfray/generate.h"
+
+#include <algorithm>
+
+namespace
+{
+using vfray_test::compareWithReference;
+using vfray_test::renderLibrary;
+
+double linearField(const glm::dvec3& p)
+{
+  return p.x + 2.0 * p.y + 3.0 * p.z;
+}
+
+vfray::Scene cubeScene(vfray::HostMesh mesh, int size)
+{
+  vfray::Scene s;
+  s.mesh = std::move(mesh);
+  s.tf = vfray::rainbowTF(0.0f, 6.0f, 0.9f, 0.7f);
+  s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, size, size);
+  return s;
+}
+
+/// The analytic image of a field that is linear on the unit cube: every ray's chord of
+/// the cube carries a linear scalar, integrated by the reference's quadrature.
+std::vector<double> analyticCube(const vfray::Scene& s, double (*field)(const glm::dvec3&))
+{
+  const vfref::RayCamera cam = vfref::RayCamera::fromDesc(s.camera);
+  const vfref::TransferEval tf(s.tf);
+  std::vector<double> img(4 * std::size_t(cam.width) * cam.height, 0.0);
+  for (int j = 0; j < cam.height; ++j)
+    for (int i = 0; i < cam.width; ++i)
+    {
+      vfref::Vec3 o, d;
+      cam.ray(i, j, o, d);
+      double t0 = cam.parallel ? 0.0 : 0.0, t1 = 1e300;
+      bool hit = true;
+      for (int k = 0; k < 3 && hit; ++k)
+      {
+        const double ok = k == 0 ? o.x : k == 1 ? o.y : o.z, dk = k == 0 ? d.x : k == 1 ? d.y : d.z;
+        if (dk == 0.0)
+          hit = ok >= 0.0 && ok <= 1.0;
+        else
+        {
+          double a = (0.0 - ok) / dk, b = (1.0 - ok) / dk;
+          if (a > b)
+            std::swap(a, b);
+          t0 = std::max(t0, a);
+          t1 = std::min(t1, b);
+        }
+      }
+      if (!hit || !(t1 > t0))
+        continue;
+      auto at = [&](double t) { return glm::dvec3(o.x + t * d.x, o.y + t * d.y, o.z + t * d.z); };
+      vfref::RayAccum acc;
+      vfref::integrateStretch(tf, field(at(t0)), field(at(t1)), t1 - t0, 1e-12, acc);
+      const std::size_t p = 4 * (std::size_t(j) * cam.width + i);
+      for (int k = 0; k < 3; ++k)
+        img[p + k] = acc.rgb[k];
+      img[p + 3] = -std::expm1(-acc.depth);
+    }
+  return img;
+}
+} // namespace
+
+// A linear field is represented exactly by every tessellation of the cube, so each must
+// give the analytic image (acceptance: RMSE <= 1e-4).
+TEST(Render, LinearCubeEveryTessellationIsAnalytic)
+{
+  const auto map = vfray::unitCube;
+  const std::vector<std::pair<const char*, vfray::HostMesh>> meshes = {
+    { "six", vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, map, linearField) },
+    { "five", vfray::structuredTets(5, 5, 5, vfray::HexSplit::Five, map, linearField) },
+    { "five refined", vfray::refine8(vfray::structuredTets(2, 2, 2, vfray::HexSplit::Five, map, linearField)) },
+  };
+  for (const auto& [name, mesh] : meshes)
+  {
+    const vfray::Scene s = cubeScene(mesh, 96);
+    const std::vector<double> exact = analyticCube(s, linearField);
+    const vfray::Image img = renderLibrary(s);
+    vfray_test::expectSaneAgainst(exact, img);
+    const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
+    std::printf("linear cube, %s: RMSE %.3g max %.3g\n", name, e.rmseRGBA, e.maxRGBA);
+    EXPECT_LT(e.rmseRGBA, 1e-4) << name;
+    EXPECT_LT(e.maxRGBA, 1e-3) << name;
+  }
+}
+
+// DESIGN.md case 9: a parallel view down the z axis with pixel centres exactly on the
+// projected vertices, edges and (edge-on) faces of the grid.
+TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
+{
+  for (auto split : { vfray::HexSplit::Six, vfray::HexSplit::Five })
+  {
+    vfray::Scene s = cubeScene(vfray::structuredTets(4, 4, 4, split, vfray::unitCube, linearField), 32);
+    // Pixel size 1/16 and centres at x = (i - 8) / 16, so grid lines (multiples of 1/4)
+    // and the cells' diagonals pass through pixel centres; all values are exact in float.
+    s.camera.parallel = true;
+    s.camera.parallelScale = 1.0;
+    s.camera.position = { 0.46875, 0.46875, 3.0 };
+    s.camera.focalPoint = { 0.46875, 0.46875, 0.0 };
+    s.camera.viewUp = { 0.0, 1.0, 0.0 };
+    const std::vector<double> exact = analyticCube(s, linearField);
+    const vfray::Image img = renderLibrary(s);
+    double worst = 0.0;
+    std::size_t compared = 0;
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+      {
+        // The footprint's own border (x or y = 0 or 1) is a ray along a boundary face:
+        // inside or outside are both right there.
+        if (i <= 8 || i >= 24 || j <= 8 || j >= 24)
+          continue;
+        ++compared;
+        for (int k = 0; k < 4; ++k)
+          worst = std::max(worst, std::fabs(double(img.rgba[j * 32 + i][k]) - exact[4 * (j * 32 + i) + k]));
+      }
+    EXPECT_EQ(compared, 15u * 15u);
+    EXPECT_LT(worst, 1e-5);
+    for (const auto& c : img.rgba)
+      EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.w));
+  }
+}
+
+// DESIGN.md case 11: a perspective eye inside the mesh, once generic and once exactly on
+// a vertex.
+TEST(Render, CameraInsideTheMesh)
+{
+  for (glm::dvec3 eye : { glm::dvec3(0.43, 0.52, 0.61), glm::dvec3(0.5, 0.5, 0.5) })
+  {
+    vfray::Scene s = cubeScene(vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, vfray::unitCube, linearField), 64);
+    s.camera.position = eye;
+    s.camera.focalPoint = eye + glm::dvec3(1.0, 0.3, -0.2);
+    s.camera.viewAngle = 60.0;
+    vfray::RenderStats stats;
+    const vfray::Image img = renderLibrary(s, {}, &stats);
+    EXPECT_TRUE(stats.eyeInside);
+    const std::vector<double> exact = analyticCube(s, linearField);
+    vfray_test::expectSaneAgainst(exact, img);
+    const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
+    EXPECT_LT(e.rmseRGBA, 1e-4);
+    EXPECT_LT(e.maxRGBA, 1e-3);
+  }
+}
+
+// DESIGN.md case 12: a non-convex mesh, rays leaving and re-entering.
+TEST(Render, NonConvexMeshAgainstReference)
+{
+  vfray::Scene s;
+  s.mesh = vfray::defaultSceneMesh(6);
+  const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+  s.tf = vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f);
+  s.camera = vfray::orbitCamera(s.mesh, 75.0, 15.0, 30.0, 96, 96); // from the side: wall, hole, wall
+  vfray::RenderStats stats;
+  renderLibrary(s, {}, &stats);
+  EXPECT_GT(stats.entries, stats.raysHit + stats.raysHit / 10) << "the view should re-enter the shell";
+  const vfref::ImageError e = compareWithReference(s);
+  std::printf("non-convex: RMSE %.3g max %.3g\n", e.rmseRGBA, e.maxRGBA);
+  // Float positions and closed forms against double quadrature: measured ~5e-6.
+  EXPECT_LT(e.rmseRGBA, 1e-4);
+  EXPECT_LT(e.maxRGBA, 5e-3);
+}
+
+TEST(Render, OpaqueGeometryDepthStopsRays)
+{
+  vfray::Scene s;
+  s.mesh = vfray::defaultSceneMesh(5);
+  s.tf = vfray::rainbowTF(-1.5f, 1.5f, 0.8f, 0.3f);
+  s.camera = vfray::orbitCamera(s.mesh, 10.0, 40.0, 30.0, 64, 64);
+  // A far plane through the focal point, as distance along each ray.
+  const vfref::RayCamera cam = vfref::RayCamera::fromDesc(s.camera);
+  const double focal = glm::length(s.camera.focalPoint - s.camera.position);
+  std::vector<double> farT(64 * 64);
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i)
+    {
+      vfref::Vec3 o, d;
+      cam.ray(i, j, o, d);
+      farT[j * 64 + i] = focal / vfref::dot(d, cam.forward);
+    }
+  const vfref::ImageError e = compareWithReference(s, {}, &farT);
+  EXPECT_LT(e.rmseRGBA, 1e-4);
+  EXPECT_LT(e.maxRGBA, 5e-3);
+  // and it did cut: the full image differs
+  const vfref::ImageError full = compareWithReference(s);
+  EXPECT_LT(full.rmseRGBA, 1e-4);
+  vfray::RenderOptions opt;
+  std::vector<float> far(farT.begin(), farT.end());
+  opt.farDepth = far.data();
+  const auto cut = vfray_test::flat(renderLibrary(s, opt));
+  const auto whole = vfray_test::flat(renderLibrary(s));
+  double diff = 0.0;
+  for (std::size_t k = 0; k < cut.size(); ++k)
+    diff = std::max(diff, double(std::fabs(cut[k] - whole[k])));
+  EXPECT_GT(diff, 0.05);
+}
+
+// DESIGN.md case 6: cell sizes 1e3 apart along the ray; constant field, so the pixel is
+// the closed form C (1 - exp(-tau D)).
+TEST(Render, GradedMeshClosedForm)
+{
+  vfray::Scene s;
+  s.mesh = vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
+    [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); },
+    [](const glm::dvec3&) { return 0.5; });
+  s.tf.color = { { 0.0f, 0.2f, 0.4f, 0.8f }, { 1.0f, 0.2f, 0.4f, 0.8f } };
+  s.tf.opacity = { { 0.0f, 0.7f }, { 1.0f, 0.7f } };
+  s.tf.unitDistance = 0.5f;
+  s.camera.parallel = true;
+  s.camera.parallelScale = 0.5;
+  s.camera.position = { 0.51, 0.47, 3.0 };
+  s.camera.focalPoint = { 0.51, 0.47, 0.0 };
+  s.camera.width = s.camera.height = 16;
+  const vfray::Image img = renderLibrary(s);
+  const double alpha = -std::expm1(-0.7 / 0.5 * 1.0);
+  const glm::vec4 c = img.rgba[8 * 16 + 8];
+  EXPECT_NEAR(c.w, alpha, 2e-6);
+  EXPECT_NEAR(c.z, 0.8 * alpha, 2e-6);
+}
+
+// DESIGN.md case 5 at scene level: 10,000 thin layers, tau d = 1e-4 each.
+TEST(Render, ManyThinCells)
+{
+  vfray::Scene s;
+  s.mesh = vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube,
+    [](const glm::dvec3&) { return 0.5; });
+  s.tf.color = { { 0.0f, 1.0f, 1.0f, 1.0f }, { 1.0f, 1.0f, 1.0f, 1.0f } };
+  s.tf.opacity = { { 0.0f, 1.0f }, { 1.0f, 1.0f } };
+  s.tf.unitDistance = 1.0f;
+  s.camera.parallel = true;
+  s.camera.parallelScale = 0.5;
+  s.camera.position = { 0.43, 0.61, 2.0 };
+  s.camera.focalPoint = { 0.43, 0.61, 0.0 };
+  s.camera.width = s.camera.height = 8;
+  vfray::RenderStats stats;
+  const vfray::Image img = renderLibrary(s, {}, &stats);
+  const double alpha = 1.0 - std::exp(-1.0);
+  EXPECT_NEAR(img.rgba[4 * 8 + 4].w, alpha, 1e-5);
+  EXPECT_NEAR(img.rgba[4 * 8 + 4].x, alpha, 1e-5);
+  EXPECT_EQ(stats.truncatedRays, 0u);
+}
+
+// DESIGN.md case 10: a zero-volume tet and inverted tets change nothing, seen from the
+// side where rays enter through the zero-volume tet and from the side where they leave.
+TEST(Render, ZeroVolumeAndInvertedTetsChangeNothing)
+{
+  for (double elevation : { 20.0, -70.0 })
+  {
+    vfray::Scene s = cubeScene(vfray::structuredTets(3, 3, 3, vfray::HexSplit::Five, vfray::unitCube, linearField), 48);
+    s.camera = vfray::orbitCamera(s.mesh, 30.0, elevation, 30.0, 48, 48);
+    const auto base = vfray_test::flat(renderLibrary(s));
+
+    vfray::Scene inverted = s;
+    for (std::size_t t = 0; t < inverted.mesh.numTets(); t += 2)
+      std::swap(inverted.mesh.tets[4 * t], inverted.mesh.tets[4 * t + 3]);
+    const auto inv = vfray_test::flat(renderLibrary(inverted));
+
+    // A flat tet glued onto a boundary face on z = 0 (its fourth point in that plane).
+    vfray::Scene flat = s;
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
+    const uint32_t ext = L.extFaces[0];
+    const glm::ivec4 tet = L.tetList[ext >> 2];
+    const int f = int(ext & 3);
+    const int a = tet[vfray::faceVertex(f, 0)], b = tet[vfray::faceVertex(f, 1)], c = tet[vfray::faceVertex(f, 2)];
+    const glm::vec3 pa(L.vertList[a]), pb(L.vertList[b]), pc(L.vertList[c]);
+    ASSERT_EQ(pa.z + pb.z + pc.z, 0.0f);
+    const glm::vec3 q = (pa + pb + pc) / 3.0f;
+    flat.mesh.points.insert(flat.mesh.points.end(), { q.x, q.y, q.z });
+    flat.mesh.scalars.push_back(100.0f); // would show if it contributed
+    const int64_t id = int64_t(flat.mesh.numPoints() - 1);
+    flat.mesh.tets.insert(flat.mesh.tets.end(), { a, b, c, id });
+    EXPECT_EQ(vfray::buildLayout(vfray::arraysOf(flat.mesh)).stats.numZeroVolume, 1u);
+    const auto fl = vfray_test::flat(renderLibrary(flat));
+
+    double dInv = 0.0, dFlat = 0.0;
+    for (std::size_t k = 0; k < base.size(); ++k)
+    {
+      dInv = std::max(dInv, double(std::fabs(inv[k] - base[k])));
+      dFlat = std::max(dFlat, double(std::fabs(fl[k] - base[k])));
+    }
+    EXPECT_LT(dInv, 1e-5) << "elevation " << elevation;
+    EXPECT_LT(dFlat, 1e-5) << "elevation " << elevation;
+  }
+}
+
+TEST(Render, SameImageForAnyThreadCount)
+{
+  vfray::Scene s;
+  s.mesh = vfray::defaultSceneMesh(6);
+  s.tf = vfray::rainbowTF(-1.5f, 1.5f, 0.8f, 0.3f);
+  s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 80, 80);
+  vfray::RenderOptions one, two, three;
+  one.numThreads = 1;
+  two.numThreads = 2;
+  three.numThreads = 3;
+  const auto a = vfray_test::flat(renderLibrary(s, one));
+  EXPECT_EQ(a, vfray_test::flat(renderLibrary(s, two)));
+  EXPECT_EQ(a, vfray_test::flat(renderLibrary(s, three)));
+}
+
+TEST(Render, EarlyTerminationStopsAtThreshold)
+{
+  vfray::Scene s = cubeScene(vfray::structuredTets(12, 12, 12, vfray::HexSplit::Six, vfray::unitCube, linearField), 48);
+  s.tf.unitDistance = 0.05f;
+  vfray::RenderOptions off, half;
+  off.earlyTermination = 1.0f;
+  half.earlyTermination = 0.5f;
+  vfray::RenderStats sOff, sHalf;
+  const vfray::Image full = renderLibrary(s, off, &sOff);
+  const vfray::Image cut = renderLibrary(s, half, &sHalf);
+  std::size_t stopped = 0;
+  for (std::size_t p = 0; p < full.rgba.size(); ++p)
+  {
+    // A ray stops after the segment that crosses the threshold, not before.
+    EXPECT_LE(cut.rgba[p].w, full.rgba[p].w);
+    if (full.rgba[p].w >= 0.5f)
+    {
+      EXPECT_GE(cut.rgba[p].w, 0.5f);
+    }
+    stopped += cut.rgba[p].w < full.rgba[p].w - 0.01f ? 1 : 0;
+  }
+  EXPECT_GT(stopped, 100u);
+  EXPECT_LT(sHalf.tetSteps, sOff.tetSteps);
+}
+
+TEST(Render, RejectsBadCameraAndOptions)
+{
+  vfray::CameraDesc d;
+  d.focalPoint = d.position;
+  EXPECT_THROW(vfray::Camera::fromDesc(d), vfray::Error);
+  d = {};
+  d.viewUp = { 0.0, 0.0, 1.0 }; // parallel to the view direction
+  EXPECT_THROW(vfray::Camera::fromDesc(d), vfray::Error);
+  d = {};
+  d.width = 0;
+  EXPECT_THROW(vfray::Camera::fromDesc(d), vfray::Error);
+  vfray::Scene s = cubeScene(vfray::structuredTets(1, 1, 1, vfray::HexSplit::Six, vfray::unitCube, linearField), 8);
+  vfray::RenderOptions opt;
+  opt.earlyTermination = 0.0f;
+  EXPECT_THROW(renderLibrary(s, opt), vfray::Error);
+}
