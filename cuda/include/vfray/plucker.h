@@ -29,11 +29,15 @@ VFRAY_HD inline bool positive(float side)
 
 /// Side of the ray relative to the directed edge ia -> ib, with pa, pb the edge's end
 /// points relative to the ray origin. Positive when the ray passes the edge
-/// counter-clockwise seen along the ray.
+/// counter-clockwise seen along the ray. Evaluated as dot(dir, p x (q - p)) from the
+/// lower-id end p: the same value as dot(dir, p x q), but its rounding scales with the
+/// edge's length rather than with the distance to the eye.
 VFRAY_HD inline float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, int ib, const glm::vec3& pb)
 {
   const bool flip = ib < ia;
-  const glm::vec3 m = flip ? glm::cross(pb, pa) : glm::cross(pa, pb);
+  const glm::vec3& p = flip ? pb : pa;
+  const glm::vec3& q = flip ? pa : pb;
+  const glm::vec3 m = glm::cross(p, q - p);
   float s = glm::dot(r.dir, m);
   if (s == 0.0f)
   {

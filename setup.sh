@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian (bookworm) packages VF-Ray needs to build, run its demo and run its
+# tests. Idempotent: returns at once when everything is installed.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ make          # build
+  libglm-dev libgtest-dev             # math, unit tests
+  paraview-dev python3-paraview       # ParaView 5.11 SDK (its VTK 9.2), VTK Python
+  xvfb xauth                          # offscreen rendering for VTK tests
+  python3-numpy python3-matplotlib    # benchmark scripts and plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  sudo="sudo"
+fi
+echo "setup: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
