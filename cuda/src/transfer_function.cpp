@@ -75,6 +75,7 @@ TFTable::TFTable(const TransferFunction& tf)
       limitAt(color, x, side, [](const ColorPoint& p) { return p.b; }) };
     const float a = limitAt(opacity, x, side, [](const OpacityPoint& p) { return p.a; });
     n.tau = std::max(a, 0.0f) * invUnit;
+    n.invWidth = 0.0f;
     return n;
   };
   for (float x : s)
@@ -85,6 +86,9 @@ TFTable::TFTable(const TransferFunction& tf)
     if (left.color != right.color || left.tau != right.tau)
       Nodes.push_back(right);
   }
+  for (std::size_t k = 0; k + 1 < Nodes.size(); ++k)
+    if (Nodes[k + 1].s > Nodes[k].s)
+      Nodes[k].invWidth = 1.0f / (Nodes[k + 1].s - Nodes[k].s);
 }
 
 } // namespace vfray

@@ -54,7 +54,7 @@ VFRAY_HD inline void evalPiece(const TFView& tf, int k, float x, glm::vec3& colo
   }
   const TFNode& lo = tf.nodes[k];
   const TFNode& hi = tf.nodes[k + 1];
-  const float w = math::clamp((x - lo.s) / (hi.s - lo.s), 0.0f, 1.0f);
+  const float w = math::clamp((x - lo.s) * lo.invWidth, 0.0f, 1.0f);
   color = lo.color + w * (hi.color - lo.color);
   tau = lo.tau + w * (hi.tau - lo.tau);
 }
@@ -71,9 +71,26 @@ VFRAY_HD inline void integrateSegment(const TFView& tf, float s0, float s1, floa
   const float hi = ascending ? s1 : s0;
   const float span = hi - lo;
 
+  int k = tf.pieceOf(lo);
+  while (k + 1 < tf.numNodes && !(tf.nodes[k + 1].s > lo))
+    ++k;
+  if (!(k + 1 < tf.numNodes && tf.nodes[k + 1].s < hi))
+  {
+    // The common case: one piece holds the whole segment.
+    glm::vec3 c0, c1;
+    float t0, t1;
+    evalPiece(tf, k, s0, c0, t0);
+    evalPiece(tf, k, s1, c1, t1);
+    if (t0 > 0.0f || t1 > 0.0f)
+    {
+      const PieceWeights<float> w = pieceWeights(t0 * length, t1 * length);
+      acc.add(w.front * c0 + w.back * c1, w.opacity);
+    }
+    return;
+  }
+
   glm::vec3 segColor(0.0f);
   float segT = 1.0f, segAlpha = 0.0f;
-  int k = tf.pieceOf(lo);
   float sa = lo;
   for (;;)
   {

@@ -99,9 +99,6 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
     return { Real(1), Real(0), Real(0), Real(1) }; // opaque at once: the front colour
   const Real h = Real(0.5) * (a + b);
   const Real k = Real(0.5) * (b - a);
-  const Real oneMinusZeta = -math::expm1(-h);
-  const Real zeta = math::exp(-h);
-
   if (h < math::Limits<Real>::smallDepth)
   {
     // 1 - Psi = integral_0^1 (1 - T(u)) du expanded to total degree 5 in (a, b); the
@@ -115,8 +112,11 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
     const Real d5 = a2 * a * (a2 * Real(1.0 / 10395) + ab * Real(281.0 / 887040) + b2 * Real(29.0 / 63360)) +
       b2 * b * (a2 * Real(67.0 / 190080) + ab * Real(1.0 / 7040) + b2 * Real(1.0 / 42240));
     Real front = d1 - d2 + d3 - d4 + d5;
+    // 1 - zeta = -expm1(-h) by its series; zeta itself needs only absolute precision.
+    const Real oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
+      h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
     front = math::clamp(front, Real(0), oneMinusZeta);
-    return { front, oneMinusZeta - front, zeta, oneMinusZeta };
+    return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
   }
 
   if (math::abs(k) <= math::Limits<Real>::smallSlope)
@@ -124,51 +124,52 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
     // a close to b: the erfcx/Dawson difference would cancel. Expand in k:
     // Psi = sum_n (-k)^n / n! M_2n + O(k^6 M12 / 720), M_n = int_0^1 u^n e^(-a u) du.
     const Real ea = math::exp(-a);
-    Real m[6], f0, b0; // M0, M2, ..., M10; f0 = 1 - M0; b0 = M0 - e^(-a)
+    Real m[11]; // M_0 .. M_10
     if (a <= Real(2))
     {
-      // Power series in a; 26 terms reach double precision for a <= 2.
-      Real term = Real(1); // (-a)^j / j!
-      m[0] = m[1] = m[2] = m[3] = m[4] = m[5] = Real(0);
-      f0 = b0 = Real(0);
-      for (int j = 0; j <= 26; ++j)
+      // Downward recurrence M_n = (a M_(n+1) + e^(-a)) / (n + 1), stable for a <= n + 1;
+      // started at n = 16 from M_16 ~ e^(-a) / (17 - a), whose error is damped by
+      // a / (n + 1) at every step.
+      const Real inv[16] = { Real(1), Real(1.0 / 2), Real(1.0 / 3), Real(1.0 / 4), Real(1.0 / 5), Real(1.0 / 6),
+        Real(1.0 / 7), Real(1.0 / 8), Real(1.0 / 9), Real(1.0 / 10), Real(1.0 / 11), Real(1.0 / 12), Real(1.0 / 13),
+        Real(1.0 / 14), Real(1.0 / 15), Real(1.0 / 16) };
+      Real mn = ea / (Real(17) - a);
+      for (int n = 15; n >= 0; --n)
       {
-        for (int n = 0; n < 6; ++n)
-          m[n] += term / Real(2 * n + j + 1);
-        if (j > 0)
-        {
-          f0 -= term / Real(j + 1);           // sum_{j>=1} -(-a)^j / (j+1)!
-          b0 -= term * Real(j) / Real(j + 1); // sum_{j>=1} -(-a)^j j / (j+1)!
-        }
-        term *= -a / Real(j + 1);
+        mn = (a * mn + ea) * inv[n];
+        if (n <= 10)
+          m[n] = mn;
       }
     }
     else
     {
       // Upward recurrence M_n = (n M_(n-1) - e^(-a)) / a; its error grows as n! / a^n,
       // which only the small k^n terms see.
-      Real mn = -math::expm1(-a) / a;
-      m[0] = mn;
-      f0 = Real(1) - mn;
-      b0 = mn - ea;
+      m[0] = -math::expm1(-a) / a;
       for (int n = 1; n <= 10; ++n)
-      {
-        mn = (Real(n) * mn - ea) / a;
-        if ((n & 1) == 0)
-          m[n / 2] = mn;
-      }
+        m[n] = (Real(n) * m[n - 1] - ea) / a;
     }
+    // 1 - M0 = a (M0 - M1) and M0 - e^(-a) = a M1, both free of cancellation.
+    const Real f0 = a * (m[0] - m[1]);
+    const Real b0 = a * m[1];
     Real corr = Real(0), kn = Real(1);
     for (int n = 1; n <= 5; ++n)
     {
       kn *= -k / Real(n);
-      corr += kn * m[n];
+      corr += kn * m[2 * n];
     }
+    // zeta = e^(-a) e^(-k); with |k| <= 0.05 the series of 1 - e^(-k) is exact to
+    // k^6 / 720, and 1 - zeta = a M0 + e^(-a) (1 - e^(-k)) has no cancellation.
+    const Real omk = k * (Real(1) - k * (Real(0.5) - k * (Real(1.0 / 6) - k * (Real(1.0 / 24) - k * Real(1.0 / 120)))));
+    const Real oneMinusZeta = a * m[0] + ea * omk;
+    const Real zeta = ea - ea * omk;
     const Real front = math::clamp(f0 - corr, Real(0), oneMinusZeta);
-    const Real back = math::clamp(b0 + ea * -math::expm1(-k) + corr, Real(0), oneMinusZeta);
+    const Real back = math::clamp(b0 + ea * omk + corr, Real(0), oneMinusZeta);
     return { front, back, zeta, oneMinusZeta };
   }
 
+  const Real oneMinusZeta = -math::expm1(-h);
+  const Real zeta = math::exp(-h);
   Real psi;
   if (k > Real(0))
   {

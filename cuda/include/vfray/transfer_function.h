@@ -39,6 +39,7 @@ struct TFNode
   float s;
   glm::vec3 color;
   float tau;
+  float invWidth; ///< 1 / (next node's s - s), 0 for the last node or a step
 };
 
 /// Trivially copyable view of the table for per-ray code.

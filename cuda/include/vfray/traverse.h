@@ -38,9 +38,13 @@ VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, 
   const float tb = math::min(t1, st.tFar);
   if (tb > ta)
   {
-    const float inv = t1 > t0 ? 1.0f / (t1 - t0) : 0.0f;
-    const float sa = s0 + (s1 - s0) * ((ta - t0) * inv);
-    const float sb = s0 + (s1 - s0) * ((tb - t0) * inv);
+    float sa = s0, sb = s1;
+    if (ta > t0 || tb < t1)
+    {
+      const float inv = 1.0f / (t1 - t0);
+      sa = s0 + (s1 - s0) * ((ta - t0) * inv);
+      sb = s0 + (s1 - s0) * ((tb - t0) * inv);
+    }
     integrateSegment(P.tf, sa, sb, tb - ta, st.acc);
     st.tCursor = tb;
     if (st.acc.alpha >= P.stopAlpha)
@@ -94,8 +98,47 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
   return triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t, s);
 }
 
+/// The exit face when nothing is known of the entry (the ray starts inside, or rounding
+/// near a vertex left no face with the exit pattern): the face whose smallest side value
+/// is largest, with its sides clamped to >= 0.
+VFRAY_HD inline int searchExit(const RayFrame& r, const glm::ivec4& ids, const glm::vec3 p[4], int entry,
+  bool requirePattern, float w[3])
+{
+  int bestFace = -1;
+  float best = 0.0f;
+  for (int f = 0; f < 4; ++f)
+  {
+    if (f == entry)
+      continue;
+    float v[3];
+    faceSides(r, ids, p, f, v);
+    if (requirePattern && positive(v[0]) && positive(v[1]) && positive(v[2]))
+    {
+      w[0] = v[0];
+      w[1] = v[1];
+      w[2] = v[2];
+      return f;
+    }
+    const float score = math::min(v[0], math::min(v[1], v[2]));
+    if (bestFace < 0 || score > best)
+    {
+      best = score;
+      bestFace = f;
+      w[0] = math::max(v[0], 0.0f);
+      w[1] = math::max(v[1], 0.0f);
+      w[2] = math::max(v[2], 0.0f);
+    }
+  }
+  return requirePattern ? -1 : bestFace;
+}
+
 /// Walks from `tet`, entered through local face `entry` (-1: the ray starts inside, at
 /// t0 with scalar s0), to where the ray leaves the mesh or stops.
+///
+/// Entered through face e, the ray leaves through the face (of the three holding the
+/// opposite vertex d) whose two edges at d have positive outward sides: the third edge
+/// is shared with e, where the ray entered, so it is positive there already. A step thus
+/// evaluates the three edges at d and one more.
 VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint32_t tet, int entry,
   float t0, float s0, RayState& st)
 {
@@ -112,38 +155,52 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
     glm::vec3 p[4];
     float sc[4];
     loadTet(m, r, tet, ids, p, sc);
-    const bool flat = m.isZeroVolume(tet);
 
-    // The exit face: the one (not the entry) the ray leaves through, all three sides
-    // positive. Rounding near a vertex can leave none; then the face closest to it.
-    int exitFace = -1, bestFace = -1;
-    float best = 0.0f, w[3] = { 0.0f, 0.0f, 0.0f }, bestW[3] = { 0.0f, 0.0f, 0.0f };
-    for (int f = 0; f < 4; ++f)
+    int exitFace = -1;
+    float w[3] = { 0.0f, 0.0f, 0.0f };
+    if (entry >= 0)
     {
-      if (f == entry)
-        continue;
-      faceSides(r, ids, p, f, w);
-      if (positive(w[0]) && positive(w[1]) && positive(w[2]))
+      const int d = (entry + 3) & 3;
+      float fromD[4]; // side of the edge d -> k
+      for (int k = 0; k < 4; ++k)
+        if (k != d)
+          fromD[k] = edgeSide(r, ids[d], p[d], ids[k], p[k]);
+      for (int f = 0; f < 4 && exitFace < 0; ++f)
       {
-        exitFace = f;
-        break;
+        if (f == entry)
+          continue;
+        const float sg = faceOutwardSign(f);
+        int shared = -1;
+        bool out = true;
+        for (int e = 0; e < 3; ++e)
+        {
+          const int i = faceVertex(f, e), j = faceVertex(f, e == 2 ? 0 : e + 1);
+          if (i == d)
+            w[e] = sg * fromD[j];
+          else if (j == d)
+            w[e] = -sg * fromD[i];
+          else
+          {
+            shared = e; // shared with the entry face: positive already
+            continue;
+          }
+          out = out && positive(w[e]);
+        }
+        if (out)
+        {
+          const int i = faceVertex(f, shared), j = faceVertex(f, shared == 2 ? 0 : shared + 1);
+          w[shared] = sg * edgeSide(r, ids[i], p[i], ids[j], p[j]);
+          exitFace = f;
+        }
       }
-      const float score = math::min(w[0], math::min(w[1], w[2]));
-      if (bestFace < 0 || score > best)
-      {
-        best = score;
-        bestFace = f;
-        bestW[0] = math::max(w[0], 0.0f);
-        bestW[1] = math::max(w[1], 0.0f);
-        bestW[2] = math::max(w[2], 0.0f);
-      }
+      if (exitFace < 0)
+        exitFace = searchExit(r, ids, p, entry, false, w);
     }
-    if (exitFace < 0)
+    else
     {
-      exitFace = bestFace;
-      w[0] = bestW[0];
-      w[1] = bestW[1];
-      w[2] = bestW[2];
+      exitFace = searchExit(r, ids, p, entry, true, w);
+      if (exitFace < 0)
+        exitFace = searchExit(r, ids, p, entry, false, w);
     }
 
     const glm::vec3 fp[3] = { p[faceVertex(exitFace, 0)], p[faceVertex(exitFace, 1)], p[faceVertex(exitFace, 2)] };
@@ -155,7 +212,7 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
       s1 = s0;
     }
     t1 = math::max(t1, t0);
-    if (!flat)
+    if (!m.isZeroVolume(tet))
       integrateClipped(P, t0, s0, t1, s1, st);
     else if (t1 >= st.tFar)
       st.done = true;
