@@ -163,7 +163,8 @@ vfray::TFTable table(std::vector<vfray::ColorPoint> c, std::vector<vfray::Opacit
 vfray::RayAccum integrate(const vfray::TFTable& t, float s0, float s1, float length)
 {
   vfray::RayAccum acc;
-  vfray::integrateSegment(t.view(), s0, s1, length, acc);
+  int piece = -1;
+  vfray::integrateSegment(t.view(), s0, s1, length, acc, piece);
   return acc;
 }
 } // namespace
@@ -205,8 +206,9 @@ TEST(IntegrateSegment, MillionThinCells) // case 5: total opacity 1 - e^-1
 {
   const auto t = table({ { 0, 1, 1, 1 }, { 1, 1, 1, 1 } }, { { 0, 1 }, { 1, 1 } }, 1.0f);
   vfray::RayAccum acc;
+  int piece = -1;
   for (int i = 0; i < 1000000; ++i)
-    vfray::integrateSegment(t.view(), 0.3f, 0.6f, 1e-6f, acc);
+    vfray::integrateSegment(t.view(), 0.3f, 0.6f, 1e-6f, acc, piece);
   const double alpha = 1.0 - std::exp(-1.0);
   EXPECT_NEAR(acc.alpha, alpha, 2e-6);
   EXPECT_NEAR(acc.color.x, alpha, 2e-6);

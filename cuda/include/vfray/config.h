@@ -11,6 +11,16 @@
 #define VFRAY_DEVICE_CODE 0
 #endif
 
+// The innermost per-step functions: inlined into the traversal loop, whatever the
+// compiler's size heuristics say.
+#if defined(__CUDACC__)
+#define VFRAY_HD_INLINE __host__ __device__ __forceinline__
+#elif defined(__GNUC__)
+#define VFRAY_HD_INLINE inline __attribute__((always_inline))
+#else
+#define VFRAY_HD_INLINE inline
+#endif
+
 // GLM 0.9.9 learns the CUDA version from CUDA_VERSION, which nvcc leaves undefined
 // unless cuda.h is included; include GLM only after this header.
 #if defined(__CUDACC__)

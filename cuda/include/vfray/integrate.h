@@ -11,7 +11,7 @@ namespace vfray
 
 /// Compensated (Kahan) addition: a ray may add a million tiny contributions, whose
 /// rounding would otherwise pile up in one direction.
-VFRAY_HD inline void kahanAdd(float& sum, float& comp, float x)
+VFRAY_HD_INLINE void kahanAdd(float& sum, float& comp, float x)
 {
   const float y = x - comp;
   const float t = sum + y;
@@ -43,7 +43,7 @@ struct RayAccum
 };
 
 /// Colour and attenuation at scalar x in piece k (see TFView::pieceOf).
-VFRAY_HD inline void evalPiece(const TFView& tf, int k, float x, glm::vec3& color, float& tau)
+VFRAY_HD_INLINE void evalPiece(const TFView& tf, int k, float x, glm::vec3& color, float& tau)
 {
   if (k < 0 || k + 1 >= tf.numNodes)
   {
@@ -61,8 +61,9 @@ VFRAY_HD inline void evalPiece(const TFView& tf, int k, float x, glm::vec3& colo
 
 /// Composites the segment (scalar s0 at its front, s1 at its back, given length) onto
 /// acc. Pieces are visited in increasing scalar: front to back when s1 > s0, back to
-/// front otherwise, with the matching compositing order.
-VFRAY_HD inline void integrateSegment(const TFView& tf, float s0, float s1, float length, RayAccum& acc)
+/// front otherwise, with the matching compositing order. `piece` carries the piece of
+/// the last segment from call to call (any value to start).
+VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, float length, RayAccum& acc, int& piece)
 {
   if (!(length > 0.0f))
     return;
@@ -71,9 +72,10 @@ VFRAY_HD inline void integrateSegment(const TFView& tf, float s0, float s1, floa
   const float hi = ascending ? s1 : s0;
   const float span = hi - lo;
 
-  int k = tf.pieceOf(lo);
+  int k = tf.pieceOf(lo, piece);
   while (k + 1 < tf.numNodes && !(tf.nodes[k + 1].s > lo))
     ++k;
+  piece = k;
   if (!(k + 1 < tf.numNodes && tf.nodes[k + 1].s < hi))
   {
     // The common case: one piece holds the whole segment.

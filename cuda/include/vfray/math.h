@@ -36,14 +36,16 @@ VFRAY_HD inline bool isFinite(T x) { return x - x == T(0); }
 /// Largest finite value below which exp(x * x) * erfc(x) is evaluated directly.
 template <typename Real>
 struct Limits;
-/// smallDepth, smallSlope: where psi.h's series in (a, b) and in k = (b - a) / 2 take
-/// over; their truncation error there is below the type's rounding.
+/// smallDepth, smallSlope: where psi.h's series in (h, k) and in k = (b - a) / 2 take
+/// over; lowDegreeDepth: below it the series in (h, k) stops at degree 3. Each
+/// truncation error is below the type's rounding where it is used.
 template <>
 struct Limits<float>
 {
   static constexpr float erfcxDirect = 9.0f;
   static constexpr float smallDepth = 0.05f;
   static constexpr float smallSlope = 0.05f;
+  static constexpr float lowDegreeDepth = 0.005f;
 };
 template <>
 struct Limits<double>
@@ -51,6 +53,7 @@ struct Limits<double>
   static constexpr double erfcxDirect = 26.0;
   static constexpr double smallDepth = 0.005;
   static constexpr double smallSlope = 0.01;
+  static constexpr double lowDegreeDepth = 1e-6;
 };
 } // namespace math
 } // namespace vfray

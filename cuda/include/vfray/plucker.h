@@ -22,7 +22,7 @@ struct RayFrame
 };
 
 /// A side value counts as positive when its sign bit is clear (+0 included).
-VFRAY_HD inline bool positive(float side)
+VFRAY_HD_INLINE bool positive(float side)
 {
   return !math::signbit(side);
 }
@@ -32,7 +32,7 @@ VFRAY_HD inline bool positive(float side)
 /// counter-clockwise seen along the ray. Evaluated as dot(dir, p x (q - p)) from the
 /// lower-id end p: the same value as dot(dir, p x q), but its rounding scales with the
 /// edge's length rather than with the distance to the eye.
-VFRAY_HD inline float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, int ib, const glm::vec3& pb)
+VFRAY_HD_INLINE float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, int ib, const glm::vec3& pb)
 {
   const bool flip = ib < ia;
   const glm::vec3& p = flip ? pb : pa;
@@ -49,10 +49,11 @@ VFRAY_HD inline float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, i
   return flip ? -s : s;
 }
 
-/// Where a ray meets a triangle (a, b, c) from the three side values of its edges
-/// a->b, b->c, c->a, all of one sign: distance along the ray and the interpolated
-/// scalar. Returns false when all weights vanish (the ray lies in the triangle's plane).
-VFRAY_HD inline bool triangleHit(const glm::vec3 p[3], const float sc[3], float wab, float wbc,
+/// Where a ray meets face f (vertices f, f+1, f+2 of a tet's p and sc) from the three
+/// side values of its edges, all of one sign: distance along the ray and the
+/// interpolated scalar. Returns false when all weights vanish (the ray lies in the
+/// face's plane).
+VFRAY_HD_INLINE bool triangleHit(const glm::vec3 p[4], const float sc[4], int f, float wab, float wbc,
   float wca, const glm::vec3& dir, float& t, float& s)
 {
   // Barycentric weight of a vertex = side value of the opposite edge.
@@ -61,9 +62,9 @@ VFRAY_HD inline bool triangleHit(const glm::vec3 p[3], const float sc[3], float 
   if (!(sum > 0.0f))
     return false;
   const float inv = 1.0f / sum;
-  const glm::vec3 x = (ua * p[0] + ub * p[1] + uc * p[2]) * inv;
-  t = glm::dot(x, dir);
-  s = (ua * sc[0] + ub * sc[1] + uc * sc[2]) * inv;
+  const int a = f, b = (f + 1) & 3, c = (f + 2) & 3;
+  t = (ua * glm::dot(p[a], dir) + ub * glm::dot(p[b], dir) + uc * glm::dot(p[c], dir)) * inv;
+  s = (ua * sc[a] + ub * sc[b] + uc * sc[c]) * inv;
   return true;
 }
 

@@ -91,7 +91,7 @@ VFRAY_HD inline Real dawson(Real x)
 /// Weights of one piece. a, b are optical depths (attenuation times length) at its
 /// front and back, >= 0, possibly huge or infinite.
 template <typename Real>
-VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
+VFRAY_HD_INLINE PieceWeights<Real> pieceWeights(Real a, Real b)
 {
   if (!(a >= Real(0)) || !(b >= Real(0)))
     return { Real(0), Real(0), Real(1), Real(0) }; // NaN or negative: contributes nothing
@@ -101,20 +101,29 @@ VFRAY_HD inline PieceWeights<Real> pieceWeights(Real a, Real b)
   const Real k = Real(0.5) * (b - a);
   if (h < math::Limits<Real>::smallDepth)
   {
-    // 1 - Psi = integral_0^1 (1 - T(u)) du expanded to total degree 5 in (a, b); the
-    // first term left out is below the type's rounding here.
-    const Real a2 = a * a, b2 = b * b, ab = a * b;
-    const Real d1 = a * Real(1.0 / 3) + b * Real(1.0 / 6);
-    const Real d2 = a2 * Real(1.0 / 15) + ab * Real(3.0 / 40) + b2 * Real(1.0 / 40);
-    const Real d3 = a2 * (a * Real(1.0 / 105) + b * Real(29.0 / 1680)) + b2 * (a * Real(1.0 / 84) + b * Real(1.0 / 336));
-    const Real d4 = a2 * (a2 * Real(1.0 / 945) + ab * Real(65.0 / 24192) + b2 * Real(23.0 / 8064)) +
-      b2 * (ab * Real(5.0 / 3456) + b2 * Real(1.0 / 3456));
-    const Real d5 = a2 * a * (a2 * Real(1.0 / 10395) + ab * Real(281.0 / 887040) + b2 * Real(29.0 / 63360)) +
-      b2 * b * (a2 * Real(67.0 / 190080) + ab * Real(1.0 / 7040) + b2 * Real(1.0 / 42240));
-    Real front = d1 - d2 + d3 - d4 + d5;
-    // 1 - zeta = -expm1(-h) by its series; zeta itself needs only absolute precision.
-    const Real oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
-      h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
+    // 1 - Psi = integral_0^1 (1 - T(u)) du and 1 - zeta = -expm1(-h) as polynomials in
+    // (h, k), |k| <= h, of total degree 3 or 5 (math::Limits); zeta needs only absolute
+    // precision.
+    Real front, oneMinusZeta;
+    if (h < math::Limits<Real>::lowDegreeDepth)
+    {
+      front = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))) +
+        k * ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
+              k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
+      oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))));
+    }
+    else
+    {
+      const Real f0 = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
+      const Real f1 = Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
+      const Real f2 = Real(-1.0 / 60) + h * (Real(1.0 / 120) - h * (Real(1.0 / 420) - h * Real(1.0 / 2016)));
+      const Real f3 = Real(-1.0 / 840) + h * (Real(1.0 / 1680) - h * Real(1.0 / 6048));
+      const Real f4 = Real(-1.0 / 15120) + h * Real(1.0 / 30240);
+      const Real f5 = Real(-1.0 / 332640);
+      front = f0 + k * (f1 + k * (f2 + k * (f3 + k * (f4 + k * f5))));
+      oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
+        h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
+    }
     front = math::clamp(front, Real(0), oneMinusZeta);
     return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
   }

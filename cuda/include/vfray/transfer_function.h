@@ -64,6 +64,16 @@ struct TFView
     }
     return lo;
   }
+
+  /// pieceOf(x), trying `hint` first: consecutive segments of a ray mostly stay in one
+  /// piece.
+  VFRAY_HD int pieceOf(float x, int hint) const
+  {
+    if (hint >= -1 && hint < numNodes && (hint < 0 || nodes[hint].s <= x) &&
+      (hint + 1 >= numNodes || x < nodes[hint + 1].s))
+      return hint;
+    return pieceOf(x);
+  }
 };
 static_assert(std::is_trivially_copyable_v<TFView>);
 

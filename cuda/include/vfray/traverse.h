@@ -27,12 +27,13 @@ struct RayState
   float tCursor = 0.0f; ///< the ray is integrated up to here; nothing before it again
   float tFar = 0.0f;    ///< opaque geometry (or infinity)
   uint32_t steps = 0;
+  int piece = -1;         ///< transfer-function piece of the last segment (a search hint)
   bool done = false;      ///< nothing more to add
   bool truncated = false; ///< stopped by the step bound
 };
 
 /// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
-VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
+VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
 {
   const float ta = math::max(t0, st.tCursor);
   const float tb = math::min(t1, st.tFar);
@@ -45,7 +46,7 @@ VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, 
       sa = s0 + (s1 - s0) * ((ta - t0) * inv);
       sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     }
-    integrateSegment(P.tf, sa, sb, tb - ta, st.acc);
+    integrateSegment(P.tf, sa, sb, tb - ta, st.acc, st.piece);
     st.tCursor = tb;
     if (st.acc.alpha >= P.stopAlpha)
       st.done = true;
@@ -55,10 +56,16 @@ VFRAY_HD inline void integrateClipped(const TraceParams& P, float t0, float s0, 
 }
 
 /// Loads a tet's vertices relative to the ray origin.
-VFRAY_HD inline void loadTet(const MeshView& m, const RayFrame& r, uint32_t tet, glm::ivec4& ids,
+/// Plain arrays rather than glm vectors: their indices vary at run time, and glm's
+/// operator[] is a switch.
+VFRAY_HD_INLINE void loadTet(const MeshView& m, const RayFrame& r, uint32_t tet, int ids[4],
   glm::vec3 p[4], float s[4])
 {
-  ids = m.tets[tet];
+  const glm::ivec4 t = m.tets[tet];
+  ids[0] = t.x;
+  ids[1] = t.y;
+  ids[2] = t.z;
+  ids[3] = t.w;
   for (int k = 0; k < 4; ++k)
   {
     const glm::vec4 v = m.verts[ids[k]];
@@ -68,7 +75,7 @@ VFRAY_HD inline void loadTet(const MeshView& m, const RayFrame& r, uint32_t tet,
 }
 
 /// The three side values of face f of a loaded tet, along its outward winding.
-VFRAY_HD inline void faceSides(const RayFrame& r, const glm::ivec4& ids, const glm::vec3 p[4], int f,
+VFRAY_HD inline void faceSides(const RayFrame& r, const int ids[4], const glm::vec3 p[4], int f,
   float w[3])
 {
   const float sg = faceOutwardSign(f);
@@ -85,7 +92,7 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
 {
   const uint32_t tet = ext >> 2;
   const int f = int(ext & 3);
-  glm::ivec4 ids;
+  int ids[4];
   glm::vec3 p[4];
   float sc[4];
   loadTet(m, r, tet, ids, p, sc);
@@ -93,15 +100,13 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
   faceSides(r, ids, p, f, w);
   if (positive(w[0]) || positive(w[1]) || positive(w[2]))
     return false; // not entering
-  const glm::vec3 fp[3] = { p[faceVertex(f, 0)], p[faceVertex(f, 1)], p[faceVertex(f, 2)] };
-  const float fs[3] = { sc[faceVertex(f, 0)], sc[faceVertex(f, 1)], sc[faceVertex(f, 2)] };
-  return triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t, s);
+  return triangleHit(p, sc, f, w[0], w[1], w[2], r.dir, t, s);
 }
 
 /// The exit face when nothing is known of the entry (the ray starts inside, or rounding
 /// near a vertex left no face with the exit pattern): the face whose smallest side value
 /// is largest, with its sides clamped to >= 0.
-VFRAY_HD inline int searchExit(const RayFrame& r, const glm::ivec4& ids, const glm::vec3 p[4], int entry,
+VFRAY_HD inline int searchExit(const RayFrame& r, const int ids[4], const glm::vec3 p[4], int entry,
   bool requirePattern, float w[3])
 {
   int bestFace = -1;
@@ -138,7 +143,8 @@ VFRAY_HD inline int searchExit(const RayFrame& r, const glm::ivec4& ids, const g
 /// Entered through face e, the ray leaves through the face (of the three holding the
 /// opposite vertex d) whose two edges at d have positive outward sides: the third edge
 /// is shared with e, where the ray entered, so it is positive there already. A step thus
-/// evaluates the three edges at d and one more.
+/// evaluates the three edges at d, picks the face from their signs, and evaluates the
+/// exit face's third edge for its barycentric weights.
 VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint32_t tet, int entry,
   float t0, float s0, RayState& st)
 {
@@ -151,7 +157,7 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
       return;
     }
     ++st.steps;
-    glm::ivec4 ids;
+    int ids[4];
     glm::vec3 p[4];
     float sc[4];
     loadTet(m, r, tet, ids, p, sc);
@@ -160,41 +166,38 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
     float w[3] = { 0.0f, 0.0f, 0.0f };
     if (entry >= 0)
     {
-      const int d = (entry + 3) & 3;
-      float fromD[4]; // side of the edge d -> k
-      for (int k = 0; k < 4; ++k)
-        if (k != d)
-          fromD[k] = edgeSide(r, ids[d], p[d], ids[k], p[k]);
-      for (int f = 0; f < 4 && exitFace < 0; ++f)
+      // Entry face (A, B, C) = vertices (e, e+1, e+2), d = e+3; y_k = sigma_e * side(d -> k).
+      // The three other faces leave by the signs of y alone:
+      //   face e+1 (B, C, d): y_C > 0, y_B < 0;  face e+2 (C, d, A): y_A > 0, y_C < 0;
+      //   face e+3 (d, A, B): y_B > 0, y_A < 0.
+      const int A = entry, B = (entry + 1) & 3, C = (entry + 2) & 3, d = (entry + 3) & 3;
+      const float sg = faceOutwardSign(entry);
+      const float yA = sg * edgeSide(r, ids[d], p[d], ids[A], p[A]);
+      const float yB = sg * edgeSide(r, ids[d], p[d], ids[B], p[B]);
+      const float yC = sg * edgeSide(r, ids[d], p[d], ids[C], p[C]);
+      const int bits = (positive(yA) ? 4 : 0) | (positive(yB) ? 2 : 0) | (positive(yC) ? 1 : 0);
+      // Offset of the exit face from the entry face for each sign pattern; 0: none.
+      constexpr uint32_t kOffsets = 0u | 1u << 2 | 3u << 4 | 3u << 6 | 2u << 8 | 1u << 10 | 2u << 12 | 0u << 14;
+      const int offset = int(kOffsets >> (2 * bits)) & 3;
+      if (offset == 1)
       {
-        if (f == entry)
-          continue;
-        const float sg = faceOutwardSign(f);
-        int shared = -1;
-        bool out = true;
-        for (int e = 0; e < 3; ++e)
-        {
-          const int i = faceVertex(f, e), j = faceVertex(f, e == 2 ? 0 : e + 1);
-          if (i == d)
-            w[e] = sg * fromD[j];
-          else if (j == d)
-            w[e] = -sg * fromD[i];
-          else
-          {
-            shared = e; // shared with the entry face: positive already
-            continue;
-          }
-          out = out && positive(w[e]);
-        }
-        if (out)
-        {
-          const int i = faceVertex(f, shared), j = faceVertex(f, shared == 2 ? 0 : shared + 1);
-          w[shared] = sg * edgeSide(r, ids[i], p[i], ids[j], p[j]);
-          exitFace = f;
-        }
+        w[0] = -sg * edgeSide(r, ids[B], p[B], ids[C], p[C]);
+        w[1] = yC;
+        w[2] = -yB;
       }
-      if (exitFace < 0)
-        exitFace = searchExit(r, ids, p, entry, false, w);
+      else if (offset == 2)
+      {
+        w[0] = -yC;
+        w[1] = yA;
+        w[2] = sg * edgeSide(r, ids[A], p[A], ids[C], p[C]);
+      }
+      else if (offset == 3)
+      {
+        w[0] = -yA;
+        w[1] = -sg * edgeSide(r, ids[A], p[A], ids[B], p[B]);
+        w[2] = yB;
+      }
+      exitFace = offset ? (entry + offset) & 3 : searchExit(r, ids, p, entry, false, w);
     }
     else
     {
@@ -203,10 +206,8 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
         exitFace = searchExit(r, ids, p, entry, false, w);
     }
 
-    const glm::vec3 fp[3] = { p[faceVertex(exitFace, 0)], p[faceVertex(exitFace, 1)], p[faceVertex(exitFace, 2)] };
-    const float fs[3] = { sc[faceVertex(exitFace, 0)], sc[faceVertex(exitFace, 1)], sc[faceVertex(exitFace, 2)] };
     float t1 = t0, s1 = s0;
-    if (!triangleHit(fp, fs, w[0], w[1], w[2], r.dir, t1, s1))
+    if (!triangleHit(p, sc, exitFace, w[0], w[1], w[2], r.dir, t1, s1))
     {
       t1 = t0;
       s1 = s0;
