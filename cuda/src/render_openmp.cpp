@@ -129,8 +129,9 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
     for (int j = box.y; j < box.w; ++j)
       for (int i = box.x; i < box.z; ++i)
       {
+        CrossFace face;
         float t, s;
-        if (boundaryEntry(m, rayFrame(camera, i, j), ext, t, s))
+        if (boundaryEntry(m, rayFrame(camera, i, j), ext, face, t, s))
           out.push_back({ uint32_t(j) * uint32_t(W) + uint32_t(i), Entry{ t, b.visible[k] } });
       }
   }

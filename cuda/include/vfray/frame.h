@@ -109,21 +109,22 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   if (F.eyeTet >= 0)
   {
     depth = 0.0f;
-    traceInterval(F.trace, r, uint32_t(F.eyeTet), -1, 0.0f, F.eyeScalar, st);
+    traceFromInside(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {
     const uint32_t ext = F.trace.mesh.extFaces[entries[k].face];
+    CrossFace face;
     float t, s;
     // Behind a perspective eye is not in view; a parallel ray starting inside the mesh
     // is integrated from t = 0 on (st.tCursor).
-    if (!boundaryEntry(F.trace.mesh, r, ext, t, s) || (t < 0.0f && !F.camera.parallel))
+    if (!boundaryEntry(F.trace.mesh, r, ext, face, t, s) || (t < 0.0f && !F.camera.parallel))
       continue;
     if (depth == INFINITY)
       depth = math::max(t, 0.0f);
     if (t >= st.tFar)
       break;
-    traceInterval(F.trace, r, ext >> 2, int(ext & 3), t, s, st);
+    traceFrom(F.trace, r, ext >> 2, face, t, s, st);
   }
   rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;

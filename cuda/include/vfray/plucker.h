@@ -49,23 +49,4 @@ VFRAY_HD_INLINE float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, i
   return flip ? -s : s;
 }
 
-/// Where a ray meets face f (vertices f, f+1, f+2 of a tet's p and sc) from the three
-/// side values of its edges, all of one sign: distance along the ray and the
-/// interpolated scalar. Returns false when all weights vanish (the ray lies in the
-/// face's plane).
-VFRAY_HD_INLINE bool triangleHit(const glm::vec3 p[4], const float sc[4], int f, float wab, float wbc,
-  float wca, const glm::vec3& dir, float& t, float& s)
-{
-  // Barycentric weight of a vertex = side value of the opposite edge.
-  const float ua = math::abs(wbc), ub = math::abs(wca), uc = math::abs(wab);
-  const float sum = ua + ub + uc;
-  if (!(sum > 0.0f))
-    return false;
-  const float inv = 1.0f / sum;
-  const int a = f, b = (f + 1) & 3, c = (f + 2) & 3;
-  t = (ua * glm::dot(p[a], dir) + ub * glm::dot(p[b], dir) + uc * glm::dot(p[c], dir)) * inv;
-  s = (ua * sc[a] + ub * sc[b] + uc * sc[c]) * inv;
-  return true;
-}
-
 } // namespace vfray

@@ -56,97 +56,105 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
 }
 
 /// Loads a tet's vertices relative to the ray origin.
-/// Plain arrays rather than glm vectors: their indices vary at run time, and glm's
-/// operator[] is a switch.
-VFRAY_HD_INLINE void loadTet(const MeshView& m, const RayFrame& r, uint32_t tet, int ids[4],
-  glm::vec3 p[4], float s[4])
+/// The face through which a ray enters a tet, carried from step to step: vertex ids,
+/// positions relative to the ray origin, their distances along the ray and scalars,
+/// wound so that the ray's sides along v0->v1, v1->v2, v2->v0 (w) are all negative.
+struct CrossFace
+{
+  int id[3];
+  glm::vec3 p[3];
+  float t[3];
+  float s[3];
+  float w[3];
+
+  /// Distance and scalar where the ray crosses: barycentric weight of a vertex = side
+  /// of the opposite edge. False when all weights vanish (the ray in the face's plane).
+  VFRAY_HD_INLINE bool hit(float& tHit, float& sHit) const
+  {
+    const float u0 = math::abs(w[1]), u1 = math::abs(w[2]), u2 = math::abs(w[0]);
+    const float sum = u0 + u1 + u2;
+    if (!(sum > 0.0f))
+      return false;
+    const float inv = 1.0f / sum;
+    tHit = (u0 * t[0] + u1 * t[1] + u2 * t[2]) * inv;
+    sHit = (u0 * s[0] + u1 * s[1] + u2 * s[2]) * inv;
+    return true;
+  }
+};
+
+/// Loads vertex `id` relative to the ray origin into slot k of a face.
+VFRAY_HD_INLINE void loadVertex(const MeshView& m, const RayFrame& r, int id, glm::vec3& p, float& t, float& s)
+{
+  const glm::vec4 v = m.verts[id];
+  p = glm::vec3(v) - r.origin;
+  t = glm::dot(p, r.dir);
+  s = v.w;
+}
+
+/// Face f of `tet` wound outward, with the ray's sides along that winding.
+VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
 {
   const glm::ivec4 t = m.tets[tet];
-  ids[0] = t.x;
-  ids[1] = t.y;
-  ids[2] = t.z;
-  ids[3] = t.w;
-  for (int k = 0; k < 4; ++k)
+  const int ids[4] = { t.x, t.y, t.z, t.w };
+  // Faces 1 and 3 wind outward as (f, f+1, f+2), faces 0 and 2 as (f, f+2, f+1).
+  const int order[3] = { f, (f & 1) ? (f + 1) & 3 : (f + 2) & 3, (f & 1) ? (f + 2) & 3 : (f + 1) & 3 };
+  for (int k = 0; k < 3; ++k)
   {
-    const glm::vec4 v = m.verts[ids[k]];
-    p[k] = glm::vec3(v) - r.origin;
-    s[k] = v.w;
+    F.id[k] = ids[order[k]];
+    loadVertex(m, r, F.id[k], F.p[k], F.t[k], F.s[k]);
   }
-}
-
-/// The three side values of face f of a loaded tet, along its outward winding.
-VFRAY_HD inline void faceSides(const RayFrame& r, const int ids[4], const glm::vec3 p[4], int f,
-  float w[3])
-{
-  const float sg = faceOutwardSign(f);
   for (int e = 0; e < 3; ++e)
   {
-    const int i = faceVertex(f, e), j = faceVertex(f, e == 2 ? 0 : e + 1);
-    w[e] = sg * edgeSide(r, ids[i], p[i], ids[j], p[j]);
+    const int n = e == 2 ? 0 : e + 1;
+    F.w[e] = edgeSide(r, F.id[e], F.p[e], F.id[n], F.p[n]);
   }
 }
 
-/// Tests whether the ray enters the mesh through boundary face `ext` (tet << 2 | face).
-/// On entry gives the distance and the scalar there.
-VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, float& t, float& s)
+/// Reverses a face's winding (the same face seen from the other tet).
+VFRAY_HD_INLINE void reverseFace(CrossFace& F)
 {
-  const uint32_t tet = ext >> 2;
-  const int f = int(ext & 3);
-  int ids[4];
-  glm::vec3 p[4];
-  float sc[4];
-  loadTet(m, r, tet, ids, p, sc);
-  float w[3];
-  faceSides(r, ids, p, f, w);
-  if (positive(w[0]) || positive(w[1]) || positive(w[2]))
-    return false; // not entering
-  return triangleHit(p, sc, f, w[0], w[1], w[2], r.dir, t, s);
+  // (v0, v1, v2) -> (v0, v2, v1): sides v0->v2, v2->v1, v1->v0.
+  const float w0 = -F.w[2], w1 = -F.w[1], w2 = -F.w[0];
+  F.w[0] = w0;
+  F.w[1] = w1;
+  F.w[2] = w2;
+  const int id = F.id[1];
+  F.id[1] = F.id[2];
+  F.id[2] = id;
+  const glm::vec3 p = F.p[1];
+  F.p[1] = F.p[2];
+  F.p[2] = p;
+  float x = F.t[1];
+  F.t[1] = F.t[2];
+  F.t[2] = x;
+  x = F.s[1];
+  F.s[1] = F.s[2];
+  F.s[2] = x;
 }
 
-/// The exit face when nothing is known of the entry (the ray starts inside, or rounding
-/// near a vertex left no face with the exit pattern): the face whose smallest side value
-/// is largest, with its sides clamped to >= 0.
-VFRAY_HD inline int searchExit(const RayFrame& r, const int ids[4], const glm::vec3 p[4], int entry,
-  bool requirePattern, float w[3])
+VFRAY_HD_INLINE bool allNegative(const float w[3])
 {
-  int bestFace = -1;
-  float best = 0.0f;
-  for (int f = 0; f < 4; ++f)
-  {
-    if (f == entry)
-      continue;
-    float v[3];
-    faceSides(r, ids, p, f, v);
-    if (requirePattern && positive(v[0]) && positive(v[1]) && positive(v[2]))
-    {
-      w[0] = v[0];
-      w[1] = v[1];
-      w[2] = v[2];
-      return f;
-    }
-    const float score = math::min(v[0], math::min(v[1], v[2]));
-    if (bestFace < 0 || score > best)
-    {
-      best = score;
-      bestFace = f;
-      w[0] = math::max(v[0], 0.0f);
-      w[1] = math::max(v[1], 0.0f);
-      w[2] = math::max(v[2], 0.0f);
-    }
-  }
-  return requirePattern ? -1 : bestFace;
+  return !positive(w[0]) && !positive(w[1]) && !positive(w[2]);
 }
 
-/// Walks from `tet`, entered through local face `entry` (-1: the ray starts inside, at
-/// t0 with scalar s0), to where the ray leaves the mesh or stops.
+/// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face)? On entry
+/// gives the face, the distance and the scalar there.
+VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, CrossFace& F, float& t,
+  float& s)
+{
+  outwardFace(m, r, ext >> 2, int(ext & 3), F);
+  return allNegative(F.w) && F.hit(t, s);
+}
+
+/// Walks from `tet`, entered through F at t0 with scalar s0, to where the ray leaves the
+/// mesh or stops (Plücker traversal: three new side values per tet).
 ///
-/// Entered through face e, the ray leaves through the face (of the three holding the
-/// opposite vertex d) whose two edges at d have positive outward sides: the third edge
-/// is shared with e, where the ray entered, so it is positive there already. A step thus
-/// evaluates the three edges at d, picks the face from their signs, and evaluates the
-/// exit face's third edge for its barycentric weights.
-VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint32_t tet, int entry,
-  float t0, float s0, RayState& st)
+/// With d the tet's fourth vertex and x_k the side of d -> k, the ray leaves through
+///   (b, a, d) when x_a < 0 < x_b,  (c, b, d) when x_b < 0 < x_c,  (a, c, d) when x_c < 0 < x_a,
+/// and that face, seen from the next tet, is (b, d, a), (c, d, b) or (a, d, c), whose
+/// third side is one F already has.
+VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
+  float s0, RayState& st)
 {
   const MeshView& m = P.mesh;
   for (;;)
@@ -157,57 +165,56 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
       return;
     }
     ++st.steps;
-    int ids[4];
-    glm::vec3 p[4];
-    float sc[4];
-    loadTet(m, r, tet, ids, p, sc);
+    const glm::ivec4 tv = m.tets[tet];
+    const int d = tv.x ^ tv.y ^ tv.z ^ tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2]; // the vertex not on F
+    glm::vec3 pd;
+    float td, sd;
+    loadVertex(m, r, d, pd, td, sd);
+    float x[3];
+    for (int k = 0; k < 3; ++k)
+      x[k] = edgeSide(r, d, pd, F.id[k], F.p[k]);
 
-    int exitFace = -1;
-    float w[3] = { 0.0f, 0.0f, 0.0f };
-    if (entry >= 0)
+    // Exit candidate k keeps F's vertices k and k+1 (edge k, side F.w[k]) and omits k+2:
+    // new face (v_(k+1), d, v_k) with sides (-x_(k+1), x_k, F.w[k]).
+    const bool neg[3] = { !positive(x[0]), !positive(x[1]), !positive(x[2]) };
+    int k = neg[0] && !neg[1] ? 0 : neg[1] && !neg[2] ? 1 : neg[2] && !neg[0] ? 2 : -1;
+    if (k < 0)
     {
-      // Entry face (A, B, C) = vertices (e, e+1, e+2), d = e+3; y_k = sigma_e * side(d -> k).
-      // The three other faces leave by the signs of y alone:
-      //   face e+1 (B, C, d): y_C > 0, y_B < 0;  face e+2 (C, d, A): y_A > 0, y_C < 0;
-      //   face e+3 (d, A, B): y_B > 0, y_A < 0.
-      const int A = entry, B = (entry + 1) & 3, C = (entry + 2) & 3, d = (entry + 3) & 3;
-      const float sg = faceOutwardSign(entry);
-      const float yA = sg * edgeSide(r, ids[d], p[d], ids[A], p[A]);
-      const float yB = sg * edgeSide(r, ids[d], p[d], ids[B], p[B]);
-      const float yC = sg * edgeSide(r, ids[d], p[d], ids[C], p[C]);
-      const int bits = (positive(yA) ? 4 : 0) | (positive(yB) ? 2 : 0) | (positive(yC) ? 1 : 0);
-      // Offset of the exit face from the entry face for each sign pattern; 0: none.
-      constexpr uint32_t kOffsets = 0u | 1u << 2 | 3u << 4 | 3u << 6 | 2u << 8 | 1u << 10 | 2u << 12 | 0u << 14;
-      const int offset = int(kOffsets >> (2 * bits)) & 3;
-      if (offset == 1)
+      // Rounding near a vertex left no clean pattern: the candidate closest to one.
+      float best = 0.0f;
+      for (int c = 0; c < 3; ++c)
       {
-        w[0] = -sg * edgeSide(r, ids[B], p[B], ids[C], p[C]);
-        w[1] = yC;
-        w[2] = -yB;
+        const int n = c == 2 ? 0 : c + 1;
+        const float worst = math::max(-x[n], math::max(x[c], F.w[c]));
+        if (k < 0 || worst < best)
+        {
+          best = worst;
+          k = c;
+        }
       }
-      else if (offset == 2)
-      {
-        w[0] = -yC;
-        w[1] = yA;
-        w[2] = sg * edgeSide(r, ids[A], p[A], ids[C], p[C]);
-      }
-      else if (offset == 3)
-      {
-        w[0] = -yA;
-        w[1] = -sg * edgeSide(r, ids[A], p[A], ids[B], p[B]);
-        w[2] = yB;
-      }
-      exitFace = offset ? (entry + offset) & 3 : searchExit(r, ids, p, entry, false, w);
     }
-    else
-    {
-      exitFace = searchExit(r, ids, p, entry, true, w);
-      if (exitFace < 0)
-        exitFace = searchExit(r, ids, p, entry, false, w);
-    }
+    const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
+    const int omitted = F.id[k2];
+    CrossFace N;
+    N.id[0] = F.id[k1];
+    N.p[0] = F.p[k1];
+    N.t[0] = F.t[k1];
+    N.s[0] = F.s[k1];
+    N.id[1] = d;
+    N.p[1] = pd;
+    N.t[1] = td;
+    N.s[1] = sd;
+    N.id[2] = F.id[k];
+    N.p[2] = F.p[k];
+    N.t[2] = F.t[k];
+    N.s[2] = F.s[k];
+    // Forced negative where rounding (the fallback) left a wrong sign.
+    N.w[0] = math::min(-x[k1], -0.0f);
+    N.w[1] = math::min(x[k], -0.0f);
+    N.w[2] = math::min(F.w[k], -0.0f);
 
     float t1 = t0, s1 = s0;
-    if (!triangleHit(p, sc, exitFace, w[0], w[1], w[2], r.dir, t1, s1))
+    if (!N.hit(t1, s1))
     {
       t1 = t0;
       s1 = s0;
@@ -220,14 +227,55 @@ VFRAY_HD inline void traceInterval(const TraceParams& P, const RayFrame& r, uint
     if (st.done)
       return;
 
-    const int next = m.conTet[tet][exitFace];
+    // The exit face is the one opposite the omitted vertex: local face (i + 1) & 3.
+    const int i = tv.x == omitted ? 0 : tv.y == omitted ? 1 : tv.z == omitted ? 2 : 3;
+    const int next = m.conTet[tet][(i + 1) & 3];
     if (next < 0)
       return; // left the mesh
     tet = uint32_t(next) >> 2;
-    entry = next & 3;
+    F = N;
     t0 = t1;
     s0 = s1;
   }
+}
+
+/// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
+/// all outward sides positive (or, after rounding, the closest to it).
+VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0,
+  RayState& st)
+{
+  const MeshView& m = P.mesh;
+  CrossFace best;
+  int bestFace = -1;
+  float bestScore = 0.0f;
+  for (int f = 0; f < 4; ++f)
+  {
+    CrossFace F;
+    outwardFace(m, r, tet, f, F);
+    const float score = math::min(F.w[0], math::min(F.w[1], F.w[2]));
+    if (bestFace < 0 || score > bestScore)
+    {
+      bestScore = score;
+      bestFace = f;
+      best = F;
+    }
+  }
+  ++st.steps;
+  for (float& w : best.w)
+    w = math::max(w, 0.0f);
+  float t1 = t0, s1 = s0;
+  if (!best.hit(t1, s1))
+    t1 = t0;
+  t1 = math::max(t1, t0);
+  if (!m.isZeroVolume(tet))
+    integrateClipped(P, t0, s0, t1, s1, st);
+  if (st.done)
+    return;
+  const int next = m.conTet[tet][bestFace];
+  if (next < 0)
+    return;
+  reverseFace(best);
+  traceFrom(P, r, uint32_t(next) >> 2, best, t1, s1, st);
 }
 
 } // namespace vfray
