@@ -146,6 +146,25 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
   return allNegative(F.w) && F.hit(t, s);
 }
 
+/// When rounding near a vertex gives the three new sides one sign, no face has the exit
+/// pattern: the candidate whose worst side is closest to it.
+VFRAY_HD inline int closestExit(const float x[3], const float w[3])
+{
+  int k = 0;
+  float best = 0.0f;
+  for (int c = 0; c < 3; ++c)
+  {
+    const int n = c == 2 ? 0 : c + 1;
+    const float worst = math::max(-x[n], math::max(x[c], w[c]));
+    if (c == 0 || worst < best)
+    {
+      best = worst;
+      k = c;
+    }
+  }
+  return k;
+}
+
 /// Walks from `tet`, entered through F at t0 with scalar s0, to where the ray leaves the
 /// mesh or stops (Plücker traversal: three new side values per tet).
 ///
@@ -178,21 +197,9 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     // new face (v_(k+1), d, v_k) with sides (-x_(k+1), x_k, F.w[k]).
     const bool neg[3] = { !positive(x[0]), !positive(x[1]), !positive(x[2]) };
     int k = neg[0] && !neg[1] ? 0 : neg[1] && !neg[2] ? 1 : neg[2] && !neg[0] ? 2 : -1;
-    if (k < 0)
-    {
-      // Rounding near a vertex left no clean pattern: the candidate closest to one.
-      float best = 0.0f;
-      for (int c = 0; c < 3; ++c)
-      {
-        const int n = c == 2 ? 0 : c + 1;
-        const float worst = math::max(-x[n], math::max(x[c], F.w[c]));
-        if (k < 0 || worst < best)
-        {
-          best = worst;
-          k = c;
-        }
-      }
-    }
+    const bool clean = k >= 0;
+    if (!clean)
+      k = closestExit(x, F.w);
     const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
     const int omitted = F.id[k2];
     CrossFace N;
@@ -208,11 +215,12 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     N.p[2] = F.p[k];
     N.t[2] = F.t[k];
     N.s[2] = F.s[k];
-    // Forced negative where rounding (the fallback) left a wrong sign.
-    N.w[0] = math::min(-x[k1], -0.0f);
-    N.w[1] = math::min(x[k], -0.0f);
-    N.w[2] = math::min(F.w[k], -0.0f);
-
+    N.w[0] = -x[k1];
+    N.w[1] = x[k];
+    N.w[2] = F.w[k];
+    if (!clean)
+      for (float& w : N.w)
+        w = math::min(w, -0.0f); // the fallback may carry a wrong sign
     float t1 = t0, s1 = s0;
     if (!N.hit(t1, s1))
     {
