@@ -55,6 +55,13 @@ endif()
 
 set(VFRAY_WARNINGS -Wall -Wextra)
 
+# Python tests and scripts use the system Python, where python3-paraview lives.
+set(VFRAY_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with vtkmodules and scipy")
+
+# Real data for tests and benchmarks, beside the checkout; tests skip without it.
+set(VFRAY_BLUNTFIN_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bluntfin" CACHE PATH
+  "Folder with Blunt Fin's bluntfinxyz.bin and bluntfinq.bin")
+
 add_subdirectory(cuda)
 
 if(BUILD_TESTING)

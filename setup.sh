@@ -7,6 +7,8 @@ packages=(
   cmake ninja-build g++ make          # build
   libglm-dev libgtest-dev             # math, unit tests
   paraview-dev python3-paraview       # ParaView 5.11 SDK (its VTK 9.2), VTK Python
+  python3-scipy                       # Delaunay meshes for tests (Qhull)
+  libopenmpi-dev                      # the SDK's CMake package requires MPI's
   xvfb xauth                          # offscreen rendering for VTK tests
   python3-numpy python3-matplotlib    # benchmark scripts and plots
 )

@@ -2,7 +2,6 @@
 // against analytic integrals (DESIGN.md stiff cases 6, 9-12 at scene level).
 #include "render_test_util.h"
 #include "ref_camera.h"
-#include "ref_quadrature.h"
 
 #include "vfray/error.h"
 #include "vfray/generate.h"
@@ -28,46 +27,6 @@ vfray::Scene cubeScene(vfray::HostMesh mesh, int size)
   return s;
 }
 
-/// The analytic image of a field that is linear on the unit cube: every ray's chord of
-/// the cube carries a linear scalar, integrated by the reference's quadrature.
-std::vector<double> analyticCube(const vfray::Scene& s, double (*field)(const glm::dvec3&))
-{
-  const vfref::RayCamera cam = vfref::RayCamera::fromDesc(s.camera);
-  const vfref::TransferEval tf(s.tf);
-  std::vector<double> img(4 * std::size_t(cam.width) * cam.height, 0.0);
-  for (int j = 0; j < cam.height; ++j)
-    for (int i = 0; i < cam.width; ++i)
-    {
-      vfref::Vec3 o, d;
-      cam.ray(i, j, o, d);
-      double t0 = cam.parallel ? 0.0 : 0.0, t1 = 1e300;
-      bool hit = true;
-      for (int k = 0; k < 3 && hit; ++k)
-      {
-        const double ok = k == 0 ? o.x : k == 1 ? o.y : o.z, dk = k == 0 ? d.x : k == 1 ? d.y : d.z;
-        if (dk == 0.0)
-          hit = ok >= 0.0 && ok <= 1.0;
-        else
-        {
-          double a = (0.0 - ok) / dk, b = (1.0 - ok) / dk;
-          if (a > b)
-            std::swap(a, b);
-          t0 = std::max(t0, a);
-          t1 = std::min(t1, b);
-        }
-      }
-      if (!hit || !(t1 > t0))
-        continue;
-      auto at = [&](double t) { return glm::dvec3(o.x + t * d.x, o.y + t * d.y, o.z + t * d.z); };
-      vfref::RayAccum acc;
-      vfref::integrateStretch(tf, field(at(t0)), field(at(t1)), t1 - t0, 1e-12, acc);
-      const std::size_t p = 4 * (std::size_t(j) * cam.width + i);
-      for (int k = 0; k < 3; ++k)
-        img[p + k] = acc.rgb[k];
-      img[p + 3] = -std::expm1(-acc.depth);
-    }
-  return img;
-}
 } // namespace
 
 // A linear field is represented exactly by every tessellation of the cube, so each must
@@ -83,7 +42,7 @@ TEST(Render, LinearCubeEveryTessellationIsAnalytic)
   for (const auto& [name, mesh] : meshes)
   {
     const vfray::Scene s = cubeScene(mesh, 96);
-    const std::vector<double> exact = analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     const vfray::Image img = renderLibrary(s);
     vfray_test::expectSaneAgainst(exact, img);
     const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
@@ -107,7 +66,7 @@ TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
     s.camera.position = { 0.46875, 0.46875, 3.0 };
     s.camera.focalPoint = { 0.46875, 0.46875, 0.0 };
     s.camera.viewUp = { 0.0, 1.0, 0.0 };
-    const std::vector<double> exact = analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     const vfray::Image img = renderLibrary(s);
     double worst = 0.0;
     std::size_t compared = 0;
@@ -142,7 +101,7 @@ TEST(Render, CameraInsideTheMesh)
     vfray::RenderStats stats;
     const vfray::Image img = renderLibrary(s, {}, &stats);
     EXPECT_TRUE(stats.eyeInside);
-    const std::vector<double> exact = analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     vfray_test::expectSaneAgainst(exact, img);
     const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
     EXPECT_LT(e.rmseRGBA, 1e-4);

@@ -30,7 +30,9 @@ CameraDesc resetCamera(const CameraDesc& cam, const double b[6])
   radius = radius == 0.0 ? 1.0 : radius;
   radius = std::sqrt(radius) * 0.5;
 
-  double angle = cam.viewAngle * kPi / 180.0;
+  // vtkRenderer::ResetCamera also resets the view angle to 30 degrees and fits at it.
+  out.viewAngle = 30.0;
+  double angle = 30.0 * kPi / 180.0;
   double parallelScale = radius;
   const double aspect = double(cam.width) / double(cam.height);
   if (aspect < 1.0)

@@ -186,10 +186,10 @@ CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevation
   double b[6];
   meshBounds(mesh, b);
   CameraDesc cam;
-  cam.viewAngle = viewAngle;
   cam.width = width;
   cam.height = height;
   cam = resetCamera(cam, b);
+  cam.viewAngle = viewAngle;
   cam = azimuth(cam, azimuthDeg);
   return elevation(cam, elevationDeg);
 }

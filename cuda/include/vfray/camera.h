@@ -27,7 +27,8 @@ struct CameraDesc
 };
 
 /// VTK's vtkRenderer::ResetCamera on these bounds (xmin, xmax, ymin, ymax, zmin, zmax),
-/// keeping the current view direction and view up.
+/// keeping the current view direction and view up; like VTK it sets the view angle to
+/// 30 degrees and fits the bounds at that angle.
 CameraDesc resetCamera(const CameraDesc& cam, const double bounds[6]);
 /// vtkCamera::Azimuth and vtkCamera::Elevation (degrees, about the focal point).
 CameraDesc azimuth(const CameraDesc& cam, double degrees);

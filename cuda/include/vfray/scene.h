@@ -38,8 +38,8 @@ Scene readSnapshot(const std::string& path);
 /// Axis-aligned bounds (xmin, xmax, ymin, ymax, zmin, zmax) of a mesh's points.
 void meshBounds(const HostMesh& mesh, double bounds[6]);
 
-/// The camera of the acceptance scenes: reset to the bounds, then azimuth and
-/// elevation about the focal point (as vtkCamera does), at the given view angle.
+/// The camera of the acceptance scenes, as a VTK script sets it: reset to the bounds,
+/// then the view angle set, then azimuth and elevation about the focal point.
 CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevationDeg,
   double viewAngle, int width, int height);
 
