@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vfray
 {
@@ -89,6 +90,12 @@ TFTable::TFTable(const TransferFunction& tf)
   for (std::size_t k = 0; k + 1 < Nodes.size(); ++k)
     if (Nodes[k + 1].s > Nodes[k].s)
       Nodes[k].invWidth = 1.0f / (Nodes[k + 1].s - Nodes[k].s);
+  TFNode below = Nodes.front(), above = Nodes.back();
+  below.s = -std::numeric_limits<float>::max();
+  above.s = std::numeric_limits<float>::max();
+  below.invWidth = above.invWidth = 0.0f;
+  Nodes.insert(Nodes.begin(), below);
+  Nodes.push_back(above);
 }
 
 } // namespace vfray

@@ -45,13 +45,6 @@ struct RayAccum
 /// Colour and attenuation at scalar x in piece k (see TFView::pieceOf).
 VFRAY_HD_INLINE void evalPiece(const TFView& tf, int k, float x, glm::vec3& color, float& tau)
 {
-  if (k < 0 || k + 1 >= tf.numNodes)
-  {
-    const TFNode& n = tf.nodes[k < 0 ? 0 : tf.numNodes - 1];
-    color = n.color;
-    tau = n.tau;
-    return;
-  }
   const TFNode& lo = tf.nodes[k];
   const TFNode& hi = tf.nodes[k + 1];
   const float w = math::clamp((x - lo.s) * lo.invWidth, 0.0f, 1.0f);
@@ -73,10 +66,10 @@ VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, floa
   const float span = hi - lo;
 
   int k = tf.pieceOf(lo, piece);
-  while (k + 1 < tf.numNodes && !(tf.nodes[k + 1].s > lo))
+  while (!(tf.nodes[k + 1].s > lo)) // at a step, the right limit (the sentinel stops it)
     ++k;
   piece = k;
-  if (!(k + 1 < tf.numNodes && tf.nodes[k + 1].s < hi))
+  if (!(tf.nodes[k + 1].s < hi))
   {
     // The common case: one piece holds the whole segment.
     glm::vec3 c0, c1;
@@ -97,9 +90,9 @@ VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, floa
   for (;;)
   {
     // At a step several nodes share one scalar: move to the last (the right limit).
-    while (k + 1 < tf.numNodes && !(tf.nodes[k + 1].s > sa))
+    while (!(tf.nodes[k + 1].s > sa))
       ++k;
-    const bool last = !(k + 1 < tf.numNodes && tf.nodes[k + 1].s < hi);
+    const bool last = !(tf.nodes[k + 1].s < hi);
     const float sb = last ? hi : tf.nodes[k + 1].s;
     glm::vec3 ca, cb;
     float ta, tb;

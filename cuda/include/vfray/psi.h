@@ -93,13 +93,10 @@ VFRAY_HD inline Real dawson(Real x)
 template <typename Real>
 VFRAY_HD_INLINE PieceWeights<Real> pieceWeights(Real a, Real b)
 {
-  if (!(a >= Real(0)) || !(b >= Real(0)))
-    return { Real(0), Real(0), Real(1), Real(0) }; // NaN or negative: contributes nothing
-  if (!math::isFinite(a) || !math::isFinite(b))
-    return { Real(1), Real(0), Real(0), Real(1) }; // opaque at once: the front colour
   const Real h = Real(0.5) * (a + b);
   const Real k = Real(0.5) * (b - a);
-  if (h < math::Limits<Real>::smallDepth)
+  // The common case first; the comparisons are false for NaN.
+  if (h < math::Limits<Real>::smallDepth && a >= Real(0) && b >= Real(0))
   {
     // 1 - Psi = integral_0^1 (1 - T(u)) du and 1 - zeta = -expm1(-h) as polynomials in
     // (h, k), |k| <= h, of total degree 3 or 5 (math::Limits); zeta needs only absolute
@@ -128,6 +125,10 @@ VFRAY_HD_INLINE PieceWeights<Real> pieceWeights(Real a, Real b)
     return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
   }
 
+  if (!(a >= Real(0)) || !(b >= Real(0)))
+    return { Real(0), Real(0), Real(1), Real(0) }; // NaN or negative: contributes nothing
+  if (!math::isFinite(a) || !math::isFinite(b))
+    return { Real(1), Real(0), Real(0), Real(1) }; // opaque at once: the front colour
   if (math::abs(k) <= math::Limits<Real>::smallSlope)
   {
     // a close to b: the erfcx/Dawson difference would cancel. Expand in k:

@@ -42,15 +42,17 @@ struct TFNode
   float invWidth; ///< 1 / (next node's s - s), 0 for the last node or a step
 };
 
-/// Trivially copyable view of the table for per-ray code.
+/// Trivially copyable view of the table for per-ray code. nodes[-1] and nodes[numNodes]
+/// are sentinels at -FLT_MAX and FLT_MAX with the end values and invWidth 0, so every
+/// piece k in [-1, numNodes - 1] is a lerp between nodes k and k + 1, and the constant
+/// extensions need no special case.
 struct TFView
 {
   const TFNode* nodes = nullptr;
   int numNodes = 0;
 
   /// Index of the last node with s <= x, or -1 below the first node: x lies in the
-  /// piece between nodes k and k + 1 (pieces -1 and numNodes - 1 are the constant
-  /// extensions). Binary search: tables may be long.
+  /// piece between nodes k and k + 1. Binary search: tables may be long.
   VFRAY_HD int pieceOf(float x) const
   {
     int lo = -1, hi = numNodes - 1;
@@ -65,12 +67,11 @@ struct TFView
     return lo;
   }
 
-  /// pieceOf(x), trying `hint` first: consecutive segments of a ray mostly stay in one
-  /// piece.
+  /// pieceOf(x), trying `hint` (a piece index) first: consecutive segments of a ray
+  /// mostly stay in one piece.
   VFRAY_HD int pieceOf(float x, int hint) const
   {
-    if (hint >= -1 && hint < numNodes && (hint < 0 || nodes[hint].s <= x) &&
-      (hint + 1 >= numNodes || x < nodes[hint + 1].s))
+    if (nodes[hint].s <= x && x < nodes[hint + 1].s)
       return hint;
     return pieceOf(x);
   }
@@ -85,11 +86,12 @@ public:
   /// distance is not positive and finite.
   explicit TFTable(const TransferFunction& tf);
 
-  TFView view() const { return { Nodes.data(), int(Nodes.size()) }; }
-  const std::vector<TFNode>& nodes() const { return Nodes; }
+  TFView view() const { return { Nodes.data() + 1, int(Nodes.size()) - 2 }; }
+  /// The nodes, without the sentinels.
+  std::vector<TFNode> nodes() const { return { Nodes.begin() + 1, Nodes.end() - 1 }; }
 
 private:
-  std::vector<TFNode> Nodes;
+  std::vector<TFNode> Nodes; ///< with a sentinel at each end
 };
 
 } // namespace vfray

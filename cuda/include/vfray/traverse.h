@@ -168,10 +168,10 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
 /// Walks from `tet`, entered through F at t0 with scalar s0, to where the ray leaves the
 /// mesh or stops (Plücker traversal: three new side values per tet).
 ///
-/// With d the tet's fourth vertex and x_k the side of d -> k, the ray leaves through
-///   (b, a, d) when x_a < 0 < x_b,  (c, b, d) when x_b < 0 < x_c,  (a, c, d) when x_c < 0 < x_a,
-/// and that face, seen from the next tet, is (b, d, a), (c, d, b) or (a, d, c), whose
-/// third side is one F already has.
+/// With F = (v0, v1, v2), d the tet's fourth vertex and x_k the side of d -> v_k, the ray
+/// leaves through the face keeping F's edge (v_k, v_(k+1)) for the k with
+/// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
+/// F.w[k] (known), -x_(k+1) and x_k: all negative again.
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
   float s0, RayState& st)
 {
@@ -193,36 +193,26 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     for (int k = 0; k < 3; ++k)
       x[k] = edgeSide(r, d, pd, F.id[k], F.p[k]);
 
-    // Exit candidate k keeps F's vertices k and k+1 (edge k, side F.w[k]) and omits k+2:
-    // new face (v_(k+1), d, v_k) with sides (-x_(k+1), x_k, F.w[k]).
     const bool neg[3] = { !positive(x[0]), !positive(x[1]), !positive(x[2]) };
     int k = neg[0] && !neg[1] ? 0 : neg[1] && !neg[2] ? 1 : neg[2] && !neg[0] ? 2 : -1;
     const bool clean = k >= 0;
     if (!clean)
       k = closestExit(x, F.w);
+    // In place: the omitted vertex's slot takes d, which keeps the winding cyclic:
+    // (v_k, v_(k+1), d) with sides F.w[k], -x_(k+1), x_k.
     const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
     const int omitted = F.id[k2];
-    CrossFace N;
-    N.id[0] = F.id[k1];
-    N.p[0] = F.p[k1];
-    N.t[0] = F.t[k1];
-    N.s[0] = F.s[k1];
-    N.id[1] = d;
-    N.p[1] = pd;
-    N.t[1] = td;
-    N.s[1] = sd;
-    N.id[2] = F.id[k];
-    N.p[2] = F.p[k];
-    N.t[2] = F.t[k];
-    N.s[2] = F.s[k];
-    N.w[0] = -x[k1];
-    N.w[1] = x[k];
-    N.w[2] = F.w[k];
+    F.id[k2] = d;
+    F.p[k2] = pd;
+    F.t[k2] = td;
+    F.s[k2] = sd;
+    F.w[k1] = -x[k1];
+    F.w[k2] = x[k];
     if (!clean)
-      for (float& w : N.w)
+      for (float& w : F.w)
         w = math::min(w, -0.0f); // the fallback may carry a wrong sign
     float t1 = t0, s1 = s0;
-    if (!N.hit(t1, s1))
+    if (!F.hit(t1, s1))
     {
       t1 = t0;
       s1 = s0;
@@ -241,7 +231,6 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     if (next < 0)
       return; // left the mesh
     tet = uint32_t(next) >> 2;
-    F = N;
     t0 = t1;
     s0 = s1;
   }
