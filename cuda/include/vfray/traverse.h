@@ -185,6 +185,9 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     }
     ++st.steps;
     const glm::ivec4 tv = m.tets[tet];
+    // The neighbours are loaded first: the next step waits on them, and so they are
+    // fetched while this step computes.
+    const glm::ivec4 nb = m.conTet[tet];
     const int d = tv.x ^ tv.y ^ tv.z ^ tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2]; // the vertex not on F
     glm::vec3 pd;
     float td, sd;
@@ -225,9 +228,8 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     if (st.done)
       return;
 
-    // The exit face is the one opposite the omitted vertex: local face (i + 1) & 3.
-    const int i = tv.x == omitted ? 0 : tv.y == omitted ? 1 : tv.z == omitted ? 2 : 3;
-    const int next = m.conTet[tet][(i + 1) & 3];
+    // The exit face is the one opposite the omitted vertex v_i: local face (i + 1) & 3.
+    const int next = tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
     if (next < 0)
       return; // left the mesh
     tet = uint32_t(next) >> 2;
