@@ -161,22 +161,38 @@ TEST(Render, OpaqueGeometryDepthStopsRays)
   EXPECT_GT(diff, 0.05);
 }
 
-// DESIGN.md case 6: cell sizes 1e3 apart along the ray; constant field, so the pixel is
-// the closed form C (1 - exp(-tau D)).
-TEST(Render, GradedMeshClosedForm)
+namespace
+{
+/// A constant field (0.5) on a column mesh, constant colour and opacity, seen down -z by
+/// a parallel camera over (x, y): the centre pixel is C (1 - exp(-tau D)).
+vfray::Scene constantColumn(vfray::HostMesh mesh, glm::vec3 color, float opacity, float unit, double x,
+  double y, int size)
 {
   vfray::Scene s;
-  s.mesh = vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
-    [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); },
-    [](const glm::dvec3&) { return 0.5; });
-  s.tf.color = { { 0.0f, 0.2f, 0.4f, 0.8f }, { 1.0f, 0.2f, 0.4f, 0.8f } };
-  s.tf.opacity = { { 0.0f, 0.7f }, { 1.0f, 0.7f } };
-  s.tf.unitDistance = 0.5f;
+  s.mesh = std::move(mesh);
+  s.tf.color = { { 0.0f, color.x, color.y, color.z }, { 1.0f, color.x, color.y, color.z } };
+  s.tf.opacity = { { 0.0f, opacity }, { 1.0f, opacity } };
+  s.tf.unitDistance = unit;
   s.camera.parallel = true;
   s.camera.parallelScale = 0.5;
-  s.camera.position = { 0.51, 0.47, 3.0 };
-  s.camera.focalPoint = { 0.51, 0.47, 0.0 };
-  s.camera.width = s.camera.height = 16;
+  s.camera.position = { x, y, 3.0 };
+  s.camera.focalPoint = { x, y, 0.0 };
+  s.camera.width = s.camera.height = size;
+  return s;
+}
+
+double constantField(const glm::dvec3&)
+{
+  return 0.5;
+}
+} // namespace
+
+// DESIGN.md case 6: cell sizes 1e3 apart along the ray.
+TEST(Render, GradedMeshClosedForm)
+{
+  const vfray::Scene s = constantColumn(vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
+    [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); },
+    constantField), { 0.2f, 0.4f, 0.8f }, 0.7f, 0.5f, 0.51, 0.47, 16);
   const vfray::Image img = renderLibrary(s);
   const double alpha = -std::expm1(-0.7 / 0.5 * 1.0);
   const glm::vec4 c = img.rgba[8 * 16 + 8];
@@ -187,17 +203,9 @@ TEST(Render, GradedMeshClosedForm)
 // DESIGN.md case 5 at scene level: 10,000 thin layers, tau d = 1e-4 each.
 TEST(Render, ManyThinCells)
 {
-  vfray::Scene s;
-  s.mesh = vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube,
-    [](const glm::dvec3&) { return 0.5; });
-  s.tf.color = { { 0.0f, 1.0f, 1.0f, 1.0f }, { 1.0f, 1.0f, 1.0f, 1.0f } };
-  s.tf.opacity = { { 0.0f, 1.0f }, { 1.0f, 1.0f } };
-  s.tf.unitDistance = 1.0f;
-  s.camera.parallel = true;
-  s.camera.parallelScale = 0.5;
-  s.camera.position = { 0.43, 0.61, 2.0 };
-  s.camera.focalPoint = { 0.43, 0.61, 0.0 };
-  s.camera.width = s.camera.height = 8;
+  const vfray::Scene s = constantColumn(
+    vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube, constantField),
+    { 1.0f, 1.0f, 1.0f }, 1.0f, 1.0f, 0.43, 0.61, 8);
   vfray::RenderStats stats;
   const vfray::Image img = renderLibrary(s, {}, &stats);
   const double alpha = 1.0 - std::exp(-1.0);

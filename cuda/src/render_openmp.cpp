@@ -30,6 +30,22 @@ OpenMPRenderer::~OpenMPRenderer() = default;
 OpenMPRenderer::OpenMPRenderer(OpenMPRenderer&&) noexcept = default;
 OpenMPRenderer& OpenMPRenderer::operator=(OpenMPRenderer&&) noexcept = default;
 
+namespace
+{
+/// Six times the signed volumes of tet t with p in place of each vertex: all >= 0 when
+/// p is inside (positive tets); their sum is the tet's own.
+void subVolumes(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p, double d[4])
+{
+  const glm::ivec4 ids = layout.tetList[t];
+  const glm::dvec3 v0(layout.vertList[ids.x]), v1(layout.vertList[ids.y]), v2(layout.vertList[ids.z]),
+    v3(layout.vertList[ids.w]);
+  d[0] = glm::dot(v1 - p, glm::cross(v2 - p, v3 - p));
+  d[1] = glm::dot(p - v0, glm::cross(v2 - v0, v3 - v0));
+  d[2] = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
+  d[3] = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
+}
+} // namespace
+
 int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
@@ -41,29 +57,19 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
   {
     if (m.isZeroVolume(uint32_t(t)))
       continue;
-    const glm::ivec4 ids = layout.tetList[t];
-    const glm::dvec3 v0(layout.vertList[ids.x]), v1(layout.vertList[ids.y]), v2(layout.vertList[ids.z]),
-      v3(layout.vertList[ids.w]);
-    // Signed volumes with p replacing each vertex; all >= 0 inside (positive tets).
-    const double d0 = glm::dot(v1 - p, glm::cross(v2 - p, v3 - p));
-    const double d1 = glm::dot(p - v0, glm::cross(v2 - v0, v3 - v0));
-    const double d2 = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
-    const double d3 = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
-    if (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0 && d3 >= 0.0)
+    double d[4];
+    subVolumes(layout, t, p, d);
+    if (d[0] >= 0.0 && d[1] >= 0.0 && d[2] >= 0.0 && d[3] >= 0.0)
       found = std::min(found, int(t));
   }
   if (found == std::numeric_limits<int>::max())
     return -1;
+  double d[4];
+  subVolumes(layout, found, p, d);
+  const double sum = d[0] + d[1] + d[2] + d[3];
   const glm::ivec4 ids = layout.tetList[found];
-  const glm::dvec3 v0(layout.vertList[ids.x]), v1(layout.vertList[ids.y]), v2(layout.vertList[ids.z]),
-    v3(layout.vertList[ids.w]);
-  const double d1 = glm::dot(p - v0, glm::cross(v2 - v0, v3 - v0));
-  const double d2 = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
-  const double d3 = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
-  const double vol = glm::dot(v1 - v0, glm::cross(v2 - v0, v3 - v0));
-  const double w1 = d1 / vol, w2 = d2 / vol, w3 = d3 / vol, w0 = 1.0 - w1 - w2 - w3;
-  scalar = float(w0 * layout.vertList[ids.x].w + w1 * layout.vertList[ids.y].w +
-    w2 * layout.vertList[ids.z].w + w3 * layout.vertList[ids.w].w);
+  scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w +
+                   d[2] * layout.vertList[ids.z].w + d[3] * layout.vertList[ids.w].w) / sum);
   return found;
 }
 
