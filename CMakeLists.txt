@@ -66,7 +66,20 @@ add_subdirectory(cuda)
 
 if(BUILD_TESTING)
   enable_testing()
-  find_package(GTest REQUIRED)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    # Where no GoogleTest package is installed (the GPU machine), its sources carried into
+    # .gtest/ (Debian's /usr/src/googletest) build with the project.
+    if(NOT EXISTS "${PROJECT_SOURCE_DIR}/.gtest/CMakeLists.txt")
+      message(FATAL_ERROR "GoogleTest not found: install libgtest-dev (setup.sh does), or put its sources in .gtest/")
+    endif()
+    set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+    set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+    add_subdirectory("${PROJECT_SOURCE_DIR}/.gtest" "${PROJECT_BINARY_DIR}/googletest" EXCLUDE_FROM_ALL)
+    if(NOT TARGET GTest::gtest_main)
+      add_library(GTest::gtest_main ALIAS gtest_main)
+    endif()
+  endif()
 endif()
 add_subdirectory(Testing)
 
