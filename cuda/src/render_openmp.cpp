@@ -19,6 +19,7 @@ struct OpenMPRenderer::Buffers
   std::vector<glm::ivec4> bounds;
   std::vector<std::vector<std::pair<uint32_t, Entry>>> perThread;
   std::vector<uint32_t> offsets; ///< per pixel, into entries (CSR)
+  std::vector<uint32_t> cursor;
   std::vector<Entry> entries;
 };
 
@@ -155,12 +156,10 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   for (std::size_t p = 0; p < numPixels; ++p)
     b.offsets[p + 1] += b.offsets[p];
   b.entries.resize(total);
-  {
-    std::vector<uint32_t> cursor(b.offsets.begin(), b.offsets.end() - 1);
-    for (const auto& list : b.perThread)
-      for (const auto& e : list)
-        b.entries[cursor[e.first]++] = e.second;
-  }
+  b.cursor.assign(b.offsets.begin(), b.offsets.end() - 1);
+  for (const auto& list : b.perThread)
+    for (const auto& e : list)
+      b.entries[b.cursor[e.first]++] = e.second;
 
   // Stage 3c: trace every pixel.
   image.width = W;

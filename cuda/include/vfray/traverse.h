@@ -16,8 +16,8 @@ struct TraceParams
 {
   MeshView mesh;
   TFView tf;
-  float stopAlpha = 1.0f;         ///< early termination once the opacity reaches this
-  uint32_t maxSteps = 0;          ///< tet visits per ray
+  float stopAlpha = 1.0f; ///< early termination once the opacity reaches this
+  uint32_t maxSteps = 0;  ///< tet visits per ray
 };
 static_assert(std::is_trivially_copyable_v<TraceParams>);
 
@@ -27,7 +27,7 @@ struct RayState
   float tCursor = 0.0f; ///< the ray is integrated up to here; nothing before it again
   float tFar = 0.0f;    ///< opaque geometry (or infinity)
   uint32_t steps = 0;
-  int piece = -1;         ///< transfer-function piece of the last segment (a search hint)
+  int piece = -1;         ///< transfer-function piece of the last segment, a search hint
   bool done = false;      ///< nothing more to add
   bool truncated = false; ///< stopped by the step bound
 };
@@ -55,7 +55,6 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
     st.done = true;
 }
 
-/// Loads a tet's vertices relative to the ray origin.
 /// The face through which a ray enters a tet, carried from step to step: vertex ids,
 /// positions relative to the ray origin, their distances along the ray and scalars,
 /// wound so that the ray's sides along v0->v1, v1->v2, v2->v0 (w) are all negative.
@@ -82,7 +81,7 @@ struct CrossFace
   }
 };
 
-/// Loads vertex `id` relative to the ray origin into slot k of a face.
+/// Vertex `id` relative to the ray origin, its distance along the ray and its scalar.
 VFRAY_HD_INLINE void loadVertex(const MeshView& m, const RayFrame& r, int id, glm::vec3& p, float& t, float& s)
 {
   const glm::vec4 v = m.verts[id];
@@ -96,8 +95,9 @@ VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t 
 {
   const glm::ivec4 t = m.tets[tet];
   const int ids[4] = { t.x, t.y, t.z, t.w };
-  // Faces 1 and 3 wind outward as (f, f+1, f+2), faces 0 and 2 as (f, f+2, f+1).
-  const int order[3] = { f, (f & 1) ? (f + 1) & 3 : (f + 2) & 3, (f & 1) ? (f + 2) & 3 : (f + 1) & 3 };
+  // (f, f+1, f+2) winds outward where faceOutwardSign is +1, else (f, f+2, f+1).
+  const bool out = faceOutwardSign(f) > 0.0f;
+  const int order[3] = { f, faceVertex(f, out ? 1 : 2), faceVertex(f, out ? 2 : 1) };
   for (int k = 0; k < 3; ++k)
   {
     F.id[k] = ids[order[k]];
@@ -144,6 +144,24 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
 {
   outwardFace(m, r, ext >> 2, int(ext & 3), F);
   return allNegative(F.w) && F.hit(t, s);
+}
+
+/// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
+/// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
+VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1,
+  float& s1, RayState& st)
+{
+  if (!F.hit(t1, s1))
+  {
+    t1 = t0; // the ray lies in the face's plane
+    s1 = s0;
+  }
+  t1 = math::max(t1, t0);
+  if (!P.mesh.isZeroVolume(tet))
+    integrateClipped(P, t0, s0, t1, s1, st);
+  else if (t1 >= st.tFar)
+    st.done = true;
+  return !st.done;
 }
 
 /// When rounding near a vertex gives the three new sides one sign, no face has the exit
@@ -214,18 +232,8 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     if (!clean)
       for (float& w : F.w)
         w = math::min(w, -0.0f); // the fallback may carry a wrong sign
-    float t1 = t0, s1 = s0;
-    if (!F.hit(t1, s1))
-    {
-      t1 = t0;
-      s1 = s0;
-    }
-    t1 = math::max(t1, t0);
-    if (!m.isZeroVolume(tet))
-      integrateClipped(P, t0, s0, t1, s1, st);
-    else if (t1 >= st.tFar)
-      st.done = true;
-    if (st.done)
+    float t1, s1;
+    if (!crossTet(P, tet, F, t0, s0, t1, s1, st))
       return;
 
     // The exit face is the one opposite the omitted vertex v_i: local face (i + 1) & 3.
@@ -262,13 +270,8 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
   ++st.steps;
   for (float& w : best.w)
     w = math::max(w, 0.0f);
-  float t1 = t0, s1 = s0;
-  if (!best.hit(t1, s1))
-    t1 = t0;
-  t1 = math::max(t1, t0);
-  if (!m.isZeroVolume(tet))
-    integrateClipped(P, t0, s0, t1, s1, st);
-  if (st.done)
+  float t1, s1;
+  if (!crossTet(P, tet, best, t0, s0, t1, s1, st))
     return;
   const int next = m.conTet[tet][bestFace];
   if (next < 0)
