@@ -313,3 +313,38 @@ TEST(Render, RejectsBadCameraAndOptions)
   opt.earlyTermination = 0.0f;
   EXPECT_THROW(renderLibrary(s, opt), vfray::Error);
 }
+
+// A tet given twice is a valid layout (every face shared by two tets, so no boundary)
+// whose connectivity sends a ray back and forth between the copies. Seen from inside,
+// the step bound must end each ray, with the tet's stretch counted once and nothing
+// non-finite.
+TEST(Render, CyclicConnectivityIsBounded)
+{
+  vfray::Scene s;
+  s.mesh.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  s.mesh.scalars = { 0, 0, 0, 0 };
+  s.mesh.tets = { 0, 1, 2, 3, 0, 1, 2, 3 };
+  s.tf.color = { { 0.0f, 1.0f, 1.0f, 1.0f } };
+  s.tf.opacity = { { 0.0f, 0.5f } };
+  s.tf.unitDistance = 1.0f;
+  s.camera.position = { 0.2, 0.2, 0.2 };
+  s.camera.focalPoint = { 1.0, 1.0, 0.9 };
+  s.camera.viewAngle = 40.0;
+  s.camera.width = s.camera.height = 32;
+  vfray::RenderOptions opt;
+  opt.maxStepsPerRay = 1000;
+  vfray::RenderStats stats;
+  const vfray::Image img = renderLibrary(s, opt, &stats);
+  EXPECT_GT(stats.raysHit, 0u);
+  EXPECT_GT(stats.truncatedRays, 0u);
+  EXPECT_LE(stats.tetSteps, std::size_t(1000) * stats.raysHit);
+  // Counted once: no pixel more opaque than the single tet's chord allows.
+  vfray::Scene single = s;
+  single.mesh.tets.resize(4);
+  const vfray::Image once = renderLibrary(single);
+  for (std::size_t p = 0; p < img.rgba.size(); ++p)
+  {
+    EXPECT_TRUE(std::isfinite(img.rgba[p].w));
+    EXPECT_LE(img.rgba[p].w, once.rgba[p].w + 1e-6f);
+  }
+}
