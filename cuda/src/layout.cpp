@@ -75,6 +75,7 @@ double orientation(const glm::vec4* v, const glm::ivec4& t, double& longest2)
     longest2 = std::max(longest2, glm::dot(x, x));
   return glm::dot(e[0], glm::cross(e[1], e[2]));
 }
+
 /// conTet and extFaces from the tets' face keys, sorted so that the two tets of an
 /// interior face are adjacent. Returns the number of distinct faces.
 std::size_t connectFaces(Layout& L)

@@ -5,10 +5,8 @@
 
 #if defined(__CUDACC__)
 #define VFRAY_HD __host__ __device__
-#define VFRAY_DEVICE_CODE 1
 #else
 #define VFRAY_HD
-#define VFRAY_DEVICE_CODE 0
 #endif
 
 // The innermost per-step functions: inlined into the traversal loop, whatever the
