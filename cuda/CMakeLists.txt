@@ -1,6 +1,6 @@
 # The kernel library: VTK-free layout, transfer function, camera, per-ray code, and the
-# OpenMP backend. Per-ray code lives in headers (VFRAY_HD) so the CUDA backend compiles
-# the same functions with nvcc.
+# OpenMP and CUDA backends. Per-ray code lives in headers (VFRAY_HD) so both backends
+# compile the same functions, with the host compiler and with nvcc.
 add_library(vfray_core_headers INTERFACE)
 target_include_directories(vfray_core_headers INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -12,17 +12,22 @@ add_library(vfray_core STATIC
   src/generate.cpp
   src/layout.cpp
   src/render_openmp.cpp
+  src/renderer.cpp
   src/scene.cpp
   src/transfer_function.cpp)
 target_link_libraries(vfray_core PUBLIC vfray_core_headers PRIVATE OpenMP::OpenMP_CXX)
-target_compile_options(vfray_core PRIVATE ${VFRAY_WARNINGS})
+target_compile_options(vfray_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VFRAY_WARNINGS}>)
 
 if(VFRAY_HAVE_CUDA)
-  # The shared per-ray code must compile for the device; the CUDA backend proper builds
-  # on this object library.
-  add_library(vfray_cuda_kernels OBJECT src/trace_kernel.cu)
-  target_link_libraries(vfray_cuda_kernels PRIVATE vfray_core_headers)
-  target_compile_options(vfray_cuda_kernels PRIVATE
+  target_sources(vfray_core PRIVATE src/frame_kernels.cu src/render_cuda.cu)
+  # The runtime linked statically: a machine without the toolkit runs the library, and
+  # one without a driver gets a clear message from cudaUsable().
+  target_link_libraries(vfray_core PRIVATE CUDA::cudart_static)
+  target_compile_options(vfray_core PRIVATE
     # 20012: GLM 0.9.9 marks defaulted members __host__ __device__, which nvcc notes.
-    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012 -Xcompiler=-Wall,-Wextra>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012
+      -Xcompiler=-Wall,-Wextra>)
+  set_target_properties(vfray_core PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+else()
+  target_sources(vfray_core PRIVATE src/render_cuda_unavailable.cpp)
 endif()

@@ -6,7 +6,7 @@
 
 #include "vfray/error.h"
 #include "vfray/generate.h"
-#include "vfray/render.h"
+#include "vfray/renderer.h"
 #include "vfray/scene.h"
 
 #include <omp.h>
@@ -25,27 +25,31 @@ namespace
 {
 const char* kUsage = R"(usage: vfray-bench [options]
   --snapshot FILE       scene from a snapshot (vfray-convert writes them)
+  --mesh FILE           the mesh of a snapshot, with a generated scene's camera and
+                        transfer function
   --scene NAME          generated scene: default (non-convex C shell), grid (unit cube)
   --n N                 cells per axis of a generated scene (default 16)
   --refine K            split every tet into 8, K times
   --size WxH            image size (default: the scene's, 512x512 for generated)
-  --backend NAME        openmp (the CUDA backend is not built yet)
+  --backend NAME        auto (default: CUDA where usable, else OpenMP), cuda, openmp
+  --schedule NAME       CUDA stage 3: pixel (default) or face (the paper's)
   --threads T           OpenMP threads (default: all)
   --frames N            timed frames (default 10)
   --warmup N            untimed frames first (default 2)
   --rotate DEG          azimuth step between frames (default 0.5; 0 keeps the camera)
   --early X             early-termination opacity (default 0.999)
   --reference           measure the error against the independent reference renderer
+  --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
   --save-snapshot FILE  write the scene as a snapshot
 )";
 
 struct Args
 {
-  std::string snapshot, scene = "default", image, saveSnapshot, backend = "openmp";
+  std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel";
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
-  bool reference = false;
+  bool reference = false, compareOpenMP = false;
 };
 
 Args parse(int argc, char** argv)
@@ -61,6 +65,12 @@ Args parse(int argc, char** argv)
     };
     if (k == "--snapshot")
       a.snapshot = value();
+    else if (k == "--mesh")
+      a.mesh = value();
+    else if (k == "--schedule")
+      a.schedule = value();
+    else if (k == "--compare-openmp")
+      a.compareOpenMP = true;
     else if (k == "--scene")
       a.scene = value();
     else if (k == "--n")
@@ -112,16 +122,18 @@ vfray::Scene makeScene(const Args& a, std::string& description)
   }
   else
   {
-    if (a.scene == "default")
+    if (!a.mesh.empty())
+      s.mesh = vfray::readSnapshot(a.mesh).mesh;
+    else if (a.scene == "default")
       s.mesh = vfray::defaultSceneMesh(a.n);
     else if (a.scene == "grid")
       s.mesh = vfray::structuredTets(a.n, a.n, a.n, vfray::HexSplit::Six, vfray::unitCube,
         [](const glm::dvec3& p) { return std::sin(6.0 * p.x) * std::cos(5.0 * p.y) + p.z; });
     else
       throw vfray::Error("unknown scene '" + a.scene + "' (default, grid)");
-    description = "generated " + a.scene + " n=" + std::to_string(a.n);
+    description = a.mesh.empty() ? "generated " + a.scene + " n=" + std::to_string(a.n) : "mesh of " + a.mesh;
     const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
-    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" ? 0.2f : 0.5f);
+    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" && a.mesh.empty() ? 0.2f : 0.5f);
     s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 512, 512);
   }
   for (int r = 0; r < a.refine; ++r)
@@ -149,8 +161,7 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
-    if (a.backend != "openmp")
-      throw vfray::Error("backend '" + a.backend + "' is not available in this build (use openmp)");
+    const vfray::Backend backend = vfray::parseBackend(a.backend);
     std::string description;
     vfray::Scene scene = makeScene(a, description);
     if (!a.saveSnapshot.empty())
@@ -164,17 +175,17 @@ int main(int argc, char** argv)
     std::printf("scene: %s\n", description.c_str());
     std::printf("mesh: %zu points, %zu tets, %zu faces, %zu boundary faces, %zu zero-volume, %zu reoriented\n",
       st.numPoints, st.numTets, st.numFaces, st.numBoundaryFaces, st.numZeroVolume, st.numReoriented);
-    const int threads = a.threads > 0 ? a.threads : omp_get_max_threads();
-    std::printf("image: %dx%d, backend: openmp (%d threads)\n", scene.camera.width, scene.camera.height, threads);
     std::printf("layout build: %.1f ms\n", buildMs);
 
     vfray::RenderOptions opt;
-    opt.numThreads = threads;
+    opt.numThreads = a.threads > 0 ? a.threads : omp_get_max_threads();
     opt.earlyTermination = float(a.early);
-    vfray::OpenMPRenderer renderer;
+    opt.schedule = vfray::parseSchedule(a.schedule);
+    vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
-    std::vector<double> times;
+    std::vector<double> times, hostTimes;
+    std::size_t steps = 0;
     for (int f = 0; f < a.warmup + a.frames; ++f)
     {
       // Rotating the camera a little between frames makes each frame do a full frame's
@@ -186,21 +197,61 @@ int main(int argc, char** argv)
       {
         first = image;
         firstStats = stats;
+        if (!renderer.fallbackReason().empty())
+          std::printf("CUDA not used: %s\n", renderer.fallbackReason().c_str());
       }
       if (f >= a.warmup)
-        times.push_back(stats.milliseconds);
+      {
+        // Device frames are timed with CUDA events (stages 1 to 3); the host time adds
+        // the image's copy back.
+        times.push_back(stats.backend == vfray::Backend::CUDA ? stats.deviceMilliseconds : stats.milliseconds);
+        hostTimes.push_back(stats.milliseconds);
+        steps += stats.tetSteps;
+      }
     }
+    const bool onDevice = firstStats.backend == vfray::Backend::CUDA;
+    if (onDevice)
+    {
+      std::string name;
+      vfray::cudaUsable(opt.cudaDevice, nullptr, &name);
+      std::printf("image: %dx%d, backend: cuda (%s), schedule %s\n", scene.camera.width, scene.camera.height,
+        name.c_str(), vfray::scheduleName(opt.schedule));
+    }
+    else
+      std::printf("image: %dx%d, backend: openmp (%d threads)\n", scene.camera.width, scene.camera.height,
+        opt.numThreads);
     const double pixels = double(scene.camera.width) * scene.camera.height;
-    std::printf("bytes/tet: %.2f (layout %zu bytes)\n", layout.bytesPerTet(), layout.bytes());
-    std::printf("bytes/pixel: %.2f (frame buffers %zu bytes)\n", double(firstStats.frameBytes) / pixels,
-      firstStats.frameBytes);
-    std::printf("ms/frame: %.2f (median of %d after %d warm-up; min %.2f, max %.2f)\n", median(times), a.frames,
-      a.warmup, *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()));
+    std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
+      onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
+    std::printf("bytes/pixel: %.2f (%s %zu bytes)\n", double(firstStats.frameBytes) / pixels,
+      onDevice ? "device frame buffers" : "frame buffers", firstStats.frameBytes);
+    const double ms = median(times);
+    std::printf("ms/frame: %.3f (median of %d after %d warm-up; min %.3f, max %.3f%s)\n", ms, a.frames, a.warmup,
+      *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
+      onDevice ? "; CUDA events" : "");
+    if (onDevice)
+      std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
     std::printf("rays: %zu hit, %zu entries, %.1f mean tets/ray, %zu truncated, visible faces %zu%s\n",
       firstStats.raysHit, firstStats.entries,
       firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0,
       firstStats.truncatedRays, firstStats.visibleFaces, firstStats.eyeInside ? ", eye inside" : "");
-    std::printf("tet steps/s: %.3g\n", double(stats.tetSteps) / (median(times) * 1e-3));
+    std::printf("tet steps/s: %.3g\n", double(steps) / (double(a.frames) * ms * 1e-3));
+
+    if (a.compareOpenMP)
+    {
+      vfray::Image cpu;
+      vfray::OpenMPRenderer().render(layout, tf, vfray::Camera::fromDesc(scene.camera), opt, cpu);
+      double sum = 0.0, worst = 0.0;
+      for (std::size_t p = 0; p < cpu.rgba.size(); ++p)
+        for (int k = 0; k < 4; ++k)
+        {
+          const double d = double(first.rgba[p][k]) - double(cpu.rgba[p][k]);
+          sum += d * d;
+          worst = std::max(worst, std::abs(d));
+        }
+      std::printf("difference from openmp: RMSE(RGBA) %.3g, max %.3g\n", std::sqrt(sum / (4.0 * double(cpu.rgba.size()))),
+        worst);
+    }
 
     if (!a.image.empty())
     {

@@ -1,8 +1,10 @@
-# Unit and image tests of the kernel library (GoogleTest).
+# Unit and image tests of the kernel library (GoogleTest). Image tests run on OpenMP
+# (label core) and, where CUDA is built, again on the device with each stage-3 schedule
+# (label gpu); without a usable device those exit with the skip code 77.
 include(GoogleTest)
 
 function(vfray_core_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE vfray_core vfray_reference GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
@@ -10,19 +12,55 @@ endfunction()
 
 vfray_core_test(test_integrate)
 vfray_core_test(test_layout)
-vfray_core_test(test_render)
+vfray_core_test(test_face_schedule)
+vfray_core_test(test_backend)
+
+set(VFRAY_GPU_VARIANTS "cuda" "cuda-face")
+set(VFRAY_GPU_ENV_cuda "VFRAY_TEST_BACKEND=cuda")
+set(VFRAY_GPU_ENV_cuda-face "VFRAY_TEST_BACKEND=cuda;VFRAY_TEST_SCHEDULE=face")
+
+function(vfray_image_test_executable name)
+  add_executable(${name} ${name}.cpp gpu_test_main.cpp)
+  target_link_libraries(${name} PRIVATE vfray_core vfray_reference GTest::gtest)
+  target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
+endfunction()
+
+vfray_image_test_executable(test_render)
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
+if(VFRAY_HAVE_CUDA)
+  foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
+    gtest_discover_tests(test_render DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
+      PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 ENVIRONMENT "${VFRAY_GPU_ENV_${variant}}")
+  endforeach()
+endif()
+
+if(VFRAY_HAVE_CUDA)
+  vfray_image_test_executable(test_cuda_backend)
+  gtest_discover_tests(test_cuda_backend DISCOVERY_TIMEOUT 30 PROPERTIES LABELS gpu SKIP_RETURN_CODE 77
+    ENVIRONMENT "VFRAY_TEST_BACKEND=cuda")
+endif()
 
 # Tests on meshes other tools make (ctest fixtures of Testing/Tools): they skip without.
 function(vfray_fixture_test name fixture variable)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE vfray_core vfray_reference GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
+  vfray_image_test_executable(${name})
+  set(tests ${name})
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS core SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
-  if(${variable})
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${fixture}
-      ENVIRONMENT "${variable}=${${variable}}")
+  set_tests_properties(${name} PROPERTIES LABELS core)
+  if(VFRAY_HAVE_CUDA)
+    foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
+      add_test(NAME ${variant}.${name} COMMAND ${name})
+      set_tests_properties(${variant}.${name} PROPERTIES LABELS gpu SKIP_RETURN_CODE 77
+        ENVIRONMENT "${VFRAY_GPU_ENV_${variant}}")
+      list(APPEND tests ${variant}.${name})
+    endforeach()
   endif()
+  foreach(test IN LISTS tests)
+    set_tests_properties(${test} PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    if(${variable})
+      set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "${variable}=${${variable}}")
+      set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ${fixture})
+    endif()
+  endforeach()
 endfunction()
 
 vfray_fixture_test(test_delaunay_cube delaunay VFRAY_DELAUNAY_SNAPSHOT)

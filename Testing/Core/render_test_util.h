@@ -7,26 +7,31 @@
 #include "reference_renderer.h"
 
 #include "vfray/render.h"
+#include "vfray/render_cuda.h"
 #include "vfray/scene.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
 namespace vfray_test
 {
 
-inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+/// The backend and schedule image tests run on: VFRAY_TEST_BACKEND (openmp, the
+/// default, or cuda) and VFRAY_TEST_SCHEDULE (pixel, the default, or face).
+inline vfray::Backend testBackend()
 {
-  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
-  const vfray::TFTable tf(s.tf);
-  vfray::OpenMPRenderer r;
-  vfray::Image img;
-  r.render(layout, tf, vfray::Camera::fromDesc(s.camera), opt, img, stats);
-  return img;
+  const char* b = std::getenv("VFRAY_TEST_BACKEND");
+  return b && *b ? vfray::parseBackend(b) : vfray::Backend::OpenMP;
+}
+inline vfray::Schedule testSchedule()
+{
+  const char* s = std::getenv("VFRAY_TEST_SCHEDULE");
+  return s && *s ? vfray::parseSchedule(s) : vfray::Schedule::Pixel;
 }
 
 inline std::vector<float> flat(const vfray::Image& img)
@@ -34,6 +39,74 @@ inline std::vector<float> flat(const vfray::Image& img)
   std::vector<float> v(4 * img.rgba.size());
   std::memcpy(v.data(), img.rgba.data(), v.size() * sizeof(float));
   return v;
+}
+
+/// RMSE over RGBA of two images of one size.
+inline double rmse(const vfray::Image& a, const vfray::Image& b)
+{
+  double sum = 0.0;
+  for (std::size_t p = 0; p < a.rgba.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+    {
+      const double d = double(a.rgba[p][k]) - double(b.rgba[p][k]);
+      sum += d * d;
+    }
+  return a.rgba.empty() ? 0.0 : std::sqrt(sum / (4.0 * double(a.rgba.size())));
+}
+
+/// Largest RGBA difference of two images of one size.
+inline double maxDifference(const vfray::Image& a, const vfray::Image& b)
+{
+  double worst = 0.0;
+  for (std::size_t p = 0; p < a.rgba.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+      worst = std::max(worst, std::abs(double(a.rgba[p][k]) - double(b.rgba[p][k])));
+  return worst;
+}
+
+/// Renders with the test backend. On CUDA the frame is also rendered on OpenMP and
+/// the two must agree (RGBA RMSE 1e-5, depth of the same pixels hit), so every image
+/// test checks the backends against each other as well as against its own reference.
+inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+{
+  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  const vfray::TFTable tf(s.tf);
+  const vfray::Camera camera = vfray::Camera::fromDesc(s.camera);
+  vfray::Image img;
+  if (testBackend() != vfray::Backend::CUDA)
+  {
+    vfray::OpenMPRenderer r;
+    r.render(layout, tf, camera, opt, img, stats);
+    return img;
+  }
+  opt.schedule = testSchedule();
+  vfray::CudaRenderer cuda;
+  cuda.render(layout, tf, camera, opt, img, stats);
+  vfray::Image cpu;
+  vfray::RenderStats cpuStats;
+  vfray::OpenMPRenderer().render(layout, tf, camera, opt, cpu, &cpuStats);
+  // The face schedule terminates each piece of a ray on its own opacity, which may keep
+  // up to 1 - earlyTermination more of a pixel (test_face_schedule); the images are
+  // otherwise the same up to float rounding.
+  const bool exact = opt.schedule == vfray::Schedule::Pixel || opt.earlyTermination == 1.0f;
+  if (exact)
+  {
+    EXPECT_LE(rmse(img, cpu), 1e-5) << "CUDA (" << vfray::scheduleName(opt.schedule) << ") and OpenMP images differ";
+  }
+  else
+  {
+    EXPECT_LE(maxDifference(img, cpu), 1.0 - double(opt.earlyTermination) + 1e-5)
+      << "CUDA (face) and OpenMP images differ by more than early termination allows";
+  }
+  std::size_t depthMismatch = 0;
+  for (std::size_t p = 0; p < img.depth.size(); ++p)
+    depthMismatch += (img.depth[p] < INFINITY) != (cpu.depth[p] < INFINITY) ? 1 : 0;
+  EXPECT_EQ(depthMismatch, 0u) << "pixels hit on one backend only";
+  if (stats)
+  {
+    EXPECT_EQ(stats->raysHit, cpuStats.raysHit);
+  }
+  return img;
 }
 
 /// Every value finite, and every pixel the reference covers covered here too.

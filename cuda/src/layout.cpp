@@ -4,6 +4,7 @@
 #include "vfray/mesh.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -169,6 +170,12 @@ std::size_t orientZeroVolumeTets(Layout& L)
   return flipped;
 }
 } // namespace
+
+Identity::Identity()
+{
+  static std::atomic<uint64_t> next{ 1 };
+  Value = next.fetch_add(1, std::memory_order_relaxed);
+}
 
 std::size_t Layout::bytes() const
 {

@@ -195,6 +195,10 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
     stats->tetSteps = steps;
     stats->truncatedRays = truncated;
     stats->eyeInside = F.eyeTet >= 0;
+    stats->backend = Backend::OpenMP;
+    stats->meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode);
+    stats->uploadedBytes = 0;
+    stats->deviceMilliseconds = 0.0;
     stats->frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) +
       total * (sizeof(Entry) + sizeof(uint32_t)) + b.offsets.size() * sizeof(uint32_t);
     stats->milliseconds =

@@ -19,6 +19,15 @@
 #define VFRAY_HD_INLINE inline
 #endif
 
+// Loops over a face's three slots are unrolled so the slots stay in registers on the
+// device (a run-time index into a local array puts it in local memory). Only the device
+// pass sees the pragma; host compilers would warn about it.
+#if defined(__CUDA_ARCH__)
+#define VFRAY_UNROLL _Pragma("unroll")
+#else
+#define VFRAY_UNROLL
+#endif
+
 // GLM 0.9.9 learns the CUDA version from CUDA_VERSION, which nvcc leaves undefined
 // unless cuda.h is included; include GLM only after this header.
 #if defined(__CUDACC__)

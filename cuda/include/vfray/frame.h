@@ -49,8 +49,8 @@ VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32
     return true;
   const int f = int(ext & 3);
   const glm::ivec4 ids = m.tets[tet];
-  const glm::vec3 a(m.verts[ids[faceVertex(f, 0)]]), b(m.verts[ids[faceVertex(f, 1)]]),
-    cc(m.verts[ids[faceVertex(f, 2)]]);
+  const glm::vec3 a(m.verts[component(ids, faceVertex(f, 0))]), b(m.verts[component(ids, faceVertex(f, 1))]),
+    cc(m.verts[component(ids, faceVertex(f, 2))]);
   const glm::vec3 n = faceOutwardSign(f) * glm::cross(b - a, cc - a);
   const glm::vec3 view = c.parallel ? c.forward : (a + b + cc) * (1.0f / 3.0f) - c.eye;
   const float d = glm::dot(n, view);
@@ -69,7 +69,7 @@ VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32
   for (int k = 0; k < 3; ++k)
   {
     glm::vec2 q;
-    if (!c.project(glm::vec3(m.verts[ids[faceVertex(f, k)]]), q))
+    if (!c.project(glm::vec3(m.verts[component(ids, faceVertex(f, k))]), q))
       return { 0, 0, c.width, c.height };
     lo = glm::min(lo, q);
     hi = glm::max(hi, q);
@@ -125,6 +125,90 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
     if (t >= st.tFar)
       break;
     traceFrom(F.trace, r, ext >> 2, face, t, s, st);
+  }
+  rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  steps = st.steps;
+  truncated = st.truncated;
+}
+
+} // namespace vfray
+
+namespace vfray
+{
+
+/// The paper's face schedule runs stage 3 per visible face rather than per pixel: each
+/// entry is traced on its own to where its ray leaves the mesh, and a last per-pixel
+/// pass composites the pieces front to back. Segment is one such piece.
+struct Segment
+{
+  float t;       ///< entry distance; +infinity for an entry the ray does not use
+  uint32_t face; ///< index into extFaces, which orders equal distances as Entry does
+  glm::vec4 rgba;
+
+  VFRAY_HD bool before(const Segment& o) const { return t < o.t || (t == o.t && face < o.face); }
+};
+
+/// Traces pixel `pixel`'s ray from its entry (face, t, s) through boundary face `ext`
+/// (index k into extFaces) on its own, as tracePixel would from there.
+template <class Fetch>
+VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, int pixel, uint32_t k,
+  const CrossFace& face, float t, float s, Fetch& fetch, uint32_t& steps, bool& truncated)
+{
+  Segment seg{ t, k, glm::vec4(0.0f) };
+  steps = 0;
+  truncated = false;
+  if (t < 0.0f && !F.camera.parallel)
+  {
+    seg.t = INFINITY; // behind the eye
+    return seg;
+  }
+  RayState st;
+  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
+  if (t >= st.tFar)
+    return seg; // counts for the depth, adds nothing
+  traceFrom(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
+  seg.rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  steps = st.steps;
+  truncated = st.truncated;
+  return seg;
+}
+
+/// The face schedule's last pass for one pixel: sorts its segments (in place) and
+/// composites them front to back after the eye's own segment, stopping where
+/// tracePixel would.
+VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
+  glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
+{
+  for (int a = 1; a < count; ++a)
+  {
+    const Segment e = segs[a];
+    int b = a - 1;
+    while (b >= 0 && e.before(segs[b]))
+    {
+      segs[b + 1] = segs[b];
+      --b;
+    }
+    segs[b + 1] = e;
+  }
+  const int pixel = j * F.camera.width + i;
+  RayState st;
+  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
+  depth = INFINITY;
+  if (F.eyeTet >= 0)
+  {
+    depth = 0.0f;
+    traceFromInside(F.trace, rayFrame(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+  }
+  for (int k = 0; k < count && !st.done; ++k)
+  {
+    const Segment& seg = segs[k];
+    if (seg.t == INFINITY)
+      break; // only unused entries follow
+    if (depth == INFINITY)
+      depth = math::max(seg.t, 0.0f);
+    if (seg.t >= st.tFar || st.acc.alpha >= F.trace.stopAlpha)
+      break;
+    st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
   }
   rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;

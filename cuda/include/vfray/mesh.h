@@ -27,6 +27,11 @@ VFRAY_HD inline float faceOutwardSign(int face)
 {
   return (face & 1) ? 1.0f : -1.0f;
 }
+/// v[i] by selects, which keep v in registers on the device where v[i] would not.
+VFRAY_HD_INLINE int component(const glm::ivec4& v, int i)
+{
+  return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
+}
 
 /// A tetrahedral mesh as flat host arrays: xyz per point, one scalar per point, four
 /// point ids per tet. Owned by whoever fills it (a generator, a snapshot, a VTK grid).
@@ -86,6 +91,28 @@ struct MeshView
 };
 static_assert(std::is_trivially_copyable_v<MeshView>);
 
+/// A value that names one object for as long as it lives: copies are not allowed,
+/// and a move leaves 0 behind. Backends compare it to know whether what they hold on the
+/// device is still current.
+class Identity
+{
+public:
+  Identity();
+  Identity(Identity&& o) noexcept : Value(o.Value) { o.Value = 0; }
+  Identity& operator=(Identity&& o) noexcept
+  {
+    Value = o.Value;
+    o.Value = 0;
+    return *this;
+  }
+  Identity(const Identity&) = delete;
+  Identity& operator=(const Identity&) = delete;
+  uint64_t value() const { return Value; }
+
+private:
+  uint64_t Value;
+};
+
 /// The compact layout on the host. Move-only: it is large.
 struct Layout
 {
@@ -95,6 +122,7 @@ struct Layout
   std::vector<uint32_t> extFaces;
   std::vector<uint32_t> zeroVolume;
   LayoutStats stats;
+  Identity id; ///< new for every layout built
 
   Layout() = default;
   Layout(Layout&&) = default;

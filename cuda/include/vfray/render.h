@@ -1,6 +1,7 @@
 // Host API of a frame: options, output image, counters, and the OpenMP backend.
 #pragma once
 
+#include "vfray/backend.h"
 #include "vfray/camera.h"
 #include "vfray/frame.h"
 #include "vfray/mesh.h"
@@ -25,6 +26,11 @@ struct RenderOptions
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or
   /// null: rays stop there.
   const float* farDepth = nullptr;
+  /// CUDA backend: stage 3's schedule, the device, and a cap on the device memory it may
+  /// take (0: what the device has free).
+  Schedule schedule = Schedule::Pixel;
+  int cudaDevice = 0;
+  std::size_t deviceMemoryLimit = 0;
 };
 
 /// Premultiplied RGBA and the depth t of the first hit (+infinity where none); row 0 at
@@ -45,8 +51,12 @@ struct RenderStats
   std::size_t tetSteps = 0;      ///< tet visits, all rays
   std::size_t truncatedRays = 0; ///< rays stopped by the step bound (a broken mesh)
   std::size_t frameBytes = 0;    ///< per-frame working memory (entries, per-pixel lists)
+  std::size_t meshBytes = 0;     ///< the layout and transfer function as the backend holds them
+  std::size_t uploadedBytes = 0; ///< host to device bytes this frame (CUDA)
   bool eyeInside = false;
-  double milliseconds = 0.0;
+  Backend backend = Backend::OpenMP; ///< what ran
+  double milliseconds = 0.0;         ///< the whole call, image on the host
+  double deviceMilliseconds = 0.0;   ///< CUDA: stages 1 to 3 on the device (events)
 };
 
 /// Locates the tet holding a point (the smallest id if several share it), or -1;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "vfray/config.h"
+#include "vfray/mesh.h"
 
 #include <glm/glm.hpp>
 
@@ -89,9 +90,14 @@ public:
   TFView view() const { return { Nodes.data() + 1, int(Nodes.size()) - 2 }; }
   /// The nodes, without the sentinels.
   std::vector<TFNode> nodes() const { return { Nodes.begin() + 1, Nodes.end() - 1 }; }
+  /// Every node with its sentinels, as view() addresses them (what a backend uploads).
+  const std::vector<TFNode>& storage() const { return Nodes; }
+  /// New for every table built (see Identity).
+  uint64_t id() const { return Id.value(); }
 
 private:
   std::vector<TFNode> Nodes; ///< with a sentinel at each end
+  Identity Id;
 };
 
 } // namespace vfray

@@ -94,15 +94,15 @@ VFRAY_HD_INLINE void loadVertex(const MeshView& m, const RayFrame& r, int id, gl
 VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
 {
   const glm::ivec4 t = m.tets[tet];
-  const int ids[4] = { t.x, t.y, t.z, t.w };
   // (f, f+1, f+2) winds outward where faceOutwardSign is +1, else (f, f+2, f+1).
   const bool out = faceOutwardSign(f) > 0.0f;
-  const int order[3] = { f, faceVertex(f, out ? 1 : 2), faceVertex(f, out ? 2 : 1) };
+  F.id[0] = component(t, f);
+  F.id[1] = component(t, faceVertex(f, out ? 1 : 2));
+  F.id[2] = component(t, faceVertex(f, out ? 2 : 1));
+  VFRAY_UNROLL
   for (int k = 0; k < 3; ++k)
-  {
-    F.id[k] = ids[order[k]];
     loadVertex(m, r, F.id[k], F.p[k], F.t[k], F.s[k]);
-  }
+  VFRAY_UNROLL
   for (int e = 0; e < 3; ++e)
   {
     const int n = e == 2 ? 0 : e + 1;
@@ -183,6 +183,22 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
   return k;
 }
 
+/// What a step reads of the tet `tet` it enters through F: its vertex ids, its
+/// neighbours, and its vertex d not on F (id and x, y, z, scalar).
+struct DirectFetch
+{
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tv,
+    glm::ivec4& nb, int& d, glm::vec4& vd) const
+  {
+    tv = m.tets[tet];
+    // The neighbours are loaded early: the next step waits on them, and so they are
+    // fetched while this step computes.
+    nb = m.conTet[tet];
+    d = tv.x ^ tv.y ^ tv.z ^ tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
+    vd = m.verts[d];
+  }
+};
+
 /// Walks from `tet`, entered through F at t0 with scalar s0, to where the ray leaves the
 /// mesh or stops (Plücker traversal: three new side values per tet).
 ///
@@ -190,8 +206,10 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
 /// leaves through the face keeping F's edge (v_k, v_(k+1)) for the k with
 /// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
 /// F.w[k] (known), -x_(k+1) and x_k: all negative again.
+/// `fetch` reads what a step needs of the tet it enters (DirectFetch: the layout).
+template <class Fetch>
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
-  float s0, RayState& st)
+  float s0, RayState& st, Fetch& fetch)
 {
   const MeshView& m = P.mesh;
   for (;;)
@@ -202,15 +220,14 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
       return;
     }
     ++st.steps;
-    const glm::ivec4 tv = m.tets[tet];
-    // The neighbours are loaded first: the next step waits on them, and so they are
-    // fetched while this step computes.
-    const glm::ivec4 nb = m.conTet[tet];
-    const int d = tv.x ^ tv.y ^ tv.z ^ tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2]; // the vertex not on F
-    glm::vec3 pd;
-    float td, sd;
-    loadVertex(m, r, d, pd, td, sd);
+    glm::ivec4 tv, nb;
+    int d;
+    glm::vec4 vd;
+    fetch(m, tet, F, tv, nb, d, vd);
+    const glm::vec3 pd = glm::vec3(vd) - r.origin;
+    const float td = glm::dot(pd, r.dir), sd = vd.w;
     float x[3];
+    VFRAY_UNROLL
     for (int k = 0; k < 3; ++k)
       x[k] = edgeSide(r, d, pd, F.id[k], F.p[k]);
 
@@ -220,15 +237,27 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     if (!clean)
       k = closestExit(x, F.w);
     // In place: the omitted vertex's slot takes d, which keeps the winding cyclic:
-    // (v_k, v_(k+1), d) with sides F.w[k], -x_(k+1), x_k.
+    // (v_k, v_(k+1), d) with sides F.w[k], -x_(k+1), x_k. Slots are chosen by selects
+    // over constant indices, so the face stays in registers on the device.
     const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
-    const int omitted = F.id[k2];
-    F.id[k2] = d;
-    F.p[k2] = pd;
-    F.t[k2] = td;
-    F.s[k2] = sd;
-    F.w[k1] = -x[k1];
-    F.w[k2] = x[k];
+    const float xk = k == 0 ? x[0] : k == 1 ? x[1] : x[2];
+    const float xk1 = k1 == 0 ? x[0] : k1 == 1 ? x[1] : x[2];
+    int omitted = 0;
+    VFRAY_UNROLL
+    for (int q = 0; q < 3; ++q)
+    {
+      if (q == k2)
+      {
+        omitted = F.id[q];
+        F.id[q] = d;
+        F.p[q] = pd;
+        F.t[q] = td;
+        F.s[q] = sd;
+        F.w[q] = xk;
+      }
+      else if (q == k1)
+        F.w[q] = -xk1;
+    }
     if (!clean)
       for (float& w : F.w)
         w = math::min(w, -0.0f); // the fallback may carry a wrong sign
@@ -244,6 +273,13 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
     t0 = t1;
     s0 = s1;
   }
+}
+
+VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, const CrossFace& F,
+  float t0, float s0, RayState& st)
+{
+  DirectFetch fetch;
+  traceFrom(P, r, tet, F, t0, s0, st, fetch);
 }
 
 /// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
@@ -273,7 +309,7 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
   float t1, s1;
   if (!crossTet(P, tet, best, t0, s0, t1, s1, st))
     return;
-  const int next = m.conTet[tet][bestFace];
+  const int next = component(m.conTet[tet], bestFace);
   if (next < 0)
     return;
   reverseFace(best);

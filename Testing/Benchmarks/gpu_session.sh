@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# Builds the kernel library on a CUDA machine without VTK (-DVFRAY_CORE_ONLY=ON), then
+# runs the GPU tests, compute-sanitizer, the benchmarks of RESULTS.md and a profile, in
+# the order given. GLM comes from .glm/ and GoogleTest from .gtest/ where they are not
+# installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
+# wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
+#   usage: Testing/Benchmarks/gpu_session.sh build test bench sanitize large profile
+set -u
+OUT=${OUT:-$PWD/gpu-out}
+mkdir -p "$OUT"
+B=$PWD/build-gpu
+D=$PWD/.data
+BENCH=$B/Testing/Benchmarks/vfray-bench
+SUMMARY=$OUT/summary.txt
+say() { echo "$*" | tee -a "$SUMMARY"; }
+phase() { say "== $1 ($(date +%T))"; }
+
+# The large Delaunay mesh takes Qhull a while: made in the background from the start.
+delaunay() {
+  if ! python3 -c "import scipy" 2>/dev/null; then
+    python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site .whl/*.whl
+    export PYTHONPATH=/tmp/site
+  fi
+  python3 Testing/Benchmarks/delaunay_points.py /tmp/delaunay6m.vfs --points 920000 > "$OUT/delaunay.log" 2>&1
+}
+
+# bench NAME ARGS...: one vfray-bench run, its key lines in the summary.
+bench() {
+  local name=$1
+  shift
+  "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
+  local rc=$?
+  say "-- $name (rc $rc): $*"
+  grep -E "^(mesh|image|bytes|ms/frame|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+}
+
+for step in "$@"; do
+  case $step in
+    build)
+      phase build
+      delaunay &
+      nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.max.sm --format=csv | tee -a "$SUMMARY"
+      nvcc --version | tail -1 | tee -a "$SUMMARY"
+      cmake -S . -B "$B" -G Ninja -DVFRAY_CORE_ONLY=ON -DCMAKE_CUDA_ARCHITECTURES=90 > "$OUT/configure.log" 2>&1 ||
+        { tail -30 "$OUT/configure.log"; exit 1; }
+      ninja -C "$B" > "$OUT/build.log" 2>&1 || { grep -E "error|FAILED" -A5 "$OUT/build.log" | head -60; exit 1; }
+      grep -c warning "$OUT/build.log" | sed 's/^/build warnings: /' | tee -a "$SUMMARY"
+      ;;
+    test)
+      phase test
+      (cd "$B" && VFRAY_BLUNTFIN_SNAPSHOT=$D/bf256.vfs VFRAY_DELAUNAY_SNAPSHOT=$D/delaunay_cube.vfs \
+        ctest -j8 --output-on-failure > "$OUT/ctest.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|\(Skipped\)|Not Run|Timeout" "$OUT/ctest.log" | tee -a "$SUMMARY"
+      ;;
+    sanitize)
+      phase sanitize
+      for tool in memcheck racecheck; do
+        for sched in pixel face; do
+          for scene in "--snapshot $D/bf512.vfs" "--scene default --size 256x256"; do
+            # shellcheck disable=SC2086
+            compute-sanitizer --tool $tool --error-exitcode 9 "$BENCH" --backend cuda --schedule $sched $scene \
+              --frames 2 --warmup 0 > "$OUT/san.log" 2>&1
+            say "$tool $sched [$scene]: rc $? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/san.log" | tail -1)"
+          done
+        done
+      done
+      ;;
+    bench)
+      phase bench
+      for s in pixel face; do
+        bench bf512-$s --snapshot "$D/bf512.vfs" --schedule $s --compare-openmp
+        bench bf1024-$s --snapshot "$D/bf512.vfs" --size 1024x1024 --schedule $s --compare-openmp
+        bench default1024-$s --scene default --size 1024x1024 --schedule $s --compare-openmp
+      done
+      bench bf512-pixel-reference --snapshot "$D/bf512.vfs" --frames 5 --reference
+      ;;
+    large)
+      phase large
+      for s in pixel face; do
+        bench bfx8-$s --snapshot "$D/bf512.vfs" --refine 1 --size 1024x1024 --schedule $s
+        bench bfx64-$s --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --schedule $s
+      done
+      wait
+      cat "$OUT/delaunay.log" | tee -a "$SUMMARY"
+      if [ -f /tmp/delaunay6m.vfs ]; then
+        for s in pixel face; do
+          bench delaunay6m-$s --mesh /tmp/delaunay6m.vfs --size 1024x1024 --schedule $s
+        done
+      fi
+      ;;
+    profile)
+      phase profile
+      ncu --kernel-name regex:tracePixelsKernel --launch-skip 3 --launch-count 1 \
+        --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
+        --section WarpStateStats --section SchedulerStats \
+        "$BENCH" --backend cuda --snapshot "$D/bf512.vfs" --size 1024x1024 --frames 2 --warmup 2 > "$OUT/ncu-bf1024.txt" 2>&1
+      say "ncu bf1024: rc $?"
+      ncu --kernel-name regex:tracePixelsKernel --launch-skip 1 --launch-count 1 \
+        --section SpeedOfLight --section Occupancy --section MemoryWorkloadAnalysis --section WarpStateStats \
+        "$BENCH" --backend cuda --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --frames 1 --warmup 1 \
+        > "$OUT/ncu-bfx64.txt" 2>&1
+      say "ncu bfx64: rc $?"
+      ;;
+    *)
+      echo "unknown step $step"
+      exit 2
+      ;;
+  esac
+done
+wait
+phase done

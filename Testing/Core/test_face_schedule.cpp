@@ -1,0 +1,144 @@
+// The face schedule's per-ray pieces (traceSegment with the computedFaces cache, then
+// compositeSegments) run here on the host, so any machine checks that they give the
+// pixel schedule's image; the cuda-face tests check the kernels on the device.
+#include "render_test_util.h"
+
+#include "vfray/face_cache.h"
+#include "vfray/generate.h"
+
+#include <algorithm>
+
+namespace
+{
+
+template <class Fetch>
+vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c,
+  float stopAlpha, Fetch fetch)
+{
+  vfray::FrameParams F;
+  F.trace.mesh = L.view();
+  F.trace.tf = tf.view();
+  F.trace.stopAlpha = stopAlpha;
+  F.trace.maxSteps = uint32_t(2 * L.tetList.size() + 64);
+  F.camera = c;
+  if (!c.parallel)
+    F.eyeTet = vfray::locatePoint(L, c.eye, F.eyeScalar);
+  const vfray::MeshView& m = F.trace.mesh;
+  const glm::vec3 centre = 0.5f * (L.stats.boundsMin + L.stats.boundsMax);
+  const float radius = 0.5f * glm::length(L.stats.boundsMax - L.stats.boundsMin);
+  std::vector<std::vector<vfray::Segment>> segs(std::size_t(c.width) * c.height);
+  for (uint32_t k = 0; k < m.numExtFaces; ++k)
+  {
+    if (!vfray::faceMayBeVisible(m, c, m.extFaces[k]))
+      continue;
+    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[k]);
+    fetch.clear();
+    for (int j = box.y; j < box.w; ++j)
+      for (int i = box.x; i < box.z; ++i)
+      {
+        const vfray::RayFrame r = vfray::rayFrame(c, i, j);
+        vfray::CrossFace face;
+        float t, s;
+        if (!vfray::boundaryEntry(m, r, m.extFaces[k], face, t, s))
+          continue;
+        fetch.setRange(r, centre, radius);
+        const int p = j * c.width + i;
+        uint32_t steps;
+        bool cut;
+        segs[p].push_back(vfray::traceSegment(F, r, p, k, face, t, s, fetch, steps, cut));
+      }
+  }
+  vfray::Image img;
+  img.width = c.width;
+  img.height = c.height;
+  img.rgba.assign(segs.size(), glm::vec4(0.0f));
+  img.depth.assign(segs.size(), INFINITY);
+  for (int j = 0; j < c.height; ++j)
+    for (int i = 0; i < c.width; ++i)
+    {
+      const std::size_t p = std::size_t(j) * c.width + i;
+      if (segs[p].empty() && F.eyeTet < 0)
+        continue;
+      uint32_t steps;
+      bool cut;
+      vfray::compositeSegments(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
+    }
+  return img;
+}
+
+/// The layout read directly, with the cache's interface.
+struct NoCache : vfray::DirectFetch
+{
+  void clear() {}
+  void setRange(const vfray::RayFrame&, const glm::vec3&, float) {}
+};
+
+vfray::Scene shellScene(double azimuth, int size)
+{
+  vfray::Scene s;
+  s.mesh = vfray::defaultSceneMesh(6);
+  const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+  s.tf = vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f);
+  s.camera = vfray::orbitCamera(s.mesh, azimuth, 15.0, 30.0, size, size);
+  return s;
+}
+
+void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
+{
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  const vfray::TFTable tf(s.tf);
+  const vfray::Camera c = vfray::Camera::fromDesc(s.camera);
+  vfray::RenderOptions opt;
+  opt.earlyTermination = stopAlpha;
+  vfray::Image pixel;
+  vfray::OpenMPRenderer().render(L, tf, c, opt, pixel);
+  const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, NoCache{});
+  // Pieces composited after the fact against one accumulation: float rounding only.
+  // With early termination each piece stops on its own opacity, so a ray that crosses
+  // the threshold in a later piece keeps that whole piece: at most 1 - stopAlpha more,
+  // the bound early termination has anyway.
+  if (stopAlpha == 1.0f)
+  {
+    EXPECT_LE(vfray_test::rmse(direct, pixel), 1e-6);
+  }
+  EXPECT_LE(vfray_test::maxDifference(direct, pixel), 1.0 - double(stopAlpha) + 1e-6);
+  std::size_t depthMismatch = 0;
+  for (std::size_t p = 0; p < pixel.depth.size(); ++p)
+    depthMismatch += direct.depth[p] == pixel.depth[p] ? 0 : 1;
+  EXPECT_EQ(depthMismatch, 0u);
+  // The cache returns what the layout holds, so it changes nothing, at any size: one
+  // slot collides all the time, 32 is the device's.
+  EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<32>{})), vfray_test::flat(direct));
+  EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<1>{})), vfray_test::flat(direct));
+}
+
+} // namespace
+
+// Rays that leave and re-enter the shell: several segments per pixel.
+TEST(FaceSchedule, NonConvexMatchesPixelSchedule)
+{
+  expectSameAsPixelSchedule(shellScene(75.0, 64), 1.0f);
+}
+
+// Early termination: composite stops where the pixel schedule's ray stopped.
+TEST(FaceSchedule, EarlyTerminationMatchesPixelSchedule)
+{
+  vfray::Scene s = shellScene(30.0, 64);
+  s.tf.unitDistance = 0.05f; // most rays saturate in the first wall
+  expectSameAsPixelSchedule(s, 0.9f);
+}
+
+// A camera inside the mesh: the eye's segment comes first.
+TEST(FaceSchedule, CameraInsideMatchesPixelSchedule)
+{
+  vfray::Scene s;
+  s.mesh = vfray::structuredTets(6, 6, 6, vfray::HexSplit::Six, vfray::unitCube,
+    [](const glm::dvec3& p) { return p.x + std::sin(4.0 * p.y) + p.z * p.z; });
+  s.tf = vfray::rainbowTF(-1.0f, 3.0f, 0.7f, 0.5f);
+  s.camera.position = { 0.4, 0.45, 0.3 };
+  s.camera.focalPoint = { 0.6, 0.5, 0.9 };
+  s.camera.viewUp = { 0, 1, 0 };
+  s.camera.viewAngle = 60.0;
+  s.camera.width = s.camera.height = 48;
+  expectSameAsPixelSchedule(s, 1.0f);
+}

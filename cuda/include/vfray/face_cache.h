@@ -1,0 +1,70 @@
+// The paper's computedFaces buffer (§4.4), for its face schedule: a small per-thread
+// table of what traversal steps read of the tets they enter. A thread traces nearby
+// pixels of one visible face one after the other; their rays cross mostly the same
+// tets, so the second ray reads them from the table rather than from the layout. The
+// slot is the entry face's centroid depth along the ray, mapped linearly over the
+// volume's depth range, as in the paper; the tet id and the entry face's opposite
+// vertex in the slot tell a hit from a collision.
+#pragma once
+
+#include "vfray/traverse.h"
+
+namespace vfray
+{
+
+template <int N>
+struct FaceCache
+{
+  static_assert(N > 0);
+  uint32_t key[N];
+  int vertex[N]; ///< id of the cached vertex not on the entry face
+  glm::ivec4 tv[N];
+  glm::ivec4 nb[N];
+  glm::vec4 vd[N];
+  float tLo = 0.0f;
+  float scale = 0.0f;
+
+  VFRAY_HD void clear()
+  {
+    for (int k = 0; k < N; ++k)
+      key[k] = 0xffffffffu;
+  }
+
+  /// Maps depths along ray r over the sphere (centre, radius) holding the volume.
+  VFRAY_HD void setRange(const RayFrame& r, const glm::vec3& centre, float radius)
+  {
+    tLo = glm::dot(centre - r.origin, r.dir) - radius;
+    scale = radius > 0.0f ? float(N) / (2.0f * radius) : 0.0f;
+  }
+
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tvOut,
+    glm::ivec4& nbOut, int& d, glm::vec4& vdOut)
+  {
+    const float centroid = (F.t[0] + F.t[1] + F.t[2]) * (1.0f / 3.0f);
+    const float u = (centroid - tLo) * scale;
+    const int slot = !(u > 0.0f) ? 0 : u >= float(N - 1) ? N - 1 : int(u);
+    if (key[slot] == tet)
+    {
+      tvOut = tv[slot];
+      nbOut = nb[slot];
+      d = tvOut.x ^ tvOut.y ^ tvOut.z ^ tvOut.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
+      if (vertex[slot] == d)
+      {
+        vdOut = vd[slot];
+        return;
+      }
+      vdOut = m.verts[d];
+    }
+    else
+    {
+      DirectFetch{}(m, tet, F, tvOut, nbOut, d, vdOut);
+      key[slot] = tet;
+      tv[slot] = tvOut;
+      nb[slot] = nbOut;
+    }
+    vertex[slot] = d;
+    vd[slot] = vdOut;
+  }
+};
+
+} // namespace vfray

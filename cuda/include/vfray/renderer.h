@@ -1,0 +1,48 @@
+// One renderer for every backend: the user sets a Backend, the frame says which one ran.
+// Auto takes CUDA where a usable device exists and falls back to OpenMP, with the reason
+// kept, when there is none or a frame fails on the device (out of memory, say).
+#pragma once
+
+#include "vfray/render.h"
+#include "vfray/render_cuda.h"
+
+#include <memory>
+#include <string>
+
+namespace vfray
+{
+
+class Renderer
+{
+public:
+  explicit Renderer(Backend backend = Backend::Auto);
+  ~Renderer();
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+
+  void setBackend(Backend backend);
+  Backend backend() const { return Requested; }
+  /// The backend of the last frame (before any: what the next one will try).
+  Backend activeBackend() const { return Active; }
+  /// Why Auto ran OpenMP (empty when it did not need to).
+  const std::string& fallbackReason() const { return Reason; }
+
+  /// As OpenMPRenderer::render. With Backend::CUDA a device failure throws DeviceError;
+  /// with Auto it falls back to OpenMP for this frame and the next ones on this layout.
+  void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
+    Image& image, RenderStats* stats = nullptr);
+
+  /// Layout uploads and bytes moved to the device since construction (0 on OpenMP).
+  std::size_t layoutUploads() const;
+  std::size_t bytesUploaded() const;
+
+private:
+  Backend Requested;
+  Backend Active;
+  std::string Reason;
+  uint64_t FailedLayout = 0; ///< Auto: the layout the device could not take
+  OpenMPRenderer OpenMP;
+  std::unique_ptr<CudaRenderer> Cuda;
+};
+
+} // namespace vfray

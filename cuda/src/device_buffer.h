@@ -1,0 +1,163 @@
+// CUDA error checks and move-only owners of device memory and streams, for the CUDA
+// backend's sources only.
+#pragma once
+
+#include "vfray/backend.h"
+
+#include <cuda_runtime.h>
+
+#include <cstddef>
+#include <string>
+#include <utility>
+
+/// Checks a CUDA call; throws vfray::DeviceError with the expression, file and line.
+#define VFRAY_CUDA_CHECK(expr) ::vfray::cudaCheck((expr), #expr, __FILE__, __LINE__)
+/// Checks the launch just made (configuration errors; faults show at the next check).
+#define VFRAY_CUDA_CHECK_LAUNCH() ::vfray::cudaCheck(cudaGetLastError(), "kernel launch", __FILE__, __LINE__)
+
+namespace vfray
+{
+
+inline void cudaCheck(cudaError_t e, const char* expr, const char* file, int line)
+{
+  if (e == cudaSuccess)
+    return;
+  cudaGetLastError(); // clears the error unless it is sticky
+  throw DeviceError(std::string("CUDA error: ") + expr + ": " + cudaGetErrorString(e) + " (" + file + ":" +
+    std::to_string(line) + ")");
+}
+
+inline std::string mebibytes(std::size_t bytes)
+{
+  return std::to_string((bytes + (1u << 19)) >> 20) + " MiB";
+}
+
+/// The device memory a renderer may hold: what the device has, or a user's cap.
+struct MemoryBudget
+{
+  std::size_t limit = 0; ///< 0: no cap beyond the device's own
+  std::size_t held = 0;
+};
+
+template <class T>
+class DeviceBuffer
+{
+public:
+  DeviceBuffer() = default;
+  ~DeviceBuffer() { release(); }
+  DeviceBuffer(DeviceBuffer&& o) noexcept
+    : Ptr(std::exchange(o.Ptr, nullptr))
+    , Capacity(std::exchange(o.Capacity, 0))
+    , Budget(std::exchange(o.Budget, nullptr))
+  {
+  }
+  DeviceBuffer& operator=(DeviceBuffer&& o) noexcept
+  {
+    if (this != &o)
+    {
+      release();
+      Ptr = std::exchange(o.Ptr, nullptr);
+      Capacity = std::exchange(o.Capacity, 0);
+      Budget = std::exchange(o.Budget, nullptr);
+    }
+    return *this;
+  }
+  DeviceBuffer(const DeviceBuffer&) = delete;
+  DeviceBuffer& operator=(const DeviceBuffer&) = delete;
+
+  /// Room for at least n elements; the contents are not kept when it grows. With
+  /// `slack`, grows by a quarter more than asked, so a slowly changing frame does not
+  /// reallocate each time.
+  void reserve(std::size_t n, MemoryBudget& budget, const char* what, bool slack = true)
+  {
+    if (n <= Capacity)
+      return;
+    release();
+    const std::size_t want = slack ? n + n / 4 : n;
+    const std::size_t bytes = want * sizeof(T);
+    if (budget.limit && budget.held + bytes > budget.limit)
+      throw DeviceError(std::string("device memory limit: ") + what + " needs " + mebibytes(bytes) + ", " +
+        mebibytes(budget.limit - budget.held) + " left of the " + mebibytes(budget.limit) + " allowed");
+    void* p = nullptr;
+    const cudaError_t e = cudaMalloc(&p, bytes);
+    if (e == cudaErrorMemoryAllocation)
+    {
+      cudaGetLastError();
+      std::size_t freeBytes = 0, total = 0;
+      cudaMemGetInfo(&freeBytes, &total);
+      throw DeviceError(std::string("out of device memory: ") + what + " needs " + mebibytes(bytes) + ", " +
+        mebibytes(freeBytes) + " free of " + mebibytes(total));
+    }
+    cudaCheck(e, "cudaMalloc", __FILE__, __LINE__);
+    Ptr = static_cast<T*>(p);
+    Capacity = want;
+    Budget = &budget;
+    budget.held += bytes;
+  }
+
+  /// Copies n host elements in (asynchronously on `stream`; the host data must outlive
+  /// the copy), into a buffer of exactly n when it must grow.
+  void upload(const T* host, std::size_t n, MemoryBudget& budget, const char* what, cudaStream_t stream)
+  {
+    reserve(n, budget, what, false);
+    if (n)
+      VFRAY_CUDA_CHECK(cudaMemcpyAsync(Ptr, host, n * sizeof(T), cudaMemcpyHostToDevice, stream));
+  }
+
+  void release() noexcept
+  {
+    if (Ptr)
+    {
+      cudaFree(Ptr);
+      Budget->held -= Capacity * sizeof(T);
+    }
+    Ptr = nullptr;
+    Capacity = 0;
+    Budget = nullptr;
+  }
+
+  T* data() const { return Ptr; }
+  std::size_t capacity() const { return Capacity; }
+  std::size_t bytes() const { return Capacity * sizeof(T); }
+
+private:
+  T* Ptr = nullptr;
+  std::size_t Capacity = 0;
+  MemoryBudget* Budget = nullptr;
+};
+
+class CudaStream
+{
+public:
+  CudaStream() { VFRAY_CUDA_CHECK(cudaStreamCreateWithFlags(&S, cudaStreamNonBlocking)); }
+  ~CudaStream()
+  {
+    if (S)
+      cudaStreamDestroy(S);
+  }
+  CudaStream(const CudaStream&) = delete;
+  CudaStream& operator=(const CudaStream&) = delete;
+  cudaStream_t get() const { return S; }
+
+private:
+  cudaStream_t S = nullptr;
+};
+
+class CudaEvent
+{
+public:
+  CudaEvent() { VFRAY_CUDA_CHECK(cudaEventCreate(&E)); }
+  ~CudaEvent()
+  {
+    if (E)
+      cudaEventDestroy(E);
+  }
+  CudaEvent(const CudaEvent&) = delete;
+  CudaEvent& operator=(const CudaEvent&) = delete;
+  cudaEvent_t get() const { return E; }
+
+private:
+  cudaEvent_t E = nullptr;
+};
+
+} // namespace vfray

@@ -1,0 +1,313 @@
+// The CUDA backend's kernels: each is a thin loop over faces or pixels around the
+// shared per-face and per-pixel code of frame.h; compaction and scans go through CUB.
+#include "device_buffer.h"
+#include "frame_kernels.h"
+
+#include "vfray/face_cache.h"
+
+#include <cub/device/device_scan.cuh>
+#include <cub/device/device_select.cuh>
+#include <thrust/iterator/counting_iterator.h>
+#include <thrust/iterator/transform_iterator.h>
+
+#include <algorithm>
+
+namespace vfray::kernels
+{
+namespace
+{
+constexpr int kWarp = 32;
+constexpr int kFaceBlock = 128;  ///< stages 3a and 3b: one warp per visible face
+constexpr int kPixelBlock = 128; ///< stage 3c: four 8 x 4 tiles
+constexpr int kFaceScheduleBlock = 64;
+constexpr int kFaceCacheSlots = 32;
+
+unsigned blocksFor(std::size_t n, int block)
+{
+  return unsigned((n + std::size_t(block) - 1) / std::size_t(block));
+}
+
+/// Warp sum of the counters, one atomic per warp. Every lane of the warp must call it.
+__device__ void addCounters(Counters* c, unsigned long long steps, unsigned long long hit,
+  unsigned long long truncated)
+{
+  for (int o = kWarp / 2; o > 0; o >>= 1)
+  {
+    steps += __shfl_down_sync(0xffffffffu, steps, o);
+    hit += __shfl_down_sync(0xffffffffu, hit, o);
+    truncated += __shfl_down_sync(0xffffffffu, truncated, o);
+  }
+  if ((threadIdx.x & (kWarp - 1)) == 0)
+  {
+    if (steps)
+      atomicAdd(&c->tetSteps, steps);
+    if (hit)
+      atomicAdd(&c->raysHit, hit);
+    if (truncated)
+      atomicAdd(&c->truncated, truncated);
+  }
+}
+
+struct VisibleFace
+{
+  MeshView m;
+  Camera c;
+  __device__ bool operator()(uint32_t k) const { return faceMayBeVisible(m, c, m.extFaces[k]); }
+};
+
+/// Tile-order index -> pixel index (or ~0 outside the image).
+struct TileToPixel
+{
+  int width, height;
+  __host__ __device__ uint32_t operator()(uint32_t q) const
+  {
+    const uint32_t tilesX = uint32_t((width + kTileW - 1) / kTileW);
+    const uint32_t tile = q / (kTileW * kTileH), in = q % (kTileW * kTileH);
+    const uint32_t i = (tile % tilesX) * kTileW + in % kTileW;
+    const uint32_t j = (tile / tilesX) * kTileH + in / kTileW;
+    return i < uint32_t(width) && j < uint32_t(height) ? j * uint32_t(width) + i : ~0u;
+  }
+};
+
+struct HasWork
+{
+  const uint32_t* counts;
+  bool all;
+  __device__ bool operator()(uint32_t p) const { return p != ~0u && (all || counts[p] > 0); }
+};
+
+using TiledPixels = thrust::transform_iterator<TileToPixel, thrust::counting_iterator<uint32_t>>;
+
+__global__ void boundsKernel(MeshView m, Camera c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds)
+{
+  const uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n)
+    bounds[k] = vfray::faceBounds(m, c, m.extFaces[visible[k]]);
+}
+
+/// Calls op(i, j, t) for every pixel of face `k`'s box whose ray enters through it, the
+/// pixels spread over the lanes of one warp.
+template <class Op>
+__device__ void forEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
+  uint32_t n, Op op)
+{
+  const uint32_t k = (blockIdx.x * blockDim.x + threadIdx.x) / kWarp;
+  if (k >= n)
+    return;
+  const glm::ivec4 box = bounds[k];
+  const int w = box.z - box.x, h = box.w - box.y;
+  if (w <= 0 || h <= 0)
+    return;
+  const uint32_t ext = m.extFaces[visible[k]];
+  const uint32_t area = uint32_t(w) * uint32_t(h);
+  for (uint32_t q = threadIdx.x % kWarp; q < area; q += kWarp)
+  {
+    const int i = box.x + int(q % uint32_t(w)), j = box.y + int(q / uint32_t(w));
+    CrossFace face;
+    float t, s;
+    if (boundaryEntry(m, rayFrame(c, i, j), ext, face, t, s))
+      op(uint32_t(j) * uint32_t(c.width) + uint32_t(i), k, t);
+  }
+}
+
+__global__ void countKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  uint32_t* counts)
+{
+  forEntries(m, c, visible, bounds, n, [&](uint32_t p, uint32_t, float) { atomicAdd(&counts[p], 1u); });
+}
+
+__global__ void fillKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  const uint32_t* offsets, uint32_t* cursor, Entry* entries)
+{
+  forEntries(m, c, visible, bounds, n, [&](uint32_t p, uint32_t k, float t) {
+    entries[offsets[p] + atomicAdd(&cursor[p], 1u)] = Entry{ t, visible[k] };
+  });
+}
+
+__global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
+{
+  const std::size_t p = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (p < n)
+  {
+    rgba[p] = glm::vec4(0.0f);
+    depth[p] = INFINITY;
+  }
+}
+
+__global__ void __launch_bounds__(kPixelBlock) tracePixelsKernel(FrameParams F, const uint32_t* active,
+  uint32_t numActive, const uint32_t* offsets, Entry* entries, glm::vec4* rgba, float* depth, Counters* counters)
+{
+  const uint32_t q = blockIdx.x * blockDim.x + threadIdx.x;
+  uint32_t steps = 0;
+  bool truncated = false, hit = false;
+  if (q < numActive)
+  {
+    const uint32_t p = active[q];
+    const int i = int(p % uint32_t(F.camera.width)), j = int(p / uint32_t(F.camera.width));
+    tracePixel(F, i, j, entries + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], depth[p], steps, truncated);
+    hit = depth[p] < INFINITY;
+  }
+  addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
+}
+
+__global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
+  const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
+  Segment* segments, Counters* counters)
+{
+  const uint32_t k = blockIdx.x;
+  const glm::ivec4 box = bounds[k];
+  const int w = box.z - box.x, h = box.w - box.y;
+  const uint32_t area = w > 0 && h > 0 ? uint32_t(w) * uint32_t(h) : 0u;
+  // Each thread takes a run of neighbouring pixels, whose rays share tets (the cache).
+  const uint32_t chunk = (area + blockDim.x - 1) / blockDim.x;
+  const uint32_t begin = threadIdx.x * chunk, end = min(area, begin + chunk);
+  const MeshView& m = F.trace.mesh;
+  const uint32_t ext = m.extFaces[visible[k]];
+  FaceCache<kFaceCacheSlots> cache;
+  cache.clear();
+  unsigned long long steps = 0, truncated = 0;
+  for (uint32_t q = begin; q < end; ++q)
+  {
+    const int i = box.x + int(q % uint32_t(w)), j = box.y + int(q / uint32_t(w));
+    const RayFrame r = rayFrame(F.camera, i, j);
+    CrossFace face;
+    float t, s;
+    if (!boundaryEntry(m, r, ext, face, t, s))
+      continue;
+    cache.setRange(r, centre, radius);
+    const int p = j * F.camera.width + i;
+    uint32_t n = 0;
+    bool cut = false;
+    const Segment seg = traceSegment(F, r, p, visible[k], face, t, s, cache, n, cut);
+    segments[offsets[p] + atomicAdd(&cursor[p], 1u)] = seg;
+    steps += n;
+    truncated += cut ? 1 : 0;
+  }
+  addCounters(counters, steps, 0, truncated);
+}
+
+__global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, const uint32_t* offsets,
+  Segment* segments, glm::vec4* rgba, float* depth, Counters* counters)
+{
+  const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
+  const std::size_t p = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  uint32_t steps = 0;
+  bool truncated = false, hit = false;
+  if (p < numPixels)
+  {
+    const int count = int(offsets[p + 1] - offsets[p]);
+    if (count == 0 && F.eyeTet < 0)
+    {
+      rgba[p] = glm::vec4(0.0f);
+      depth[p] = INFINITY;
+    }
+    else
+    {
+      const int i = int(p % std::size_t(F.camera.width)), j = int(p / std::size_t(F.camera.width));
+      compositeSegments(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
+      hit = depth[p] < INFINITY;
+    }
+  }
+  addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
+}
+} // namespace
+
+std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::size_t numTiledPixels)
+{
+  std::size_t a = 0, b = 0, c = 0;
+  VFRAY_CUDA_CHECK(cub::DeviceSelect::If(nullptr, a, thrust::counting_iterator<uint32_t>(0), (uint32_t*)nullptr,
+    (uint32_t*)nullptr, numExtFaces, VisibleFace{}));
+  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, b, (const uint32_t*)nullptr, (uint32_t*)nullptr,
+    numPixels + 1));
+  VFRAY_CUDA_CHECK(cub::DeviceSelect::If(nullptr, c, TiledPixels(thrust::counting_iterator<uint32_t>(0), TileToPixel{ 1, 1 }),
+    (uint32_t*)nullptr, (uint32_t*)nullptr, numTiledPixels, HasWork{}));
+  return std::max(a, std::max(b, c));
+}
+
+void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
+  std::size_t bytes, cudaStream_t stream)
+{
+  VFRAY_CUDA_CHECK(cub::DeviceSelect::If(scratch, bytes, thrust::counting_iterator<uint32_t>(0), visible, count,
+    m.numExtFaces, VisibleFace{ m, c }, stream));
+}
+
+void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
+  cudaStream_t stream)
+{
+  if (n == 0)
+    return;
+  boundsKernel<<<blocksFor(n, 128), 128, 0, stream>>>(m, c, visible, n, bounds);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  uint32_t* counts, cudaStream_t stream)
+{
+  if (n == 0)
+    return;
+  countKernel<<<blocksFor(std::size_t(n) * kWarp, kFaceBlock), kFaceBlock, 0, stream>>>(m, c, visible, bounds, n,
+    counts);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void scanOffsets(const uint32_t* counts, uint32_t* offsets, std::size_t numPixels, void* scratch, std::size_t bytes,
+  cudaStream_t stream)
+{
+  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scratch, bytes, counts, offsets, numPixels + 1, stream));
+}
+
+void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  const uint32_t* offsets, uint32_t* cursor, Entry* entries, cudaStream_t stream)
+{
+  if (n == 0)
+    return;
+  fillKernel<<<blocksFor(std::size_t(n) * kWarp, kFaceBlock), kFaceBlock, 0, stream>>>(m, c, visible, bounds, n,
+    offsets, cursor, entries);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void selectActivePixels(const uint32_t* counts, int width, int height, bool all, uint32_t* active, uint32_t* count,
+  void* scratch, std::size_t bytes, cudaStream_t stream)
+{
+  VFRAY_CUDA_CHECK(cub::DeviceSelect::If(scratch, bytes,
+    TiledPixels(thrust::counting_iterator<uint32_t>(0), TileToPixel{ width, height }), active, count,
+    tiledPixels(width, height), HasWork{ counts, all }, stream));
+}
+
+void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream)
+{
+  clearKernel<<<blocksFor(numPixels, 256), 256, 0, stream>>>(rgba, depth, numPixels);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
+  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream)
+{
+  if (numActive == 0)
+    return;
+  tracePixelsKernel<<<blocksFor(numActive, kPixelBlock), kPixelBlock, 0, stream>>>(F, active, numActive, offsets,
+    entries, rgba, depth, counters);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  const glm::vec3& centre, float radius, const uint32_t* offsets, uint32_t* cursor, Segment* segments,
+  Counters* counters, cudaStream_t stream)
+{
+  if (n == 0)
+    return;
+  traceFacesKernel<<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius, offsets, cursor,
+    segments, counters);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba,
+  float* depth, Counters* counters, cudaStream_t stream)
+{
+  const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
+  compositeKernel<<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets, segments, rgba, depth,
+    counters);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+} // namespace vfray::kernels

@@ -1,0 +1,63 @@
+// Launchers of the CUDA backend's kernels (frame_kernels.cu). Each runs one stage of
+// the shared per-face or per-pixel code on `stream` and checks its launch.
+#pragma once
+
+#include "vfray/frame.h"
+
+#include <cuda_runtime.h>
+
+#include <cstddef>
+
+namespace vfray::kernels
+{
+
+/// Per-frame totals the kernels add up.
+struct Counters
+{
+  unsigned long long tetSteps;
+  unsigned long long raysHit;
+  unsigned long long truncated;
+};
+
+/// Screen tiles of one warp: 8 x 4 pixels.
+constexpr int kTileW = 8, kTileH = 4;
+inline std::size_t tiledPixels(int w, int h)
+{
+  return std::size_t((w + kTileW - 1) / kTileW) * std::size_t((h + kTileH - 1) / kTileH) * kTileW * kTileH;
+}
+
+/// Temporary storage CUB needs for the compactions and the scan below.
+std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::size_t numTiledPixels);
+
+/// Stage 1: indices k of the boundary faces that may be visible -> visible, count.
+void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
+  std::size_t scratchBytes, cudaStream_t stream);
+/// Stage 2: screen bounds of each visible face.
+void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
+  cudaStream_t stream);
+/// Stage 3a: entries per pixel (counts, numPixels + 1 of them, zeroed by the caller).
+void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  uint32_t* counts, cudaStream_t stream);
+/// counts -> exclusive offsets (numPixels + 1).
+void scanOffsets(const uint32_t* counts, uint32_t* offsets, std::size_t numPixels, void* scratch,
+  std::size_t scratchBytes, cudaStream_t stream);
+/// Stage 3b: each pixel's entries at its offset (cursor zeroed by the caller).
+void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  const uint32_t* offsets, uint32_t* cursor, Entry* entries, cudaStream_t stream);
+/// Pixels with work (an entry, or every pixel when the eye is inside), in tile order.
+void selectActivePixels(const uint32_t* counts, int width, int height, bool all, uint32_t* active, uint32_t* count,
+  void* scratch, std::size_t scratchBytes, cudaStream_t stream);
+/// Zero colour and infinite depth everywhere.
+void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream);
+/// Stage 3c, pixel schedule: tracePixel for each active pixel.
+void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
+  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream);
+/// Stage 3c, face schedule: one block per visible face traces its entries into segments
+/// (cursor zeroed by the caller), then each pixel composites its segments.
+void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
+  const glm::vec3& centre, float radius, const uint32_t* offsets, uint32_t* cursor, Segment* segments,
+  Counters* counters, cudaStream_t stream);
+void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba,
+  float* depth, Counters* counters, cudaStream_t stream);
+
+} // namespace vfray::kernels

@@ -1,0 +1,118 @@
+// Backend names, and the renderer that picks a backend per frame.
+#include "vfray/renderer.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace vfray
+{
+
+const char* backendName(Backend b)
+{
+  switch (b)
+  {
+    case Backend::Auto:
+      return "auto";
+    case Backend::CUDA:
+      return "cuda";
+    case Backend::OpenMP:
+      return "openmp";
+  }
+  return "?";
+}
+
+namespace
+{
+std::string lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+} // namespace
+
+Backend parseBackend(const std::string& name)
+{
+  const std::string n = lower(name);
+  for (Backend b : { Backend::Auto, Backend::CUDA, Backend::OpenMP })
+    if (n == backendName(b))
+      return b;
+  throw Error("unknown backend '" + name + "' (auto, cuda, openmp)");
+}
+
+const char* scheduleName(Schedule s)
+{
+  return s == Schedule::Pixel ? "pixel" : "face";
+}
+
+Schedule parseSchedule(const std::string& name)
+{
+  const std::string n = lower(name);
+  if (n == "pixel")
+    return Schedule::Pixel;
+  if (n == "face")
+    return Schedule::Face;
+  throw Error("unknown schedule '" + name + "' (pixel, face)");
+}
+
+Renderer::Renderer(Backend backend)
+  : Requested(backend)
+  , Active(backend == Backend::OpenMP ? Backend::OpenMP : Backend::CUDA)
+{
+}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+void Renderer::setBackend(Backend backend)
+{
+  if (backend == Requested)
+    return;
+  Requested = backend;
+  Active = backend == Backend::OpenMP ? Backend::OpenMP : Backend::CUDA;
+  Reason.clear();
+  FailedLayout = 0;
+  if (backend == Backend::OpenMP)
+    Cuda.reset(); // gives the device memory back
+}
+
+void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
+  Image& image, RenderStats* stats)
+{
+  if (Requested != Backend::OpenMP && !(Requested == Backend::Auto && FailedLayout == layout.id.value()))
+  {
+    try
+    {
+      if (!Cuda)
+        Cuda = std::make_unique<CudaRenderer>(options.cudaDevice);
+      Cuda->render(layout, tf, camera, options, image, stats);
+      Active = Backend::CUDA;
+      Reason.clear();
+      return;
+    }
+    catch (const DeviceError& e)
+    {
+      if (Requested == Backend::CUDA)
+        throw;
+      Reason = e.what();
+      FailedLayout = layout.id.value();
+      // A device that could not be opened stays unusable; one that ran out of memory on
+      // this layout may take the next.
+      if (Cuda && Cuda->deviceBytes() == 0)
+        Cuda.reset();
+    }
+  }
+  Active = Backend::OpenMP;
+  OpenMP.render(layout, tf, camera, options, image, stats);
+}
+
+std::size_t Renderer::layoutUploads() const
+{
+  return Cuda ? Cuda->layoutUploads() : 0;
+}
+
+std::size_t Renderer::bytesUploaded() const
+{
+  return Cuda ? Cuda->bytesUploaded() : 0;
+}
+
+} // namespace vfray
