@@ -74,6 +74,12 @@ for step in "$@"; do
       done
       bench bf512-pixel-reference --snapshot "$D/bf512.vfs" --frames 5 --reference
       ;;
+    occupancy)
+      phase occupancy
+      for mb in 4 6 8; do
+        VFRAY_CUDA_MIN_BLOCKS=$mb bench bf1024-pixel-minblocks$mb --snapshot "$D/bf512.vfs" --size 1024x1024
+      done
+      ;;
     large)
       phase large
       for s in pixel face; do

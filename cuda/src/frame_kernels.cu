@@ -11,6 +11,7 @@
 #include <thrust/iterator/transform_iterator.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace vfray::kernels
 {
@@ -134,7 +135,10 @@ __global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
   }
 }
 
-__global__ void __launch_bounds__(kPixelBlock) tracePixelsKernel(FrameParams F, const uint32_t* active,
+/// MinBlocks caps the registers (65536 / (kPixelBlock * MinBlocks)): more warps in
+/// flight hide the traversal's dependent loads, fewer registers may spill.
+template <int MinBlocks>
+__global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(FrameParams F, const uint32_t* active,
   uint32_t numActive, const uint32_t* offsets, Entry* entries, glm::vec4* rgba, float* depth, Counters* counters)
 {
   const uint32_t q = blockIdx.x * blockDim.x + threadIdx.x;
@@ -285,8 +289,26 @@ void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActiv
 {
   if (numActive == 0)
     return;
-  tracePixelsKernel<<<blocksFor(numActive, kPixelBlock), kPixelBlock, 0, stream>>>(F, active, numActive, offsets,
-    entries, rgba, depth, counters);
+  // VFRAY_CUDA_MIN_BLOCKS (benchmarks only) picks the register cap; see RESULTS.md.
+  static const int minBlocks = [] {
+    const char* v = std::getenv("VFRAY_CUDA_MIN_BLOCKS");
+    return v ? std::atoi(v) : 0;
+  }();
+  const unsigned grid = blocksFor(numActive, kPixelBlock);
+  switch (minBlocks)
+  {
+    case 4:
+      tracePixelsKernel<4><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      break;
+    case 6:
+      tracePixelsKernel<6><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      break;
+    case 8:
+      tracePixelsKernel<8><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      break;
+    default:
+      tracePixelsKernel<1><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+  }
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 
