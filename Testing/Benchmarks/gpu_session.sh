@@ -50,7 +50,8 @@ for step in "$@"; do
       phase test
       (cd "$B" && VFRAY_BLUNTFIN_SNAPSHOT=$D/bf256.vfs VFRAY_DELAUNAY_SNAPSHOT=$D/delaunay_cube.vfs \
         ctest -j8 --output-on-failure > "$OUT/ctest.log" 2>&1)
-      grep -E "tests passed|\(Failed\)|\(Skipped\)|Not Run|Timeout" "$OUT/ctest.log" | tee -a "$SUMMARY"
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest.log" | tee -a "$SUMMARY"
+      say "skipped: $(grep -c '(Skipped)' "$OUT/ctest.log")"
       ;;
     sanitize)
       phase sanitize
