@@ -15,7 +15,8 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # The embedded default scene (a non-convex shell with an analytic field), 512x512, on
-# the OpenMP backend, with its error against the independent reference renderer.
+# the CUDA backend where a device is usable and OpenMP otherwise, with its error
+# against the independent reference renderer.
 demo: build
 	$(BUILD)/Testing/Benchmarks/vfray-bench --scene default --size 512x512 --reference --image vfray-demo.ppm
 
