@@ -41,10 +41,19 @@ if(VFRAY_ENABLE_CUDA)
   endif()
 endif()
 
+# Python tests and scripts use the system Python, where python3-paraview lives; VTK's
+# Python wrapping of the mapper must build against the same interpreter.
+set(VFRAY_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with vtkmodules and scipy")
+
 if(NOT VFRAY_CORE_ONLY)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS "${VFRAY_PYTHON}")
+    set(Python3_EXECUTABLE "${VFRAY_PYTHON}")
+  endif()
   # Debian's ParaView 5.11 SDK ships its VTK 9.2 under paraview-5.11/vtk.
   find_package(VTK CONFIG QUIET
     COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOParallel RenderingCore
+    OPTIONAL_COMPONENTS RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle
+      TestingRendering Python WrappingPythonCore
     HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
   if(VTK_FOUND)
     message(STATUS "VF-Ray: VTK ${VTK_VERSION} found")
@@ -54,9 +63,6 @@ if(NOT VFRAY_CORE_ONLY)
 endif()
 
 set(VFRAY_WARNINGS -Wall -Wextra)
-
-# Python tests and scripts use the system Python, where python3-paraview lives.
-set(VFRAY_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with vtkmodules and scipy")
 
 # Real data for tests and benchmarks, beside the checkout; tests skip without it.
 set(VFRAY_BLUNTFIN_DIR "${PROJECT_SOURCE_DIR}/../shared/data/bluntfin" CACHE PATH
@@ -81,6 +87,11 @@ if(BUILD_TESTING)
     endif()
   endif()
 endif()
+# The VTK mapper: a VTK module, Python-wrapped as the package `vfray`.
+if(VTK_FOUND)
+  include(vtkVFRayMapper/module.cmake)
+endif()
+
 add_subdirectory(Testing)
 
 message(STATUS "VF-Ray: CUDA ${VFRAY_HAVE_CUDA}, core only ${VFRAY_CORE_ONLY}")

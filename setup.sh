@@ -9,6 +9,7 @@ packages=(
   paraview-dev python3-paraview       # ParaView 5.11 SDK (its VTK 9.2), VTK Python
   python3-scipy                       # Delaunay meshes for tests (Qhull)
   libopenmpi-dev                      # the SDK's CMake package requires MPI's
+  libglew-dev                         # the SDK's RenderingOpenGL2 module requires GLEW's
   xvfb xauth                          # offscreen rendering for VTK tests
   python3-numpy python3-matplotlib    # benchmark scripts and plots
 )

@@ -1,0 +1,244 @@
+#include "vtkVFRayInput.h"
+
+#include "vfray/error.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCellTypes.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDataSetTriangleFilter.h>
+#include <vtkFloatArray.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cstring>
+#include <string>
+
+namespace vtkvfray
+{
+namespace
+{
+
+std::string cellTypeName(int type)
+{
+  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+  return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
+}
+
+/// Checks every cell: a supported linear 3D type with the right number of points, all
+/// point ids in range. Returns whether any cell needs splitting into tets.
+bool checkCells(vtkUnstructuredGridBase* grid)
+{
+  const vtkIdType numPoints = grid->GetNumberOfPoints();
+  const vtkIdType numCells = grid->GetNumberOfCells();
+  vtkNew<vtkIdList> scratch;
+  bool split = false;
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    const int type = grid->GetCellType(c);
+    int expected = 0;
+    switch (type)
+    {
+      case VTK_TETRA:
+        expected = 4;
+        break;
+      case VTK_HEXAHEDRON:
+      case VTK_VOXEL:
+        expected = 8;
+        break;
+      case VTK_WEDGE:
+        expected = 6;
+        break;
+      case VTK_PYRAMID:
+        expected = 5;
+        break;
+      case VTK_POLYHEDRON:
+        throw vfray::Error("cell " + std::to_string(c) +
+          " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported");
+      default:
+        throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " +
+          cellTypeName(type) +
+          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids");
+    }
+    split = split || type != VTK_TETRA;
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    grid->GetCellPoints(c, n, ids, scratch);
+    if (n != expected)
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
+        std::to_string(n) + " points, not " + std::to_string(expected));
+    for (vtkIdType k = 0; k < n; ++k)
+      if (ids[k] < 0 || ids[k] >= numPoints)
+        throw vfray::Error("cell " + std::to_string(c) + " refers to point id " +
+          std::to_string(ids[k]) + ", outside [0, " + std::to_string(numPoints) + ")");
+  }
+  return split;
+}
+
+/// Forwards a filter's progress into part of the caller's range.
+struct ProgressForward
+{
+  const std::function<void(double)>* target;
+  double lo, hi;
+  static void call(vtkObject*, unsigned long, void* client, void* callData)
+  {
+    auto* self = static_cast<ProgressForward*>(client);
+    const double p = callData ? *static_cast<double*>(callData) : 0.0;
+    if (*self->target)
+      (*self->target)(self->lo + (self->hi - self->lo) * p);
+  }
+};
+
+} // namespace
+
+vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
+  bool cellScalars, int component, const std::function<void(double)>& progress)
+{
+  auto report = [&](double p) {
+    if (progress)
+      progress(p);
+  };
+  if (!grid || grid->GetNumberOfCells() == 0)
+    throw vfray::Error("the input has no cells");
+  if (grid->GetNumberOfPoints() == 0)
+    throw vfray::Error("the input has no points");
+  if (!scalars)
+    throw vfray::Error("no scalars to render");
+  if (component < 0 || component >= scalars->GetNumberOfComponents())
+    throw vfray::Error("component " + std::to_string(component) + " requested of scalars with " +
+      std::to_string(scalars->GetNumberOfComponents()) + " components");
+  const vtkIdType expectedTuples = cellScalars ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
+  if (scalars->GetNumberOfTuples() != expectedTuples)
+    throw vfray::Error(std::string(cellScalars ? "cell" : "point") + " scalars '" +
+      (scalars->GetName() ? scalars->GetName() : "") + "' have " +
+      std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
+      std::to_string(expectedTuples) + (cellScalars ? " cells" : " points"));
+  report(0.0);
+
+  // Ids are checked before anything reads points through them (the triangle filter
+  // does not check).
+  const bool split = checkCells(grid);
+  report(0.05);
+
+  // The grid the tets come from: the input itself, or its tetrahedralization. Only the
+  // geometry and the rendered array go through the filter.
+  vtkSmartPointer<vtkUnstructuredGridBase> tets = grid;
+  vtkDataArray* values = scalars;
+  if (split)
+  {
+    vtkNew<vtkUnstructuredGrid> bare;
+    bare->SetPoints(grid->GetPoints());
+    vtkNew<vtkIdList> ids;
+    bare->Allocate(grid->GetNumberOfCells());
+    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+    {
+      grid->GetCellPoints(c, ids);
+      bare->InsertNextCell(grid->GetCellType(c), ids);
+    }
+    if (cellScalars)
+      bare->GetCellData()->SetScalars(scalars);
+    else
+      bare->GetPointData()->SetScalars(scalars);
+
+    // vtkDataSetTriangleFilter splits each 3D cell with vtkOrderedTriangulator, which
+    // orders the points by global id: the two cells sharing a quad face split it along
+    // the same diagonal, so the tets are conforming (checked by the tests: a split hex
+    // grid has two boundary triangles per boundary quad and none inside).
+    vtkNew<vtkDataSetTriangleFilter> filter;
+    filter->SetInputData(bare);
+    filter->TetrahedraOnlyOn();
+    ProgressForward forward{ &progress, 0.05, 0.6 };
+    vtkNew<vtkCallbackCommand> onProgress;
+    onProgress->SetCallback(&ProgressForward::call);
+    onProgress->SetClientData(&forward);
+    filter->AddObserver(vtkCommand::ProgressEvent, onProgress);
+    filter->Update();
+    vtkUnstructuredGrid* out = filter->GetOutput();
+    if (out->GetNumberOfPoints() != grid->GetNumberOfPoints())
+      throw vfray::Error("tetrahedralization changed the number of points");
+    tets = out;
+    values = cellScalars ? out->GetCellData()->GetScalars() : out->GetPointData()->GetScalars();
+    if (!values)
+      throw vfray::Error("the scalars were lost in tetrahedralization");
+  }
+  report(0.6);
+
+  vfray::HostMesh mesh;
+  const vtkIdType numPoints = grid->GetNumberOfPoints();
+  const vtkIdType numTets = tets->GetNumberOfCells();
+  vtkPoints* pts = grid->GetPoints();
+  if (!pts)
+    throw vfray::Error("the input has no points");
+
+  // Points as float, as the layout stores them.
+  std::vector<float> xyz(std::size_t(numPoints) * 3);
+  if (auto* fa = vtkFloatArray::SafeDownCast(pts->GetData()))
+    std::memcpy(xyz.data(), fa->GetPointer(0), xyz.size() * sizeof(float));
+  else
+    for (vtkIdType i = 0; i < numPoints; ++i)
+    {
+      double x[3];
+      pts->GetPoint(i, x);
+      for (int k = 0; k < 3; ++k)
+        xyz[std::size_t(i) * 3 + k] = float(x[k]);
+    }
+  report(0.7);
+
+  vtkNew<vtkIdList> scratch;
+  if (!cellScalars)
+  {
+    mesh.points = std::move(xyz);
+    mesh.scalars.resize(std::size_t(numPoints));
+    for (vtkIdType i = 0; i < numPoints; ++i)
+      mesh.scalars[std::size_t(i)] = float(values->GetComponent(i, component));
+    mesh.tets.resize(std::size_t(numTets) * 4);
+    for (vtkIdType t = 0; t < numTets; ++t)
+    {
+      vtkIdType n = 0;
+      const vtkIdType* ids = nullptr;
+      tets->GetCellPoints(t, n, ids, scratch);
+      for (int k = 0; k < 4; ++k)
+        mesh.tets[std::size_t(t) * 4 + k] = int64_t(ids[k]);
+    }
+  }
+  else
+  {
+    // Cell scalars are constant in each cell, and the library interpolates the scalar
+    // linearly between a tet's vertices. Averaging to the points (as
+    // vtkCellDataToPointData does) would blur every cell into its neighbours; exact is
+    // four vertices of its own per tet, all carrying the cell's value. The tets then
+    // share no vertex ids, so the layout has no shared faces: each tet is a closed
+    // surface of its own, every face is a boundary face, and a ray enters each tet it
+    // crosses from the per-pixel sorted entry list (the path non-convex meshes take)
+    // instead of walking through conTet. That costs entries and memory in proportion to
+    // the tets along a ray, but each cell is integrated once, with its own value.
+    mesh.points.resize(std::size_t(numTets) * 12);
+    mesh.scalars.resize(std::size_t(numTets) * 4);
+    mesh.tets.resize(std::size_t(numTets) * 4);
+    for (vtkIdType t = 0; t < numTets; ++t)
+    {
+      vtkIdType n = 0;
+      const vtkIdType* ids = nullptr;
+      tets->GetCellPoints(t, n, ids, scratch);
+      const float s = float(values->GetComponent(t, component));
+      for (int k = 0; k < 4; ++k)
+      {
+        const std::size_t v = std::size_t(t) * 4 + k;
+        for (int d = 0; d < 3; ++d)
+          mesh.points[v * 3 + d] = xyz[std::size_t(ids[k]) * 3 + d];
+        mesh.scalars[v] = s;
+        mesh.tets[v] = int64_t(v);
+      }
+    }
+  }
+  report(0.8);
+  return mesh;
+}
+
+} // namespace vtkvfray

@@ -1,0 +1,29 @@
+// Input conversion of vtkVFRayMapper: a vtkUnstructuredGridBase and its chosen scalars
+// to the kernel library's HostMesh (tetrahedra, float points, one float scalar per
+// vertex). Not part of the public API.
+#ifndef vtkVFRayInput_h
+#define vtkVFRayInput_h
+
+#include "vfray/mesh.h"
+
+#include <functional>
+
+class vtkDataArray;
+class vtkUnstructuredGridBase;
+
+namespace vtkvfray
+{
+
+/// Converts the grid. `scalars` is the array chosen by the mapper's scalar mode: point
+/// data (one tuple per point) or, when `cellScalars`, cell data (one tuple per cell);
+/// `component` is the component rendered. Hexahedra, voxels, wedges and pyramids are
+/// split into conforming tetrahedra by vtkDataSetTriangleFilter. `progress` receives
+/// values in [0, 1]. Throws vfray::Error naming the problem (and the first offending
+/// cell or point) for an empty grid, an unsupported cell type (polyhedra, 2D and
+/// non-linear cells), out-of-range point ids, or scalars of the wrong length.
+vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
+  bool cellScalars, int component, const std::function<void(double)>& progress);
+
+} // namespace vtkvfray
+
+#endif

@@ -1,0 +1,469 @@
+#include "vtkVFRayMapper.h"
+
+#include "vtkVFRayInput.h"
+#include "vtkVFRayView.h"
+
+#include "vfray/error.h"
+#include "vfray/mesh.h"
+#include "vfray/render.h"
+#include "vfray/transfer_function.h"
+
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkAlgorithmOutput.h>
+#include <vtkAutoInit.h>
+#include <vtkFloatArray.h>
+#include <vtkMath.h>
+#include <vtkMatrix4x4.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkRayCastImageDisplayHelper.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTransform.h>
+#include <vtkUnstructuredGridBase.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+// The display helper is abstract; its OpenGL implementation comes through the object
+// factory of RenderingVolumeOpenGL2, registered here so that no program using the
+// mapper has to.
+VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
+
+namespace
+{
+
+/// The one place that names the kernel library's backend. vfray::Renderer (Auto, CUDA,
+/// OpenMP) replaces vfray::OpenMPRenderer here when the library has it: its render()
+/// has the same signature.
+class BackendRenderer
+{
+public:
+  void render(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
+    const vfray::RenderOptions& options, vfray::Image& image, vfray::RenderStats* stats)
+  {
+    this->Impl.render(layout, tf, camera, options, image, stats);
+  }
+  int activeBackend() const { return vtkVFRayMapper::OpenMP; }
+  static bool available(int backend) { return backend != vtkVFRayMapper::CUDA; }
+
+private:
+  vfray::OpenMPRenderer Impl;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+/// What identifies the layout: a change of any of these rebuilds it.
+struct LayoutKey
+{
+  vtkUnstructuredGridBase* input = nullptr;
+  vtkMTimeType inputTime = 0;
+  vtkDataArray* scalars = nullptr;
+  vtkMTimeType scalarsTime = 0;
+  int cellScalars = 0;
+  int component = 0;
+
+  bool operator==(const LayoutKey& o) const
+  {
+    return input == o.input && inputTime == o.inputTime && scalars == o.scalars &&
+      scalarsTime == o.scalarsTime && cellScalars == o.cellScalars && component == o.component;
+  }
+};
+
+class vtkVFRayMapper::vtkInternals
+{
+public:
+  BackendRenderer Renderer;
+
+  std::unique_ptr<vfray::Layout> Layout;
+  LayoutKey Key;
+  bool HaveKey = false;
+  std::string LayoutError; ///< why the layout for Key could not be built ("" if it was)
+
+  std::unique_ptr<vfray::TFTable> TF;
+  vtkVolumeProperty* TFProperty = nullptr;
+  vtkMTimeType TFTime = 0;
+  double TFScale = 0.0;
+
+  vfray::Image Image;
+  std::vector<float> Depth;
+  std::vector<unsigned short> Texture;
+  vtkNew<vtkFloatArray> ZBuffer;
+
+  /// Render time (s) per renderer and volume, for AutoAdjustSampleDistances.
+  std::map<std::pair<vtkRenderer*, vtkVolume*>, double> RenderTimes;
+  /// Warnings already given (each once per mapper).
+  std::set<std::string> Warned;
+};
+
+vtkStandardNewMacro(vtkVFRayMapper);
+
+vtkVFRayMapper::vtkVFRayMapper()
+{
+  this->Internals = new vtkInternals;
+}
+
+vtkVFRayMapper::~vtkVFRayMapper()
+{
+  if (this->ImageDisplayHelper)
+    this->ImageDisplayHelper->Delete();
+  delete this->Internals;
+}
+
+const char* vtkVFRayMapper::GetBackendAsString(int backend)
+{
+  switch (backend)
+  {
+    case Auto:
+      return "Auto";
+    case CUDA:
+      return "CUDA";
+    case OpenMP:
+      return "OpenMP";
+    default:
+      return "none";
+  }
+}
+
+double vtkVFRayMapper::GetBytesPerTet()
+{
+  return this->Internals->Layout ? this->Internals->Layout->bytesPerTet() : 0.0;
+}
+
+vtkTypeUInt64 vtkVFRayMapper::GetLayoutBytes()
+{
+  return this->Internals->Layout ? vtkTypeUInt64(this->Internals->Layout->bytes()) : 0;
+}
+
+vtkIdType vtkVFRayMapper::GetNumberOfTets()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numTets) : 0;
+}
+
+vtkIdType vtkVFRayMapper::GetNumberOfBoundaryFaces()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numBoundaryFaces) : 0;
+}
+
+vtkIdType vtkVFRayMapper::GetNumberOfZeroVolumeTets()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numZeroVolume) : 0;
+}
+
+vtkIdType vtkVFRayMapper::GetNumberOfReorientedTets()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numReoriented) : 0;
+}
+
+void vtkVFRayMapper::GetLastImage(vtkFloatArray* rgba)
+{
+  if (!rgba)
+    return;
+  const vfray::Image& im = this->Internals->Image;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(vtkIdType(im.rgba.size()));
+  for (std::size_t p = 0; p < im.rgba.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+      rgba->SetTypedComponent(vtkIdType(p), k, im.rgba[p][k]);
+}
+
+void vtkVFRayMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  if (this->ImageDisplayHelper)
+    this->ImageDisplayHelper->ReleaseGraphicsResources(win);
+}
+
+void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkInternals& in = *this->Internals;
+  const auto start = std::chrono::steady_clock::now();
+  this->ActiveBackend = -1;
+  this->LastImageSize[0] = this->LastImageSize[1] = 0;
+  in.Image.rgba.clear();
+
+  auto warnOnce = [&](const std::string& what) {
+    if (in.Warned.insert(what).second)
+      vtkWarningMacro(<< "not supported: " << what);
+  };
+
+  try
+  {
+    if (!BackendRenderer::available(this->Backend))
+      throw vfray::Error(std::string(GetBackendAsString(this->Backend)) +
+        " backend not available in this build");
+
+    // The input, brought up to date (as vtkUnstructuredGridVolumeRayCastMapper does).
+    if (vtkAlgorithm* producer = this->GetInputAlgorithm())
+      producer->Update(this->GetInputConnection(0, 0)->GetIndex());
+    vtkUnstructuredGridBase* input = this->GetInput();
+    if (!input)
+      throw vfray::Error("no input");
+
+    // Scalars, chosen as every VTK volume mapper chooses them.
+    int cellFlag = 0;
+    vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+      this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+    if (!scalars)
+    {
+      if (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
+        this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
+      {
+        const std::string which = this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME
+          ? std::string("named '") + (this->ArrayName ? this->ArrayName : "") + "'"
+          : "number " + std::to_string(this->ArrayId);
+        throw vfray::Error(std::string("the input has no ") +
+          (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ? "point" : "cell") +
+          " array " + which);
+      }
+      throw vfray::Error("the input has no scalars (set point or cell scalars, or select an array)");
+    }
+
+    vtkVolumeProperty* property = vol->GetProperty();
+    if (!property)
+      throw vfray::Error("the volume has no property");
+
+    // What the volume property asks for that the library does not do.
+    if (scalars->GetNumberOfComponents() > 1)
+      warnOnce(property->GetIndependentComponents()
+          ? "components other than 0 (only component 0 is rendered)"
+          : "dependent components (IndependentComponents off): component 0 is rendered with "
+            "the transfer functions of component 0");
+    if (property->GetShade(0))
+      warnOnce("shading (the volume is rendered unshaded)");
+    if (property->HasGradientOpacity(0))
+      warnOnce("gradient opacity (ignored)");
+    if (this->BlendMode != vtkUnstructuredGridVolumeMapper::COMPOSITE_BLEND)
+      warnOnce("blend modes other than composite (composite is used)");
+
+    // The layout, rebuilt only when the input or the scalars change.
+    LayoutKey key;
+    key.input = input;
+    key.inputTime = input->GetMTime();
+    key.scalars = scalars;
+    key.scalarsTime = scalars->GetMTime();
+    key.cellScalars = cellFlag;
+    key.component = 0;
+    double buildMs = 0.0;
+    if (!in.HaveKey || !(key == in.Key))
+    {
+      in.Layout.reset();
+      in.Key = key;
+      in.HaveKey = true;
+      in.LayoutError.clear();
+      const auto t0 = std::chrono::steady_clock::now();
+      try
+      {
+        // Progress: conversion to 0.8 of the range, the layout build the rest.
+        this->UpdateProgress(0.0);
+        vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
+          [this](double p) { this->UpdateProgress(0.8 * p); });
+        auto layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
+        ++this->NumberOfLayoutBuilds;
+        this->BytesUploaded += vtkTypeUInt64(layout->bytes());
+        in.Layout = std::move(layout);
+        this->UpdateProgress(1.0);
+      }
+      catch (const std::exception& e)
+      {
+        in.LayoutError = e.what();
+        this->UpdateProgress(1.0);
+      }
+      buildMs = msSince(t0);
+      this->LastLayoutBuildTimeMs = buildMs;
+    }
+    if (!in.Layout)
+      throw vfray::Error("bad input: " + in.LayoutError);
+
+    // Transfer function table, rebuilt when the property or the volume's scale changes.
+    const double scaleNow = [&] {
+      vtkMatrix4x4* m = vol->GetMatrix();
+      double a[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          a[r][c] = m->GetElement(r, c);
+      return std::cbrt(vtkMath::Determinant3x3(a));
+    }();
+    vtkMTimeType tfTime = property->GetMTime();
+    tfTime = std::max(tfTime, property->GetScalarOpacity(0)->GetMTime());
+    tfTime = std::max(tfTime,
+      property->GetColorChannels(0) == 1 ? property->GetGrayTransferFunction(0)->GetMTime()
+                                         : property->GetRGBTransferFunction(0)->GetMTime());
+    if (!in.TF || in.TFProperty != property || in.TFTime != tfTime || in.TFScale != scaleNow)
+    {
+      in.TF.reset();
+      std::vector<std::string> warnings;
+      const vfray::TransferFunction tf = vtkvfray::transferFunction(property, scaleNow, warnings);
+      for (const std::string& w : warnings)
+        warnOnce(w);
+      in.TF = std::make_unique<vfray::TFTable>(tf);
+      in.TFProperty = property;
+      in.TFTime = tfTime;
+      in.TFScale = scaleNow;
+    }
+
+    // Image sample distance, adjusted to the allocated render time as
+    // vtkUnstructuredGridVolumeRayCastMapper does.
+    const float oldSampleDistance = this->ImageSampleDistance;
+    if (this->AutoAdjustSampleDistances)
+    {
+      const auto found = in.RenderTimes.find({ ren, vol });
+      const double oldTime = found == in.RenderTimes.end() ? 0.0 : found->second;
+      const double newTime = vol->GetAllocatedRenderTime();
+      if (newTime > 0.0)
+        this->ImageSampleDistance = float(this->ImageSampleDistance * std::sqrt(oldTime / newTime));
+      this->ImageSampleDistance = std::min(this->ImageSampleDistance, this->MaximumImageSampleDistance);
+      this->ImageSampleDistance = std::max(this->ImageSampleDistance, this->MinimumImageSampleDistance);
+    }
+
+    int viewport[2], origin[2];
+    ren->GetTiledSizeAndOrigin(&viewport[0], &viewport[1], &origin[0], &origin[1]);
+    if (viewport[0] <= 0 || viewport[1] <= 0)
+      return;
+    int w = 0, h = 0;
+    vtkvfray::imageSize(viewport, this->ImageSampleDistance, w, h);
+    const vtkvfray::View view = vtkvfray::makeView(ren, vol, w, h);
+    for (const std::string& warning : view.warnings)
+      warnOnce(warning);
+    const vfray::Camera camera = vfray::Camera::fromDesc(view.camera);
+
+    vfray::RenderOptions options;
+    options.earlyTermination = this->EarlyTerminationThreshold;
+    options.numThreads = this->NumberOfThreads;
+    if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered())
+    {
+      vtkRenderWindow* win = ren->GetRenderWindow();
+      if (win->GetZbufferData(origin[0], origin[1], origin[0] + viewport[0] - 1,
+            origin[1] + viewport[1] - 1, in.ZBuffer) &&
+        in.ZBuffer->GetNumberOfTuples() == vtkIdType(viewport[0]) * viewport[1])
+      {
+        vtkvfray::zbufferToDepth(view, in.ZBuffer->GetPointer(0), in.Depth);
+        options.farDepth = in.Depth.data();
+      }
+    }
+
+    const auto castStart = std::chrono::steady_clock::now();
+    in.Renderer.render(*in.Layout, *in.TF, camera, options, in.Image, nullptr);
+    this->LastRayCastTimeMs = msSince(castStart);
+    this->ActiveBackend = in.Renderer.activeBackend();
+    this->LastImageSize[0] = w;
+    this->LastImageSize[1] = h;
+
+    vtkRenderWindow* win = ren->GetRenderWindow();
+    if (win && win->GetAbortRender())
+    {
+      this->ImageSampleDistance = oldSampleDistance;
+      return;
+    }
+
+    // 16-bit texture: the framebuffer is the only 8-bit rounding.
+    in.Texture.resize(std::size_t(w) * h * 4);
+    for (std::size_t p = 0; p < in.Image.rgba.size(); ++p)
+      for (int k = 0; k < 4; ++k)
+      {
+        const float c = std::min(std::max(in.Image.rgba[p][k], 0.0f), 1.0f);
+        in.Texture[p * 4 + k] = static_cast<unsigned short>(c * 65535.0f + 0.5f);
+      }
+    if (!this->ImageDisplayHelper)
+    {
+      this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
+      if (!this->ImageDisplayHelper)
+        throw vfray::Error("no vtkRayCastImageDisplayHelper implementation (RenderingVolumeOpenGL2)");
+      this->ImageDisplayHelper->PreMultipliedColorsOn();
+    }
+    {
+      int imageSize[2] = { w, h };
+      int imageOrigin[2] = { 0, 0 };
+      float depth = -1.0f;
+      if (this->IntermixIntersectingGeometry)
+      {
+        // As VTK's ray caster: the image at the nearest depth of the volume's bounds, so
+        // geometry in front of the whole volume still hides it; kept in front of the far
+        // plane and behind the near one.
+        depth = float(std::min(1.0, std::max(this->MinimumBoundsDepth(ren, vol), 1e-6)));
+      }
+      this->ImageDisplayHelper->RenderTexture(vol, ren, imageSize, imageSize, imageSize,
+        imageOrigin, depth, in.Texture.data());
+    }
+
+    const double ms = msSince(start) - buildMs;
+    this->LastRenderTimeMs = ms;
+    in.RenderTimes[{ ren, vol }] = ms / 1000.0;
+  }
+  catch (const std::exception& e)
+  {
+    this->ActiveBackend = -1;
+    in.Image.rgba.clear();
+    this->LastImageSize[0] = this->LastImageSize[1] = 0;
+    vtkErrorMacro(<< "volume not drawn: " << e.what());
+  }
+}
+
+double vtkVFRayMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)
+{
+  double bounds[6];
+  vol->GetBounds(bounds);
+  ren->ComputeAspect();
+  const double* aspect = ren->GetAspect();
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkTransform> perspective;
+  perspective->Concatenate(cam->GetProjectionTransformMatrix(aspect[0] / aspect[1], 0.0, 1.0));
+  perspective->Concatenate(cam->GetViewTransformMatrix());
+  double minZ = 1.0;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i)
+      {
+        const double p[4] = { bounds[i], bounds[2 + j], bounds[4 + k], 1.0 };
+        double q[4];
+        perspective->GetMatrix()->MultiplyPoint(p, q);
+        minZ = std::min(minZ, q[2] / q[3]);
+      }
+  return minZ;
+}
+
+void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Backend: " << GetBackendAsString(this->Backend) << "\n";
+  os << indent << "ActiveBackend: " << GetBackendAsString(this->ActiveBackend) << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << (this->AutoAdjustSampleDistances ? "On" : "Off")
+     << "\n";
+  os << indent << "IntermixIntersectingGeometry: "
+     << (this->IntermixIntersectingGeometry ? "On" : "Off") << "\n";
+  os << indent << "EarlyTerminationThreshold: " << this->EarlyTerminationThreshold << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
+  os << indent << "BytesUploaded: " << this->BytesUploaded << "\n";
+  os << indent << "LayoutBytes: " << this->GetLayoutBytes() << "\n";
+  os << indent << "BytesPerTet: " << this->GetBytesPerTet() << "\n";
+  os << indent << "NumberOfTets: " << this->GetNumberOfTets() << "\n";
+  os << indent << "NumberOfBoundaryFaces: " << this->GetNumberOfBoundaryFaces() << "\n";
+  os << indent << "NumberOfZeroVolumeTets: " << this->GetNumberOfZeroVolumeTets() << "\n";
+  os << indent << "NumberOfReorientedTets: " << this->GetNumberOfReorientedTets() << "\n";
+  os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
+  os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";
+  os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";
+  os << indent << "LastImageSize: " << this->LastImageSize[0] << " x " << this->LastImageSize[1]
+     << "\n";
+  os << indent << "ImageDisplayHelper: " << this->ImageDisplayHelper << "\n";
+}

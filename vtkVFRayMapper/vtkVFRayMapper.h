@@ -1,0 +1,221 @@
+/**
+ * @class   vtkVFRayMapper
+ * @brief   ray caster for tetrahedral unstructured grids (VF-Ray)
+ *
+ * vtkVFRayMapper renders a vtkUnstructuredGrid with the VF-Ray kernel library: a
+ * compact tet/face layout, a watertight traversal through face neighbours and an
+ * integration that is exact for piecewise-linear transfer functions (attenuation =
+ * opacity / ScalarOpacityUnitDistance, as VTK's unstructured-grid mappers define it).
+ *
+ * Input: tetrahedra; hexahedra, voxels, wedges and pyramids are split into tetrahedra
+ * by vtkDataSetTriangleFilter, whose ordered triangulation (by global point id) splits
+ * a quad face shared by two cells the same way in both, so the tets stay conforming.
+ * Point or cell scalars are chosen as in every VTK volume mapper (SetScalarMode,
+ * SelectScalarArray). Cell scalars are rendered exactly, as constant in each cell.
+ *
+ * Volume property: RGB or gray colour and scalar opacity of component 0, and the
+ * scalar opacity unit distance. Not supported, and warned about once: shading,
+ * gradient opacity, dependent components (IndependentComponents off), components
+ * other than 0, blend modes other than composite. Colour and opacity functions with
+ * non-default midpoints or sharpness, or colour spaces other than RGB, are sampled
+ * into a piecewise-linear table (1024 pieces).
+ *
+ * The layout is built once per change of the input or of the scalar selection
+ * (NumberOfLayoutBuilds counts the builds); a change of camera, transfer function or
+ * sample distance reuses it.
+ *
+ * ImageSampleDistance, Minimum/MaximumImageSampleDistance, AutoAdjustSampleDistances
+ * and IntermixIntersectingGeometry mean what they mean in
+ * vtkUnstructuredGridVolumeRayCastMapper. The image is drawn, premultiplied, through
+ * vtkRayCastImageDisplayHelper.
+ *
+ * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
+ * out-of-range point ids, faces shared by more than two cells, polyhedra or other
+ * unsupported cells) is reported with vtkErrorMacro and the volume is not drawn; the
+ * rest of the scene renders. Zero-volume and inverted tetrahedra are not errors: they
+ * are kept (and reoriented) by the layout and counted (GetNumberOfZeroVolumeTets,
+ * GetNumberOfReorientedTets).
+ *
+ * @sa
+ * vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeMapper
+ */
+#ifndef vtkVFRayMapper_h
+#define vtkVFRayMapper_h
+
+#include "vtkUnstructuredGridVolumeMapper.h"
+#include "vtkVFRayModule.h" // For export macro
+
+class vtkFloatArray;
+class vtkRayCastImageDisplayHelper;
+class vtkRenderer;
+class vtkVolume;
+class vtkWindow;
+
+class VTKVFRAY_EXPORT vtkVFRayMapper : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static vtkVFRayMapper* New();
+  vtkTypeMacro(vtkVFRayMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Backends of the kernel library.
+  enum BackendType
+  {
+    Auto = 0,  ///< CUDA where a device is present, else OpenMP
+    CUDA = 1,  ///< the CUDA backend
+    OpenMP = 2 ///< the OpenMP backend (CPU threads)
+  };
+
+  ///@{
+  /**
+   * The backend asked for (default Auto). A backend this build does not have is an
+   * error at render time and nothing is drawn.
+   */
+  vtkSetClampMacro(Backend, int, Auto, OpenMP);
+  vtkGetMacro(Backend, int);
+  void SetBackendToAuto() { this->SetBackend(Auto); }
+  void SetBackendToCUDA() { this->SetBackend(CUDA); }
+  void SetBackendToOpenMP() { this->SetBackend(OpenMP); }
+  ///@}
+
+  /**
+   * The backend the last render used, or -1 before the first render and after a
+   * render that failed.
+   */
+  int GetActiveBackend() const { return this->ActiveBackend; }
+  static const char* GetBackendAsString(int backend);
+
+  ///@{
+  /**
+   * Distance in screen pixels between rays (default 1). With AutoAdjustSampleDistances
+   * on, the mapper scales it every frame by sqrt(last render time / allocated render
+   * time) of this renderer and volume, kept in [Minimum, Maximum]ImageSampleDistance.
+   */
+  vtkSetClampMacro(ImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(ImageSampleDistance, float);
+  vtkSetClampMacro(MinimumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MinimumImageSampleDistance, float);
+  vtkSetClampMacro(MaximumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Stop rays at the opaque geometry already drawn (read from the Z-buffer); on by
+   * default.
+   */
+  vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Opacity at which a ray stops (early ray termination; default 0.999); 1 disables it.
+   */
+  vtkSetClampMacro(EarlyTerminationThreshold, float, 0.0f, 1.0f);
+  vtkGetMacro(EarlyTerminationThreshold, float);
+  ///@}
+
+  ///@{
+  /**
+   * Threads of the OpenMP backend; 0 (default): OpenMP's default (OMP_NUM_THREADS).
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 4096);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /**
+   * Counters. NumberOfLayoutBuilds: layouts built (once per input or scalar change).
+   * BytesUploaded: bytes of layout handed to the backend, summed over the builds; the
+   * OpenMP backend reads the host layout in place, so this is the layout's size at each
+   * build (a camera or transfer-function change adds nothing).
+   */
+  vtkGetMacro(NumberOfLayoutBuilds, vtkIdType);
+  vtkGetMacro(BytesUploaded, vtkTypeUInt64);
+  ///@}
+
+  ///@{
+  /**
+   * Figures of the current layout: bytes per tet (all memory the backend holds for the
+   * mesh over the tet count), tets, boundary faces, zero-volume and reoriented tets.
+   * 0 without a layout.
+   */
+  double GetBytesPerTet();
+  vtkTypeUInt64 GetLayoutBytes();
+  vtkIdType GetNumberOfTets();
+  vtkIdType GetNumberOfBoundaryFaces();
+  vtkIdType GetNumberOfZeroVolumeTets();
+  vtkIdType GetNumberOfReorientedTets();
+  ///@}
+
+  ///@{
+  /**
+   * Timings of the last render, in milliseconds: the whole Render call
+   * (LastRenderTimeMs, without the layout build), the ray casting alone, and the last
+   * layout build.
+   */
+  vtkGetMacro(LastRenderTimeMs, double);
+  vtkGetMacro(LastRayCastTimeMs, double);
+  vtkGetMacro(LastLayoutBuildTimeMs, double);
+  ///@}
+
+  ///@{
+  /**
+   * The image of the last render: width x height premultiplied RGBA tuples (row 0 at the
+   * bottom), before display. Ray (i, j) goes through the viewport point where the
+   * display helper draws texel (i, j). For tests and benchmarks.
+   */
+  vtkGetVector2Macro(LastImageSize, int);
+  void GetLastImage(vtkFloatArray* rgba);
+  ///@}
+
+  /**
+   * Renders the volume. Called by vtkVolume.
+   */
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+
+  /**
+   * Releases the display helper's texture.
+   */
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+
+protected:
+  vtkVFRayMapper();
+  ~vtkVFRayMapper() override;
+
+  int Backend = Auto;
+  int ActiveBackend = -1;
+  float ImageSampleDistance = 1.0f;
+  float MinimumImageSampleDistance = 1.0f;
+  float MaximumImageSampleDistance = 10.0f;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
+  float EarlyTerminationThreshold = 0.999f;
+  int NumberOfThreads = 0;
+
+  vtkIdType NumberOfLayoutBuilds = 0;
+  vtkTypeUInt64 BytesUploaded = 0;
+  double LastRenderTimeMs = 0.0;
+  double LastRayCastTimeMs = 0.0;
+  double LastLayoutBuildTimeMs = 0.0;
+  int LastImageSize[2] = { 0, 0 };
+
+  vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
+
+  /// Nearest normalized depth (0 at the near plane) of the volume's bounds' corners.
+  double MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol);
+
+  class vtkInternals;
+  vtkInternals* Internals = nullptr;
+
+private:
+  vtkVFRayMapper(const vtkVFRayMapper&) = delete;
+  void operator=(const vtkVFRayMapper&) = delete;
+};
+
+#endif

@@ -1,0 +1,56 @@
+// What vtkVFRayMapper reads from the scene each frame: the camera of the renderer in
+// the volume's data coordinates, the Z-buffer as ray distances, and the volume
+// property as a transfer function. Not part of the public API.
+#ifndef vtkVFRayView_h
+#define vtkVFRayView_h
+
+#include "vfray/camera.h"
+#include "vfray/transfer_function.h"
+
+#include <string>
+#include <vector>
+
+class vtkRenderer;
+class vtkVolume;
+class vtkVolumeProperty;
+
+namespace vtkvfray
+{
+
+/// The camera of a frame. The image is width x height texels over a viewport of
+/// viewport[0] x viewport[1] pixels; vtkRayCastImageDisplayHelper draws texel (i, j)'s
+/// centre at viewport point (i * W / (w - 1), j * H / (h - 1)) (its quad's corners are
+/// texel centres), so that is where ray (i, j) goes.
+struct View
+{
+  vfray::CameraDesc camera; ///< in the volume's data coordinates
+  int viewport[2] = { 0, 0 };
+  double scale = 1.0;       ///< world length per data length (the volume matrix's scale)
+  /// Projection matrix entries (2,2), (2,3), (3,2), (3,3): normalized depth of a point
+  /// at view depth d is (-p22 d + p23) / (-p32 d + p33).
+  double p22 = 0, p23 = 0, p32 = 0, p33 = 0;
+  std::vector<std::string> warnings; ///< camera features not supported
+};
+
+/// Image size for a viewport and sample distance: h = int(H / d) as VTK's ray caster
+/// has it, and w such that texels are as square as the display helper allows
+/// ((w - 1) / (h - 1) closest to W / H); both at least 2.
+void imageSize(const int viewport[2], float sampleDistance, int& w, int& h);
+
+/// The view of `ren` for `vol` with an image of w x h. Throws vfray::Error when the
+/// volume matrix is not a rotation, translation and uniform scale.
+View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h);
+
+/// Per texel, the distance t along its ray (data coordinates) to the opaque geometry of
+/// the Z-buffer `zbuf` (viewport-sized, window depth in [0, 1]); +infinity where the
+/// depth is 1 (nothing drawn).
+void zbufferToDepth(const View& view, const float* zbuf, std::vector<float>& depth);
+
+/// The transfer function of component 0 of the property. `warnings` receives what is
+/// approximated or ignored.
+vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double scale,
+  std::vector<std::string>& warnings);
+
+} // namespace vtkvfray
+
+#endif
