@@ -10,3 +10,22 @@ if(VFRAY_WRAP_PYTHON)
   set_tests_properties(vtkVFRayMapper.python.import PROPERTIES
     LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
 endif()
+
+include(GoogleTest)
+set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
+  VTK::ImagingCore VTK::IOParallel VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::RenderingVolume)
+
+function(vfray_mapper_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
+    GTest::gtest_main ${_vfray_mapper_test_vtk})
+  target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS ${name} MODULES ${_vfray_mapper_test_vtk})
+  add_test(NAME vtkVFRayMapper.${name} COMMAND ${name})
+  set_tests_properties(vtkVFRayMapper.${name} PROPERTIES LABELS vtk
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+    ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
+endfunction()
+
+vfray_mapper_test(test_mapper_image)

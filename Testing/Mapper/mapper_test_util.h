@@ -1,0 +1,246 @@
+// Shared pieces of the vtkVFRayMapper tests: a VTK scene (grid, property, volume,
+// renderer, offscreen window), the same scene as a vfray::Scene for the kernel library
+// and the reference renderer, framebuffer readback and image errors.
+#pragma once
+
+#include "vtkVFRayMapper.h"
+
+#include "reference_renderer.h"
+
+#include "vfray/render.h"
+#include "vfray/scene.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDataSetTriangleFilter.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkRTAnalyticSource.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace mapper_test
+{
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The wavelet (vtkRTAnalyticSource) on [-n, n]^3, tetrahedralized: a scene every
+/// machine can make.
+inline vtkSmartPointer<vtkUnstructuredGrid> wavelet(int n)
+{
+  vtkNew<vtkRTAnalyticSource> src;
+  src->SetWholeExtent(-n, n, -n, n, -n, n);
+  vtkNew<vtkDataSetTriangleFilter> tets;
+  tets->SetInputConnection(src->GetOutputPort());
+  tets->TetrahedraOnlyOn();
+  tets->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> out = tets->GetOutput();
+  return out;
+}
+
+/// A VTK volume property holding the same functions as `tf`.
+inline vtkSmartPointer<vtkVolumeProperty> propertyOf(const vfray::TransferFunction& tf)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  for (const vfray::ColorPoint& c : tf.color)
+    color->AddRGBPoint(c.s, c.r, c.g, c.b);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  for (const vfray::OpacityPoint& o : tf.opacity)
+    opacity->AddPoint(o.s, o.a);
+  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
+  p->SetColor(color);
+  p->SetScalarOpacity(opacity);
+  p->SetScalarOpacityUnitDistance(tf.unitDistance);
+  p->SetInterpolationTypeToLinear();
+  return p;
+}
+
+/// The grid's tets and active point scalars (component 0) as a HostMesh.
+inline vfray::HostMesh hostMesh(vtkUnstructuredGrid* g)
+{
+  vfray::HostMesh m;
+  vtkDataArray* s = g->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < g->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    g->GetPoint(i, x);
+    for (int k = 0; k < 3; ++k)
+      m.points.push_back(float(x[k]));
+    m.scalars.push_back(float(s->GetComponent(i, 0)));
+  }
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c)
+  {
+    g->GetCellPoints(c, ids);
+    for (int k = 0; k < 4; ++k)
+      m.tets.push_back(ids->GetId(k));
+  }
+  return m;
+}
+
+/// The renderer's camera as a vfray::CameraDesc for a w x h image. With `texels`, the
+/// rays of vtkVFRayMapper's image: vtkRayCastImageDisplayHelper draws the corner texels'
+/// centres on the viewport's edges, so the texel pitch is the view height / (h - 1), a
+/// view height scaled by h / (h - 1) in the library's terms (pitch = view height / h).
+/// Without, the rays through the centres of a w x h viewport.
+inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h, bool texels)
+{
+  vtkCamera* cam = ren->GetActiveCamera();
+  vfray::CameraDesc d;
+  const double* p = cam->GetPosition();
+  const double* f = cam->GetFocalPoint();
+  const double* u = cam->GetViewUp();
+  d.position = { p[0], p[1], p[2] };
+  d.focalPoint = { f[0], f[1], f[2] };
+  d.viewUp = { u[0], u[1], u[2] };
+  d.parallel = cam->GetParallelProjection() != 0;
+  d.width = w;
+  d.height = h;
+  const double stretch = texels ? double(h) / double(h - 1) : 1.0;
+  d.viewAngle = 2.0 * std::atan(std::tan(0.5 * cam->GetViewAngle() * kPi / 180.0) * stretch) * 180.0 / kPi;
+  d.parallelScale = cam->GetParallelScale() * stretch;
+  return d;
+}
+
+/// The framebuffer as premultiplied RGBA floats (alpha 0: not read), row 0 at the bottom.
+inline std::vector<float> grab(vtkRenderWindow* win)
+{
+  vtkNew<vtkWindowToImageFilter> w2i;
+  w2i->SetInput(win);
+  w2i->SetInputBufferTypeToRGB();
+  w2i->Update();
+  vtkImageData* im = w2i->GetOutput();
+  vtkDataArray* px = im->GetPointData()->GetScalars();
+  std::vector<float> out(4 * std::size_t(px->GetNumberOfTuples()), 0.0f);
+  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
+    for (int k = 0; k < 3; ++k)
+      out[4 * std::size_t(i) + k] = float(px->GetComponent(i, k) / 255.0);
+  return out;
+}
+
+/// The mapper's last image as flat RGBA floats.
+inline std::vector<float> lastImage(vtkVFRayMapper* m)
+{
+  vtkNew<vtkFloatArray> a;
+  m->GetLastImage(a);
+  return std::vector<float>(a->GetPointer(0), a->GetPointer(0) + 4 * a->GetNumberOfTuples());
+}
+
+inline std::vector<float> flat(const vfray::Image& img)
+{
+  std::vector<float> v;
+  for (const glm::vec4& c : img.rgba)
+    for (int k = 0; k < 4; ++k)
+      v.push_back(c[k]);
+  return v;
+}
+
+/// RMSE and max over RGB of two flat RGBA images.
+struct Error
+{
+  double rmse = 0.0, max = 0.0;
+};
+inline Error rgbError(const std::vector<float>& a, const std::vector<float>& b)
+{
+  Error e;
+  if (a.size() != b.size() || a.empty())
+    return { INFINITY, INFINITY };
+  double sum = 0.0;
+  for (std::size_t p = 0; p < a.size(); p += 4)
+    for (int k = 0; k < 3; ++k)
+    {
+      const double d = double(a[p + k]) - double(b[p + k]);
+      sum += d * d;
+      e.max = std::max(e.max, std::fabs(d));
+    }
+  e.rmse = std::sqrt(sum / (3.0 * double(a.size() / 4)));
+  return e;
+}
+inline std::vector<float> toFloat(const std::vector<double>& v)
+{
+  return std::vector<float>(v.begin(), v.end());
+}
+
+/// Collects the messages of error (or warning) events of an object.
+class EventLog
+{
+public:
+  explicit EventLog(vtkObject* o, unsigned long event = vtkCommand::ErrorEvent)
+  {
+    Callback->SetCallback(&EventLog::on);
+    Callback->SetClientData(this);
+    o->AddObserver(event, Callback);
+  }
+  std::vector<std::string> messages;
+  bool contains(const std::string& s) const
+  {
+    for (const std::string& m : messages)
+      if (m.find(s) != std::string::npos)
+        return true;
+    return false;
+  }
+  std::string all() const
+  {
+    std::string s;
+    for (const std::string& m : messages)
+      s += m + "\n";
+    return s;
+  }
+
+private:
+  static void on(vtkObject*, unsigned long, void* client, void* data)
+  {
+    static_cast<EventLog*>(client)->messages.push_back(data ? static_cast<const char*>(data) : "");
+  }
+  vtkNew<vtkCallbackCommand> Callback;
+};
+
+/// One volume in an offscreen window of w x h.
+struct Stage
+{
+  vtkNew<vtkVFRayMapper> mapper;
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+
+  Stage(vtkDataSet* grid, vtkVolumeProperty* property, int w, int h)
+  {
+    mapper->SetInputData(grid);
+    mapper->AutoAdjustSampleDistancesOff();
+    volume->SetMapper(mapper);
+    volume->SetProperty(property);
+    renderer->AddVolume(volume);
+    window->SetOffScreenRendering(1);
+    window->SetMultiSamples(0);
+    window->AddRenderer(renderer);
+    window->SetSize(w, h);
+  }
+  /// VTK's view of the acceptance scenes: ResetCamera, then azimuth and elevation.
+  void orbit(double az, double el)
+  {
+    renderer->ResetCamera();
+    renderer->GetActiveCamera()->Azimuth(az);
+    renderer->GetActiveCamera()->Elevation(el);
+    renderer->ResetCameraClippingRange();
+  }
+};
+
+} // namespace mapper_test

@@ -1,0 +1,124 @@
+// vtkVFRayMapper's images against the kernel library's own image of the same scene and
+// against the independent reference renderer: its internal image (the rays it casts)
+// and what reaches the framebuffer through vtkRayCastImageDisplayHelper.
+#include "mapper_test_util.h"
+
+#include <vtkCompositeDataSet.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkMultiBlockPLOT3DReader.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+using namespace mapper_test;
+
+namespace
+{
+
+vfray::Image renderLibrary(const vfray::Scene& s)
+{
+  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  const vfray::TFTable tf(s.tf);
+  vfray::OpenMPRenderer r;
+  vfray::Image img;
+  r.render(layout, tf, vfray::Camera::fromDesc(s.camera), {}, img);
+  return img;
+}
+
+struct Result
+{
+  Error vsLibrary, vsReference, framebufferVsReference;
+};
+
+/// Renders `grid` with the mapper in a W x H window and compares.
+Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W, int H)
+{
+  auto property = propertyOf(tf);
+  Stage stage(grid, property, W, H);
+  stage.orbit(30.0, 20.0);
+  stage.window->Render();
+  EXPECT_EQ(stage.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  const std::vector<float> fb = grab(stage.window);
+  const std::vector<float> mine = lastImage(stage.mapper);
+  const int w = stage.mapper->GetLastImageSize()[0], h = stage.mapper->GetLastImageSize()[1];
+  std::printf("mapper: %d x %d image in a %d x %d window, %.1f ms (ray cast %.1f ms), layout "
+              "build %.1f ms, %.2f bytes/tet\n",
+    w, h, W, H, stage.mapper->GetLastRenderTimeMs(), stage.mapper->GetLastRayCastTimeMs(),
+    stage.mapper->GetLastLayoutBuildTimeMs(), stage.mapper->GetBytesPerTet());
+
+  vfray::Scene scene;
+  scene.mesh = hostMesh(grid);
+  scene.tf = tf;
+  scene.camera = cameraOf(stage.renderer, w, h, true);
+  Result r;
+  r.vsLibrary = rgbError(flat(renderLibrary(scene)), mine);
+  const vfref::Image ref = vfref::render(scene);
+  r.vsReference = rgbError(toFloat(ref.rgba), mine);
+
+  // What the window shows, against the reference at the window's pixel centres.
+  scene.camera = cameraOf(stage.renderer, W, H, false);
+  const vfref::Image refWindow = vfref::render(scene);
+  r.framebufferVsReference = rgbError(toFloat(refWindow.rgba), fb);
+  std::printf("RMSE(RGB) / max: vs library %.3g / %.3g, vs reference %.3g / %.3g, framebuffer vs "
+              "reference %.3g / %.3g\n",
+    r.vsLibrary.rmse, r.vsLibrary.max, r.vsReference.rmse, r.vsReference.max,
+    r.framebufferVsReference.rmse, r.framebufferVsReference.max);
+  return r;
+}
+
+vfray::TransferFunction rainbow(vtkUnstructuredGrid* g, float maxOpacity, float unitDistance)
+{
+  double range[2];
+  g->GetPointData()->GetScalars()->GetRange(range, 0);
+  return vfray::rainbowTF(float(range[0]), float(range[1]), maxOpacity, unitDistance);
+}
+
+} // namespace
+
+TEST(MapperImage, WaveletSquare)
+{
+  auto grid = wavelet(8);
+  const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 128, 128);
+  EXPECT_LT(r.vsLibrary.max, 1e-5);
+  EXPECT_LT(r.vsReference.rmse, 1e-5);
+  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+}
+
+TEST(MapperImage, WaveletWide)
+{
+  // A wide viewport: w is chosen so the texels stay (nearly) square.
+  auto grid = wavelet(8);
+  const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 160, 96);
+  EXPECT_LT(r.vsLibrary.max, 1e-5);
+  EXPECT_LT(r.vsReference.rmse, 1e-5);
+}
+
+TEST(MapperImage, BluntFin512)
+{
+  const char* dir = std::getenv("VFRAY_BLUNTFIN_DIR");
+  const std::string xyz = dir ? std::string(dir) + "/bluntfinxyz.bin" : "";
+  const std::string q = dir ? std::string(dir) + "/bluntfinq.bin" : "";
+  if (!dir || !std::ifstream(xyz) || !std::ifstream(q))
+    GTEST_SKIP() << "Blunt Fin not available (VFRAY_BLUNTFIN_DIR with bluntfinxyz.bin, bluntfinq.bin)";
+  vtkNew<vtkMultiBlockPLOT3DReader> reader;
+  reader->SetXYZFileName(xyz.c_str());
+  reader->SetQFileName(q.c_str());
+  reader->AutoDetectFormatOn();
+  reader->SetScalarFunctionNumber(100); // density
+  reader->Update();
+  vtkDataSet* block = vtkDataSet::SafeDownCast(reader->GetOutput()->GetBlock(0));
+  ASSERT_NE(block, nullptr);
+  vtkNew<vtkDataSetTriangleFilter> tets;
+  tets->SetInputData(block);
+  tets->TetrahedraOnlyOn();
+  tets->Update();
+  vtkUnstructuredGrid* grid = tets->GetOutput();
+  ASSERT_EQ(grid->GetNumberOfCells(), 187395);
+  // The acceptance scene of vfray-convert: rainbow, opacity 0.6, unit distance 0.5.
+  const Result r = check(grid, rainbow(grid, 0.6f, 0.5f), 512, 512);
+  EXPECT_LT(r.vsLibrary.max, 1e-5);
+  EXPECT_LE(r.vsReference.rmse, 2e-3);
+  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+}
