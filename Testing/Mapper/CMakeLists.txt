@@ -29,3 +29,4 @@ function(vfray_mapper_test name)
 endfunction()
 
 vfray_mapper_test(test_mapper_image)
+vfray_mapper_test(test_mapper_state)

@@ -1,0 +1,200 @@
+// vtkVFRayMapper's state across frames: the layout cache and its counters, progress
+// events, the backend property, the sample distance, PrintSelf.
+#include "mapper_test_util.h"
+
+#include <vtkFloatArray.h>
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+using namespace mapper_test;
+
+namespace
+{
+
+vfray::TransferFunction waveletTF()
+{
+  return vfray::rainbowTF(37.0f, 277.0f, 0.8f, 3.0f);
+}
+
+bool anyDifference(const std::vector<float>& a, const std::vector<float>& b)
+{
+  return a.size() != b.size() || rgbError(a, b).max > 1e-4;
+}
+
+} // namespace
+
+TEST(MapperCache, CameraTransferFunctionAndSampleDistanceReuseTheLayout)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 64, 64);
+  s.orbit(30.0, 20.0);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 0);
+  s.window->Render();
+  ASSERT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  const vtkTypeUInt64 bytes = s.mapper->GetBytesUploaded();
+  EXPECT_GT(bytes, 0u);
+  EXPECT_EQ(bytes, s.mapper->GetLayoutBytes());
+  std::vector<float> last = lastImage(s.mapper);
+
+  auto expectReused = [&](const char* what) {
+    s.window->Render();
+    EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1) << what;
+    EXPECT_EQ(s.mapper->GetBytesUploaded(), bytes) << what;
+    const std::vector<float> now = lastImage(s.mapper);
+    EXPECT_TRUE(anyDifference(now, last)) << what << " did not change the image";
+    last = now;
+  };
+
+  s.renderer->GetActiveCamera()->Azimuth(40.0);
+  s.renderer->ResetCameraClippingRange();
+  expectReused("camera azimuth");
+  s.renderer->GetActiveCamera()->ParallelProjectionOn();
+  expectReused("parallel projection");
+  s.renderer->GetActiveCamera()->ParallelProjectionOff();
+  property->GetScalarOpacity()->AddPoint(150.0, 0.05);
+  expectReused("opacity function");
+  property->GetRGBTransferFunction()->AddRGBPoint(200.0, 1.0, 1.0, 1.0);
+  expectReused("colour function");
+  property->SetScalarOpacityUnitDistance(1.0);
+  expectReused("unit distance");
+  s.mapper->SetImageSampleDistance(2.0f);
+  expectReused("image sample distance");
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
+
+  // The data changing rebuilds it, and so does choosing another array.
+  grid->GetPointData()->GetScalars()->Modified();
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 2);
+  EXPECT_EQ(s.mapper->GetBytesUploaded(), 2 * bytes);
+
+  vtkNew<vtkFloatArray> other;
+  other->SetName("other");
+  other->SetNumberOfTuples(grid->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+    other->SetValue(i, float(37 + i % 240));
+  grid->GetPointData()->AddArray(other);
+  s.window->Render();
+  // Adding an array modifies the grid: a rebuild is the cache working, not a miss.
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  s.mapper->SetScalarModeToUsePointFieldData();
+  s.mapper->SelectScalarArray("other");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+}
+
+TEST(MapperCache, LayoutBuildReportsProgress)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  std::vector<double> progress;
+  vtkNew<vtkCallbackCommand> cb;
+  cb->SetClientData(&progress);
+  cb->SetCallback([](vtkObject* o, unsigned long, void* client, void*) {
+    static_cast<std::vector<double>*>(client)->push_back(static_cast<vtkAlgorithm*>(o)->GetProgress());
+  });
+  s.mapper->AddObserver(vtkCommand::ProgressEvent, cb);
+  s.orbit(0.0, 0.0);
+  s.window->Render();
+  std::ostringstream seq;
+  for (double p : progress)
+    seq << p << " ";
+  // The pipeline's own passes over the mapper report 0 and 1; the layout build reports
+  // the values between, rising, in one run from 0 to 1.
+  auto between = [&] {
+    std::size_t n = 0;
+    for (double p : progress)
+      n += p > 0.0 && p < 1.0;
+    return n;
+  };
+  ASSERT_GE(between(), 3u) << seq.str();
+  std::size_t first = 0;
+  while (!(progress[first] > 0.0 && progress[first] < 1.0))
+    ++first;
+  ASSERT_GE(first, 1u);
+  EXPECT_EQ(progress[first - 1], 0.0) << seq.str();
+  std::size_t k = first;
+  for (; k < progress.size() && progress[k] < 1.0; ++k)
+    EXPECT_GT(progress[k], progress[k - 1]) << seq.str();
+  ASSERT_LT(k, progress.size()) << seq.str();
+  EXPECT_EQ(progress[k], 1.0) << seq.str();
+  // A frame that reuses the layout reports no build progress.
+  progress.clear();
+  s.window->Render();
+  EXPECT_EQ(between(), 0u);
+}
+
+TEST(MapperBackend, CUDAIsAnErrorInThisBuildAndDrawsNothing)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  s.orbit(0.0, 0.0);
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  EventLog errors(s.mapper);
+  s.mapper->SetBackendToCUDA();
+  s.window->Render();
+  EXPECT_TRUE(errors.contains("CUDA backend not available in this build")) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  EXPECT_EQ(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.0);
+
+  errors.messages.clear();
+  s.mapper->SetBackendToOpenMP();
+  s.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_GT(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.1);
+  s.mapper->SetBackendToAuto();
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(s.mapper->GetActiveBackend()), "OpenMP");
+}
+
+TEST(MapperSampleDistance, AutoAdjustFollowsTheAllocatedTime)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 128, 128);
+  s.orbit(0.0, 0.0);
+  s.mapper->AutoAdjustSampleDistancesOn();
+  s.mapper->SetMaximumImageSampleDistance(4.0f);
+  // 10000 frames per second: far less time than a frame takes, so the distance grows
+  // to the maximum.
+  s.window->SetDesiredUpdateRate(10000.0);
+  for (int k = 0; k < 6; ++k)
+    s.window->Render();
+  EXPECT_FLOAT_EQ(s.mapper->GetImageSampleDistance(), 4.0f);
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
+  // Plenty of time: back to the minimum.
+  s.window->SetDesiredUpdateRate(0.0001);
+  for (int k = 0; k < 3; ++k)
+    s.window->Render();
+  EXPECT_FLOAT_EQ(s.mapper->GetImageSampleDistance(), 1.0f);
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 128);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+}
+
+TEST(MapperPrint, PrintSelfPrintsEveryMember)
+{
+  vtkNew<vtkVFRayMapper> m;
+  std::ostringstream os;
+  m->Print(os);
+  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "ImageSampleDistance: 1",
+         "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10",
+         "AutoAdjustSampleDistances: On", "IntermixIntersectingGeometry: On",
+         "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0", "NumberOfLayoutBuilds: 0",
+         "BytesUploaded: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0",
+         "NumberOfBoundaryFaces: 0", "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0",
+         "LastRenderTimeMs: 0", "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0",
+         "LastImageSize: 0 x 0", "ImageDisplayHelper: " })
+    EXPECT_NE(os.str().find(name), std::string::npos) << name;
+  m->SetEarlyTerminationThreshold(2.0f);
+  EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);
+  m->SetBackend(7);
+  EXPECT_EQ(m->GetBackend(), vtkVFRayMapper::OpenMP);
+}
