@@ -215,6 +215,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkUnstructuredGridBase* input = this->GetInput();
     if (!input)
       throw vfray::Error("no input");
+    if (input->GetNumberOfCells() == 0)
+      throw vfray::Error("the input has no cells");
 
     // Scalars, chosen as every VTK volume mapper chooses them.
     int cellFlag = 0;

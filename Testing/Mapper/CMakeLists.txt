@@ -30,3 +30,4 @@ endfunction()
 
 vfray_mapper_test(test_mapper_image)
 vfray_mapper_test(test_mapper_state)
+vfray_mapper_test(test_mapper_input)

@@ -1,0 +1,342 @@
+// vtkVFRayMapper's input: bad input is an error naming the problem and draws nothing
+// for that volume while the rest of the scene renders; cells other than tets are split
+// conformingly; point and cell scalars are chosen as VTK's mappers choose them; cell
+// scalars are exact.
+#include "mapper_test_util.h"
+
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace mapper_test;
+
+namespace
+{
+
+vtkSmartPointer<vtkUnstructuredGrid> gridOf(const std::vector<double>& xyz,
+  const std::vector<std::pair<int, std::vector<vtkIdType>>>& cells, const std::vector<double>& scalars)
+{
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  for (std::size_t i = 0; i < xyz.size(); i += 3)
+    pts->InsertNextPoint(xyz[i], xyz[i + 1], xyz[i + 2]);
+  g->SetPoints(pts);
+  for (const auto& c : cells)
+    g->InsertNextCell(c.first, vtkIdType(c.second.size()), c.second.data());
+  if (!scalars.empty())
+  {
+    vtkNew<vtkDoubleArray> s;
+    s->SetName("s");
+    for (double v : scalars)
+      s->InsertNextValue(v);
+    g->GetPointData()->SetScalars(s);
+  }
+  return g;
+}
+
+/// A unit cube of n^3 cells of `type` (VTK_HEXAHEDRON or VTK_VOXEL), point scalar x + y + z.
+vtkSmartPointer<vtkUnstructuredGrid> cubeGrid(int n, int type)
+{
+  std::vector<double> xyz, s;
+  auto id = [n](int i, int j, int k) { return vtkIdType((k * (n + 1) + j) * (n + 1) + i); };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+      {
+        xyz.insert(xyz.end(), { double(i) / n, double(j) / n, double(k) / n });
+        s.push_back(double(i + j + k) / n);
+      }
+  std::vector<std::pair<int, std::vector<vtkIdType>>> cells;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        if (type == VTK_VOXEL)
+          cells.push_back({ type, { id(i, j, k), id(i + 1, j, k), id(i, j + 1, k), id(i + 1, j + 1, k),
+                                    id(i, j, k + 1), id(i + 1, j, k + 1), id(i, j + 1, k + 1),
+                                    id(i + 1, j + 1, k + 1) } });
+        else
+          cells.push_back({ type, { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+                                    id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
+                                    id(i, j + 1, k + 1) } });
+      }
+  return gridOf(xyz, cells, s);
+}
+
+const std::vector<double> kTetXYZ = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+
+vfray::TransferFunction unitTF()
+{
+  return vfray::rainbowTF(0.0f, 3.0f, 0.9f, 0.5f);
+}
+
+bool drew(vtkVFRayMapper* m)
+{
+  const std::vector<float> img = lastImage(m);
+  for (std::size_t p = 3; p < img.size(); p += 4)
+    if (img[p] > 0.01f)
+      return true;
+  return false;
+}
+
+/// A good volume and a bad one in one renderer: the bad one's error names the problem,
+/// it draws nothing, the good one still draws.
+void expectRejected(vtkDataSet* bad, const std::string& message,
+  void (*setup)(vtkVFRayMapper*) = nullptr)
+{
+  auto property = propertyOf(unitTF());
+  auto good = cubeGrid(2, VTK_HEXAHEDRON);
+  Stage s(good, property, 64, 64);
+  vtkNew<vtkVFRayMapper> badMapper;
+  badMapper->SetInputData(bad);
+  badMapper->AutoAdjustSampleDistancesOff();
+  if (setup)
+    setup(badMapper);
+  vtkNew<vtkVolume> badVolume;
+  badVolume->SetMapper(badMapper);
+  badVolume->SetProperty(property);
+  s.renderer->AddVolume(badVolume);
+  s.renderer->ResetCamera(0, 1, 0, 1, 0, 1);
+  EventLog errors(badMapper);
+  EventLog goodErrors(s.mapper);
+  s.window->Render();
+  EXPECT_TRUE(errors.contains(message)) << "expected '" << message << "', got:\n" << errors.all();
+  EXPECT_EQ(badMapper->GetActiveBackend(), -1);
+  EXPECT_EQ(badMapper->GetLastImageSize()[0], 0);
+  EXPECT_TRUE(goodErrors.messages.empty()) << goodErrors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_TRUE(drew(s.mapper));
+  // Asking again does not rebuild, and reports again.
+  errors.messages.clear();
+  s.window->Render();
+  EXPECT_TRUE(errors.contains(message)) << errors.all();
+}
+
+} // namespace
+
+TEST(MapperBadInput, NaNCoordinate)
+{
+  std::vector<double> xyz = kTetXYZ;
+  xyz[4] = std::numeric_limits<double>::quiet_NaN();
+  expectRejected(gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }), "NaN");
+}
+
+TEST(MapperBadInput, NaNScalar)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } },
+                   { 0, 1, std::numeric_limits<double>::quiet_NaN(), 3 }),
+    "NaN");
+}
+
+TEST(MapperBadInput, OutOfRangeId)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 7 } } }, { 0, 1, 2, 3 }),
+    "cell 0 refers to point id 7, outside [0, 4)");
+}
+
+TEST(MapperBadInput, FaceOfThreeTets)
+{
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2 };
+  expectRejected(gridOf(xyz,
+                   { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TETRA, { 0, 1, 2, 4 } },
+                     { VTK_TETRA, { 0, 1, 2, 5 } } },
+                   { 0, 1, 2, 3, 1, 2 }),
+    "is shared by 3 tets");
+}
+
+TEST(MapperBadInput, NoScalars)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } }, {}), "has no scalars");
+}
+
+TEST(MapperBadInput, MissingArray)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }),
+    "the input has no point array named 'nope'", [](vtkVFRayMapper* m) {
+      m->SetScalarModeToUsePointFieldData();
+      m->SelectScalarArray("nope");
+    });
+}
+
+TEST(MapperBadInput, Polyhedron)
+{
+  auto g = gridOf(kTetXYZ, {}, { 0, 1, 2, 3 });
+  const vtkIdType ids[4] = { 0, 1, 2, 3 };
+  const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 3, 2 };
+  g->InsertNextCell(VTK_POLYHEDRON, 4, ids, 4, faces);
+  expectRejected(g, "cell 0 is a polyhedron");
+}
+
+TEST(MapperBadInput, UnsupportedCellType)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TRIANGLE, { 0, 1, 2 } } },
+                   { 0, 1, 2, 3 }),
+    "cell 1 has the unsupported type vtkTriangle");
+}
+
+TEST(MapperBadInput, RepeatedVertex)
+{
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 2 } } }, { 0, 1, 2, 3 }), "repeat");
+}
+
+TEST(MapperBadInput, EmptyGridDrawsNothingAndDoesNotCrash)
+{
+  // VTK does not ask a volume without bounds to render; when asked, it is an error.
+  vtkNew<vtkUnstructuredGrid> empty;
+  vtkNew<vtkPoints> pts;
+  empty->SetPoints(pts);
+  vtkNew<vtkVFRayMapper> m;
+  m->SetInputData(empty);
+  auto property = propertyOf(unitTF());
+  Stage s(empty, property, 32, 32);
+  EventLog errors(s.mapper);
+  s.mapper->Render(s.renderer, s.volume);
+  EXPECT_TRUE(errors.contains("no cells")) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+}
+
+TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
+{
+  // Tet 0 inverted, tet 1 flat (its apex in the plane of its base).
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0 };
+  auto g = gridOf(xyz, { { VTK_TETRA, { 0, 2, 1, 3 } }, { VTK_TETRA, { 1, 2, 4, 0 } } }, { 0, 1, 2, 3, 2 });
+  auto property = propertyOf(unitTF());
+  Stage s(g, property, 32, 32);
+  s.orbit(20, 10);
+  EventLog errors(s.mapper);
+  s.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetNumberOfReorientedTets(), 1);
+  EXPECT_EQ(s.mapper->GetNumberOfZeroVolumeTets(), 1);
+  EXPECT_TRUE(drew(s.mapper));
+}
+
+TEST(MapperInput, HexahedraAndVoxelsSplitConformingly)
+{
+  // A conforming split of an n^3 grid has exactly two boundary triangles per boundary
+  // quad (a non-conforming one leaves inner faces unmatched) and, the scalar being
+  // linear, the same image as any other tessellation.
+  const int n = 3;
+  auto property = propertyOf(unitTF());
+  std::vector<float> first;
+  for (int type : { VTK_HEXAHEDRON, VTK_VOXEL })
+  {
+    auto g = cubeGrid(n, type);
+    Stage s(g, property, 48, 48);
+    s.orbit(30, 20);
+    EventLog errors(s.mapper);
+    s.window->Render();
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    EXPECT_EQ(s.mapper->GetNumberOfBoundaryFaces(), 2 * 6 * n * n) << type;
+    EXPECT_GE(s.mapper->GetNumberOfTets(), 5 * n * n * n);
+    const std::vector<float> img = lastImage(s.mapper);
+    if (first.empty())
+      first = img;
+    else
+      EXPECT_LT(rgbError(first, img).max, 1e-4);
+  }
+}
+
+TEST(MapperInput, WedgesAndPyramidsSplitConformingly)
+{
+  // The unit cube as two wedges (sharing the quad x = y) and as six pyramids about its
+  // centre (sharing triangles): 12 boundary triangles each time.
+  const std::vector<double> cube = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1 };
+  std::vector<double> s;
+  for (std::size_t i = 0; i < cube.size(); i += 3)
+    s.push_back(cube[i] + cube[i + 1] + cube[i + 2]);
+  auto wedges = gridOf(cube, { { VTK_WEDGE, { 0, 1, 2, 4, 5, 6 } }, { VTK_WEDGE, { 0, 2, 3, 4, 6, 7 } } }, s);
+  std::vector<double> withCentre = cube;
+  withCentre.insert(withCentre.end(), { 0.5, 0.5, 0.5 });
+  std::vector<double> s2 = s;
+  s2.push_back(1.5);
+  auto pyramids = gridOf(withCentre,
+    { { VTK_PYRAMID, { 0, 3, 2, 1, 8 } }, { VTK_PYRAMID, { 4, 5, 6, 7, 8 } },
+      { VTK_PYRAMID, { 0, 1, 5, 4, 8 } }, { VTK_PYRAMID, { 1, 2, 6, 5, 8 } },
+      { VTK_PYRAMID, { 2, 3, 7, 6, 8 } }, { VTK_PYRAMID, { 3, 0, 4, 7, 8 } } },
+    s2);
+  auto property = propertyOf(unitTF());
+  std::vector<float> first;
+  for (vtkUnstructuredGrid* g : { wedges.Get(), pyramids.Get() })
+  {
+    Stage st(g, property, 48, 48);
+    st.orbit(30, 20);
+    EventLog errors(st.mapper);
+    st.window->Render();
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    EXPECT_EQ(st.mapper->GetNumberOfBoundaryFaces(), 12);
+    const std::vector<float> img = lastImage(st.mapper);
+    if (first.empty())
+      first = img;
+    else
+      EXPECT_LT(rgbError(first, img).max, 1e-4);
+  }
+}
+
+TEST(MapperInput, CellScalarsAreConstantPerCell)
+{
+  // Cells of value 0 (transparent) and 3 (opaque-ish) in a checkerboard: the image
+  // equals that of the value-3 cells alone with point scalars 3, and that of the whole
+  // grid when every cell is 3.
+  const int n = 3;
+  auto property = propertyOf(unitTF());
+  auto render = [&](vtkUnstructuredGrid* g, int mode) {
+    Stage st(g, property, 48, 48);
+    st.mapper->SetScalarMode(mode);
+    st.renderer->ResetCamera(0, 1, 0, 1, 0, 1);
+    st.renderer->GetActiveCamera()->Azimuth(30);
+    st.renderer->GetActiveCamera()->Elevation(20);
+    st.renderer->ResetCameraClippingRange();
+    EventLog errors(st.mapper);
+    st.window->Render();
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    return lastImage(st.mapper);
+  };
+  auto withCellValues = [&](bool checker) {
+    auto g = cubeGrid(n, VTK_HEXAHEDRON);
+    vtkNew<vtkDoubleArray> c;
+    c->SetName("c");
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          c->InsertNextValue(!checker || (i + j + k) % 2 == 0 ? 3.0 : 0.0);
+    g->GetCellData()->SetScalars(c);
+    return g;
+  };
+  auto opaqueOnly = [&](bool checker) {
+    auto full = cubeGrid(n, VTK_HEXAHEDRON);
+    auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    g->SetPoints(full->GetPoints());
+    vtkNew<vtkIdList> ids;
+    int c = 0;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i, ++c)
+          if (!checker || (i + j + k) % 2 == 0)
+          {
+            full->GetCellPoints(c, ids);
+            g->InsertNextCell(VTK_HEXAHEDRON, ids);
+          }
+    vtkNew<vtkDoubleArray> s;
+    s->SetNumberOfTuples(full->GetNumberOfPoints());
+    s->Fill(3.0);
+    g->GetPointData()->SetScalars(s);
+    return g;
+  };
+  for (bool checker : { false, true })
+  {
+    const std::vector<float> cells = render(withCellValues(checker), VTK_SCALAR_MODE_USE_CELL_DATA);
+    const std::vector<float> points = render(opaqueOnly(checker), VTK_SCALAR_MODE_USE_POINT_DATA);
+    const Error e = rgbError(cells, points);
+    EXPECT_LT(e.max, 1e-4) << (checker ? "checkerboard" : "all cells 3");
+    float alpha = 0.0f;
+    for (std::size_t p = 3; p < cells.size(); p += 4)
+      alpha = std::max(alpha, cells[p]);
+    EXPECT_GT(alpha, 0.3f);
+  }
+}
