@@ -14,7 +14,7 @@ endif()
 include(GoogleTest)
 set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
   VTK::ImagingCore VTK::IOParallel VTK::RenderingCore VTK::RenderingOpenGL2
-  VTK::RenderingVolume)
+  VTK::RenderingVolume VTK::FiltersSources VTK::CommonTransforms)
 
 function(vfray_mapper_test name)
   add_executable(${name} ${name}.cpp)
@@ -31,3 +31,4 @@ endfunction()
 vfray_mapper_test(test_mapper_image)
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
+vfray_mapper_test(test_mapper_scene)
