@@ -18,6 +18,19 @@ vfray::TransferFunction waveletTF()
   return vfray::rainbowTF(37.0f, 277.0f, 0.8f, 3.0f);
 }
 
+bool drew(const std::vector<float>& img)
+{
+  for (std::size_t p = 3; p < img.size(); p += 4)
+    if (img[p] > 0.01f)
+      return true;
+  return false;
+}
+
+bool drew(vtkVFRayMapper* m)
+{
+  return drew(lastImage(m));
+}
+
 bool anyDifference(const std::vector<float>& a, const std::vector<float>& b)
 {
   return a.size() != b.size() || rgbError(a, b).max > 1e-4;
@@ -197,4 +210,68 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
   EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);
   m->SetBackend(7);
   EXPECT_EQ(m->GetBackend(), vtkVFRayMapper::OpenMP);
+}
+
+TEST(MapperProperty, UnsupportedFeaturesWarnOnce)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  property->ShadeOn();
+  vtkNew<vtkPiecewiseFunction> gradient;
+  gradient->AddPoint(0.0, 0.0);
+  gradient->AddPoint(10.0, 1.0);
+  property->SetGradientOpacity(gradient);
+  Stage s(grid, property, 32, 32);
+  s.orbit(0, 0);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+  s.window->Render();
+  EXPECT_TRUE(warnings.contains("shading")) << warnings.all();
+  EXPECT_TRUE(warnings.contains("gradient opacity")) << warnings.all();
+  EXPECT_EQ(warnings.messages.size(), 2u) << warnings.all();
+  EXPECT_TRUE(drew(s.mapper));
+  warnings.messages.clear();
+  s.window->Render();
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.all();
+}
+
+TEST(MapperProperty, GrayAndSampledFunctionsMatchTheirLinearEquivalents)
+{
+  // A gray ramp equals the RGB ramp of the same values; a function with a midpoint
+  // other than 0.5 is sampled (with a warning) and matches its own dense linear copy.
+  auto grid = wavelet(4);
+  auto render = [&](vtkVolumeProperty* p) {
+    Stage s(grid, p, 32, 32);
+    s.orbit(30, 20);
+    EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+    s.window->Render();
+    return std::make_pair(lastImage(s.mapper), warnings.all());
+  };
+  auto rgb = propertyOf(waveletTF());
+  rgb->GetRGBTransferFunction()->RemoveAllPoints();
+  rgb->GetRGBTransferFunction()->AddRGBPoint(37.0, 0.1, 0.1, 0.1);
+  rgb->GetRGBTransferFunction()->AddRGBPoint(277.0, 0.9, 0.9, 0.9);
+  auto gray = propertyOf(waveletTF());
+  vtkNew<vtkPiecewiseFunction> g;
+  g->AddPoint(37.0, 0.1);
+  g->AddPoint(277.0, 0.9);
+  gray->SetColor(g);
+  const auto a = render(rgb), b = render(gray);
+  EXPECT_LT(rgbError(a.first, b.first).max, 1e-6);
+  EXPECT_TRUE(drew(a.first));
+
+  auto curved = propertyOf(waveletTF());
+  curved->GetScalarOpacity()->RemoveAllPoints();
+  curved->GetScalarOpacity()->AddPoint(37.0, 0.0, 0.2, 0.0);
+  curved->GetScalarOpacity()->AddPoint(277.0, 0.8);
+  auto dense = propertyOf(waveletTF());
+  dense->GetScalarOpacity()->RemoveAllPoints();
+  for (int k = 0; k <= 1024; ++k)
+  {
+    const double x = 37.0 + 240.0 * k / 1024;
+    dense->GetScalarOpacity()->AddPoint(x, curved->GetScalarOpacity()->GetValue(x));
+  }
+  const auto c = render(curved), d = render(dense), linear = render(propertyOf(waveletTF()));
+  EXPECT_NE(c.second.find("sampled"), std::string::npos) << c.second;
+  EXPECT_LT(rgbError(c.first, d.first).max, 1e-5);
+  EXPECT_GT(rgbError(c.first, linear.first).max, 1e-2); // the midpoint matters
 }
