@@ -26,6 +26,7 @@
 #include <vtkRTAnalyticSource.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
@@ -213,13 +214,36 @@ private:
   vtkNew<vtkCallbackCommand> Callback;
 };
 
-/// One volume in an offscreen window of w x h.
+/// One offscreen window for the whole test program. Opening many X connections one
+/// after another makes Xvfb refuse one now and then (seen with plain VTK windows, about
+/// one in two hundred), so the tests open one and swap renderers in it.
+inline vtkRenderWindow* sharedWindow()
+{
+  static vtkSmartPointer<vtkRenderWindow> window = [] {
+    auto w = vtkSmartPointer<vtkRenderWindow>::New();
+    w->SetOffScreenRendering(1);
+    w->SetMultiSamples(0);
+    return w;
+  }();
+  return window;
+}
+
+/// Empties the shared window and sizes it.
+inline vtkRenderWindow* freshWindow(int w, int h)
+{
+  vtkRenderWindow* win = sharedWindow();
+  win->GetRenderers()->RemoveAllItems();
+  win->SetSize(w, h);
+  return win;
+}
+
+/// One volume in the (shared) offscreen window, sized w x h.
 struct Stage
 {
   vtkNew<vtkVFRayMapper> mapper;
   vtkNew<vtkVolume> volume;
   vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkRenderWindow> window;
+  vtkRenderWindow* window = nullptr;
 
   Stage(vtkDataSet* grid, vtkVolumeProperty* property, int w, int h)
   {
@@ -228,11 +252,21 @@ struct Stage
     volume->SetMapper(mapper);
     volume->SetProperty(property);
     renderer->AddVolume(volume);
-    window->SetOffScreenRendering(1);
-    window->SetMultiSamples(0);
-    window->AddRenderer(renderer);
-    window->SetSize(w, h);
+    size[0] = w;
+    size[1] = h;
+    show();
   }
+  /// The window shows this stage alone.
+  void show()
+  {
+    window = freshWindow(size[0], size[1]);
+    window->AddRenderer(renderer);
+  }
+  int size[2] = { 0, 0 };
+  ~Stage() { window->RemoveRenderer(renderer); }
+  Stage(const Stage&) = delete;
+  Stage& operator=(const Stage&) = delete;
+
   /// VTK's view of the acceptance scenes: ResetCamera, then azimuth and elevation.
   void orbit(double az, double el)
   {

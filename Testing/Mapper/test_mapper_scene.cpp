@@ -58,6 +58,7 @@ TEST(MapperScene, VolumeMatrixEqualsTransformedPoints)
   vtkNew<vtkTransform> squash;
   squash->Scale(1.0, 2.0, 1.0);
   moved.volume->SetUserTransform(squash);
+  moved.show();
   EventLog errors(moved.mapper);
   moved.window->Render();
   EXPECT_TRUE(errors.contains("not a rotation, translation and uniform scale")) << errors.all();
@@ -151,10 +152,7 @@ TEST(MapperScene, TwoViewportsShareOneMapper)
   vtkNew<vtkVFRayMapper> mapper;
   mapper->SetInputData(grid);
   mapper->AutoAdjustSampleDistancesOff();
-  vtkNew<vtkRenderWindow> win;
-  win->SetOffScreenRendering(1);
-  win->SetMultiSamples(0);
-  win->SetSize(128, 64);
+  vtkRenderWindow* win = freshWindow(128, 64);
   vtkNew<vtkRenderer> left, right;
   vtkNew<vtkVolume> a, b;
   for (vtkVolume* v : { a.Get(), b.Get() })
