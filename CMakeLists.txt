@@ -53,7 +53,7 @@ if(NOT VFRAY_CORE_ONLY)
   find_package(VTK CONFIG QUIET
     COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOParallel RenderingCore
     OPTIONAL_COMPONENTS RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle
-      TestingRendering Python WrappingPythonCore
+      TestingRendering IOImage Python WrappingPythonCore
     HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
   if(VTK_FOUND)
     message(STATUS "VF-Ray: VTK ${VTK_VERSION} found")

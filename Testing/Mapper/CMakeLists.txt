@@ -14,7 +14,7 @@ endif()
 include(GoogleTest)
 set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
   VTK::ImagingCore VTK::IOParallel VTK::RenderingCore VTK::RenderingOpenGL2
-  VTK::RenderingVolume VTK::FiltersSources VTK::CommonTransforms)
+  VTK::RenderingVolume VTK::FiltersSources VTK::CommonTransforms VTK::IOImage)
 
 function(vfray_mapper_test name)
   add_executable(${name} ${name}.cpp)
@@ -32,3 +32,24 @@ vfray_mapper_test(test_mapper_image)
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)
+
+# Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
+# of every baseline against the reference renderer.
+set(VFRAY_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
+if(TARGET VTK::TestingRendering)
+  add_executable(TestVFRayMapperRegression TestVFRayMapperRegression.cxx)
+  target_link_libraries(TestVFRayMapperRegression PRIVATE VFRay::vtkVFRayMapper vfray_core
+    vfray_reference ${_vfray_mapper_test_vtk} VTK::TestingRendering)
+  target_compile_options(TestVFRayMapperRegression PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS TestVFRayMapperRegression MODULES ${_vfray_mapper_test_vtk})
+  foreach(scene Wavelet WaveletPlaneParallel)
+    add_test(NAME vtkVFRayMapper.TestVFRayMapper${scene}
+      COMMAND TestVFRayMapperRegression ${scene}
+        -V "${VFRAY_BASELINE_DIR}/TestVFRayMapper${scene}.png"
+        -T "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(vtkVFRayMapper.TestVFRayMapper${scene} PROPERTIES LABELS "vtk;regression")
+  endforeach()
+endif()
+vfray_mapper_test(test_baselines)
+target_link_libraries(test_baselines PRIVATE VTK::IOImage)
+target_compile_definitions(test_baselines PRIVATE VFRAY_BASELINE_DIR="${VFRAY_BASELINE_DIR}")
