@@ -3,8 +3,11 @@
 //   TestVFRayMapperRegression SCENE -V BASELINE.png [-T TEMPDIR]
 #include "regression_scenes.h"
 
+#include <vtkPNGReader.h>
 #include <vtkRegressionTestImage.h>
 
+#include <cstring>
+#include <fstream>
 #include <iostream>
 
 int main(int argc, char* argv[])
@@ -26,5 +29,27 @@ int main(int argc, char* argv[])
     return 1;
   }
   const int result = vtkRegressionTestImage(stage.window);
-  return result == vtkRegressionTester::PASSED ? 0 : 1;
+  if (result != vtkRegressionTester::PASSED)
+    return 1;
+
+  // VTK 9.2's image comparison ignores per-pixel differences below its threshold (105 of
+  // 3 x 255), which passes even the other scene's baseline (RMSE 0.07). So also: the
+  // window against the baseline, RMSE over RGB within about a quarter of an 8-bit step.
+  const char* baseline = nullptr;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], "-V") == 0)
+      baseline = argv[i + 1];
+  if (!baseline || !std::ifstream(baseline))
+    return 1;
+  vtkNew<vtkPNGReader> png;
+  png->SetFileName(baseline);
+  png->Update();
+  vtkDataArray* px = png->GetOutput()->GetPointData()->GetScalars();
+  std::vector<float> base(4 * std::size_t(px->GetNumberOfTuples()), 0.0f);
+  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
+    for (int k = 0; k < 3; ++k)
+      base[4 * std::size_t(i) + k] = float(px->GetComponent(i, k) / 255.0);
+  const mapper_test::Error e = mapper_test::rgbError(mapper_test::grab(stage.window), base);
+  std::cout << "window vs baseline: RMSE(RGB) " << e.rmse << ", max " << e.max << "\n";
+  return e.rmse <= 1e-3 ? 0 : 1;
 }
