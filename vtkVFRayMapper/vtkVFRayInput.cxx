@@ -11,6 +11,7 @@
 #include <vtkDataSetTriangleFilter.h>
 #include <vtkFloatArray.h>
 #include <vtkIdList.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -98,7 +99,8 @@ struct ProgressForward
 } // namespace
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
-  bool cellScalars, int component, const std::function<void(double)>& progress)
+  bool cellScalars, int component, const std::function<void(double)>& progress,
+  vtkMatrix4x4* toWorld)
 {
   auto report = [&](double p) {
     if (progress)
@@ -178,7 +180,16 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
 
   // Points as float, as the layout stores them.
   std::vector<float> xyz(std::size_t(numPoints) * 3);
-  if (auto* fa = vtkFloatArray::SafeDownCast(pts->GetData()))
+  if (toWorld)
+    for (vtkIdType i = 0; i < numPoints; ++i)
+    {
+      double x[4] = { 0.0, 0.0, 0.0, 1.0 }, y[4];
+      pts->GetPoint(i, x);
+      toWorld->MultiplyPoint(x, y);
+      for (int k = 0; k < 3; ++k)
+        xyz[std::size_t(i) * 3 + k] = float(y[k] / y[3]);
+    }
+  else if (auto* fa = vtkFloatArray::SafeDownCast(pts->GetData()))
     std::memcpy(xyz.data(), fa->GetPointer(0), xyz.size() * sizeof(float));
   else
     for (vtkIdType i = 0; i < numPoints; ++i)

@@ -28,6 +28,7 @@
 #include <vtkVolumeProperty.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -79,11 +80,15 @@ struct LayoutKey
   vtkMTimeType scalarsTime = 0;
   int cellScalars = 0;
   int component = 0;
+  /// For a volume matrix that is not a similarity, the points are moved by it.
+  bool worldPoints = false;
+  std::array<double, 16> matrix{};
 
   bool operator==(const LayoutKey& o) const
   {
     return input == o.input && inputTime == o.inputTime && scalars == o.scalars &&
-      scalarsTime == o.scalarsTime && cellScalars == o.cellScalars && component == o.component;
+      scalarsTime == o.scalarsTime && cellScalars == o.cellScalars && component == o.component &&
+      worldPoints == o.worldPoints && (!worldPoints || matrix == o.matrix);
   }
 };
 
@@ -262,6 +267,24 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     key.scalarsTime = scalars->GetMTime();
     key.cellScalars = cellFlag;
     key.component = 0;
+    // A rotation, translation and uniform scale goes into the camera; any other matrix
+    // (non-uniform scale, shear, reflection) into the points, rebuilding the layout
+    // whenever it changes.
+    double volumeScale = 1.0;
+    vtkMatrix4x4* matrix = vol->GetMatrix();
+    key.worldPoints = !vtkvfray::isSimilarity(matrix, volumeScale);
+    if (key.worldPoints)
+    {
+      double a[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          a[r][c] = matrix->GetElement(r, c);
+      const double det = vtkMath::Determinant3x3(a);
+      if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+        throw vfray::Error("the volume's matrix is singular or not finite");
+      std::copy(&matrix->Element[0][0], &matrix->Element[0][0] + 16, key.matrix.begin());
+      volumeScale = 1.0;
+    }
     double buildMs = 0.0;
     if (!in.HaveKey || !(key == in.Key))
     {
@@ -275,7 +298,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         // Progress: conversion to 0.8 of the range, the layout build the rest.
         this->UpdateProgress(0.0);
         vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
-          [this](double p) { this->UpdateProgress(0.8 * p); });
+          [this](double p) { this->UpdateProgress(0.8 * p); },
+          key.worldPoints ? matrix : nullptr);
         auto layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
         ++this->NumberOfLayoutBuilds;
         this->BytesUploaded += vtkTypeUInt64(layout->bytes());
@@ -294,14 +318,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       throw vfray::Error("bad input: " + in.LayoutError);
 
     // Transfer function table, rebuilt when the property or the volume's scale changes.
-    const double scaleNow = [&] {
-      vtkMatrix4x4* m = vol->GetMatrix();
-      double a[3][3];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          a[r][c] = m->GetElement(r, c);
-      return std::cbrt(vtkMath::Determinant3x3(a));
-    }();
+    const double scaleNow = volumeScale;
     vtkMTimeType tfTime = property->GetMTime();
     tfTime = std::max(tfTime, property->GetScalarOpacity(0)->GetMTime());
     tfTime = std::max(tfTime,

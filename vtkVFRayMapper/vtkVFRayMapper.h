@@ -22,7 +22,10 @@
  *
  * The layout is built once per change of the input or of the scalar selection
  * (NumberOfLayoutBuilds counts the builds); a change of camera, transfer function or
- * sample distance reuses it.
+ * sample distance reuses it. The volume's matrix goes into the camera when it is a
+ * rotation, translation and uniform scale (moving the volume reuses the layout); any
+ * other invertible matrix (non-uniform scale, shear, reflection) moves the points, and
+ * the layout is rebuilt when it changes.
  *
  * ImageSampleDistance, Minimum/MaximumImageSampleDistance, AutoAdjustSampleDistances
  * and IntermixIntersectingGeometry mean what they mean in
@@ -31,7 +34,7 @@
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
  * out-of-range point ids, faces shared by more than two cells, polyhedra or other
- * unsupported cells) is reported with vtkErrorMacro and the volume is not drawn; the
+ * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the volume is not drawn; the
  * rest of the scene renders. Zero-volume and inverted tetrahedra are not errors: they
  * are kept (and reoriented) by the layout and counted (GetNumberOfZeroVolumeTets,
  * GetNumberOfReorientedTets).

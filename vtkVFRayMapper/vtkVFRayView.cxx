@@ -29,19 +29,8 @@ void imageSize(const int viewport[2], float sampleDistance, int& w, int& h)
   w = std::max(2, 1 + int(std::lround(double(h - 1) * viewport[0] / viewport[1])));
 }
 
-View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
+bool isSimilarity(vtkMatrix4x4* m, double& scale)
 {
-  View v;
-  int x0 = 0, y0 = 0;
-  ren->GetTiledSizeAndOrigin(&v.viewport[0], &v.viewport[1], &x0, &y0);
-  if (v.viewport[0] <= 0 || v.viewport[1] <= 0)
-    throw vfray::Error("the viewport is empty");
-  vtkCamera* cam = ren->GetActiveCamera();
-  const double aspect = double(v.viewport[0]) / double(v.viewport[1]);
-
-  // The volume matrix (data to world) must be a similarity: then the camera moves into
-  // data coordinates and lengths scale by one factor.
-  vtkMatrix4x4* m = vol->GetMatrix();
   double a[3][3];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
@@ -59,13 +48,30 @@ View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
       if (std::fabs(dot - (i == j ? s * s : 0.0)) > 1e-6 * s * s)
         similarity = false;
     }
-  if (!similarity)
-    throw vfray::Error("the volume's matrix is not a rotation, translation and uniform scale "
-                       "(non-uniform scale, shear, reflection or projection are not supported)");
+  scale = s;
+  return similarity;
+}
+
+View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
+{
+  View v;
+  int x0 = 0, y0 = 0;
+  ren->GetTiledSizeAndOrigin(&v.viewport[0], &v.viewport[1], &x0, &y0);
+  if (v.viewport[0] <= 0 || v.viewport[1] <= 0)
+    throw vfray::Error("the viewport is empty");
+  vtkCamera* cam = ren->GetActiveCamera();
+  const double aspect = double(v.viewport[0]) / double(v.viewport[1]);
+
+  // A similarity moves the camera into data coordinates, lengths scaling by one factor;
+  // for any other matrix the points are in world coordinates already.
+  double s = 1.0;
+  vtkNew<vtkMatrix4x4> inv;
+  if (isSimilarity(vol->GetMatrix(), s))
+    vtkMatrix4x4::Invert(vol->GetMatrix(), inv);
+  else
+    s = 1.0;
   v.scale = s;
 
-  vtkNew<vtkMatrix4x4> inv;
-  vtkMatrix4x4::Invert(m, inv);
   auto toData = [&](const double p[3], double w4) {
     const double in[4] = { p[0], p[1], p[2], w4 };
     double out[4];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+class vtkMatrix4x4;
 class vtkRenderer;
 class vtkVolume;
 class vtkVolumeProperty;
@@ -37,8 +38,13 @@ struct View
 /// ((w - 1) / (h - 1) closest to W / H); both at least 2.
 void imageSize(const int viewport[2], float sampleDistance, int& w, int& h);
 
-/// The view of `ren` for `vol` with an image of w x h. Throws vfray::Error when the
-/// volume matrix is not a rotation, translation and uniform scale.
+/// Whether the matrix (data to world) is a similarity: rotation, translation and a
+/// uniform scale (returned) > 0, no reflection, no projective part.
+bool isSimilarity(vtkMatrix4x4* m, double& scale);
+
+/// The view of `ren` for `vol` with an image of w x h: in the volume's data coordinates
+/// when its matrix is a similarity, else in world coordinates (the mapper then moves the
+/// points into world coordinates itself).
 View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h);
 
 /// Per texel, the distance t along its ray (data coordinates) to the opaque geometry of

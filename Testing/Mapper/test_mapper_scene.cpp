@@ -6,6 +6,7 @@
 #include <vtkPlaneSource.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkMatrix4x4.h>
 #include <vtkTransform.h>
 #include <vtkTransformFilter.h>
 
@@ -54,14 +55,48 @@ TEST(MapperScene, VolumeMatrixEqualsTransformedPoints)
   EXPECT_LT(e.max, 2e-4) << "rmse " << e.rmse;
   EXPECT_LT(e.rmse, 2e-5);
 
-  // A non-uniform scale is refused, by name.
-  vtkNew<vtkTransform> squash;
-  squash->Scale(1.0, 2.0, 1.0);
-  moved.volume->SetUserTransform(squash);
+  // Moving the volume (a similarity) reuses the layout.
+  EXPECT_EQ(moved.mapper->GetNumberOfLayoutBuilds(), 1);
   moved.show();
+  xf->RotateZ(10.0);
+  moved.window->Render();
+  EXPECT_EQ(moved.mapper->GetNumberOfLayoutBuilds(), 1);
+
+  // Non-uniform scale and shear go into the points: the same image as moved points, and
+  // a rebuild when that matrix changes.
+  vtkNew<vtkMatrix4x4> shear;
+  shear->SetElement(0, 1, 0.4);
+  shear->SetElement(1, 1, 1.8);
+  shear->SetElement(2, 0, -0.2);
+  shear->SetElement(0, 3, 2.0);
+  vtkNew<vtkTransform> sheared;
+  sheared->SetMatrix(shear);
+  moved.volume->SetUserTransform(sheared);
   EventLog errors(moved.mapper);
   moved.window->Render();
-  EXPECT_TRUE(errors.contains("not a rotation, translation and uniform scale")) << errors.all();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(moved.mapper->GetNumberOfLayoutBuilds(), 2);
+  vtkNew<vtkTransformFilter> tf2;
+  tf2->SetInputData(grid);
+  tf2->SetTransform(sheared);
+  tf2->Update();
+  Stage plain2(tf2->GetOutput(), property, 64, 64);
+  plain2.renderer->SetActiveCamera(moved.renderer->GetActiveCamera());
+  plain2.window->Render();
+  const Error e2 = rgbError(lastImage(moved.mapper), lastImage(plain2.mapper));
+  EXPECT_LT(e2.max, 1e-6) << "rmse " << e2.rmse;
+  moved.show();
+  shear->SetElement(1, 1, 1.9);
+  sheared->SetMatrix(shear);
+  moved.window->Render();
+  EXPECT_EQ(moved.mapper->GetNumberOfLayoutBuilds(), 3);
+
+  // A singular matrix is refused, by name.
+  vtkNew<vtkTransform> flat;
+  flat->Scale(1.0, 0.0, 1.0);
+  moved.volume->SetUserTransform(flat);
+  moved.window->Render();
+  EXPECT_TRUE(errors.contains("the volume's matrix is singular")) << errors.all();
   EXPECT_EQ(moved.mapper->GetActiveBackend(), -1);
 }
 
