@@ -203,11 +203,6 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastImageSize[0] = this->LastImageSize[1] = 0;
   in.Image.rgba.clear();
 
-  auto warnOnce = [&](const std::string& what) {
-    if (in.Warned.insert(what).second)
-      vtkWarningMacro(<< "not supported: " << what);
-  };
-
   try
   {
     if (!BackendRenderer::available(this->Backend))
@@ -223,24 +218,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (input->GetNumberOfCells() == 0)
       throw vfray::Error("the input has no cells");
 
-    // Scalars, chosen as every VTK volume mapper chooses them.
     int cellFlag = 0;
-    vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-      this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-    if (!scalars)
-    {
-      if (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
-        this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
-      {
-        const std::string which = this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME
-          ? std::string("named '") + (this->ArrayName ? this->ArrayName : "") + "'"
-          : "number " + std::to_string(this->ArrayId);
-        throw vfray::Error(std::string("the input has no ") +
-          (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ? "point" : "cell") +
-          " array " + which);
-      }
-      throw vfray::Error("the input has no scalars (set point or cell scalars, or select an array)");
-    }
+    vtkDataArray* scalars = this->ChooseScalars(input, cellFlag);
 
     vtkVolumeProperty* property = vol->GetProperty();
     if (!property)
@@ -248,108 +227,23 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
     // What the volume property asks for that the library does not do.
     if (scalars->GetNumberOfComponents() > 1)
-      warnOnce(property->GetIndependentComponents()
+      this->WarnOnce(property->GetIndependentComponents()
           ? "components other than 0 (only component 0 is rendered)"
           : "dependent components (IndependentComponents off): component 0 is rendered with "
             "the transfer functions of component 0");
     if (property->GetShade(0))
-      warnOnce("shading (the volume is rendered unshaded)");
+      this->WarnOnce("shading (the volume is rendered unshaded)");
     if (property->HasGradientOpacity(0))
-      warnOnce("gradient opacity (ignored)");
+      this->WarnOnce("gradient opacity (ignored)");
     if (this->BlendMode != vtkUnstructuredGridVolumeMapper::COMPOSITE_BLEND)
-      warnOnce("blend modes other than composite (composite is used)");
+      this->WarnOnce("blend modes other than composite (composite is used)");
 
-    // The layout, rebuilt only when the input or the scalars change.
-    LayoutKey key;
-    key.input = input;
-    key.inputTime = input->GetMTime();
-    key.scalars = scalars;
-    key.scalarsTime = scalars->GetMTime();
-    key.cellScalars = cellFlag;
-    key.component = 0;
-    // A rotation, translation and uniform scale goes into the camera; any other matrix
-    // (non-uniform scale, shear, reflection) into the points, rebuilding the layout
-    // whenever it changes.
     double volumeScale = 1.0;
-    vtkMatrix4x4* matrix = vol->GetMatrix();
-    key.worldPoints = !vtkvfray::isSimilarity(matrix, volumeScale);
-    if (key.worldPoints)
-    {
-      double a[3][3];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          a[r][c] = matrix->GetElement(r, c);
-      const double det = vtkMath::Determinant3x3(a);
-      if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
-        throw vfray::Error("the volume's matrix is singular or not finite");
-      std::copy(&matrix->Element[0][0], &matrix->Element[0][0] + 16, key.matrix.begin());
-      volumeScale = 1.0;
-    }
-    double buildMs = 0.0;
-    if (!in.HaveKey || !(key == in.Key))
-    {
-      in.Layout.reset();
-      in.Key = key;
-      in.HaveKey = true;
-      in.LayoutError.clear();
-      const auto t0 = std::chrono::steady_clock::now();
-      try
-      {
-        // Progress: conversion to 0.8 of the range, the layout build the rest.
-        this->UpdateProgress(0.0);
-        vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
-          [this](double p) { this->UpdateProgress(0.8 * p); },
-          key.worldPoints ? matrix : nullptr);
-        auto layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
-        ++this->NumberOfLayoutBuilds;
-        this->BytesUploaded += vtkTypeUInt64(layout->bytes());
-        in.Layout = std::move(layout);
-        this->UpdateProgress(1.0);
-      }
-      catch (const std::exception& e)
-      {
-        in.LayoutError = e.what();
-        this->UpdateProgress(1.0);
-      }
-      buildMs = msSince(t0);
-      this->LastLayoutBuildTimeMs = buildMs;
-    }
-    if (!in.Layout)
-      throw vfray::Error("bad input: " + in.LayoutError);
+    const double buildMs = this->UpdateLayout(input, scalars, cellFlag, vol, volumeScale);
+    this->UpdateTransferFunction(property, volumeScale);
 
-    // Transfer function table, rebuilt when the property or the volume's scale changes.
-    const double scaleNow = volumeScale;
-    vtkMTimeType tfTime = property->GetMTime();
-    tfTime = std::max(tfTime, property->GetScalarOpacity(0)->GetMTime());
-    tfTime = std::max(tfTime,
-      property->GetColorChannels(0) == 1 ? property->GetGrayTransferFunction(0)->GetMTime()
-                                         : property->GetRGBTransferFunction(0)->GetMTime());
-    if (!in.TF || in.TFProperty != property || in.TFTime != tfTime || in.TFScale != scaleNow)
-    {
-      in.TF.reset();
-      std::vector<std::string> warnings;
-      const vfray::TransferFunction tf = vtkvfray::transferFunction(property, scaleNow, warnings);
-      for (const std::string& w : warnings)
-        warnOnce(w);
-      in.TF = std::make_unique<vfray::TFTable>(tf);
-      in.TFProperty = property;
-      in.TFTime = tfTime;
-      in.TFScale = scaleNow;
-    }
-
-    // Image sample distance, adjusted to the allocated render time as
-    // vtkUnstructuredGridVolumeRayCastMapper does.
     const float oldSampleDistance = this->ImageSampleDistance;
-    if (this->AutoAdjustSampleDistances)
-    {
-      const auto found = in.RenderTimes.find({ ren, vol });
-      const double oldTime = found == in.RenderTimes.end() ? 0.0 : found->second;
-      const double newTime = vol->GetAllocatedRenderTime();
-      if (newTime > 0.0)
-        this->ImageSampleDistance = float(this->ImageSampleDistance * std::sqrt(oldTime / newTime));
-      this->ImageSampleDistance = std::min(this->ImageSampleDistance, this->MaximumImageSampleDistance);
-      this->ImageSampleDistance = std::max(this->ImageSampleDistance, this->MinimumImageSampleDistance);
-    }
+    this->AdjustSampleDistance(ren, vol);
 
     int viewport[2], origin[2];
     ren->GetTiledSizeAndOrigin(&viewport[0], &viewport[1], &origin[0], &origin[1]);
@@ -359,7 +253,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkvfray::imageSize(viewport, this->ImageSampleDistance, w, h);
     const vtkvfray::View view = vtkvfray::makeView(ren, vol, w, h);
     for (const std::string& warning : view.warnings)
-      warnOnce(warning);
+      this->WarnOnce(warning);
     const vfray::Camera camera = vfray::Camera::fromDesc(view.camera);
 
     vfray::RenderOptions options;
@@ -391,35 +285,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
 
-    // 16-bit texture: the framebuffer is the only 8-bit rounding.
-    in.Texture.resize(std::size_t(w) * h * 4);
-    for (std::size_t p = 0; p < in.Image.rgba.size(); ++p)
-      for (int k = 0; k < 4; ++k)
-      {
-        const float c = std::min(std::max(in.Image.rgba[p][k], 0.0f), 1.0f);
-        in.Texture[p * 4 + k] = static_cast<unsigned short>(c * 65535.0f + 0.5f);
-      }
-    if (!this->ImageDisplayHelper)
-    {
-      this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
-      if (!this->ImageDisplayHelper)
-        throw vfray::Error("no vtkRayCastImageDisplayHelper implementation (RenderingVolumeOpenGL2)");
-      this->ImageDisplayHelper->PreMultipliedColorsOn();
-    }
-    {
-      int imageSize[2] = { w, h };
-      int imageOrigin[2] = { 0, 0 };
-      float depth = -1.0f;
-      if (this->IntermixIntersectingGeometry)
-      {
-        // As VTK's ray caster: the image at the nearest depth of the volume's bounds, so
-        // geometry in front of the whole volume still hides it; kept in front of the far
-        // plane and behind the near one.
-        depth = float(std::min(1.0, std::max(this->MinimumBoundsDepth(ren, vol), 1e-6)));
-      }
-      this->ImageDisplayHelper->RenderTexture(vol, ren, imageSize, imageSize, imageSize,
-        imageOrigin, depth, in.Texture.data());
-    }
+    this->Display(ren, vol, w, h);
 
     const double ms = msSince(start) - buildMs;
     this->LastRenderTimeMs = ms;
@@ -432,6 +298,167 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->LastImageSize[0] = this->LastImageSize[1] = 0;
     vtkErrorMacro(<< "volume not drawn: " << e.what());
   }
+}
+
+double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars,
+  int cellFlag, vtkVolume* vol, double& volumeScale)
+{
+  // The layout, rebuilt only when the input, the scalars or (for a volume matrix that is
+  // not a similarity) the matrix change.
+  vtkInternals& in = *this->Internals;
+  LayoutKey key;
+  key.input = input;
+  key.inputTime = input->GetMTime();
+  key.scalars = scalars;
+  key.scalarsTime = scalars->GetMTime();
+  key.cellScalars = cellFlag;
+  key.component = 0;
+  // A rotation, translation and uniform scale goes into the camera; any other matrix
+  // (non-uniform scale, shear, reflection) into the points, rebuilding the layout
+  // whenever it changes.
+  vtkMatrix4x4* matrix = vol->GetMatrix();
+  key.worldPoints = !vtkvfray::isSimilarity(matrix, volumeScale);
+  if (key.worldPoints)
+  {
+    double a[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        a[r][c] = matrix->GetElement(r, c);
+    const double det = vtkMath::Determinant3x3(a);
+    if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+      throw vfray::Error("the volume's matrix is singular or not finite");
+    std::copy(&matrix->Element[0][0], &matrix->Element[0][0] + 16, key.matrix.begin());
+    volumeScale = 1.0;
+  }
+  double buildMs = 0.0;
+  if (!in.HaveKey || !(key == in.Key))
+  {
+    in.Layout.reset();
+    in.Key = key;
+    in.HaveKey = true;
+    in.LayoutError.clear();
+    const auto t0 = std::chrono::steady_clock::now();
+    try
+    {
+      // Progress: conversion to 0.8 of the range, the layout build the rest.
+      this->UpdateProgress(0.0);
+      vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
+        [this](double p) { this->UpdateProgress(0.8 * p); },
+        key.worldPoints ? matrix : nullptr);
+      auto layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
+      ++this->NumberOfLayoutBuilds;
+      this->BytesUploaded += vtkTypeUInt64(layout->bytes());
+      in.Layout = std::move(layout);
+      this->UpdateProgress(1.0);
+    }
+    catch (const std::exception& e)
+    {
+      in.LayoutError = e.what();
+      this->UpdateProgress(1.0);
+    }
+    buildMs = msSince(t0);
+    this->LastLayoutBuildTimeMs = buildMs;
+  }
+  if (!in.Layout)
+    throw vfray::Error("bad input: " + in.LayoutError);
+  return buildMs;
+}
+
+void vtkVFRayMapper::WarnOnce(const std::string& what)
+{
+  if (this->Internals->Warned.insert(what).second)
+    vtkWarningMacro(<< "not supported: " << what);
+}
+
+void vtkVFRayMapper::UpdateTransferFunction(vtkVolumeProperty* property, double volumeScale)
+{
+  // The table is rebuilt when the property, its functions or the volume's scale change.
+  vtkInternals& in = *this->Internals;
+  vtkMTimeType time = property->GetMTime();
+  time = std::max(time, property->GetScalarOpacity(0)->GetMTime());
+  time = std::max(time,
+    property->GetColorChannels(0) == 1 ? property->GetGrayTransferFunction(0)->GetMTime()
+                                       : property->GetRGBTransferFunction(0)->GetMTime());
+  if (in.TF && in.TFProperty == property && in.TFTime == time && in.TFScale == volumeScale)
+    return;
+  in.TF.reset();
+  std::vector<std::string> warnings;
+  const vfray::TransferFunction tf = vtkvfray::transferFunction(property, volumeScale, warnings);
+  for (const std::string& w : warnings)
+    this->WarnOnce(w);
+  in.TF = std::make_unique<vfray::TFTable>(tf);
+  in.TFProperty = property;
+  in.TFTime = time;
+  in.TFScale = volumeScale;
+}
+
+vtkDataArray* vtkVFRayMapper::ChooseScalars(vtkDataSet* input, int& cellFlag)
+{
+  // As every VTK volume mapper chooses them.
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (scalars)
+    return scalars;
+  if (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
+    this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
+  {
+    const std::string which = this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME
+      ? std::string("named '") + (this->ArrayName ? this->ArrayName : "") + "'"
+      : "number " + std::to_string(this->ArrayId);
+    throw vfray::Error(std::string("the input has no ") +
+      (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ? "point" : "cell") + " array " +
+      which);
+  }
+  throw vfray::Error("the input has no scalars (set point or cell scalars, or select an array)");
+}
+
+void vtkVFRayMapper::AdjustSampleDistance(vtkRenderer* ren, vtkVolume* vol)
+{
+  // As vtkUnstructuredGridVolumeRayCastMapper: scaled by sqrt(last time / allocated
+  // time) of this renderer and volume, kept within the minimum and the maximum.
+  if (!this->AutoAdjustSampleDistances)
+    return;
+  const auto found = this->Internals->RenderTimes.find({ ren, vol });
+  const double oldTime = found == this->Internals->RenderTimes.end() ? 0.0 : found->second;
+  const double newTime = vol->GetAllocatedRenderTime();
+  float d = this->ImageSampleDistance;
+  if (newTime > 0.0)
+    d = float(d * std::sqrt(oldTime / newTime));
+  d = std::min(d, this->MaximumImageSampleDistance);
+  this->ImageSampleDistance = std::max(d, this->MinimumImageSampleDistance);
+}
+
+void vtkVFRayMapper::Display(vtkRenderer* ren, vtkVolume* vol, int w, int h)
+{
+  vtkInternals& in = *this->Internals;
+  // A 16-bit texture: the framebuffer is the only 8-bit rounding.
+  in.Texture.resize(std::size_t(w) * h * 4);
+  for (std::size_t p = 0; p < in.Image.rgba.size(); ++p)
+    for (int k = 0; k < 4; ++k)
+    {
+      const float c = std::min(std::max(in.Image.rgba[p][k], 0.0f), 1.0f);
+      in.Texture[p * 4 + k] = static_cast<unsigned short>(c * 65535.0f + 0.5f);
+    }
+  if (!this->ImageDisplayHelper)
+  {
+    // Made at the first frame, when the OpenGL factory overrides are registered.
+    this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
+    if (!this->ImageDisplayHelper)
+      throw vfray::Error("no vtkRayCastImageDisplayHelper implementation (RenderingVolumeOpenGL2)");
+    this->ImageDisplayHelper->PreMultipliedColorsOn();
+  }
+  int imageSize[2] = { w, h };
+  int imageOrigin[2] = { 0, 0 };
+  float depth = -1.0f;
+  if (this->IntermixIntersectingGeometry)
+  {
+    // As VTK's ray caster: the image at the nearest depth of the volume's bounds, so
+    // geometry in front of the whole volume still hides it; kept in front of the far
+    // plane and behind the near one.
+    depth = float(std::min(1.0, std::max(this->MinimumBoundsDepth(ren, vol), 1e-6)));
+  }
+  this->ImageDisplayHelper->RenderTexture(vol, ren, imageSize, imageSize, imageSize, imageOrigin,
+    depth, in.Texture.data());
 }
 
 double vtkVFRayMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)

@@ -34,10 +34,10 @@
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
  * out-of-range point ids, faces shared by more than two cells, polyhedra or other
- * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the volume is not drawn; the
- * rest of the scene renders. Zero-volume and inverted tetrahedra are not errors: they
- * are kept (and reoriented) by the layout and counted (GetNumberOfZeroVolumeTets,
- * GetNumberOfReorientedTets).
+ * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the
+ * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
+ * are not errors: they are kept (and reoriented) by the layout and counted
+ * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets).
  *
  * @sa
  * vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeMapper
@@ -48,10 +48,16 @@
 #include "vtkUnstructuredGridVolumeMapper.h"
 #include "vtkVFRayModule.h" // For export macro
 
+#include <string> // For WarnOnce
+
+class vtkDataArray;
+class vtkDataSet;
 class vtkFloatArray;
 class vtkRayCastImageDisplayHelper;
 class vtkRenderer;
+class vtkUnstructuredGridBase;
 class vtkVolume;
+class vtkVolumeProperty;
 class vtkWindow;
 
 class VTKVFRAY_EXPORT vtkVFRayMapper : public vtkUnstructuredGridVolumeMapper
@@ -210,6 +216,21 @@ protected:
 
   vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
 
+  /// The scalars to render; throws vfray::Error naming what is missing.
+  vtkDataArray* ChooseScalars(vtkDataSet* input, int& cellFlag);
+  /// Builds the layout unless the cached one fits; returns the build time in ms (0 when
+  /// cached) and the scale of the volume matrix left to the camera (1 when the points
+  /// were moved by it). Throws vfray::Error for bad input.
+  double UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag,
+    vtkVolume* vol, double& volumeScale);
+  /// The transfer-function table for this property, unless the cached one fits.
+  void UpdateTransferFunction(vtkVolumeProperty* property, double volumeScale);
+  /// A vtkWarningMacro, once per message and mapper.
+  void WarnOnce(const std::string& what);
+  /// AutoAdjustSampleDistances: the new ImageSampleDistance for this frame.
+  void AdjustSampleDistance(vtkRenderer* ren, vtkVolume* vol);
+  /// Draws the last image (w x h) through the display helper.
+  void Display(vtkRenderer* ren, vtkVolume* vol, int w, int h);
   /// Nearest normalized depth (0 at the near plane) of the volume's bounds' corners.
   double MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol);
 
