@@ -53,3 +53,17 @@ endif()
 vfray_mapper_test(test_baselines)
 target_link_libraries(test_baselines PRIVATE VTK::IOImage)
 target_compile_definitions(test_baselines PRIVATE VFRAY_BASELINE_DIR="${VFRAY_BASELINE_DIR}")
+
+# cmake --install into a scratch prefix, then the import from there alone (no build-tree
+# paths): the installed package finds its library through its run path.
+if(VFRAY_WRAP_PYTHON)
+  set(_vfray_prefix "${CMAKE_CURRENT_BINARY_DIR}/install-prefix")
+  add_test(NAME vtkVFRayMapper.install
+    COMMAND ${CMAKE_COMMAND} --install "${PROJECT_BINARY_DIR}" --prefix "${_vfray_prefix}")
+  add_test(NAME vtkVFRayMapper.install.import
+    COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${_vfray_prefix}/${VFRAY_PYTHON_MODULE_DESTINATION}"
+      ${VFRAY_PYTHON} -c "import vfray, sys; from vfray import vtkVFRayMapper; assert vfray.__file__.startswith('${_vfray_prefix}'), vfray.__file__; print(vtkVFRayMapper().GetClassName())")
+  set_tests_properties(vtkVFRayMapper.install PROPERTIES LABELS "vtk;python" FIXTURES_SETUP vfray_installed)
+  set_tests_properties(vtkVFRayMapper.install.import PROPERTIES LABELS "vtk;python"
+    FIXTURES_REQUIRED vfray_installed PASS_REGULAR_EXPRESSION "^vtkVFRayMapper")
+endif()
