@@ -33,10 +33,12 @@ struct Result
 };
 
 /// Renders `grid` with the mapper in a W x H window and compares.
-Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W, int H)
+Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W, int H,
+  float sampleDistance = 1.0f)
 {
   auto property = propertyOf(tf);
   Stage stage(grid, property, W, H);
+  stage.mapper->SetImageSampleDistance(sampleDistance);
   stage.orbit(30.0, 20.0);
   stage.window->Render();
   EXPECT_EQ(stage.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
@@ -91,6 +93,17 @@ TEST(MapperImage, WaveletWide)
   // A wide viewport: w is chosen so the texels stay (nearly) square.
   auto grid = wavelet(8);
   const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 160, 96);
+  EXPECT_LT(r.vsLibrary.max, 1e-5);
+  EXPECT_LT(r.vsReference.rmse, 1e-5);
+  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+}
+
+TEST(MapperImage, WaveletSampleDistance)
+{
+  // 2.5 screen pixels between rays: a 51 x 51 image in a 128 x 128 window, whose rays
+  // are still exact (the window shows it magnified, so it is not compared).
+  auto grid = wavelet(8);
+  const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 128, 128, 2.5f);
   EXPECT_LT(r.vsLibrary.max, 1e-5);
   EXPECT_LT(r.vsReference.rmse, 1e-5);
 }
