@@ -18,6 +18,7 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPlaneCollection.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkRayCastImageDisplayHelper.h>
 #include <vtkRenderWindow.h>
@@ -237,6 +238,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       this->WarnOnce("gradient opacity (ignored)");
     if (this->BlendMode != vtkUnstructuredGridVolumeMapper::COMPOSITE_BLEND)
       this->WarnOnce("blend modes other than composite (composite is used)");
+    if (this->ClippingPlanes && this->ClippingPlanes->GetNumberOfItems() > 0)
+      this->WarnOnce("clipping planes (ignored)");
 
     double volumeScale = 1.0;
     const double buildMs = this->UpdateLayout(input, scalars, cellFlag, vol, volumeScale);

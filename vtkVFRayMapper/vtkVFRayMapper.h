@@ -16,9 +16,9 @@
  * Volume property: RGB or gray colour and scalar opacity of component 0, and the
  * scalar opacity unit distance. Not supported, and warned about once: shading,
  * gradient opacity, dependent components (IndependentComponents off), components
- * other than 0, blend modes other than composite. Colour and opacity functions with
- * non-default midpoints or sharpness, or colour spaces other than RGB, are sampled
- * into a piecewise-linear table (1024 pieces).
+ * other than 0, blend modes other than composite, clipping planes. Colour and opacity
+ * functions with non-default midpoints or sharpness, or colour spaces other than RGB,
+ * are sampled into a piecewise-linear table (1024 pieces).
  *
  * The layout is built once per change of the input or of the scalar selection
  * (NumberOfLayoutBuilds counts the builds); a change of camera, transfer function or

@@ -3,6 +3,7 @@
 #include "mapper_test_util.h"
 
 #include <vtkFloatArray.h>
+#include <vtkPlane.h>
 
 #include <gtest/gtest.h>
 
@@ -274,4 +275,19 @@ TEST(MapperProperty, GrayAndSampledFunctionsMatchTheirLinearEquivalents)
   EXPECT_NE(c.second.find("sampled"), std::string::npos) << c.second;
   EXPECT_LT(rgbError(c.first, d.first).max, 1e-5);
   EXPECT_GT(rgbError(c.first, linear.first).max, 1e-2); // the midpoint matters
+}
+
+TEST(MapperProperty, ClippingPlanesWarnOnce)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  vtkNew<vtkPlane> plane;
+  s.mapper->AddClippingPlane(plane);
+  s.orbit(0, 0);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+  s.window->Render();
+  s.window->Render();
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_TRUE(warnings.contains("clipping planes")) << warnings.all();
 }
