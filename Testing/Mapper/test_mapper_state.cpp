@@ -291,3 +291,37 @@ TEST(MapperProperty, ClippingPlanesWarnOnce)
   EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
   EXPECT_TRUE(warnings.contains("clipping planes")) << warnings.all();
 }
+
+TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
+{
+  // Three components, the first the wavelet's scalar: the image of the one-component
+  // grid, and one warning.
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage one(grid, property, 32, 32);
+  one.orbit(30, 20);
+  one.window->Render();
+  const std::vector<float> expected = lastImage(one.mapper);
+
+  auto three = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  three->ShallowCopy(grid);
+  vtkDataArray* s = grid->GetPointData()->GetScalars();
+  vtkNew<vtkFloatArray> v;
+  v->SetName("v");
+  v->SetNumberOfComponents(3);
+  v->SetNumberOfTuples(s->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    v->SetTypedComponent(i, 0, float(s->GetComponent(i, 0)));
+    v->SetTypedComponent(i, 1, 0.0f);
+    v->SetTypedComponent(i, 2, 1000.0f);
+  }
+  three->GetPointData()->SetScalars(v);
+  Stage st(three, property, 32, 32);
+  st.renderer->SetActiveCamera(one.renderer->GetActiveCamera());
+  EventLog warnings(st.mapper, vtkCommand::WarningEvent);
+  st.window->Render();
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_TRUE(warnings.contains("components other than 0")) << warnings.all();
+  EXPECT_LT(rgbError(expected, lastImage(st.mapper)).max, 1e-6);
+}
