@@ -22,13 +22,18 @@ function(vfray_mapper_test name)
     GTest::gtest_main ${_vfray_mapper_test_vtk})
   target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS ${name} MODULES ${_vfray_mapper_test_vtk})
-  add_test(NAME vtkVFRayMapper.${name} COMMAND ${name})
-  set_tests_properties(vtkVFRayMapper.${name} PROPERTIES LABELS vtk
-    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-    ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
+  add_test(NAME vtkVFRayMapper.${name} COMMAND ${name} ${ARGN})
+  set_tests_properties(vtkVFRayMapper.${name} PROPERTIES LABELS vtk)
 endfunction()
 
-vfray_mapper_test(test_mapper_image)
+vfray_mapper_test(test_mapper_image --gtest_filter=-*BluntFin*)
+# Blunt Fin on its own: ctest reports it skipped where the data is missing (a skip
+# would otherwise hide the other image tests' results).
+add_test(NAME vtkVFRayMapper.test_mapper_image.bluntfin
+  COMMAND test_mapper_image --gtest_filter=*BluntFin*)
+set_tests_properties(vtkVFRayMapper.test_mapper_image.bluntfin PROPERTIES LABELS vtk
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)
