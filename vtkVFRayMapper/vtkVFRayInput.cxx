@@ -18,6 +18,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -100,7 +101,7 @@ struct ProgressForward
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
   bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld)
+  vtkMatrix4x4* toWorld, bool* splitOut)
 {
   auto report = [&](double p) {
     if (progress)
@@ -126,6 +127,8 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   // Ids are checked before anything reads points through them (the triangle filter
   // does not check).
   const bool split = checkCells(grid);
+  if (splitOut)
+    *splitOut = split;
   report(0.05);
 
   // The grid the tets come from: the input itself, or its tetrahedralization. Only the
@@ -200,6 +203,19 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
         xyz[std::size_t(i) * 3 + k] = float(x[k]);
     }
   report(0.7);
+
+  // Non-finite values named by input point or cell (the library would name the vertex
+  // of its own mesh, which for cell scalars is a copy).
+  for (vtkIdType i = 0; i < numPoints; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(xyz[std::size_t(i) * 3 + k]))
+        throw vfray::Error("point " + std::to_string(i) + " has a NaN or infinite coordinate");
+  const vtkIdType numValues = values->GetNumberOfTuples();
+  for (vtkIdType i = 0; i < numValues; ++i)
+    if (!std::isfinite(float(values->GetComponent(i, component))))
+      throw vfray::Error(std::string("the scalar '") + (scalars->GetName() ? scalars->GetName() : "") +
+        "' of " + (cellScalars && !split ? "cell " : cellScalars ? "a cell (tet " : "point ") +
+        std::to_string(i) + (cellScalars && split ? ")" : "") + " is NaN or infinite");
 
   vtkNew<vtkIdList> scratch;
   if (!cellScalars)

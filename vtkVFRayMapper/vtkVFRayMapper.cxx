@@ -345,10 +345,25 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
     {
       // Progress: conversion to 0.8 of the range, the layout build the rest.
       this->UpdateProgress(0.0);
+      bool split = false;
       vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
         [this](double p) { this->UpdateProgress(0.8 * p); },
-        key.worldPoints ? matrix : nullptr);
-      auto layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
+        key.worldPoints ? matrix : nullptr, &split);
+      std::unique_ptr<vfray::Layout> layout;
+      try
+      {
+        layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
+      }
+      catch (const vfray::Error& e)
+      {
+        // The library numbers the tets it was given.
+        if (split)
+          throw vfray::Error(std::string("in the tetrahedralization of the input: ") + e.what());
+        if (cellFlag)
+          throw vfray::Error(std::string("with cell scalars tet t is cell t, and its points are "
+                                         "copies numbered 4t to 4t + 3: ") + e.what());
+        throw;
+      }
       ++this->NumberOfLayoutBuilds;
       this->BytesUploaded += vtkTypeUInt64(layout->bytes());
       in.Layout = std::move(layout);

@@ -123,14 +123,25 @@ TEST(MapperBadInput, NaNCoordinate)
 {
   std::vector<double> xyz = kTetXYZ;
   xyz[4] = std::numeric_limits<double>::quiet_NaN();
-  expectRejected(gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }), "NaN");
+  expectRejected(gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }),
+    "point 1 has a NaN or infinite coordinate");
 }
 
 TEST(MapperBadInput, NaNScalar)
 {
   expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } },
                    { 0, 1, std::numeric_limits<double>::quiet_NaN(), 3 }),
-    "NaN");
+    "the scalar 's' of point 2 is NaN or infinite");
+}
+
+TEST(MapperBadInput, NaNCellScalar)
+{
+  auto g = gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } }, {});
+  vtkNew<vtkDoubleArray> c;
+  c->SetName("c");
+  c->InsertNextValue(std::numeric_limits<double>::infinity());
+  g->GetCellData()->SetScalars(c);
+  expectRejected(g, "the scalar 'c' of cell 0 is NaN or infinite");
 }
 
 TEST(MapperBadInput, OutOfRangeId)
@@ -147,6 +158,19 @@ TEST(MapperBadInput, FaceOfThreeTets)
                      { VTK_TETRA, { 0, 1, 2, 5 } } },
                    { 0, 1, 2, 3, 1, 2 }),
     "is shared by 3 tets");
+}
+
+TEST(MapperBadInput, FaceOfThreeWedges)
+{
+  // Three wedges on one triangle (two of them overlapping): after the split, a face of
+  // three tets, reported as found in the tetrahedralization.
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 0, 0, -1,
+    1, 0, -1, 0, 1, -1, 0, 0, 2, 1, 0, 2, 0, 1, 2 };
+  expectRejected(gridOf(xyz,
+                   { { VTK_WEDGE, { 0, 1, 2, 3, 4, 5 } }, { VTK_WEDGE, { 0, 1, 2, 6, 7, 8 } },
+                     { VTK_WEDGE, { 0, 1, 2, 9, 10, 11 } } },
+                   { 0, 1, 2, 1, 2, 3, 1, 2, 3, 1, 2, 3 }),
+    "in the tetrahedralization of the input: mesh: the face with points 0, 1, 2 is shared by 3 tets");
 }
 
 TEST(MapperBadInput, NoScalars)
