@@ -208,20 +208,12 @@ TEST(MapperBadInput, RepeatedVertex)
   expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 2 } } }, { 0, 1, 2, 3 }), "repeat");
 }
 
-TEST(MapperBadInput, EmptyGridDrawsNothingAndDoesNotCrash)
+TEST(MapperBadInput, EmptyGrid)
 {
-  // VTK does not ask a volume without bounds to render; when asked, it is an error.
   vtkNew<vtkUnstructuredGrid> empty;
   vtkNew<vtkPoints> pts;
   empty->SetPoints(pts);
-  vtkNew<vtkVFRayMapper> m;
-  m->SetInputData(empty);
-  auto property = propertyOf(unitTF());
-  Stage s(empty, property, 32, 32);
-  EventLog errors(s.mapper);
-  s.mapper->Render(s.renderer, s.volume);
-  EXPECT_TRUE(errors.contains("no cells")) << errors.all();
-  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  expectRejected(empty, "the input has no cells");
 }
 
 TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
