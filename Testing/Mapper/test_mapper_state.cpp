@@ -325,3 +325,30 @@ TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
   EXPECT_TRUE(warnings.contains("components other than 0")) << warnings.all();
   EXPECT_LT(rgbError(expected, lastImage(st.mapper)).max, 1e-6);
 }
+
+TEST(MapperOptions, EarlyTerminationThresholdStopsRays)
+{
+  // Opaque enough that rays pass 0.5: with the threshold at 0.5 they stop in the cell
+  // where they pass it, well short of the full opacity.
+  auto grid = wavelet(6);
+  auto property = propertyOf(vfray::rainbowTF(37.0f, 277.0f, 1.0f, 0.5f));
+  Stage s(grid, property, 48, 48);
+  s.orbit(30, 20);
+  auto maxAlpha = [&] {
+    const std::vector<float> img = lastImage(s.mapper);
+    float a = 0.0f;
+    for (std::size_t p = 3; p < img.size(); p += 4)
+      a = std::max(a, img[p]);
+    return a;
+  };
+  s.mapper->SetEarlyTerminationThreshold(1.0f);
+  s.window->Render();
+  const float full = maxAlpha();
+  s.mapper->SetEarlyTerminationThreshold(0.5f);
+  s.window->Render();
+  const float stopped = maxAlpha();
+  EXPECT_GT(full, 0.9f);
+  EXPECT_GE(stopped, 0.5f);
+  EXPECT_LT(stopped, full - 0.05f);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+}
