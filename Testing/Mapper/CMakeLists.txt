@@ -1,0 +1,74 @@
+# Tests of vtkVFRayMapper (label vtk): Python import and rendering, C++ tests of the
+# caching counters, bad input and images against the kernel library and the reference.
+# They render offscreen: run ctest under xvfb-run -a.
+
+if(VFRAY_WRAP_PYTHON)
+  # The build tree's package beside the system's vtkmodules (python3-paraview).
+  set(_vfray_py_env "PYTHONPATH=${VFRAY_PYTHONPATH}")
+  add_test(NAME vtkVFRayMapper.python.import
+    COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_import.py)
+  set_tests_properties(vtkVFRayMapper.python.import PROPERTIES
+    LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
+endif()
+
+include(GoogleTest)
+set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
+  VTK::ImagingCore VTK::IOParallel VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::RenderingVolume VTK::FiltersSources VTK::CommonTransforms VTK::IOImage)
+
+function(vfray_mapper_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
+    GTest::gtest_main ${_vfray_mapper_test_vtk})
+  target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS ${name} MODULES ${_vfray_mapper_test_vtk})
+  add_test(NAME vtkVFRayMapper.${name} COMMAND ${name} ${ARGN})
+  set_tests_properties(vtkVFRayMapper.${name} PROPERTIES LABELS vtk)
+endfunction()
+
+vfray_mapper_test(test_mapper_image --gtest_filter=-*BluntFin*)
+# Blunt Fin on its own: ctest reports it skipped where the data is missing (a skip
+# would otherwise hide the other image tests' results).
+add_test(NAME vtkVFRayMapper.test_mapper_image.bluntfin
+  COMMAND test_mapper_image --gtest_filter=*BluntFin*)
+set_tests_properties(vtkVFRayMapper.test_mapper_image.bluntfin PROPERTIES LABELS vtk
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
+vfray_mapper_test(test_mapper_state)
+vfray_mapper_test(test_mapper_input)
+vfray_mapper_test(test_mapper_scene)
+
+# Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
+# of every baseline against the reference renderer.
+set(VFRAY_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
+if(TARGET VTK::TestingRendering)
+  add_executable(TestVFRayMapperRegression TestVFRayMapperRegression.cxx)
+  target_link_libraries(TestVFRayMapperRegression PRIVATE VFRay::vtkVFRayMapper vfray_core
+    vfray_reference ${_vfray_mapper_test_vtk} VTK::TestingRendering)
+  target_compile_options(TestVFRayMapperRegression PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS TestVFRayMapperRegression MODULES ${_vfray_mapper_test_vtk})
+  foreach(scene Wavelet WaveletPlaneParallel)
+    add_test(NAME vtkVFRayMapper.TestVFRayMapper${scene}
+      COMMAND TestVFRayMapperRegression ${scene}
+        -V "${VFRAY_BASELINE_DIR}/TestVFRayMapper${scene}.png"
+        -T "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(vtkVFRayMapper.TestVFRayMapper${scene} PROPERTIES LABELS "vtk;regression")
+  endforeach()
+endif()
+vfray_mapper_test(test_baselines)
+target_link_libraries(test_baselines PRIVATE VTK::IOImage)
+target_compile_definitions(test_baselines PRIVATE VFRAY_BASELINE_DIR="${VFRAY_BASELINE_DIR}")
+
+# cmake --install into a scratch prefix, then the import from there alone (no build-tree
+# paths): the installed package finds its library through its run path.
+if(VFRAY_WRAP_PYTHON)
+  set(_vfray_prefix "${CMAKE_CURRENT_BINARY_DIR}/install-prefix")
+  add_test(NAME vtkVFRayMapper.install
+    COMMAND ${CMAKE_COMMAND} --install "${PROJECT_BINARY_DIR}" --prefix "${_vfray_prefix}")
+  add_test(NAME vtkVFRayMapper.install.import
+    COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${_vfray_prefix}/${VFRAY_PYTHON_MODULE_DESTINATION}"
+      ${VFRAY_PYTHON} -c "import vfray, sys; from vfray import vtkVFRayMapper; assert vfray.__file__.startswith('${_vfray_prefix}'), vfray.__file__; print(vtkVFRayMapper().GetClassName())")
+  set_tests_properties(vtkVFRayMapper.install PROPERTIES LABELS "vtk;python" FIXTURES_SETUP vfray_installed)
+  set_tests_properties(vtkVFRayMapper.install.import PROPERTIES LABELS "vtk;python"
+    FIXTURES_REQUIRED vfray_installed PASS_REGULAR_EXPRESSION "^vtkVFRayMapper")
+endif()

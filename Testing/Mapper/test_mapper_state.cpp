@@ -1,0 +1,354 @@
+// vtkVFRayMapper's state across frames: the layout cache and its counters, progress
+// events, the backend property, the sample distance, PrintSelf.
+#include "mapper_test_util.h"
+
+#include <vtkFloatArray.h>
+#include <vtkPlane.h>
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+using namespace mapper_test;
+
+namespace
+{
+
+vfray::TransferFunction waveletTF()
+{
+  return vfray::rainbowTF(37.0f, 277.0f, 0.8f, 3.0f);
+}
+
+bool drew(const std::vector<float>& img)
+{
+  for (std::size_t p = 3; p < img.size(); p += 4)
+    if (img[p] > 0.01f)
+      return true;
+  return false;
+}
+
+bool drew(vtkVFRayMapper* m)
+{
+  return drew(lastImage(m));
+}
+
+bool anyDifference(const std::vector<float>& a, const std::vector<float>& b)
+{
+  return a.size() != b.size() || rgbError(a, b).max > 1e-4;
+}
+
+} // namespace
+
+TEST(MapperCache, CameraTransferFunctionAndSampleDistanceReuseTheLayout)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 64, 64);
+  s.orbit(30.0, 20.0);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 0);
+  s.window->Render();
+  ASSERT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  const vtkTypeUInt64 bytes = s.mapper->GetBytesUploaded();
+  EXPECT_GT(bytes, 0u);
+  EXPECT_EQ(bytes, s.mapper->GetLayoutBytes());
+  std::vector<float> last = lastImage(s.mapper);
+
+  auto expectReused = [&](const char* what) {
+    s.window->Render();
+    EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1) << what;
+    EXPECT_EQ(s.mapper->GetBytesUploaded(), bytes) << what;
+    const std::vector<float> now = lastImage(s.mapper);
+    EXPECT_TRUE(anyDifference(now, last)) << what << " did not change the image";
+    last = now;
+  };
+
+  s.renderer->GetActiveCamera()->Azimuth(40.0);
+  s.renderer->ResetCameraClippingRange();
+  expectReused("camera azimuth");
+  s.renderer->GetActiveCamera()->ParallelProjectionOn();
+  expectReused("parallel projection");
+  s.renderer->GetActiveCamera()->ParallelProjectionOff();
+  property->GetScalarOpacity()->AddPoint(150.0, 0.05);
+  expectReused("opacity function");
+  property->GetRGBTransferFunction()->AddRGBPoint(200.0, 1.0, 1.0, 1.0);
+  expectReused("colour function");
+  property->SetScalarOpacityUnitDistance(1.0);
+  expectReused("unit distance");
+  s.mapper->SetImageSampleDistance(2.0f);
+  expectReused("image sample distance");
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
+
+  // The data changing rebuilds it, and so does choosing another array.
+  grid->GetPointData()->GetScalars()->Modified();
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 2);
+  EXPECT_EQ(s.mapper->GetBytesUploaded(), 2 * bytes);
+
+  vtkNew<vtkFloatArray> other;
+  other->SetName("other");
+  other->SetNumberOfTuples(grid->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+    other->SetValue(i, float(37 + i % 240));
+  grid->GetPointData()->AddArray(other);
+  s.window->Render();
+  // Adding an array modifies the grid: a rebuild is the cache working, not a miss.
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  s.mapper->SetScalarModeToUsePointFieldData();
+  s.mapper->SelectScalarArray("other");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+}
+
+TEST(MapperCache, LayoutBuildReportsProgress)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  std::vector<double> progress;
+  vtkNew<vtkCallbackCommand> cb;
+  cb->SetClientData(&progress);
+  cb->SetCallback([](vtkObject* o, unsigned long, void* client, void*) {
+    static_cast<std::vector<double>*>(client)->push_back(static_cast<vtkAlgorithm*>(o)->GetProgress());
+  });
+  s.mapper->AddObserver(vtkCommand::ProgressEvent, cb);
+  s.orbit(0.0, 0.0);
+  s.window->Render();
+  std::ostringstream seq;
+  for (double p : progress)
+    seq << p << " ";
+  // The pipeline's own passes over the mapper report 0 and 1; the layout build reports
+  // the values between, rising, in one run from 0 to 1.
+  auto between = [&] {
+    std::size_t n = 0;
+    for (double p : progress)
+      n += p > 0.0 && p < 1.0;
+    return n;
+  };
+  ASSERT_GE(between(), 3u) << seq.str();
+  std::size_t first = 0;
+  while (!(progress[first] > 0.0 && progress[first] < 1.0))
+    ++first;
+  ASSERT_GE(first, 1u);
+  EXPECT_EQ(progress[first - 1], 0.0) << seq.str();
+  std::size_t k = first;
+  for (; k < progress.size() && progress[k] < 1.0; ++k)
+    EXPECT_GT(progress[k], progress[k - 1]) << seq.str();
+  ASSERT_LT(k, progress.size()) << seq.str();
+  EXPECT_EQ(progress[k], 1.0) << seq.str();
+  // A frame that reuses the layout reports no build progress.
+  progress.clear();
+  s.window->Render();
+  EXPECT_EQ(between(), 0u);
+}
+
+TEST(MapperBackend, CUDAIsAnErrorInThisBuildAndDrawsNothing)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  s.orbit(0.0, 0.0);
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  EventLog errors(s.mapper);
+  s.mapper->SetBackendToCUDA();
+  s.window->Render();
+  EXPECT_TRUE(errors.contains("CUDA backend not available in this build")) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  EXPECT_EQ(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.0);
+
+  errors.messages.clear();
+  s.mapper->SetBackendToOpenMP();
+  s.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_GT(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.1);
+  s.mapper->SetBackendToAuto();
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(s.mapper->GetActiveBackend()), "OpenMP");
+}
+
+TEST(MapperSampleDistance, AutoAdjustFollowsTheAllocatedTime)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 128, 128);
+  s.orbit(0.0, 0.0);
+  s.mapper->AutoAdjustSampleDistancesOn();
+  s.mapper->SetMaximumImageSampleDistance(4.0f);
+  // 10000 frames per second: far less time than a frame takes, so the distance grows
+  // to the maximum.
+  s.window->SetDesiredUpdateRate(10000.0);
+  for (int k = 0; k < 6; ++k)
+    s.window->Render();
+  EXPECT_FLOAT_EQ(s.mapper->GetImageSampleDistance(), 4.0f);
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
+  // Plenty of time: back to the minimum.
+  s.window->SetDesiredUpdateRate(0.0001);
+  for (int k = 0; k < 3; ++k)
+    s.window->Render();
+  EXPECT_FLOAT_EQ(s.mapper->GetImageSampleDistance(), 1.0f);
+  EXPECT_EQ(s.mapper->GetLastImageSize()[1], 128);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+}
+
+TEST(MapperPrint, PrintSelfPrintsEveryMember)
+{
+  vtkNew<vtkVFRayMapper> m;
+  std::ostringstream os;
+  m->Print(os);
+  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "ImageSampleDistance: 1",
+         "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10",
+         "AutoAdjustSampleDistances: On", "IntermixIntersectingGeometry: On",
+         "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0", "NumberOfLayoutBuilds: 0",
+         "BytesUploaded: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0",
+         "NumberOfBoundaryFaces: 0", "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0",
+         "LastRenderTimeMs: 0", "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0",
+         "LastImageSize: 0 x 0", "ImageDisplayHelper: " })
+    EXPECT_NE(os.str().find(name), std::string::npos) << name;
+  m->SetEarlyTerminationThreshold(2.0f);
+  EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);
+  m->SetBackend(7);
+  EXPECT_EQ(m->GetBackend(), vtkVFRayMapper::OpenMP);
+}
+
+TEST(MapperProperty, UnsupportedFeaturesWarnOnce)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  property->ShadeOn();
+  vtkNew<vtkPiecewiseFunction> gradient;
+  gradient->AddPoint(0.0, 0.0);
+  gradient->AddPoint(10.0, 1.0);
+  property->SetGradientOpacity(gradient);
+  Stage s(grid, property, 32, 32);
+  s.orbit(0, 0);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+  s.window->Render();
+  EXPECT_TRUE(warnings.contains("shading")) << warnings.all();
+  EXPECT_TRUE(warnings.contains("gradient opacity")) << warnings.all();
+  EXPECT_EQ(warnings.messages.size(), 2u) << warnings.all();
+  EXPECT_TRUE(drew(s.mapper));
+  warnings.messages.clear();
+  s.window->Render();
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.all();
+}
+
+TEST(MapperProperty, GrayAndSampledFunctionsMatchTheirLinearEquivalents)
+{
+  // A gray ramp equals the RGB ramp of the same values; a function with a midpoint
+  // other than 0.5 is sampled (with a warning) and matches its own dense linear copy.
+  auto grid = wavelet(4);
+  auto render = [&](vtkVolumeProperty* p) {
+    Stage s(grid, p, 32, 32);
+    s.orbit(30, 20);
+    EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+    s.window->Render();
+    return std::make_pair(lastImage(s.mapper), warnings.all());
+  };
+  auto rgb = propertyOf(waveletTF());
+  rgb->GetRGBTransferFunction()->RemoveAllPoints();
+  rgb->GetRGBTransferFunction()->AddRGBPoint(37.0, 0.1, 0.1, 0.1);
+  rgb->GetRGBTransferFunction()->AddRGBPoint(277.0, 0.9, 0.9, 0.9);
+  auto gray = propertyOf(waveletTF());
+  vtkNew<vtkPiecewiseFunction> g;
+  g->AddPoint(37.0, 0.1);
+  g->AddPoint(277.0, 0.9);
+  gray->SetColor(g);
+  const auto a = render(rgb), b = render(gray);
+  EXPECT_LT(rgbError(a.first, b.first).max, 1e-6);
+  EXPECT_TRUE(drew(a.first));
+
+  auto curved = propertyOf(waveletTF());
+  curved->GetScalarOpacity()->RemoveAllPoints();
+  curved->GetScalarOpacity()->AddPoint(37.0, 0.0, 0.2, 0.0);
+  curved->GetScalarOpacity()->AddPoint(277.0, 0.8);
+  auto dense = propertyOf(waveletTF());
+  dense->GetScalarOpacity()->RemoveAllPoints();
+  for (int k = 0; k <= 1024; ++k)
+  {
+    const double x = 37.0 + 240.0 * k / 1024;
+    dense->GetScalarOpacity()->AddPoint(x, curved->GetScalarOpacity()->GetValue(x));
+  }
+  const auto c = render(curved), d = render(dense), linear = render(propertyOf(waveletTF()));
+  EXPECT_NE(c.second.find("sampled"), std::string::npos) << c.second;
+  EXPECT_LT(rgbError(c.first, d.first).max, 1e-5);
+  EXPECT_GT(rgbError(c.first, linear.first).max, 1e-2); // the midpoint matters
+}
+
+TEST(MapperProperty, ClippingPlanesWarnOnce)
+{
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  vtkNew<vtkPlane> plane;
+  s.mapper->AddClippingPlane(plane);
+  s.orbit(0, 0);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+  s.window->Render();
+  s.window->Render();
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_TRUE(warnings.contains("clipping planes")) << warnings.all();
+}
+
+TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
+{
+  // Three components, the first the wavelet's scalar: the image of the one-component
+  // grid, and one warning.
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage one(grid, property, 32, 32);
+  one.orbit(30, 20);
+  one.window->Render();
+  const std::vector<float> expected = lastImage(one.mapper);
+
+  auto three = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  three->ShallowCopy(grid);
+  vtkDataArray* s = grid->GetPointData()->GetScalars();
+  vtkNew<vtkFloatArray> v;
+  v->SetName("v");
+  v->SetNumberOfComponents(3);
+  v->SetNumberOfTuples(s->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    v->SetTypedComponent(i, 0, float(s->GetComponent(i, 0)));
+    v->SetTypedComponent(i, 1, 0.0f);
+    v->SetTypedComponent(i, 2, 1000.0f);
+  }
+  three->GetPointData()->SetScalars(v);
+  Stage st(three, property, 32, 32);
+  st.renderer->SetActiveCamera(one.renderer->GetActiveCamera());
+  EventLog warnings(st.mapper, vtkCommand::WarningEvent);
+  st.window->Render();
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_TRUE(warnings.contains("components other than 0")) << warnings.all();
+  EXPECT_LT(rgbError(expected, lastImage(st.mapper)).max, 1e-6);
+}
+
+TEST(MapperOptions, EarlyTerminationThresholdStopsRays)
+{
+  // Opaque enough that rays pass 0.5: with the threshold at 0.5 they stop in the cell
+  // where they pass it, well short of the full opacity.
+  auto grid = wavelet(6);
+  auto property = propertyOf(vfray::rainbowTF(37.0f, 277.0f, 1.0f, 0.5f));
+  Stage s(grid, property, 48, 48);
+  s.orbit(30, 20);
+  auto maxAlpha = [&] {
+    const std::vector<float> img = lastImage(s.mapper);
+    float a = 0.0f;
+    for (std::size_t p = 3; p < img.size(); p += 4)
+      a = std::max(a, img[p]);
+    return a;
+  };
+  s.mapper->SetEarlyTerminationThreshold(1.0f);
+  s.window->Render();
+  const float full = maxAlpha();
+  s.mapper->SetEarlyTerminationThreshold(0.5f);
+  s.window->Render();
+  const float stopped = maxAlpha();
+  EXPECT_GT(full, 0.9f);
+  EXPECT_GE(stopped, 0.5f);
+  EXPECT_LT(stopped, full - 0.05f);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+}
