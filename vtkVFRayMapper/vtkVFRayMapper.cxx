@@ -6,6 +6,7 @@
 #include "vfray/error.h"
 #include "vfray/mesh.h"
 #include "vfray/render.h"
+#include "vfray/renderer.h"
 #include "vfray/transfer_function.h"
 
 #include <vtkCamera.h>
@@ -53,16 +54,23 @@ namespace
 class BackendRenderer
 {
 public:
-  void render(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
+  void render(int backend, const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
     const vfray::RenderOptions& options, vfray::Image& image, vfray::RenderStats* stats)
   {
+    this->Impl.setBackend(backend == vtkVFRayMapper::CUDA ? vfray::Backend::CUDA
+        : backend == vtkVFRayMapper::OpenMP            ? vfray::Backend::OpenMP
+                                                       : vfray::Backend::Auto);
     this->Impl.render(layout, tf, camera, options, image, stats);
   }
-  int activeBackend() const { return vtkVFRayMapper::OpenMP; }
-  static bool available(int backend) { return backend != vtkVFRayMapper::CUDA; }
+  int activeBackend() const
+  {
+    return this->Impl.activeBackend() == vfray::Backend::CUDA ? vtkVFRayMapper::CUDA : vtkVFRayMapper::OpenMP;
+  }
+  /// Why Auto rendered on OpenMP ("" when it did not need to).
+  const std::string& fallbackReason() const { return this->Impl.fallbackReason(); }
 
 private:
-  vfray::OpenMPRenderer Impl;
+  vfray::Renderer Impl;
 };
 
 double msSince(std::chrono::steady_clock::time_point t0)
@@ -206,10 +214,6 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   try
   {
-    if (!BackendRenderer::available(this->Backend))
-      throw vfray::Error(std::string(GetBackendAsString(this->Backend)) +
-        " backend not available in this build");
-
     // The input, brought up to date (as vtkUnstructuredGridVolumeRayCastMapper does).
     if (vtkAlgorithm* producer = this->GetInputAlgorithm())
       producer->Update(this->GetInputConnection(0, 0)->GetIndex());
@@ -275,7 +279,10 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
 
     const auto castStart = std::chrono::steady_clock::now();
-    in.Renderer.render(*in.Layout, *in.TF, camera, options, in.Image, nullptr);
+    in.Renderer.render(this->Backend, *in.Layout, *in.TF, camera, options, in.Image, nullptr);
+    // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
+    if (!in.Renderer.fallbackReason().empty())
+      vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
     this->LastRayCastTimeMs = msSince(castStart);
     this->ActiveBackend = in.Renderer.activeBackend();
     this->LastImageSize[0] = w;

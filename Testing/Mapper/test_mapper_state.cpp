@@ -1,5 +1,6 @@
 // vtkVFRayMapper's state across frames: the layout cache and its counters, progress
 // events, the backend property, the sample distance, PrintSelf.
+#include "vfray/backend.h"
 #include "mapper_test_util.h"
 
 #include <vtkFloatArray.h>
@@ -143,8 +144,13 @@ TEST(MapperCache, LayoutBuildReportsProgress)
   EXPECT_EQ(between(), 0u);
 }
 
-TEST(MapperBackend, CUDAIsAnErrorInThisBuildAndDrawsNothing)
+// Where no CUDA device is usable, asking for CUDA is an error that says why, and
+// nothing is drawn; Auto falls back to OpenMP.
+TEST(MapperBackend, CUDAWithoutADeviceIsAnErrorAndDrawsNothing)
 {
+  std::string why;
+  if (vfray::cudaUsable(0, &why))
+    GTEST_SKIP() << "a CUDA device is usable here";
   auto grid = wavelet(4);
   auto property = propertyOf(waveletTF());
   Stage s(grid, property, 32, 32);
@@ -153,7 +159,7 @@ TEST(MapperBackend, CUDAIsAnErrorInThisBuildAndDrawsNothing)
   EventLog errors(s.mapper);
   s.mapper->SetBackendToCUDA();
   s.window->Render();
-  EXPECT_TRUE(errors.contains("CUDA backend not available in this build")) << errors.all();
+  EXPECT_TRUE(errors.contains("CUDA backend: " + why)) << errors.all();
   EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
   EXPECT_EQ(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.0);
 
