@@ -75,6 +75,20 @@ for step in "$@"; do
       done
       bench bf512-pixel-reference --snapshot "$D/bf512.vfs" --frames 5 --reference
       ;;
+    gputest)
+      phase gputest
+      (cd "$B" && VFRAY_BLUNTFIN_SNAPSHOT=$D/bf256.vfs VFRAY_DELAUNAY_SNAPSHOT=$D/delaunay_cube.vfs \
+        ctest -j8 -L gpu --output-on-failure > "$OUT/ctest-gpu.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest-gpu.log" | tee -a "$SUMMARY"
+      ;;
+    key)
+      phase key
+      bench bf512-pixel --snapshot "$D/bf512.vfs" --compare-openmp
+      bench bf1024-pixel --snapshot "$D/bf512.vfs" --size 1024x1024 --compare-openmp
+      bench bfx64-pixel --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024
+      wait
+      [ -f /tmp/delaunay6m.vfs ] && bench delaunay6m-pixel --mesh /tmp/delaunay6m.vfs --size 1024x1024
+      ;;
     occupancy)
       phase occupancy
       for mb in 4 6 8; do

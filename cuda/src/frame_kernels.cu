@@ -18,7 +18,9 @@ namespace vfray::kernels
 namespace
 {
 constexpr int kWarp = 32;
-constexpr int kFaceBlock = 128;  ///< stages 3a and 3b: one warp per visible face
+/// Stages 3a and 3b: a grid-stride loop over every visible face's box pixels, sized
+/// to fill any current GPU several times over.
+constexpr int kEntryBlock = 256, kEntryGrid = 2048;
 constexpr int kPixelBlock = 128; ///< stage 3c: four 8 x 4 tiles
 constexpr int kFaceScheduleBlock = 64;
 constexpr int kFaceCacheSlots = 32;
@@ -79,48 +81,63 @@ struct HasWork
 
 using TiledPixels = thrust::transform_iterator<TileToPixel, thrust::counting_iterator<uint32_t>>;
 
-__global__ void boundsKernel(MeshView m, Camera c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds)
+__global__ void boundsKernel(MeshView m, Camera c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
+  unsigned long long* areas)
 {
   const uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < n)
-    bounds[k] = vfray::faceBounds(m, c, m.extFaces[visible[k]]);
+  {
+    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[visible[k]]);
+    bounds[k] = box;
+    const int w = box.z - box.x, h = box.w - box.y;
+    areas[k] = w > 0 && h > 0 ? (unsigned long long)w * (unsigned long long)h : 0ull;
+  }
+  else if (k == n)
+    areas[n] = 0ull; // the scan's last element becomes the total
 }
 
-/// Calls op(i, j, t) for every pixel of face `k`'s box whose ray enters through it, the
-/// pixels spread over the lanes of one warp.
+/// Calls op(pixel, k, t) for every pixel of every visible face's box whose ray enters
+/// through that face. The boxes' pixels are numbered one after the other (starts: the
+/// exclusive scan of their areas) and spread evenly over a grid-stride loop, so a mesh
+/// of a few large faces keeps every thread as busy as one of many small faces.
 template <class Op>
 __device__ void forEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
-  uint32_t n, Op op)
+  const unsigned long long* starts, uint32_t n, Op op)
 {
-  const uint32_t k = (blockIdx.x * blockDim.x + threadIdx.x) / kWarp;
-  if (k >= n)
-    return;
-  const glm::ivec4 box = bounds[k];
-  const int w = box.z - box.x, h = box.w - box.y;
-  if (w <= 0 || h <= 0)
-    return;
-  const uint32_t ext = m.extFaces[visible[k]];
-  const uint32_t area = uint32_t(w) * uint32_t(h);
-  for (uint32_t q = threadIdx.x % kWarp; q < area; q += kWarp)
+  const unsigned long long total = starts[n];
+  const unsigned long long stride = (unsigned long long)gridDim.x * blockDim.x;
+  for (unsigned long long g = (unsigned long long)blockIdx.x * blockDim.x + threadIdx.x; g < total; g += stride)
   {
-    const int i = box.x + int(q % uint32_t(w)), j = box.y + int(q / uint32_t(w));
+    uint32_t lo = 0, hi = n - 1; // the last face whose range starts at or before g
+    while (lo < hi)
+    {
+      const uint32_t mid = (lo + hi + 1) >> 1;
+      if (starts[mid] <= g)
+        lo = mid;
+      else
+        hi = mid - 1;
+    }
+    const glm::ivec4 box = bounds[lo];
+    const unsigned long long q = g - starts[lo];
+    const unsigned long long w = (unsigned long long)(box.z - box.x);
+    const int i = box.x + int(q % w), j = box.y + int(q / w);
     CrossFace face;
     float t, s;
-    if (boundaryEntry(m, rayFrame(c, i, j), ext, face, t, s))
-      op(uint32_t(j) * uint32_t(c.width) + uint32_t(i), k, t);
+    if (boundaryEntry(m, rayFrame(c, i, j), m.extFaces[visible[lo]], face, t, s))
+      op(uint32_t(j) * uint32_t(c.width) + uint32_t(i), lo, t);
   }
 }
 
-__global__ void countKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  uint32_t* counts)
+__global__ void countKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, uint32_t* counts)
 {
-  forEntries(m, c, visible, bounds, n, [&](uint32_t p, uint32_t, float) { atomicAdd(&counts[p], 1u); });
+  forEntries(m, c, visible, bounds, starts, n, [&](uint32_t p, uint32_t, float) { atomicAdd(&counts[p], 1u); });
 }
 
-__global__ void fillKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  const uint32_t* offsets, uint32_t* cursor, Entry* entries)
+__global__ void fillKernel(MeshView m, Camera c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, const uint32_t* offsets, uint32_t* cursor, Entry* entries)
 {
-  forEntries(m, c, visible, bounds, n, [&](uint32_t p, uint32_t k, float t) {
+  forEntries(m, c, visible, bounds, starts, n, [&](uint32_t p, uint32_t k, float t) {
     entries[offsets[p] + atomicAdd(&cursor[p], 1u)] = Entry{ t, visible[k] };
   });
 }
@@ -225,7 +242,10 @@ std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::si
     numPixels + 1));
   VFRAY_CUDA_CHECK(cub::DeviceSelect::If(nullptr, c, TiledPixels(thrust::counting_iterator<uint32_t>(0), TileToPixel{ 1, 1 }),
     (uint32_t*)nullptr, (uint32_t*)nullptr, numTiledPixels, HasWork{}));
-  return std::max(a, std::max(b, c));
+  std::size_t d = 0;
+  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, d, (const unsigned long long*)nullptr,
+    (unsigned long long*)nullptr, numExtFaces + 1));
+  return std::max(std::max(a, b), std::max(c, d));
 }
 
 void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
@@ -236,21 +256,19 @@ void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32
 }
 
 void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
-  cudaStream_t stream)
+  unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t bytes, cudaStream_t stream)
 {
-  if (n == 0)
-    return;
-  boundsKernel<<<blocksFor(n, 128), 128, 0, stream>>>(m, c, visible, n, bounds);
+  boundsKernel<<<blocksFor(std::size_t(n) + 1, 128), 128, 0, stream>>>(m, c, visible, n, bounds, areas);
   VFRAY_CUDA_CHECK_LAUNCH();
+  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scratch, bytes, areas, starts, std::size_t(n) + 1, stream));
 }
 
-void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  uint32_t* counts, cudaStream_t stream)
+void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, uint32_t* counts, cudaStream_t stream)
 {
   if (n == 0)
     return;
-  countKernel<<<blocksFor(std::size_t(n) * kWarp, kFaceBlock), kFaceBlock, 0, stream>>>(m, c, visible, bounds, n,
-    counts);
+  countKernel<<<kEntryGrid, kEntryBlock, 0, stream>>>(m, c, visible, bounds, starts, n, counts);
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 
@@ -260,13 +278,13 @@ void scanOffsets(const uint32_t* counts, uint32_t* offsets, std::size_t numPixel
   VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scratch, bytes, counts, offsets, numPixels + 1, stream));
 }
 
-void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  const uint32_t* offsets, uint32_t* cursor, Entry* entries, cudaStream_t stream)
+void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, const uint32_t* offsets, uint32_t* cursor, Entry* entries,
+  cudaStream_t stream)
 {
   if (n == 0)
     return;
-  fillKernel<<<blocksFor(std::size_t(n) * kWarp, kFaceBlock), kFaceBlock, 0, stream>>>(m, c, visible, bounds, n,
-    offsets, cursor, entries);
+  fillKernel<<<kEntryGrid, kEntryBlock, 0, stream>>>(m, c, visible, bounds, starts, n, offsets, cursor, entries);
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 

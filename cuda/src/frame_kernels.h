@@ -32,18 +32,22 @@ std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::si
 /// Stage 1: indices k of the boundary faces that may be visible -> visible, count.
 void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
   std::size_t scratchBytes, cudaStream_t stream);
-/// Stage 2: screen bounds of each visible face.
+/// Stage 2: screen bounds of each visible face, and where each box's pixels start in
+/// the numbering of all boxes' pixels (starts: n + 1, the last one the total; areas:
+/// n + 1 of room).
 void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
+  unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t scratchBytes,
   cudaStream_t stream);
 /// Stage 3a: entries per pixel (counts, numPixels + 1 of them, zeroed by the caller).
-void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  uint32_t* counts, cudaStream_t stream);
+void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, uint32_t* counts, cudaStream_t stream);
 /// counts -> exclusive offsets (numPixels + 1).
 void scanOffsets(const uint32_t* counts, uint32_t* offsets, std::size_t numPixels, void* scratch,
   std::size_t scratchBytes, cudaStream_t stream);
 /// Stage 3b: each pixel's entries at its offset (cursor zeroed by the caller).
-void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
-  const uint32_t* offsets, uint32_t* cursor, Entry* entries, cudaStream_t stream);
+void fillEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
+  const unsigned long long* starts, uint32_t n, const uint32_t* offsets, uint32_t* cursor, Entry* entries,
+  cudaStream_t stream);
 /// Pixels with work (an entry, or every pixel when the eye is inside), in tile order.
 void selectActivePixels(const uint32_t* counts, int width, int height, bool all, uint32_t* active, uint32_t* count,
   void* scratch, std::size_t scratchBytes, cudaStream_t stream);

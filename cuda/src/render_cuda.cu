@@ -81,6 +81,7 @@ struct CudaRenderer::Impl
   // Per-frame buffers.
   DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
   DeviceBuffer<glm::ivec4> Bounds;
+  DeviceBuffer<unsigned long long> Areas, Starts;
   DeviceBuffer<Entry> Entries;
   DeviceBuffer<Segment> Segments;
   DeviceBuffer<glm::vec4> Rgba;
@@ -225,6 +226,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     const std::size_t tiled = kernels::tiledPixels(W, H);
     d.Visible.reserve(numExt, d.Budget, "visible faces");
     d.Bounds.reserve(numExt, d.Budget, "face bounds");
+    d.Areas.reserve(numExt + 1, d.Budget, "face box areas");
+    d.Starts.reserve(numExt + 1, d.Budget, "face box starts");
     d.Counts.reserve(numPixels + 1, d.Budget, "entry counts");
     d.Offsets.reserve(numPixels + 1, d.Budget, "entry offsets");
     d.Cursor.reserve(numPixels, d.Budget, "entry cursors");
@@ -245,12 +248,14 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     // Stage 1 and 2.
     kernels::selectVisible(m, camera, d.Visible.data(), d.Numbers.data(), d.Scratch.data(), d.Scratch.bytes(), s);
     const uint32_t numVisible = d.readCount(d.Numbers.data());
-    kernels::faceBounds(m, camera, d.Visible.data(), numVisible, d.Bounds.data(), s);
+    kernels::faceBounds(m, camera, d.Visible.data(), numVisible, d.Bounds.data(), d.Areas.data(), d.Starts.data(),
+      d.Scratch.data(), d.Scratch.bytes(), s);
     // Stage 3a: entries per pixel, their offsets.
     VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
     VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
     VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Counters.data(), 0, sizeof(kernels::Counters), s));
-    kernels::countEntries(m, camera, d.Visible.data(), d.Bounds.data(), numVisible, d.Counts.data(), s);
+    kernels::countEntries(m, camera, d.Visible.data(), d.Bounds.data(), d.Starts.data(), numVisible, d.Counts.data(),
+      s);
     kernels::scanOffsets(d.Counts.data(), d.Offsets.data(), numPixels, d.Scratch.data(), d.Scratch.bytes(), s);
     const uint32_t numEntries = d.readCount(d.Offsets.data() + numPixels);
 
@@ -259,8 +264,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
       // Stage 3b and 3c: entries grouped by pixel, then one thread per pixel with work.
       d.Entries.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "entries");
       d.Active.reserve(tiled, d.Budget, "active pixels");
-      kernels::fillEntries(m, camera, d.Visible.data(), d.Bounds.data(), numVisible, d.Offsets.data(),
-        d.Cursor.data(), d.Entries.data(), s);
+      kernels::fillEntries(m, camera, d.Visible.data(), d.Bounds.data(), d.Starts.data(), numVisible,
+        d.Offsets.data(), d.Cursor.data(), d.Entries.data(), s);
       kernels::clearImage(d.Rgba.data(), d.Depth.data(), numPixels, s);
       kernels::selectActivePixels(d.Counts.data(), W, H, F.eyeTet >= 0, d.Active.data(), d.Numbers.data() + 1,
         d.Scratch.data(), d.Scratch.bytes(), s);
@@ -317,6 +322,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     d.releaseMesh();
     d.Visible.release();
     d.Bounds.release();
+    d.Areas.release();
+    d.Starts.release();
     d.Counts.release();
     d.Offsets.release();
     d.Cursor.release();
