@@ -4,7 +4,8 @@
 # the order given. GLM comes from .glm/ and GoogleTest from .gtest/ where they are not
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
-#   usage: Testing/Benchmarks/gpu_session.sh build test bench sanitize large profile
+#   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
+#          sanitize occupancy profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
