@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize occupancy profile)
+#          sanitize cache occupancy profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -89,6 +89,14 @@ for step in "$@"; do
       bench bfx64-pixel --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024
       wait
       [ -f /tmp/delaunay6m.vfs ] && bench delaunay6m-pixel --mesh /tmp/delaunay6m.vfs --size 1024x1024
+      ;;
+    cache)
+      phase cache
+      for size in 512x512 1024x1024; do
+        bench bf$size-face-cache --snapshot "$D/bf512.vfs" --size $size --schedule face
+        VFRAY_CUDA_FACE_CACHE=0 bench bf$size-face-nocache --snapshot "$D/bf512.vfs" --size $size --schedule face
+        bench bf$size-pixel --snapshot "$D/bf512.vfs" --size $size
+      done
       ;;
     occupancy)
       phase occupancy

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 namespace vfray::kernels
 {
@@ -171,6 +172,15 @@ __global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(Fram
   addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
 }
 
+/// The layout read directly, with the cache's interface: the face schedule without the
+/// computedFaces cache, to measure what the cache itself gives.
+struct DirectFaceFetch : DirectFetch
+{
+  __device__ void clear() {}
+  __device__ void setRange(const RayFrame&, const glm::vec3&, float) {}
+};
+
+template <class Cache>
 __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
   const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
   Segment* segments, Counters* counters)
@@ -184,7 +194,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FramePara
   const uint32_t begin = threadIdx.x * chunk, end = min(area, begin + chunk);
   const MeshView& m = F.trace.mesh;
   const uint32_t ext = m.extFaces[visible[k]];
-  FaceCache<kFaceCacheSlots> cache;
+  Cache cache;
   cache.clear();
   unsigned long long steps = 0, truncated = 0;
   for (uint32_t q = begin; q < end; ++q)
@@ -336,8 +346,17 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
 {
   if (n == 0)
     return;
-  traceFacesKernel<<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius, offsets, cursor,
-    segments, counters);
+  // VFRAY_CUDA_FACE_CACHE=0 (benchmarks only) runs the face schedule without the cache.
+  static const bool cached = [] {
+    const char* v = std::getenv("VFRAY_CUDA_FACE_CACHE");
+    return !(v && std::strcmp(v, "0") == 0);
+  }();
+  if (cached)
+    traceFacesKernel<FaceCache<kFaceCacheSlots>><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre,
+      radius, offsets, cursor, segments, counters);
+  else
+    traceFacesKernel<DirectFaceFetch><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius,
+      offsets, cursor, segments, counters);
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 
