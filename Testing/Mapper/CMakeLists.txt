@@ -41,23 +41,42 @@ vfray_mapper_test(test_mapper_scene)
 # Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
 # of every baseline against the reference renderer.
 set(VFRAY_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
+# The scenes of regression_scenes.h, each with its baseline TestVFRayMapper<scene>.png.
+set(VFRAY_REGRESSION_SCENES Wavelet WaveletPlaneParallel WaveletSphere
+  Default DefaultParallel DefaultSampleDistance2 DefaultInside Hexahedra BluntFin)
 if(TARGET VTK::TestingRendering)
   add_executable(TestVFRayMapperRegression TestVFRayMapperRegression.cxx)
   target_link_libraries(TestVFRayMapperRegression PRIVATE VFRay::vtkVFRayMapper vfray_core
     vfray_reference ${_vfray_mapper_test_vtk} VTK::TestingRendering)
   target_compile_options(TestVFRayMapperRegression PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS TestVFRayMapperRegression MODULES ${_vfray_mapper_test_vtk})
-  foreach(scene Wavelet WaveletPlaneParallel)
+  foreach(scene IN LISTS VFRAY_REGRESSION_SCENES)
     add_test(NAME vtkVFRayMapper.TestVFRayMapper${scene}
       COMMAND TestVFRayMapperRegression ${scene}
         -V "${VFRAY_BASELINE_DIR}/TestVFRayMapper${scene}.png"
         -T "${CMAKE_CURRENT_BINARY_DIR}")
-    set_tests_properties(vtkVFRayMapper.TestVFRayMapper${scene} PROPERTIES LABELS "vtk;regression")
+    # Exit 125: Blunt Fin's data is not there.
+    set_tests_properties(vtkVFRayMapper.TestVFRayMapper${scene} PROPERTIES LABELS "vtk;regression"
+      SKIP_RETURN_CODE 125 ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
   endforeach()
 endif()
-vfray_mapper_test(test_baselines)
+# Some of the same scenes from Python (vtkmodules.test.Testing), against the same baselines.
+if(VFRAY_WRAP_PYTHON)
+  foreach(scene Wavelet WaveletSphere)
+    add_test(NAME vtkVFRayMapper.python.TestVFRayMapper${scene}
+      COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_regression.py ${scene}
+        "${VFRAY_BASELINE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(vtkVFRayMapper.python.TestVFRayMapper${scene} PROPERTIES
+      LABELS "vtk;python;regression" ENVIRONMENT "${_vfray_py_env}")
+  endforeach()
+endif()
+vfray_mapper_test(test_baselines --gtest_filter=-*BluntFin*)
 target_link_libraries(test_baselines PRIVATE VTK::IOImage)
 target_compile_definitions(test_baselines PRIVATE VFRAY_BASELINE_DIR="${VFRAY_BASELINE_DIR}")
+add_test(NAME vtkVFRayMapper.test_baselines.bluntfin COMMAND test_baselines --gtest_filter=*BluntFin*)
+set_tests_properties(vtkVFRayMapper.test_baselines.bluntfin PROPERTIES LABELS vtk
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
 
 # cmake --install into a scratch prefix, then the import from there alone (no build-tree
 # paths): the installed package finds its library through its run path.

@@ -1,9 +1,11 @@
 // Regression-image test of vtkVFRayMapper: renders a scene of regression_scenes.h and
 // compares the window with its baseline (vtkRegressionTestImage).
 //   TestVFRayMapperRegression SCENE -V BASELINE.png [-T TEMPDIR]
+// Exit status 125: the scene's data is not on this machine (a skip).
 #include "regression_scenes.h"
 
 #include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
 #include <vtkRegressionTestImage.h>
 
 #include <cstring>
@@ -17,7 +19,16 @@ int main(int argc, char* argv[])
     std::cerr << "usage: TestVFRayMapperRegression SCENE -V BASELINE.png [-T TEMPDIR]\n";
     return 1;
   }
-  const mapper_test::RegressionScene scene = mapper_test::regressionScene(argv[1]);
+  mapper_test::RegressionScene scene;
+  try
+  {
+    scene = mapper_test::regressionScene(argv[1]);
+  }
+  catch (const mapper_test::SceneDataMissing& e)
+  {
+    std::cout << "skipped: " << e.what() << "\n";
+    return 125; // ctest's SKIP_RETURN_CODE
+  }
   auto property = mapper_test::propertyOf(scene.tf);
   mapper_test::Stage stage(scene.grid, property, scene.size, scene.size);
   mapper_test::EventLog errors(stage.mapper);
@@ -28,6 +39,29 @@ int main(int argc, char* argv[])
     std::cerr << "the mapper failed: " << errors.all();
     return 1;
   }
+  const char* baseline = nullptr;
+  const char* temp = ".";
+  for (int i = 1; i + 1 < argc; ++i)
+  {
+    if (std::strcmp(argv[i], "-V") == 0)
+      baseline = argv[i + 1];
+    if (std::strcmp(argv[i], "-T") == 0)
+      temp = argv[i + 1];
+  }
+  if (!baseline || !std::ifstream(baseline))
+  {
+    // vtkRegressionTestImage would write the image in the baseline's place and pass.
+    const std::string out = std::string(temp) + "/TestVFRayMapper" + argv[1] + ".png";
+    vtkNew<vtkWindowToImageFilter> w2i;
+    w2i->SetInput(stage.window);
+    w2i->SetInputBufferTypeToRGB();
+    vtkNew<vtkPNGWriter> writer;
+    writer->SetFileName(out.c_str());
+    writer->SetInputConnection(w2i->GetOutputPort());
+    writer->Write();
+    std::cerr << "no baseline " << (baseline ? baseline : "(no -V)") << "; this image: " << out << "\n";
+    return 1;
+  }
   const int result = vtkRegressionTestImage(stage.window);
   if (result != vtkRegressionTester::PASSED)
     return 1;
@@ -35,12 +69,6 @@ int main(int argc, char* argv[])
   // VTK 9.2's image comparison ignores per-pixel differences below its threshold (105 of
   // 3 x 255), which passes even the other scene's baseline (RMSE 0.07). So also: the
   // window against the baseline, RMSE over RGB within about a quarter of an 8-bit step.
-  const char* baseline = nullptr;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], "-V") == 0)
-      baseline = argv[i + 1];
-  if (!baseline || !std::ifstream(baseline))
-    return 1;
   vtkNew<vtkPNGReader> png;
   png->SetFileName(baseline);
   png->Update();

@@ -5,49 +5,244 @@
 
 #include "mapper_test_util.h"
 
+#include "vfray/generate.h"
+
 #include <vtkActor.h>
+#include <vtkCellType.h>
+#include <vtkCompositeDataSet.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkMultiBlockPLOT3DReader.h>
 #include <vtkPlaneSource.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
+#include <vtkSphereSource.h>
 
+#include <array>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 namespace mapper_test
 {
 
+/// Thrown for a scene whose data is not on this machine (the tests report a skip).
+struct SceneDataMissing : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+struct Sphere
+{
+  glm::dvec3 centre{ 0.0 };
+  double radius = 0.0;
+  glm::dvec3 color{ 0.8 };
+};
+
 struct RegressionScene
 {
   vtkSmartPointer<vtkUnstructuredGrid> grid;
+  /// The tets the reference renders; by default those of `grid` (which must then hold
+  /// tets only).
+  std::optional<vfray::HostMesh> referenceMesh;
   vfray::TransferFunction tf;
   int size = 200;
   bool parallel = false;
   bool plane = false; ///< an opaque black plane through the focal point, facing the camera
+  std::optional<Sphere> sphere; ///< an opaque, unlit sphere (IntermixIntersectingGeometry)
+  /// Instead of the orbit: position, focal point, view up and view angle.
+  std::optional<std::array<glm::dvec3, 3>> camera;
+  double viewAngle = 30.0;
+  float sampleDistance = 1.0f;  ///< the mapper's ImageSampleDistance
 };
 
+/// A vfray::HostMesh as a vtkUnstructuredGrid of tets with point scalars "s".
+inline vtkSmartPointer<vtkUnstructuredGrid> gridOf(const vfray::HostMesh& m)
+{
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  pts->SetNumberOfPoints(vtkIdType(m.numPoints()));
+  vtkNew<vtkFloatArray> s;
+  s->SetName("s");
+  s->SetNumberOfTuples(vtkIdType(m.numPoints()));
+  for (std::size_t i = 0; i < m.numPoints(); ++i)
+  {
+    pts->SetPoint(vtkIdType(i), m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]);
+    s->SetValue(vtkIdType(i), m.scalars[i]);
+  }
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  g->SetPoints(pts);
+  g->GetPointData()->SetScalars(s);
+  g->Allocate(vtkIdType(m.numTets()));
+  for (std::size_t t = 0; t < m.numTets(); ++t)
+  {
+    const vtkIdType ids[4] = { m.tets[4 * t], m.tets[4 * t + 1], m.tets[4 * t + 2], m.tets[4 * t + 3] };
+    g->InsertNextCell(VTK_TETRA, 4, ids);
+  }
+  return g;
+}
+
+/// Blunt Fin (PLOT3D density) from VFRAY_BLUNTFIN_DIR, tetrahedralized.
+inline vtkSmartPointer<vtkUnstructuredGrid> bluntFin()
+{
+  const char* dir = std::getenv("VFRAY_BLUNTFIN_DIR");
+  const std::string xyz = dir ? std::string(dir) + "/bluntfinxyz.bin" : "";
+  const std::string q = dir ? std::string(dir) + "/bluntfinq.bin" : "";
+  if (!dir || !std::ifstream(xyz) || !std::ifstream(q))
+    throw SceneDataMissing("Blunt Fin not available (VFRAY_BLUNTFIN_DIR with bluntfinxyz.bin, bluntfinq.bin)");
+  vtkNew<vtkMultiBlockPLOT3DReader> reader;
+  reader->SetXYZFileName(xyz.c_str());
+  reader->SetQFileName(q.c_str());
+  reader->AutoDetectFormatOn();
+  reader->SetScalarFunctionNumber(100); // density
+  reader->Update();
+  vtkDataSet* block = vtkDataSet::SafeDownCast(reader->GetOutput()->GetBlock(0));
+  if (!block)
+    throw std::runtime_error("reading Blunt Fin failed");
+  vtkNew<vtkDataSetTriangleFilter> tets;
+  tets->SetInputData(block);
+  tets->TetrahedraOnlyOn();
+  tets->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> out = tets->GetOutput();
+  return out;
+}
+
+/// An n^3 grid of hexahedra over a sheared box with a linear field. Hex faces are planar
+/// and the field is linear, so every tetrahedralization of it is the same volume with the
+/// same field: the reference renders the library's own 6-tet split (structuredTets), not
+/// the mapper's (vtkDataSetTriangleFilter).
+inline glm::dvec3 shearedBox(const glm::dvec3& p)
+{
+  return { 2.0 * p.x + 0.6 * p.y - 1.3, 1.5 * p.y + 0.4 * p.z - 0.95, 1.2 * p.z - 0.3 * p.x - 0.45 };
+}
+inline double linearField(const glm::dvec3& x)
+{
+  return x.x + 2.0 * x.y - 0.7 * x.z;
+}
+inline vtkSmartPointer<vtkUnstructuredGrid> hexGrid(int n)
+{
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  vtkNew<vtkFloatArray> s;
+  s->SetName("s");
+  auto id = [n](int i, int j, int k) { return vtkIdType((k * (n + 1) + j) * (n + 1) + i); };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+      {
+        const glm::dvec3 x = shearedBox(glm::dvec3(i, j, k) / double(n));
+        const glm::vec3 xf(x); // as structuredTets stores them
+        pts->InsertNextPoint(xf.x, xf.y, xf.z);
+        s->InsertNextValue(float(linearField(x)));
+      }
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  g->SetPoints(pts);
+  g->GetPointData()->SetScalars(s);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const vtkIdType ids[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+          id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) };
+        g->InsertNextCell(VTK_HEXAHEDRON, 8, ids);
+      }
+  return g;
+}
+
+inline vfray::TransferFunction rainbowOf(vtkDataSet* g, float maxOpacity, float unitDistance)
+{
+  double range[2];
+  g->GetPointData()->GetScalars()->GetRange(range, 0);
+  return vfray::rainbowTF(float(range[0]), float(range[1]), maxOpacity, unitDistance);
+}
+
 /// "Wavelet": the tetrahedralized wavelet, perspective. "WaveletPlaneParallel": the same
-/// in parallel projection, cut by an opaque plane.
+/// in parallel projection, cut by an opaque plane. "WaveletSphere": cut by an opaque
+/// sphere that sticks out of it.
+/// "Default", "DefaultParallel", "DefaultSampleDistance2", "DefaultInside": the
+/// embedded default scene (vfray::defaultSceneMesh(16), the non-convex C shell of make
+/// demo), also in parallel projection, at ImageSampleDistance 2 and with the camera
+/// inside its wall. "Hexahedra": a hexahedral grid. "BluntFin": Blunt Fin, 256 x 256 (throws
+/// SceneDataMissing without the data).
 inline RegressionScene regressionScene(const std::string& name)
 {
   RegressionScene s;
-  s.grid = wavelet(10);
   s.tf = vfray::rainbowTF(37.0f, 277.0f, 0.7f, 4.0f);
-  if (name == "Wavelet")
-    return s;
-  if (name == "WaveletPlaneParallel")
+  if (name.rfind("Wavelet", 0) == 0)
   {
-    s.parallel = true;
-    s.plane = true;
+    s.grid = wavelet(10);
+    if (name == "Wavelet")
+      return s;
+    if (name == "WaveletPlaneParallel")
+    {
+      s.parallel = true;
+      s.plane = true;
+      return s;
+    }
+    if (name == "WaveletSphere")
+    {
+      // Half a cube width behind the centre and off to the side: volume in front of it,
+      // and it sticks out of two faces.
+      s.sphere = Sphere{ { 3.0, -2.0, -3.0 }, 8.0, { 0.8, 0.8, 0.8 } };
+      return s;
+    }
+  }
+  if (name == "Default" || name == "DefaultParallel" || name == "DefaultInside" ||
+    name == "DefaultSampleDistance2")
+  {
+    // As vfray-bench --scene default (make demo): rainbow, opacity 0.6, unit distance 0.2.
+    const vfray::HostMesh m = vfray::defaultSceneMesh(16);
+    s.grid = gridOf(m);
+    s.tf = rainbowOf(s.grid, 0.6f, 0.2f);
+    s.parallel = name == "DefaultParallel";
+    if (name == "DefaultSampleDistance2")
+      s.sampleDistance = 2.0f;
+    if (name == "DefaultInside")
+    {
+      // In the C's wall near its inner side (radius 0.6, at 135 degrees), looking across
+      // the hole towards the C's opening (315 degrees): the rays start inside, leave
+      // into the hole and enter the shell again, or pass through the opening.
+      const glm::dvec3 eye(0.6 * std::cos(0.75 * kPi), 0.6 * std::sin(0.75 * kPi), 0.1);
+      s.camera = std::array<glm::dvec3, 3>{ eye, glm::dvec3(0.0, 0.0, 0.0), glm::dvec3(0.0, 0.0, 1.0) };
+      s.viewAngle = 70.0;
+    }
+    return s;
+  }
+  if (name == "Hexahedra")
+  {
+    const int n = 6;
+    s.grid = hexGrid(n);
+    s.referenceMesh = vfray::structuredTets(n, n, n, vfray::HexSplit::Six, shearedBox, linearField);
+    s.tf = rainbowOf(s.grid, 0.8f, 0.5f);
+    return s;
+  }
+  if (name == "BluntFin")
+  {
+    // The acceptance scene of vfray-convert: rainbow, opacity 0.6, unit distance 0.5.
+    s.grid = bluntFin();
+    s.tf = rainbowOf(s.grid, 0.6f, 0.5f);
+    s.size = 256;
     return s;
   }
   throw std::invalid_argument("unknown regression scene '" + name + "'");
 }
 
-/// The camera (VTK's ResetCamera, azimuth 30, elevation 20) and the plane.
+/// The camera (VTK's ResetCamera, azimuth 30, elevation 20, or the scene's own), the
+/// sample distance, the plane and the sphere.
 inline void setUp(Stage& st, const RegressionScene& s)
 {
   st.orbit(30.0, 20.0);
+  st.mapper->SetImageSampleDistance(s.sampleDistance);
   vtkCamera* cam = st.renderer->GetActiveCamera();
+  if (s.camera)
+  {
+    const std::array<glm::dvec3, 3>& c = *s.camera;
+    cam->SetPosition(c[0].x, c[0].y, c[0].z);
+    cam->SetFocalPoint(c[1].x, c[1].y, c[1].z);
+    cam->SetViewUp(c[2].x, c[2].y, c[2].z);
+    cam->SetViewAngle(s.viewAngle);
+  }
   cam->SetParallelProjection(s.parallel);
   cam->OrthogonalizeViewUp();
   if (s.plane)
@@ -68,6 +263,24 @@ inline void setUp(Stage& st, const RegressionScene& s)
     vtkNew<vtkActor> actor;
     actor->SetMapper(pm);
     actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
+    actor->GetProperty()->LightingOff();
+    st.renderer->AddActor(actor);
+  }
+  if (s.sphere)
+  {
+    vtkNew<vtkSphereSource> src;
+    src->SetCenter(s.sphere->centre.x, s.sphere->centre.y, s.sphere->centre.z);
+    src->SetRadius(s.sphere->radius);
+    // Fine enough that the polygons lie within 0.1% of the radius of the sphere the
+    // reference intersects.
+    src->SetThetaResolution(96);
+    src->SetPhiResolution(96);
+    vtkNew<vtkPolyDataMapper> pm;
+    pm->SetInputConnection(src->GetOutputPort());
+    vtkNew<vtkActor> actor;
+    actor->SetMapper(pm);
+    // Unlit: the window shows exactly this colour where the volume is clear.
+    actor->GetProperty()->SetColor(s.sphere->color.x, s.sphere->color.y, s.sphere->color.z);
     actor->GetProperty()->LightingOff();
     st.renderer->AddActor(actor);
   }
