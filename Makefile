@@ -14,11 +14,13 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The embedded default scene (a non-convex shell with an analytic field), 512x512, on
-# the CUDA backend where a device is usable and OpenMP otherwise, with its error
-# against the independent reference renderer.
+# The embedded default scene (a non-convex shell with an analytic field), 512x512,
+# rendered through vtkVFRayMapper (the CUDA backend where a device is usable, OpenMP
+# otherwise) and through VTK's projected tetrahedra and Bunyk ray caster, each with its
+# error against the independent reference renderer. Writes vfray-demo.png and the scene
+# as vfray-demo.vtu.
 demo: build
-	$(BUILD)/Testing/Benchmarks/vfray-bench --scene default --size 512x512 --reference --image vfray-demo.ppm
+	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-demo --size 512 --out vfray-demo
 
 test: build
 	cd $(BUILD) && xvfb-run -a ctest --output-on-failure -j $(JOBS)

@@ -1,3 +1,23 @@
 add_executable(vfray-bench vfray_bench.cpp image_io.cpp)
 target_link_libraries(vfray-bench PRIVATE vfray_core vfray_reference OpenMP::OpenMP_CXX)
 target_compile_options(vfray-bench PRIVATE ${VFRAY_WARNINGS})
+
+# vfray-demo (make demo): the default scene through vtkVFRayMapper and VTK's own
+# unstructured-grid mappers, each against the reference renderer.
+if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
+  set(_vfray_demo_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral VTK::FiltersSources
+    VTK::IOParallel VTK::IOXML VTK::IOImage VTK::ImagingCore VTK::RenderingCore
+    VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
+  add_executable(vfray-demo vfray_demo.cxx)
+  target_include_directories(vfray-demo PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+  target_link_libraries(vfray-demo PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
+  target_compile_options(vfray-demo PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS vfray-demo MODULES ${_vfray_demo_vtk})
+  if(BUILD_TESTING)
+    # It runs and prints its table (small and short; make demo runs it at 512x512).
+    add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
+      --out "${CMAKE_CURRENT_BINARY_DIR}/vfray-demo-small")
+    set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk
+      PASS_REGULAR_EXPRESSION "vtkUnstructuredGridVolumeRayCastMapper \\(Bunyk\\) +[0-9]")
+  endif()
+endif()
