@@ -1,9 +1,8 @@
 // Each regression baseline (Testing/Data/Baseline/TestVFRayMapper*.png) against the
-// independent reference renderer of the same scene at the window's pixel centres, after
-// 8-bit quantisation: a baseline is only as good as this check.
-#include "regression_scenes.h"
-
-#include <vtkPNGReader.h>
+// independent reference renderer of the same scene at the mapper's rays, shown as
+// vtkRayCastImageDisplayHelper shows them, after 8-bit quantisation: a baseline is only
+// as good as this check.
+#include "reference_window.h"
 
 #include <gtest/gtest.h>
 
@@ -15,53 +14,104 @@ using namespace mapper_test;
 namespace
 {
 
-void checkBaseline(const std::string& scene, const std::string& file)
+constexpr double kTolerance = 2e-3; // RMSE over RGB, in [0, 1]
+
+/// RMSE over RGB of the baseline of `baselineOf` against the reference of `scene`.
+void measure(const std::string& scene, const std::string& baselineOf, double& rmse)
 {
+  rmse = INFINITY;
+  const std::string file = "TestVFRayMapper" + baselineOf + ".png";
+  RegressionScene s;
+  try
+  {
+    s = regressionScene(scene);
+  }
+  catch (const SceneDataMissing& e)
+  {
+    GTEST_SKIP() << e.what();
+  }
   const std::string path = std::string(VFRAY_BASELINE_DIR) + "/" + file;
   ASSERT_TRUE(std::ifstream(path).good()) << path;
-  vtkNew<vtkPNGReader> png;
-  png->SetFileName(path.c_str());
-  png->Update();
-  vtkImageData* im = png->GetOutput();
-  const RegressionScene s = regressionScene(scene);
-  ASSERT_EQ(im->GetDimensions()[0], s.size);
-  ASSERT_EQ(im->GetDimensions()[1], s.size);
-  vtkDataArray* px = im->GetPointData()->GetScalars();
-  std::vector<float> base(4 * std::size_t(px->GetNumberOfTuples()), 0.0f);
-  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
-    for (int k = 0; k < 3; ++k)
-      base[4 * std::size_t(i) + k] = float(px->GetComponent(i, k) / 255.0);
+  int W = 0, H = 0;
+  const std::vector<float> base = readPNG(path, W, H);
+  ASSERT_EQ(W, s.size);
+  ASSERT_EQ(H, s.size);
 
-  // The scene's camera, as the regression test sets it (nothing is rendered here).
-  auto property = propertyOf(s.tf);
-  Stage st(s.grid, property, s.size, s.size);
-  setUp(st, s);
-  vfray::Scene ref;
-  ref.mesh = hostMesh(s.grid);
-  ref.tf = s.tf;
-  ref.camera = cameraOf(st.renderer, s.size, s.size, false);
-  const std::vector<double> far = planeDistance(st.renderer, ref.camera, s.plane);
-  const vfref::Image img = vfref::render(ref, {}, &far);
-  std::vector<float> quantised(img.rgba.size());
-  for (std::size_t k = 0; k < img.rgba.size(); ++k)
-    quantised[k] = float(std::round(std::min(std::max(img.rgba[k], 0.0), 1.0) * 255.0) / 255.0);
-  const Error e = rgbError(quantised, base);
-  std::printf("%s: RMSE(RGB) %.3g, max %.3g against the 8-bit reference\n", file.c_str(), e.rmse, e.max);
-  EXPECT_LE(e.rmse, 2e-3);
-  double covered = 0.0;
-  for (std::size_t p = 0; p < base.size(); p += 4)
-    covered += base[p] + base[p + 1] + base[p + 2] > 0.0f;
-  EXPECT_GT(covered / double(base.size() / 4), 0.1) << "baseline nearly empty";
+  std::vector<char> compared;
+  const std::vector<double> expected = referenceWindow(s, compared);
+  const WindowError e = compareWindow(expected, compared, base);
+  rmse = e.rmse;
+  std::printf("%s: RMSE(RGB) %.3g, max %.3g against the 8-bit reference of %s over %zu of %zu "
+              "pixels\n",
+    file.c_str(), e.rmse, e.max, scene.c_str(), e.compared, compared.size());
+  EXPECT_GT(double(e.compared) / double(compared.size()), 0.95) << "too few pixels compared";
+  EXPECT_GT(e.covered, 0.1) << "baseline nearly empty";
+}
+
+void checkBaseline(const std::string& scene)
+{
+  double rmse = INFINITY;
+  measure(scene, scene, rmse);
+  if (!testing::Test::IsSkipped())
+  {
+    EXPECT_LE(rmse, kTolerance);
+  }
 }
 
 } // namespace
 
+TEST(Baselines, ANeighbouringSceneFails)
+{
+  // The check fails the baselines of close scenes: the same view in parallel projection,
+  // and at sample distance 2 (3.3e-3 when measured).
+  double rmse = 0.0;
+  measure("Default", "DefaultParallel", rmse);
+  EXPECT_GT(rmse, kTolerance);
+  measure("Default", "DefaultSampleDistance2", rmse);
+  EXPECT_GT(rmse, kTolerance);
+}
+
 TEST(Baselines, Wavelet)
 {
-  checkBaseline("Wavelet", "TestVFRayMapperWavelet.png");
+  checkBaseline("Wavelet");
 }
 
 TEST(Baselines, WaveletPlaneParallel)
 {
-  checkBaseline("WaveletPlaneParallel", "TestVFRayMapperWaveletPlaneParallel.png");
+  checkBaseline("WaveletPlaneParallel");
+}
+
+TEST(Baselines, WaveletSphere)
+{
+  checkBaseline("WaveletSphere");
+}
+
+TEST(Baselines, DefaultInside)
+{
+  checkBaseline("DefaultInside");
+}
+
+TEST(Baselines, DefaultSampleDistance2)
+{
+  checkBaseline("DefaultSampleDistance2");
+}
+
+TEST(Baselines, Default)
+{
+  checkBaseline("Default");
+}
+
+TEST(Baselines, DefaultParallel)
+{
+  checkBaseline("DefaultParallel");
+}
+
+TEST(Baselines, Hexahedra)
+{
+  checkBaseline("Hexahedra");
+}
+
+TEST(Baselines, BluntFin)
+{
+  checkBaseline("BluntFin");
 }
