@@ -373,6 +373,11 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       }
       ++this->NumberOfLayoutBuilds;
       this->BytesUploaded += vtkTypeUInt64(layout->bytes());
+      // Degenerate cells are rendered correctly, but the user should know they are there.
+      if (layout->stats.numZeroVolume)
+        vtkWarningMacro(<< "the input has " << layout->stats.numZeroVolume
+                        << " zero-volume (flat) tetrahedra: they are kept for connectivity and "
+                           "contribute nothing to the image");
       in.Layout = std::move(layout);
       this->UpdateProgress(1.0);
     }

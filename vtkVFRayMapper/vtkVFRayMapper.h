@@ -37,7 +37,8 @@
  * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the
  * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
  * are not errors: they are kept (and reoriented) by the layout and counted
- * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets).
+ * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), and zero-volume ones are
+ * reported with one vtkWarningMacro per layout build.
  *
  * @sa
  * vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeMapper

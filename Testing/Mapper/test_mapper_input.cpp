@@ -225,11 +225,18 @@ TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
   Stage s(g, property, 32, 32);
   s.orbit(20, 10);
   EventLog errors(s.mapper);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
   s.window->Render();
   EXPECT_TRUE(errors.messages.empty()) << errors.all();
   EXPECT_EQ(s.mapper->GetNumberOfReorientedTets(), 1);
   EXPECT_EQ(s.mapper->GetNumberOfZeroVolumeTets(), 1);
   EXPECT_TRUE(drew(s.mapper));
+  // The flat tet is reported once per layout build, as a warning.
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_TRUE(warnings.contains("the input has 1 zero-volume (flat) tetrahedra")) << warnings.all();
+  s.renderer->GetActiveCamera()->Azimuth(10.0);
+  s.window->Render();
+  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
 }
 
 TEST(MapperInput, HexahedraAndVoxelsSplitConformingly)
