@@ -10,6 +10,7 @@
 #include "vfray/render.h"
 #include "vfray/scene.h"
 
+#include <vtkActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -21,6 +22,9 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
+#include <vtkPlaneSource.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkRTAnalyticSource.h>
@@ -122,6 +126,32 @@ inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h, bool texels)
 }
 
 /// The framebuffer as premultiplied RGBA floats (alpha 0: not read), row 0 at the bottom.
+/// An unlit black square of half-size `halfSize` through the camera's focal point,
+/// facing the camera: opaque geometry for IntermixIntersectingGeometry, whose distance
+/// along each ray the tests know exactly.
+inline void addFacingPlane(vtkRenderer* ren, double halfSize)
+{
+  vtkCamera* cam = ren->GetActiveCamera();
+  const glm::dvec3 f(cam->GetFocalPoint()[0], cam->GetFocalPoint()[1], cam->GetFocalPoint()[2]);
+  const glm::dvec3 eye(cam->GetPosition()[0], cam->GetPosition()[1], cam->GetPosition()[2]);
+  const glm::dvec3 up(cam->GetViewUp()[0], cam->GetViewUp()[1], cam->GetViewUp()[2]);
+  const glm::dvec3 fwd = glm::normalize(f - eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(fwd, up));
+  const glm::dvec3 u = halfSize * right, v = halfSize * glm::cross(right, fwd);
+  vtkNew<vtkPlaneSource> plane;
+  const glm::dvec3 o = f - u - v, p1 = f + u - v, p2 = f - u + v;
+  plane->SetOrigin(o.x, o.y, o.z);
+  plane->SetPoint1(p1.x, p1.y, p1.z);
+  plane->SetPoint2(p2.x, p2.y, p2.z);
+  vtkNew<vtkPolyDataMapper> pm;
+  pm->SetInputConnection(plane->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(pm);
+  actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
+  actor->GetProperty()->LightingOff();
+  ren->AddActor(actor);
+}
+
 inline std::vector<float> grab(vtkRenderWindow* win)
 {
   vtkNew<vtkWindowToImageFilter> w2i;

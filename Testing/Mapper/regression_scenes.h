@@ -12,7 +12,6 @@
 #include <vtkCompositeDataSet.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkMultiBlockPLOT3DReader.h>
-#include <vtkPlaneSource.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkSphereSource.h>
@@ -246,26 +245,7 @@ inline void setUp(Stage& st, const RegressionScene& s)
   cam->SetParallelProjection(s.parallel);
   cam->OrthogonalizeViewUp();
   if (s.plane)
-  {
-    const glm::dvec3 f(cam->GetFocalPoint()[0], cam->GetFocalPoint()[1], cam->GetFocalPoint()[2]);
-    const glm::dvec3 eye(cam->GetPosition()[0], cam->GetPosition()[1], cam->GetPosition()[2]);
-    const glm::dvec3 up(cam->GetViewUp()[0], cam->GetViewUp()[1], cam->GetViewUp()[2]);
-    const glm::dvec3 fwd = glm::normalize(f - eye);
-    const glm::dvec3 right = glm::normalize(glm::cross(fwd, up));
-    const glm::dvec3 u = 80.0 * right, v = 80.0 * glm::cross(right, fwd);
-    vtkNew<vtkPlaneSource> plane;
-    const glm::dvec3 o = f - u - v, p1 = f + u - v, p2 = f - u + v;
-    plane->SetOrigin(o.x, o.y, o.z);
-    plane->SetPoint1(p1.x, p1.y, p1.z);
-    plane->SetPoint2(p2.x, p2.y, p2.z);
-    vtkNew<vtkPolyDataMapper> pm;
-    pm->SetInputConnection(plane->GetOutputPort());
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(pm);
-    actor->GetProperty()->SetColor(0.0, 0.0, 0.0);
-    actor->GetProperty()->LightingOff();
-    st.renderer->AddActor(actor);
-  }
+    addFacingPlane(st.renderer, 80.0);
   if (s.sphere)
   {
     vtkNew<vtkSphereSource> src;
