@@ -20,13 +20,15 @@
 #include <vtkDataSetTriangleFilter.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkMultiBlockPLOT3DReader.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPlaneSource.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRTAnalyticSource.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -39,6 +41,9 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,6 +67,32 @@ inline vtkSmartPointer<vtkUnstructuredGrid> wavelet(int n)
 }
 
 /// A VTK volume property holding the same functions as `tf`.
+/// Blunt Fin (PLOT3D density) from VFRAY_BLUNTFIN_DIR, tetrahedralized by
+/// vtkDataSetTriangleFilter; null where the data is not there.
+inline vtkSmartPointer<vtkUnstructuredGrid> readBluntFin()
+{
+  const char* dir = std::getenv("VFRAY_BLUNTFIN_DIR");
+  const std::string xyz = dir ? std::string(dir) + "/bluntfinxyz.bin" : "";
+  const std::string q = dir ? std::string(dir) + "/bluntfinq.bin" : "";
+  if (!dir || !std::ifstream(xyz) || !std::ifstream(q))
+    return nullptr;
+  vtkNew<vtkMultiBlockPLOT3DReader> reader;
+  reader->SetXYZFileName(xyz.c_str());
+  reader->SetQFileName(q.c_str());
+  reader->AutoDetectFormatOn();
+  reader->SetScalarFunctionNumber(100); // density
+  reader->Update();
+  vtkDataSet* block = vtkDataSet::SafeDownCast(reader->GetOutput()->GetBlock(0));
+  if (!block)
+    throw std::runtime_error("reading Blunt Fin failed");
+  vtkNew<vtkDataSetTriangleFilter> tets;
+  tets->SetInputData(block);
+  tets->TetrahedraOnlyOn();
+  tets->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> out = tets->GetOutput();
+  return out;
+}
+
 inline vtkSmartPointer<vtkVolumeProperty> propertyOf(const vfray::TransferFunction& tf)
 {
   vtkNew<vtkColorTransferFunction> color;
@@ -152,19 +183,24 @@ inline void addFacingPlane(vtkRenderer* ren, double halfSize)
   ren->AddActor(actor);
 }
 
-inline std::vector<float> grab(vtkRenderWindow* win)
+/// An image's RGB (8-bit) as flat RGBA floats (alpha 0), row 0 at the bottom.
+inline std::vector<float> rgbFloats(vtkImageData* im)
 {
-  vtkNew<vtkWindowToImageFilter> w2i;
-  w2i->SetInput(win);
-  w2i->SetInputBufferTypeToRGB();
-  w2i->Update();
-  vtkImageData* im = w2i->GetOutput();
   vtkDataArray* px = im->GetPointData()->GetScalars();
   std::vector<float> out(4 * std::size_t(px->GetNumberOfTuples()), 0.0f);
   for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
     for (int k = 0; k < 3; ++k)
       out[4 * std::size_t(i) + k] = float(px->GetComponent(i, k) / 255.0);
   return out;
+}
+
+inline std::vector<float> grab(vtkRenderWindow* win)
+{
+  vtkNew<vtkWindowToImageFilter> w2i;
+  w2i->SetInput(win);
+  w2i->SetInputBufferTypeToRGB();
+  w2i->Update();
+  return rgbFloats(w2i->GetOutput());
 }
 
 /// The mapper's last image as flat RGBA floats.

@@ -27,12 +27,7 @@ inline std::vector<float> readPNG(const std::string& path, int& w, int& h)
   vtkImageData* im = png->GetOutput();
   w = im->GetDimensions()[0];
   h = im->GetDimensions()[1];
-  vtkDataArray* px = im->GetPointData()->GetScalars();
-  std::vector<float> out(4 * std::size_t(px->GetNumberOfTuples()), 0.0f);
-  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
-    for (int k = 0; k < 3; ++k)
-      out[4 * std::size_t(i) + k] = float(px->GetComponent(i, k) / 255.0);
-  return out;
+  return rgbFloats(im);
 }
 
 /// Per pixel, t along the reference's (unit) ray of the first hit of the sphere, +inf

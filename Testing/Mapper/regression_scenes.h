@@ -9,16 +9,12 @@
 
 #include <vtkActor.h>
 #include <vtkCellType.h>
-#include <vtkCompositeDataSet.h>
-#include <vtkMultiBlockDataSet.h>
-#include <vtkMultiBlockPLOT3DReader.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkSphereSource.h>
 
 #include <array>
 #include <cstdlib>
-#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -82,29 +78,13 @@ inline vtkSmartPointer<vtkUnstructuredGrid> gridOf(const vfray::HostMesh& m)
   return g;
 }
 
-/// Blunt Fin (PLOT3D density) from VFRAY_BLUNTFIN_DIR, tetrahedralized.
+/// Blunt Fin, tetrahedralized; SceneDataMissing where the data is not there.
 inline vtkSmartPointer<vtkUnstructuredGrid> bluntFin()
 {
-  const char* dir = std::getenv("VFRAY_BLUNTFIN_DIR");
-  const std::string xyz = dir ? std::string(dir) + "/bluntfinxyz.bin" : "";
-  const std::string q = dir ? std::string(dir) + "/bluntfinq.bin" : "";
-  if (!dir || !std::ifstream(xyz) || !std::ifstream(q))
+  vtkSmartPointer<vtkUnstructuredGrid> g = readBluntFin();
+  if (!g)
     throw SceneDataMissing("Blunt Fin not available (VFRAY_BLUNTFIN_DIR with bluntfinxyz.bin, bluntfinq.bin)");
-  vtkNew<vtkMultiBlockPLOT3DReader> reader;
-  reader->SetXYZFileName(xyz.c_str());
-  reader->SetQFileName(q.c_str());
-  reader->AutoDetectFormatOn();
-  reader->SetScalarFunctionNumber(100); // density
-  reader->Update();
-  vtkDataSet* block = vtkDataSet::SafeDownCast(reader->GetOutput()->GetBlock(0));
-  if (!block)
-    throw std::runtime_error("reading Blunt Fin failed");
-  vtkNew<vtkDataSetTriangleFilter> tets;
-  tets->SetInputData(block);
-  tets->TetrahedraOnlyOn();
-  tets->Update();
-  vtkSmartPointer<vtkUnstructuredGrid> out = tets->GetOutput();
-  return out;
+  return g;
 }
 
 /// An n^3 grid of hexahedra over a sheared box with a linear field. Hex faces are planar

@@ -3,14 +3,10 @@
 // and what reaches the framebuffer through vtkRayCastImageDisplayHelper.
 #include "mapper_test_util.h"
 
-#include <vtkCompositeDataSet.h>
-#include <vtkMultiBlockDataSet.h>
-#include <vtkMultiBlockPLOT3DReader.h>
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <fstream>
 
 using namespace mapper_test;
 
@@ -110,24 +106,9 @@ TEST(MapperImage, WaveletSampleDistance)
 
 TEST(MapperImage, BluntFin512)
 {
-  const char* dir = std::getenv("VFRAY_BLUNTFIN_DIR");
-  const std::string xyz = dir ? std::string(dir) + "/bluntfinxyz.bin" : "";
-  const std::string q = dir ? std::string(dir) + "/bluntfinq.bin" : "";
-  if (!dir || !std::ifstream(xyz) || !std::ifstream(q))
+  vtkSmartPointer<vtkUnstructuredGrid> grid = readBluntFin();
+  if (!grid)
     GTEST_SKIP() << "Blunt Fin not available (VFRAY_BLUNTFIN_DIR with bluntfinxyz.bin, bluntfinq.bin)";
-  vtkNew<vtkMultiBlockPLOT3DReader> reader;
-  reader->SetXYZFileName(xyz.c_str());
-  reader->SetQFileName(q.c_str());
-  reader->AutoDetectFormatOn();
-  reader->SetScalarFunctionNumber(100); // density
-  reader->Update();
-  vtkDataSet* block = vtkDataSet::SafeDownCast(reader->GetOutput()->GetBlock(0));
-  ASSERT_NE(block, nullptr);
-  vtkNew<vtkDataSetTriangleFilter> tets;
-  tets->SetInputData(block);
-  tets->TetrahedraOnlyOn();
-  tets->Update();
-  vtkUnstructuredGrid* grid = tets->GetOutput();
   ASSERT_EQ(grid->GetNumberOfCells(), 187395);
   // The acceptance scene of vfray-convert: rainbow, opacity 0.6, unit distance 0.5.
   const Result r = check(grid, rainbow(grid, 0.6f, 0.5f), 512, 512);
