@@ -86,21 +86,29 @@ VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32
   return { x0, y0, x1, y1 };
 }
 
+/// Sorts a pixel's entries (or segments) front to back by their before(): insertion
+/// sort, as a pixel has few.
+template <class T>
+VFRAY_HD inline void sortByDepth(T* items, int count)
+{
+  for (int a = 1; a < count; ++a)
+  {
+    const T e = items[a];
+    int b = a - 1;
+    while (b >= 0 && e.before(items[b]))
+    {
+      items[b + 1] = items[b];
+      --b;
+    }
+    items[b + 1] = e;
+  }
+}
+
 /// Stage 3 for one pixel: sorts its entries (in place) and traces them.
 VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
-  for (int a = 1; a < count; ++a) // insertion sort: a pixel has few entries
-  {
-    const Entry e = entries[a];
-    int b = a - 1;
-    while (b >= 0 && e.before(entries[b]))
-    {
-      entries[b + 1] = entries[b];
-      --b;
-    }
-    entries[b + 1] = e;
-  }
+  sortByDepth(entries, count);
   const int pixel = j * F.camera.width + i;
   const RayFrame r = rayFrame(F.camera, i, j);
   RayState st;
@@ -179,17 +187,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
-  for (int a = 1; a < count; ++a)
-  {
-    const Segment e = segs[a];
-    int b = a - 1;
-    while (b >= 0 && e.before(segs[b]))
-    {
-      segs[b + 1] = segs[b];
-      --b;
-    }
-    segs[b + 1] = e;
-  }
+  sortByDepth(segs, count);
   const int pixel = j * F.camera.width + i;
   RayState st;
   st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
