@@ -9,6 +9,7 @@ target_compile_definitions(vfray_core_headers INTERFACE GLM_FORCE_XYZW_ONLY)
 
 add_library(vfray_core STATIC
   src/camera.cpp
+  src/frame_params.cpp
   src/generate.cpp
   src/layout.cpp
   src/render_openmp.cpp

@@ -15,14 +15,9 @@ template <class Fetch>
 vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c,
   float stopAlpha, Fetch fetch)
 {
-  vfray::FrameParams F;
-  F.trace.mesh = L.view();
-  F.trace.tf = tf.view();
-  F.trace.stopAlpha = stopAlpha;
-  F.trace.maxSteps = uint32_t(2 * L.tetList.size() + 64);
-  F.camera = c;
-  if (!c.parallel)
-    F.eyeTet = vfray::locatePoint(L, c.eye, F.eyeScalar);
+  vfray::RenderOptions opt;
+  opt.earlyTermination = stopAlpha;
+  const vfray::FrameParams F = vfray::frameParams(L, tf, c, opt);
   const vfray::MeshView& m = F.trace.mesh;
   const glm::vec3 centre = 0.5f * (L.stats.boundsMin + L.stats.boundsMax);
   const float radius = 0.5f * glm::length(L.stats.boundsMax - L.stats.boundsMin);
@@ -66,13 +61,6 @@ vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf
   return img;
 }
 
-/// The layout read directly, with the cache's interface.
-struct NoCache : vfray::DirectFetch
-{
-  void clear() {}
-  void setRange(const vfray::RayFrame&, const glm::vec3&, float) {}
-};
-
 vfray::Scene shellScene(double azimuth, int size)
 {
   vfray::Scene s;
@@ -92,7 +80,7 @@ void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
   opt.earlyTermination = stopAlpha;
   vfray::Image pixel;
   vfray::OpenMPRenderer().render(L, tf, c, opt, pixel);
-  const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, NoCache{});
+  const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, vfray::NoFaceCache{});
   // Pieces composited after the fact against one accumulation: float rounding only.
   // With early termination each piece stops on its own opacity, so a ray that crosses
   // the threshold in a later piece keeps that whole piece: at most 1 - stopAlpha more,

@@ -172,14 +172,6 @@ __global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(Fram
   addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
 }
 
-/// The layout read directly, with the cache's interface: the face schedule without the
-/// computedFaces cache, to measure what the cache itself gives.
-struct DirectFaceFetch : DirectFetch
-{
-  __device__ void clear() {}
-  __device__ void setRange(const RayFrame&, const glm::vec3&, float) {}
-};
-
 template <class Cache>
 __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
   const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
@@ -355,7 +347,7 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
     traceFacesKernel<FaceCache<kFaceCacheSlots>><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre,
       radius, offsets, cursor, segments, counters);
   else
-    traceFacesKernel<DirectFaceFetch><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius,
+    traceFacesKernel<NoFaceCache><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius,
       offsets, cursor, segments, counters);
   VFRAY_CUDA_CHECK_LAUNCH();
 }

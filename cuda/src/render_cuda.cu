@@ -69,41 +69,44 @@ struct CudaRenderer::Impl
   std::size_t LayoutUploads = 0, BytesUploaded = 0;
 
   // The mesh on the device.
-  DeviceBuffer<glm::vec4> Verts;
-  DeviceBuffer<glm::ivec4> Tets, ConTet;
-  DeviceBuffer<uint32_t> ExtFaces, ZeroVolume;
-  DeviceBuffer<TFNode> Nodes;
+  struct MeshBuffers
+  {
+    DeviceBuffer<glm::vec4> Verts;
+    DeviceBuffer<glm::ivec4> Tets, ConTet;
+    DeviceBuffer<uint32_t> ExtFaces, ZeroVolume;
+    DeviceBuffer<TFNode> Nodes;
+
+    std::size_t bytes() const
+    {
+      return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() + Nodes.bytes();
+    }
+  } M;
   MeshView Mesh;
   TFView TF;
   glm::vec3 Centre{ 0.0f };
   float Radius = 0.0f;
 
-  // Per-frame buffers.
-  DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
-  DeviceBuffer<glm::ivec4> Bounds;
-  DeviceBuffer<unsigned long long> Areas, Starts;
-  DeviceBuffer<Entry> Entries;
-  DeviceBuffer<Segment> Segments;
-  DeviceBuffer<glm::vec4> Rgba;
-  DeviceBuffer<float> Depth, Far;
-  DeviceBuffer<unsigned char> Scratch;
-  DeviceBuffer<kernels::Counters> Counters;
+  // Per-frame buffers, kept from frame to frame.
+  struct FrameBuffers
+  {
+    DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
+    DeviceBuffer<glm::ivec4> Bounds;
+    DeviceBuffer<unsigned long long> Areas, Starts;
+    DeviceBuffer<Entry> Entries;
+    DeviceBuffer<Segment> Segments;
+    DeviceBuffer<glm::vec4> Rgba;
+    DeviceBuffer<float> Depth, Far;
+    DeviceBuffer<unsigned char> Scratch;
+    DeviceBuffer<kernels::Counters> Counters;
+  } Frame;
 
   void releaseMesh()
   {
-    Verts.release();
-    Tets.release();
-    ConTet.release();
-    ExtFaces.release();
-    ZeroVolume.release();
-    Nodes.release();
+    M = MeshBuffers{};
     LayoutId = TFId = 0;
   }
 
-  std::size_t meshBytes() const
-  {
-    return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() + Nodes.bytes();
-  }
+  std::size_t meshBytes() const { return M.bytes(); }
 
   std::size_t uploadLayout(const Layout& L)
   {
@@ -117,17 +120,17 @@ struct CudaRenderer::Impl
       throw DeviceError("the mesh needs " + mebibytes(need) + " of device memory, " + mebibytes(freeBytes) +
         " free of " + mebibytes(total));
     cudaStream_t s = Stream.get();
-    Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
-    Tets.upload(L.tetList.data(), L.tetList.size(), Budget, "tetList", s);
-    ConTet.upload(L.conTet.data(), L.conTet.size(), Budget, "conTet", s);
-    ExtFaces.upload(L.extFaces.data(), L.extFaces.size(), Budget, "extFaces", s);
-    ZeroVolume.upload(L.zeroVolume.data(), L.zeroVolume.size(), Budget, "zero-volume bits", s);
+    M.Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
+    M.Tets.upload(L.tetList.data(), L.tetList.size(), Budget, "tetList", s);
+    M.ConTet.upload(L.conTet.data(), L.conTet.size(), Budget, "conTet", s);
+    M.ExtFaces.upload(L.extFaces.data(), L.extFaces.size(), Budget, "extFaces", s);
+    M.ZeroVolume.upload(L.zeroVolume.data(), L.zeroVolume.size(), Budget, "zero-volume bits", s);
     Mesh = L.view();
-    Mesh.verts = Verts.data();
-    Mesh.tets = Tets.data();
-    Mesh.conTet = ConTet.data();
-    Mesh.extFaces = ExtFaces.data();
-    Mesh.zeroVolume = ZeroVolume.data();
+    Mesh.verts = M.Verts.data();
+    Mesh.tets = M.Tets.data();
+    Mesh.conTet = M.ConTet.data();
+    Mesh.extFaces = M.ExtFaces.data();
+    Mesh.zeroVolume = M.ZeroVolume.data();
     const glm::vec3 lo = L.stats.boundsMin, hi = L.stats.boundsMax;
     Centre = 0.5f * (lo + hi);
     Radius = 0.5f * glm::length(hi - lo);
@@ -141,8 +144,8 @@ struct CudaRenderer::Impl
     if (tf.id() == TFId && TFId != 0)
       return 0;
     const auto& nodes = tf.storage();
-    Nodes.upload(nodes.data(), nodes.size(), Budget, "transfer function", Stream.get());
-    TF = TFView{ Nodes.data() + 1, int(nodes.size()) - 2 };
+    M.Nodes.upload(nodes.data(), nodes.size(), Budget, "transfer function", Stream.get());
+    TF = TFView{ M.Nodes.data() + 1, int(nodes.size()) - 2 };
     TFId = tf.id();
     return nodes.size() * sizeof(TFNode);
   }
@@ -191,16 +194,16 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
   Image& image, RenderStats* stats)
 {
   const auto start = std::chrono::steady_clock::now();
-  if (!(opt.earlyTermination > 0.0f && opt.earlyTermination <= 1.0f))
-    throw Error("render: early termination threshold must be in (0, 1]");
   const int W = camera.width, H = camera.height;
   const std::size_t numPixels = std::size_t(W) * std::size_t(H);
   if (W <= 0 || H <= 0 || numPixels >= std::numeric_limits<uint32_t>::max() / 2)
     throw Error("render: image size out of range");
   if (layout.tetList.empty())
     throw Error("render: empty layout");
+  FrameParams F = frameParams(layout, tf, camera, opt);
 
   Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
   VFRAY_CUDA_CHECK(cudaSetDevice(d.Device));
   d.Budget.limit = opt.deviceMemoryLimit;
   cudaStream_t s = d.Stream.get();
@@ -208,78 +211,67 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
   {
     std::size_t uploaded = d.uploadLayout(layout) + d.uploadTF(tf);
 
-    FrameParams F;
     F.trace.mesh = d.Mesh;
     F.trace.tf = d.TF;
-    F.trace.stopAlpha = opt.earlyTermination;
-    F.trace.maxSteps = opt.maxStepsPerRay ? opt.maxStepsPerRay : uint32_t(std::min<std::size_t>(
-      2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
-    F.camera = camera;
-    if (!camera.parallel)
-    {
-      const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
-      if (glm::all(glm::greaterThanEqual(camera.eye, lo)) && glm::all(glm::lessThanEqual(camera.eye, hi)))
-        F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar);
-    }
 
     const std::size_t numExt = layout.extFaces.size();
     const std::size_t tiled = kernels::tiledPixels(W, H);
-    d.Visible.reserve(numExt, d.Budget, "visible faces");
-    d.Bounds.reserve(numExt, d.Budget, "face bounds");
-    d.Areas.reserve(numExt + 1, d.Budget, "face box areas");
-    d.Starts.reserve(numExt + 1, d.Budget, "face box starts");
-    d.Counts.reserve(numPixels + 1, d.Budget, "entry counts");
-    d.Offsets.reserve(numPixels + 1, d.Budget, "entry offsets");
-    d.Cursor.reserve(numPixels, d.Budget, "entry cursors");
-    d.Rgba.reserve(numPixels, d.Budget, "image");
-    d.Depth.reserve(numPixels, d.Budget, "depth image");
-    d.Numbers.reserve(2, d.Budget, "counts");
-    d.Counters.reserve(1, d.Budget, "counters");
-    d.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, tiled), d.Budget, "CUB scratch");
+    b.Visible.reserve(numExt, d.Budget, "visible faces");
+    b.Bounds.reserve(numExt, d.Budget, "face bounds");
+    b.Areas.reserve(numExt + 1, d.Budget, "face box areas");
+    b.Starts.reserve(numExt + 1, d.Budget, "face box starts");
+    b.Counts.reserve(numPixels + 1, d.Budget, "entry counts");
+    b.Offsets.reserve(numPixels + 1, d.Budget, "entry offsets");
+    b.Cursor.reserve(numPixels, d.Budget, "entry cursors");
+    b.Rgba.reserve(numPixels, d.Budget, "image");
+    b.Depth.reserve(numPixels, d.Budget, "depth image");
+    b.Numbers.reserve(2, d.Budget, "counts");
+    b.Counters.reserve(1, d.Budget, "counters");
+    b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, tiled), d.Budget, "CUB scratch");
     if (opt.farDepth)
     {
-      d.Far.upload(opt.farDepth, numPixels, d.Budget, "opaque depth", s);
+      b.Far.upload(opt.farDepth, numPixels, d.Budget, "opaque depth", s);
       uploaded += numPixels * sizeof(float);
     }
-    F.farDepth = opt.farDepth ? d.Far.data() : nullptr;
+    F.farDepth = opt.farDepth ? b.Far.data() : nullptr;
     const MeshView& m = F.trace.mesh;
 
     VFRAY_CUDA_CHECK(cudaEventRecord(d.Start.get(), s));
     // Stage 1 and 2.
-    kernels::selectVisible(m, camera, d.Visible.data(), d.Numbers.data(), d.Scratch.data(), d.Scratch.bytes(), s);
-    const uint32_t numVisible = d.readCount(d.Numbers.data());
-    kernels::faceBounds(m, camera, d.Visible.data(), numVisible, d.Bounds.data(), d.Areas.data(), d.Starts.data(),
-      d.Scratch.data(), d.Scratch.bytes(), s);
+    kernels::selectVisible(m, camera, b.Visible.data(), b.Numbers.data(), b.Scratch.data(), b.Scratch.bytes(), s);
+    const uint32_t numVisible = d.readCount(b.Numbers.data());
+    kernels::faceBounds(m, camera, b.Visible.data(), numVisible, b.Bounds.data(), b.Areas.data(), b.Starts.data(),
+      b.Scratch.data(), b.Scratch.bytes(), s);
     // Stage 3a: entries per pixel, their offsets.
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(d.Counters.data(), 0, sizeof(kernels::Counters), s));
-    kernels::countEntries(m, camera, d.Visible.data(), d.Bounds.data(), d.Starts.data(), numVisible, d.Counts.data(),
+    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
+    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
+    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counters.data(), 0, sizeof(kernels::Counters), s));
+    kernels::countEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible, b.Counts.data(),
       s);
-    kernels::scanOffsets(d.Counts.data(), d.Offsets.data(), numPixels, d.Scratch.data(), d.Scratch.bytes(), s);
-    const uint32_t numEntries = d.readCount(d.Offsets.data() + numPixels);
+    kernels::scanOffsets(b.Counts.data(), b.Offsets.data(), numPixels, b.Scratch.data(), b.Scratch.bytes(), s);
+    const uint32_t numEntries = d.readCount(b.Offsets.data() + numPixels);
 
     if (opt.schedule == Schedule::Pixel)
     {
       // Stage 3b and 3c: entries grouped by pixel, then one thread per pixel with work.
-      d.Entries.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "entries");
-      d.Active.reserve(tiled, d.Budget, "active pixels");
-      kernels::fillEntries(m, camera, d.Visible.data(), d.Bounds.data(), d.Starts.data(), numVisible,
-        d.Offsets.data(), d.Cursor.data(), d.Entries.data(), s);
-      kernels::clearImage(d.Rgba.data(), d.Depth.data(), numPixels, s);
-      kernels::selectActivePixels(d.Counts.data(), W, H, F.eyeTet >= 0, d.Active.data(), d.Numbers.data() + 1,
-        d.Scratch.data(), d.Scratch.bytes(), s);
-      const uint32_t numActive = d.readCount(d.Numbers.data() + 1);
-      kernels::tracePixels(F, d.Active.data(), numActive, d.Offsets.data(), d.Entries.data(), d.Rgba.data(),
-        d.Depth.data(), d.Counters.data(), s);
+      b.Entries.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "entries");
+      b.Active.reserve(tiled, d.Budget, "active pixels");
+      kernels::fillEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible,
+        b.Offsets.data(), b.Cursor.data(), b.Entries.data(), s);
+      kernels::clearImage(b.Rgba.data(), b.Depth.data(), numPixels, s);
+      kernels::selectActivePixels(b.Counts.data(), W, H, F.eyeTet >= 0, b.Active.data(), b.Numbers.data() + 1,
+        b.Scratch.data(), b.Scratch.bytes(), s);
+      const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
+      kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(),
+        b.Depth.data(), b.Counters.data(), s);
     }
     else
     {
-      d.Segments.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "segments");
-      kernels::traceFaces(F, d.Visible.data(), d.Bounds.data(), numVisible, d.Centre, d.Radius, d.Offsets.data(),
-        d.Cursor.data(), d.Segments.data(), d.Counters.data(), s);
-      kernels::compositePixels(F, d.Offsets.data(), d.Segments.data(), d.Rgba.data(), d.Depth.data(),
-        d.Counters.data(), s);
+      b.Segments.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "segments");
+      kernels::traceFaces(F, b.Visible.data(), b.Bounds.data(), numVisible, d.Centre, d.Radius, b.Offsets.data(),
+        b.Cursor.data(), b.Segments.data(), b.Counters.data(), s);
+      kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(),
+        b.Counters.data(), s);
     }
     VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), s));
 
@@ -288,11 +280,11 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     image.rgba.resize(numPixels);
     image.depth.resize(numPixels);
     kernels::Counters counters{};
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.rgba.data(), d.Rgba.data(), numPixels * sizeof(glm::vec4),
+    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4),
       cudaMemcpyDeviceToHost, s));
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.depth.data(), d.Depth.data(), numPixels * sizeof(float),
+    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float),
       cudaMemcpyDeviceToHost, s));
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, d.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
+    VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
     VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
     d.BytesUploaded += uploaded;
 
@@ -320,22 +312,7 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     // Whatever failed (memory, say), the device keeps nothing half-made: the next frame
     // starts afresh, and a caller falling back to OpenMP gets the memory back.
     d.releaseMesh();
-    d.Visible.release();
-    d.Bounds.release();
-    d.Areas.release();
-    d.Starts.release();
-    d.Counts.release();
-    d.Offsets.release();
-    d.Cursor.release();
-    d.Active.release();
-    d.Entries.release();
-    d.Segments.release();
-    d.Rgba.release();
-    d.Depth.release();
-    d.Far.release();
-    d.Scratch.release();
-    d.Numbers.release();
-    d.Counters.release();
+    d.Frame = Impl::FrameBuffers{};
     throw;
   }
 }

@@ -67,4 +67,12 @@ struct FaceCache
   }
 };
 
+/// The layout read directly, with the cache's interface: the face schedule without
+/// the computedFaces cache.
+struct NoFaceCache : DirectFetch
+{
+  VFRAY_HD void clear() {}
+  VFRAY_HD void setRange(const RayFrame&, const glm::vec3&, float) {}
+};
+
 } // namespace vfray

@@ -63,6 +63,12 @@ struct RenderStats
 /// gives the interpolated scalar there.
 int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar);
 
+/// What every backend's frame starts from: the options checked (Error for a bad early
+/// termination threshold), the per-ray parameters over the host layout and table, and
+/// the tet holding a perspective eye inside the mesh. A device backend swaps in its own
+/// views of the mesh, table and far depth.
+FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options);
+
 /// The OpenMP backend. Keeps its per-frame buffers between frames.
 class OpenMPRenderer
 {

@@ -1,0 +1,77 @@
+// Host set-up of a frame, the same for every backend: the options checked, the
+// per-ray parameters on the host layout, and the tet holding a perspective eye.
+#include "vfray/error.h"
+#include "vfray/render.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace vfray
+{
+
+namespace
+{
+/// Six times the signed volumes of tet t with p in place of each vertex: all >= 0 when
+/// p is inside (positive tets); their sum is the tet's own.
+void subVolumes(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p, double d[4])
+{
+  const glm::ivec4 ids = layout.tetList[t];
+  const glm::dvec3 v0(layout.vertList[ids.x]), v1(layout.vertList[ids.y]), v2(layout.vertList[ids.z]),
+    v3(layout.vertList[ids.w]);
+  d[0] = glm::dot(v1 - p, glm::cross(v2 - p, v3 - p));
+  d[1] = glm::dot(p - v0, glm::cross(v2 - v0, v3 - v0));
+  d[2] = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
+  d[3] = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
+}
+} // namespace
+
+int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
+{
+  const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
+  const glm::dvec3 p(point);
+  int found = std::numeric_limits<int>::max();
+  const MeshView m = layout.view();
+#pragma omp parallel for reduction(min : found) schedule(static)
+  for (std::ptrdiff_t t = 0; t < nt; ++t)
+  {
+    if (m.isZeroVolume(uint32_t(t)))
+      continue;
+    double d[4];
+    subVolumes(layout, t, p, d);
+    if (d[0] >= 0.0 && d[1] >= 0.0 && d[2] >= 0.0 && d[3] >= 0.0)
+      found = std::min(found, int(t));
+  }
+  if (found == std::numeric_limits<int>::max())
+    return -1;
+  double d[4];
+  subVolumes(layout, found, p, d);
+  const double sum = d[0] + d[1] + d[2] + d[3];
+  const glm::ivec4 ids = layout.tetList[found];
+  scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w +
+                   d[2] * layout.vertList[ids.z].w + d[3] * layout.vertList[ids.w].w) / sum);
+  return found;
+}
+
+FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& opt)
+{
+  if (!(opt.earlyTermination > 0.0f && opt.earlyTermination <= 1.0f))
+    throw Error("render: early termination threshold must be in (0, 1]");
+  FrameParams F;
+  F.trace.mesh = layout.view();
+  F.trace.tf = tf.view();
+  F.trace.stopAlpha = opt.earlyTermination;
+  F.trace.maxSteps = opt.maxStepsPerRay ? opt.maxStepsPerRay : uint32_t(std::min<std::size_t>(
+    2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
+  F.camera = camera;
+  F.farDepth = opt.farDepth;
+  // A perspective eye inside the mesh starts every ray in its tet.
+  if (!camera.parallel)
+  {
+    const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
+    if (glm::all(glm::greaterThanEqual(camera.eye, lo)) && glm::all(glm::lessThanEqual(camera.eye, hi)))
+      F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar);
+  }
+  return F;
+}
+
+} // namespace vfray
