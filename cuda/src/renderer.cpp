@@ -94,11 +94,10 @@ void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& cam
       if (Requested == Backend::CUDA)
         throw;
       Reason = e.what();
+      // The CUDA backend gives back all device memory of a failed frame itself; the next
+      // layout tries the device again (and a device that could not be opened, again to
+      // open it).
       FailedLayout = layout.id.value();
-      // A device that could not be opened stays unusable; one that ran out of memory on
-      // this layout may take the next.
-      if (Cuda && Cuda->deviceBytes() == 0)
-        Cuda.reset();
     }
   }
   Active = Backend::OpenMP;
