@@ -57,6 +57,8 @@ if(NOT VFRAY_CORE_ONLY)
       TestingRendering IOImage Python WrappingPythonCore
     HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
   if(VTK_FOUND)
+    # ParaView's package finds VTK again with its own components, so keep this list.
+    set(VFRAY_VTK_LIBRARIES ${VTK_LIBRARIES})
     message(STATUS "VF-Ray: VTK ${VTK_VERSION} found")
   else()
     message(STATUS "VF-Ray: VTK not found; building the kernel library only")
@@ -95,6 +97,17 @@ elseif(VTK_FOUND)
   message(STATUS "VF-Ray: VTK lacks RenderingVolume(OpenGL2); vtkVFRayMapper not built")
 endif()
 
+# The ParaView plugin VFRay, where ParaView's SDK is found.
+option(VFRAY_ENABLE_PARAVIEW "Build the ParaView plugin when ParaView is found" ON)
+set(VFRAY_HAVE_PARAVIEW OFF)
+if(VFRAY_ENABLE_PARAVIEW AND TARGET VFRay::vtkVFRayMapper)
+  find_package(ParaView 5.11 CONFIG QUIET COMPONENTS RemotingViews
+    HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11)
+  if(ParaView_FOUND)
+    include(plugin/plugin.cmake)
+  endif()
+endif()
+
 add_subdirectory(Testing)
 
-message(STATUS "VF-Ray: CUDA ${VFRAY_HAVE_CUDA}, core only ${VFRAY_CORE_ONLY}")
+message(STATUS "VF-Ray: CUDA ${VFRAY_HAVE_CUDA}, core only ${VFRAY_CORE_ONLY}, ParaView plugin ${VFRAY_HAVE_PARAVIEW}")

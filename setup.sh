@@ -7,6 +7,7 @@ packages=(
   cmake ninja-build g++ make          # build
   libglm-dev libgtest-dev             # math, unit tests
   paraview-dev python3-paraview       # ParaView 5.11 SDK (its VTK 9.2), VTK Python
+  paraview openmpi-bin                # paraview, pvbatch, pvserver, mpiexec (plugin tests)
   python3-scipy                       # Delaunay meshes for tests (Qhull)
   libopenmpi-dev                      # the SDK's CMake package requires MPI's
   libglew-dev                         # the SDK's RenderingOpenGL2 module requires GLEW's

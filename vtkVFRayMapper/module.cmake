@@ -21,7 +21,7 @@ set(_vfray_shared "${BUILD_SHARED_LIBS}")
 set(BUILD_SHARED_LIBS ON)
 vtk_module_build(
   MODULES ${vfray_vtk_modules}
-  PACKAGE VFRay
+  PACKAGE VFRayVTK
   INSTALL_EXPORT VFRay
   VERSION ${PROJECT_VERSION}
   SOVERSION 1

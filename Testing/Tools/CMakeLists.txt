@@ -2,9 +2,9 @@
 # VTK is found (needs VTK::RenderingCore for VTK's own camera set-up, and
 # VTK::IOParallel for vtkMultiBlockPLOT3DReader).
 add_executable(vfray-convert vfray_convert.cxx)
-target_link_libraries(vfray-convert PRIVATE vfray_core ${VTK_LIBRARIES})
+target_link_libraries(vfray-convert PRIVATE vfray_core ${VFRAY_VTK_LIBRARIES})
 target_compile_options(vfray-convert PRIVATE ${VFRAY_WARNINGS})
-vtk_module_autoinit(TARGETS vfray-convert MODULES ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS vfray-convert MODULES ${VFRAY_VTK_LIBRARIES})
 
 # Blunt Fin, when the shared data is present: the converter must give 40,960 points and
 # 187,395 tets, and VTK's camera must match vfray::orbitCamera. Its snapshot (the

@@ -1,0 +1,83 @@
+# Tests of the ParaView plugin VFRay (label paraview), under xvfb-run like the rest:
+# pvbatch scenes against the mapper's baselines, a state file round trip, loading
+# through PV_PLUGIN_PATH and from an installed tree, 4 MPI ranks against 1, client-server
+# with pvserver, and the paraview GUI (an XML test: Tools > Manage Plugins, the
+# representation toolbar, the Properties panel, an image comparison).
+find_program(VFRAY_PVBATCH pvbatch)
+find_program(VFRAY_PVPYTHON pvpython)
+find_program(VFRAY_PVSERVER pvserver)
+find_program(VFRAY_PARAVIEW paraview)
+find_program(VFRAY_MPIEXEC mpiexec)
+
+set(_pv_dir "${CMAKE_CURRENT_SOURCE_DIR}")
+set(_pv_out "${CMAKE_CURRENT_BINARY_DIR}")
+set(_pv_plugin "${VFRAY_PARAVIEW_PLUGIN_DIR}/VFRay.so")
+# The plugin, the tests' helpers and the mapper's Python package (for its counters).
+set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
+  "PYTHONPATH=${VFRAY_PYTHONPATH}")
+
+function(vfray_paraview_test name)
+  cmake_parse_arguments(_t "" "" "COMMAND;PROPERTIES" ${ARGN})
+  add_test(NAME paraview.${name} COMMAND ${_t_COMMAND})
+  set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env}"
+    ${_t_PROPERTIES})
+endfunction()
+
+if(VFRAY_PVBATCH)
+  vfray_paraview_test(pvbatch_scenes
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_pvbatch_scenes.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
+  vfray_paraview_test(state_file.save
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_state_file.py save ${_pv_out}
+    PROPERTIES FIXTURES_SETUP vfray_state)
+  vfray_paraview_test(state_file.load
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_state_file.py load ${_pv_out}
+    PROPERTIES FIXTURES_REQUIRED vfray_state)
+endif()
+
+if(VFRAY_PVPYTHON)
+  add_test(NAME paraview.plugin_path
+    COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${VFRAY_PARAVIEW_PLUGIN_DIR}"
+      ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out})
+  set_tests_properties(paraview.plugin_path PROPERTIES LABELS paraview
+    ENVIRONMENT "${_pv_env}")
+  # cmake --install into a folder of the build tree; the installed plugin must load from
+  # there alone (its run path finds the installed libvtkVFRay).
+  set(_pv_prefix "${_pv_out}/install")
+  add_test(NAME paraview.install
+    COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_pv_prefix})
+  set_tests_properties(paraview.install PROPERTIES LABELS paraview FIXTURES_SETUP vfray_install)
+  add_test(NAME paraview.installed_plugin
+    COMMAND ${CMAKE_COMMAND} -E env
+      "PV_PLUGIN_PATH=${_pv_prefix}/${CMAKE_INSTALL_LIBDIR}/${VFRAY_PARAVIEW_PLUGIN_SUBDIR}/VFRay"
+      ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out}/install)
+  set_tests_properties(paraview.installed_plugin PROPERTIES LABELS paraview
+    FIXTURES_REQUIRED vfray_install ENVIRONMENT "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
+    PASS_REGULAR_EXPRESSION "loaded from PV_PLUGIN_PATH=${_pv_prefix}")
+endif()
+
+if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
+  # Blunt Fin at 512x512 on 1 and 4 ranks; skipped (125) without the data.
+  vfray_paraview_test(distributed
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR} 512 5
+    PROPERTIES SKIP_RETURN_CODE 125 TIMEOUT 900 RUN_SERIAL ON)
+endif()
+
+if(VFRAY_PVSERVER AND VFRAY_PVPYTHON)
+  vfray_paraview_test(client_server
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_client_server.py ${_pv_out}
+    PROPERTIES TIMEOUT 300)
+endif()
+
+if(VFRAY_PARAVIEW)
+  set(VFRAY_PLUGIN_FILE "${_pv_plugin}")
+  set(VFRAY_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline")
+  set(VFRAY_GUI_SETUP "${_pv_dir}/gui_setup.py")
+  configure_file(gui_select_vfray.xml.in ${_pv_out}/gui_select_vfray.xml @ONLY)
+  # The XML player reports a failed image comparison in its output, not in the exit code.
+  vfray_paraview_test(gui
+    COMMAND ${VFRAY_PARAVIEW} --dr --test-script=${_pv_out}/gui_select_vfray.xml
+      --test-directory=${_pv_out} --exit
+    PROPERTIES TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "Success =  true"
+      FAIL_REGULAR_EXPRESSION "critical:|FAILED")
+endif()

@@ -1,0 +1,119 @@
+"""Scenes and checks shared by the ParaView tests of the VFRay plugin.
+
+The scenes are those of the mapper's regression tests (Testing/Mapper/regression_scenes.h),
+built with ParaView's own sources and filters, so a ParaView render must match the
+mapper's baselines, which a test checks against the independent reference renderer.
+Runs inside pvpython / pvbatch / paraview (paraview.simple).
+"""
+import math
+import os
+import sys
+
+from paraview import simple as pvs
+from vfray_pv_images import difference  # noqa: F401  (for the tests)
+from vtkmodules.vtkRenderingCore import vtkCamera
+
+BASELINES = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'Data', 'Baseline')
+
+
+def plugin_path():
+    """The plugin library the build tree made (VFRAY_PLUGIN, set by ctest)."""
+    return os.environ['VFRAY_PLUGIN']
+
+
+def rainbow(view_display, array, lo, hi, max_opacity, unit_distance):
+    """vfray::rainbowTF: blue, green, red over [lo, hi] in RGB, opacity 0 to max_opacity."""
+    lut = pvs.GetColorTransferFunction(array)
+    lut.AutomaticRescaleRangeMode = 'Never'
+    lut.ColorSpace = 'RGB'
+    mid = 0.5 * (lo + hi)
+    lut.RGBPoints = [lo, 0.2, 0.2, 1.0, mid, 0.2, 1.0, 0.2, hi, 1.0, 0.2, 0.2]
+    pwf = pvs.GetOpacityTransferFunction(array)
+    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, max_opacity, 0.5, 0.0]
+    view_display.ScalarOpacityUnitDistance = unit_distance
+
+
+def orbit_camera(view, bounds, azimuth=30.0, elevation=20.0):
+    """VTK's ResetCamera on the bounds of a square view (vtkRenderer::ResetCamera's
+    arithmetic, operation for operation, so the camera is the same to the last bit as
+    the mapper tests'), then azimuth and elevation. A vtkRenderer of its own would do it,
+    but one outside ParaView's windows upsets the GL context at exit."""
+    cam = vtkCamera()
+    vn = cam.GetViewPlaneNormal()
+    centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+    w = [(bounds[2 * i + 1] - bounds[2 * i]) ** 2 for i in range(3)]
+    radius = w[0] + w[1] + w[2]
+    radius = 1.0 if radius == 0.0 else radius
+    radius = math.sqrt(radius) * 0.5
+    angle = math.radians(cam.GetViewAngle())
+    distance = radius / math.sin(angle * 0.5)
+    cam.SetFocalPoint(centre)
+    cam.SetPosition([centre[i] + distance * vn[i] for i in range(3)])
+    cam.SetParallelScale(radius)
+    cam.Azimuth(azimuth)
+    cam.Elevation(elevation)
+    cam.OrthogonalizeViewUp()
+    view.CameraPosition = cam.GetPosition()
+    view.CameraFocalPoint = cam.GetFocalPoint()
+    view.CameraViewUp = cam.GetViewUp()
+    view.CameraViewAngle = cam.GetViewAngle()
+    view.CameraParallelScale = cam.GetParallelScale()
+
+
+def new_view(size):
+    """A render view that shows the volume alone on black, as the mapper tests render."""
+    view = pvs.CreateRenderView()
+    view.ViewSize = [size, size]
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.0, 0.0, 0.0]
+    view.EnableRenderOnInteraction = 0
+    return view
+
+
+def wavelet():
+    """The scene "Wavelet": ParaView's Wavelet (extent [-10, 10]^3), tetrahedralized."""
+    src = pvs.Wavelet()
+    return pvs.Tetrahedralize(registrationName='wavelet', Input=src), 'RTData', (37.0, 277.0, 0.7, 4.0), 200
+
+
+def blunt_fin(folder):
+    """The scene "BluntFin": PLOT3D density, tetrahedralized, 256x256; None without data."""
+    xyz = os.path.join(folder, 'bluntfinxyz.bin')
+    q = os.path.join(folder, 'bluntfinq.bin')
+    if not (os.path.exists(xyz) and os.path.exists(q)):
+        return None
+    reader = pvs.PLOT3DReader(registrationName='bluntfin', FileName=xyz, QFileName=[q])
+    # Tetrahedralized as a structured grid (as the mapper tests do), then one grid;
+    # MergeBlocks must not merge points, or the grid's collapsed cells would become tets
+    # that repeat a point, which the mapper rejects.
+    tets = pvs.Tetrahedralize(Input=reader)
+    merged = pvs.MergeBlocks(Input=tets, MergePoints=0)
+    merged.UpdatePipeline()
+    lo, hi = merged.PointData['Density'].GetRange()
+    return merged, 'Density', (lo, hi, 0.6, 0.5), 256
+
+
+def show_vfray(source, view, array, tf, backend='OpenMP'):
+    """Shows `source` in `view` as "VF-Ray Volume", coloured by a point array."""
+    display = pvs.Show(source, view)
+    pvs.ColorBy(display, ('POINTS', array))
+    display.Representation = 'VF-Ray Volume'
+    display.VFRayBackend = backend
+    rainbow(display, array, *tf)
+    orbit_camera(view, source.GetDataInformation().GetBounds())
+    return display
+
+
+def close_views():
+    """Deletes the views: pvbatch leaving with a view still alive trips an X error
+    (GLXBadContext) on the way out."""
+    for view in list(pvs.GetViews()):
+        pvs.Delete(view)
+
+
+def finish(failed):
+    """Exits with the test's status, views closed first."""
+    close_views()
+    sys.stdout.flush()
+    sys.exit(1 if failed else 0)

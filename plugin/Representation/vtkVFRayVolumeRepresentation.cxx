@@ -1,0 +1,149 @@
+#include "vtkVFRayVolumeRepresentation.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkAlgorithmOutput.h"
+#include "vtkDataSet.h"
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkVFRayMapper.h"
+
+namespace
+{
+// The name this representation registers its mapper under with its superclass.
+constexpr const char* MapperName = "VF-Ray";
+}
+
+vtkStandardNewMacro(vtkVFRayVolumeRepresentation);
+
+//------------------------------------------------------------------------------
+vtkVFRayVolumeRepresentation::vtkVFRayVolumeRepresentation()
+  : Mapper(vtkSmartPointer<vtkVFRayMapper>::New())
+{
+  // A still render casts the rays ImageSampleDistance asks for; interaction is ParaView's
+  // LOD's business, not the mapper's frame-rate heuristics.
+  this->Mapper->AutoAdjustSampleDistancesOff();
+  this->AddVolumeMapper(MapperName, this->Mapper);
+  this->Superclass::SetActiveVolumeMapper(MapperName);
+}
+
+//------------------------------------------------------------------------------
+vtkVFRayVolumeRepresentation::~vtkVFRayVolumeRepresentation() = default;
+
+//------------------------------------------------------------------------------
+void vtkVFRayVolumeRepresentation::SetActiveVolumeMapper(const char*)
+{
+  this->Superclass::SetActiveVolumeMapper(MapperName);
+}
+
+//------------------------------------------------------------------------------
+vtkVFRayMapper* vtkVFRayVolumeRepresentation::GetVFRayMapper()
+{
+  return this->Mapper;
+}
+
+//------------------------------------------------------------------------------
+void vtkVFRayVolumeRepresentation::SetBackend(int backend)
+{
+  if (backend != this->Mapper->GetBackend())
+  {
+    this->Mapper->SetBackend(backend);
+    this->Modified();
+  }
+}
+
+int vtkVFRayVolumeRepresentation::GetBackend()
+{
+  return this->Mapper->GetBackend();
+}
+
+void vtkVFRayVolumeRepresentation::SetEarlyTerminationThreshold(double threshold)
+{
+  if (static_cast<float>(threshold) != this->Mapper->GetEarlyTerminationThreshold())
+  {
+    this->Mapper->SetEarlyTerminationThreshold(static_cast<float>(threshold));
+    this->Modified();
+  }
+}
+
+double vtkVFRayVolumeRepresentation::GetEarlyTerminationThreshold()
+{
+  return this->Mapper->GetEarlyTerminationThreshold();
+}
+
+void vtkVFRayVolumeRepresentation::SetImageSampleDistance(double distance)
+{
+  if (static_cast<float>(distance) != this->Mapper->GetImageSampleDistance())
+  {
+    this->Mapper->SetImageSampleDistance(static_cast<float>(distance));
+    this->Modified();
+  }
+}
+
+double vtkVFRayVolumeRepresentation::GetImageSampleDistance()
+{
+  return this->Mapper->GetImageSampleDistance();
+}
+
+void vtkVFRayVolumeRepresentation::SetNumberOfThreads(int threads)
+{
+  if (threads != this->Mapper->GetNumberOfThreads())
+  {
+    this->Mapper->SetNumberOfThreads(threads);
+    this->Modified();
+  }
+}
+
+int vtkVFRayVolumeRepresentation::GetNumberOfThreads()
+{
+  return this->Mapper->GetNumberOfThreads();
+}
+
+//------------------------------------------------------------------------------
+const char* vtkVFRayVolumeRepresentation::GetActiveBackendAsString()
+{
+  return vtkVFRayMapper::GetBackendAsString(this->Mapper->GetActiveBackend());
+}
+
+double vtkVFRayVolumeRepresentation::GetLastRenderTimeMs()
+{
+  return this->Mapper->GetLastRenderTimeMs();
+}
+
+vtkIdType vtkVFRayVolumeRepresentation::GetNumberOfTets()
+{
+  return this->Mapper->GetNumberOfTets();
+}
+
+//------------------------------------------------------------------------------
+int vtkVFRayVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    // After redistribution a rank may hold no cells of this dataset: it then has nothing
+    // to draw, which the mapper alone would report as bad input.
+    vtkAlgorithmOutput* port = vtkPVRenderView::GetPieceProducer(inInfo, this);
+    vtkDataSet* piece = port && port->GetProducer()
+      ? vtkDataSet::SafeDownCast(port->GetProducer()->GetOutputDataObject(port->GetIndex()))
+      : nullptr;
+    if (!piece || piece->GetNumberOfCells() == 0)
+    {
+      this->Actor->SetMapper(nullptr);
+    }
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkVFRayVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Mapper:\n";
+  this->Mapper->PrintSelf(os, indent.GetNextIndent());
+}

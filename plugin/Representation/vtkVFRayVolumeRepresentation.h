@@ -1,0 +1,88 @@
+/**
+ * @class   vtkVFRayVolumeRepresentation
+ * @brief   ParaView's unstructured-grid volume representation, rendered by VF-Ray
+ *
+ * vtkVFRayVolumeRepresentation is vtkUnstructuredGridVolumeRepresentation with
+ * vtkVFRayMapper as its one volume mapper. Everything else is inherited: the colour
+ * map, the scalar opacity function and unit distance, the colouring array (point or
+ * cell), the actor's transform, the LOD surface shown while interacting, and, in
+ * parallel, the redistribution of the data over the ranks with ordered compositing
+ * (each rank renders its piece, which may be non-convex; the pieces are composited in
+ * depth order).
+ *
+ * The mapper's own settings are forwarded: the backend, the early-termination
+ * threshold, the image sample distance and the number of OpenMP threads. Sample
+ * distances are not adjusted to the desired update rate: ParaView's LOD takes that
+ * role, and a still render always uses ImageSampleDistance.
+ *
+ * A rank whose piece holds no cells draws nothing and reports nothing (in parallel
+ * that is a normal state, not bad input).
+ */
+#ifndef vtkVFRayVolumeRepresentation_h
+#define vtkVFRayVolumeRepresentation_h
+
+#include "vtkSmartPointer.h" // For Mapper
+#include "vtkUnstructuredGridVolumeRepresentation.h"
+#include "vtkVFRayRepresentationModule.h" // For export macro
+
+class vtkVFRayMapper;
+
+class VTKVFRAYREPRESENTATION_EXPORT vtkVFRayVolumeRepresentation
+  : public vtkUnstructuredGridVolumeRepresentation
+{
+public:
+  static vtkVFRayVolumeRepresentation* New();
+  vtkTypeMacro(vtkVFRayVolumeRepresentation, vtkUnstructuredGridVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Forwarded to vtkVFRayMapper: backend (0 Auto, 1 CUDA, 2 OpenMP), early ray
+   * termination opacity (1 disables it), image sample distance (pixels per ray, 1 casts
+   * one ray per pixel) and OpenMP threads (0: all).
+   */
+  void SetBackend(int backend);
+  int GetBackend();
+  void SetEarlyTerminationThreshold(double threshold);
+  double GetEarlyTerminationThreshold();
+  void SetImageSampleDistance(double distance);
+  double GetImageSampleDistance();
+  void SetNumberOfThreads(int threads);
+  int GetNumberOfThreads();
+  ///@}
+
+  ///@{
+  /**
+   * What the last frame of this process used: the backend that ran ("CUDA" or
+   * "OpenMP"), its time in milliseconds and the tets of this process's piece.
+   */
+  const char* GetActiveBackendAsString();
+  double GetLastRenderTimeMs();
+  vtkIdType GetNumberOfTets();
+  ///@}
+
+  /**
+   * The mapper, for scripts that inspect it (its counters and last image).
+   */
+  vtkVFRayMapper* GetVFRayMapper();
+
+  /**
+   * VF-Ray is the only mapper of this representation; any other name is ignored.
+   */
+  void SetActiveVolumeMapper(const char* name) override;
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+protected:
+  vtkVFRayVolumeRepresentation();
+  ~vtkVFRayVolumeRepresentation() override;
+
+private:
+  vtkVFRayVolumeRepresentation(const vtkVFRayVolumeRepresentation&) = delete;
+  void operator=(const vtkVFRayVolumeRepresentation&) = delete;
+
+  vtkSmartPointer<vtkVFRayMapper> Mapper;
+};
+
+#endif
