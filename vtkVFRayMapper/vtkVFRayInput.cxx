@@ -101,8 +101,10 @@ struct ProgressForward
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
   bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld, bool* splitOut)
+  vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed)
 {
+  if (collapsed)
+    *collapsed = 0;
   auto report = [&](double p) {
     if (progress)
       progress(p);
@@ -224,15 +226,24 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     mesh.scalars.resize(std::size_t(numPoints));
     for (vtkIdType i = 0; i < numPoints; ++i)
       mesh.scalars[std::size_t(i)] = float(values->GetComponent(i, component));
-    mesh.tets.resize(std::size_t(numTets) * 4);
+    mesh.tets.reserve(std::size_t(numTets) * 4);
+    std::size_t left = 0;
     for (vtkIdType t = 0; t < numTets; ++t)
     {
       vtkIdType n = 0;
       const vtkIdType* ids = nullptr;
       tets->GetCellPoints(t, n, ids, scratch);
+      if (ids[0] == ids[1] || ids[0] == ids[2] || ids[0] == ids[3] || ids[1] == ids[2] ||
+        ids[1] == ids[3] || ids[2] == ids[3])
+      {
+        ++left;
+        continue;
+      }
       for (int k = 0; k < 4; ++k)
-        mesh.tets[std::size_t(t) * 4 + k] = int64_t(ids[k]);
+        mesh.tets.push_back(int64_t(ids[k]));
     }
+    if (collapsed)
+      *collapsed = left;
   }
   else
   {

@@ -6,6 +6,7 @@
 
 #include "vfray/mesh.h"
 
+#include <cstddef>
 #include <functional>
 
 class vtkDataArray;
@@ -25,9 +26,14 @@ namespace vtkvfray
 /// vfray::Error naming the problem (and the first offending cell or point) for an empty
 /// grid, an unsupported cell type (polyhedra, 2D and non-linear cells), out-of-range
 /// point ids, non-finite coordinates or scalars, or scalars of the wrong length.
+/// Tets that repeat a point id (collapsed cells: merged coincident points, degenerate
+/// hexahedra) have no volume and would make their two faces look shared by more than
+/// two cells; with point scalars they are left out, and `collapsed` receives how many.
+/// (With cell scalars every tet has points of its own, so they are zero-volume tets
+/// that the layout keeps.)
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
   bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr);
+  vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr, std::size_t* collapsed = nullptr);
 
 } // namespace vtkvfray
 

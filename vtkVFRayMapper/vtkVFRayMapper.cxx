@@ -110,6 +110,7 @@ public:
   LayoutKey Key;
   bool HaveKey = false;
   std::string LayoutError; ///< why the layout for Key could not be built ("" if it was)
+  std::size_t CollapsedTets = 0; ///< tets of the input left out for repeating a point
 
   std::unique_ptr<vfray::TFTable> TF;
   vtkVolumeProperty* TFProperty = nullptr;
@@ -184,6 +185,11 @@ vtkIdType vtkVFRayMapper::GetNumberOfZeroVolumeTets()
 vtkIdType vtkVFRayMapper::GetNumberOfReorientedTets()
 {
   return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numReoriented) : 0;
+}
+
+vtkIdType vtkVFRayMapper::GetNumberOfCollapsedTets()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->CollapsedTets) : 0;
 }
 
 void vtkVFRayMapper::GetLastImage(vtkFloatArray* rgba)
@@ -353,9 +359,15 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       // Progress: conversion to 0.8 of the range, the layout build the rest.
       this->UpdateProgress(0.0);
       bool split = false;
+      std::size_t collapsed = 0;
       vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
         [this](double p) { this->UpdateProgress(0.8 * p); },
-        key.worldPoints ? matrix : nullptr, &split);
+        key.worldPoints ? matrix : nullptr, &split, &collapsed);
+      in.CollapsedTets = collapsed;
+      if (collapsed)
+        vtkWarningMacro(<< "the input has " << collapsed
+                        << " tetrahedra that repeat a point (collapsed cells, for example from "
+                           "merged coincident points): they have no volume and are left out");
       std::unique_ptr<vfray::Layout> layout;
       try
       {
@@ -364,6 +376,9 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       catch (const vfray::Error& e)
       {
         // The library numbers the tets it was given.
+        if (collapsed)
+          throw vfray::Error("in the input without its " + std::to_string(collapsed) +
+            " collapsed tets: " + e.what());
         if (split)
           throw vfray::Error(std::string("in the tetrahedralization of the input: ") + e.what());
         if (cellFlag)
@@ -536,6 +551,7 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBoundaryFaces: " << this->GetNumberOfBoundaryFaces() << "\n";
   os << indent << "NumberOfZeroVolumeTets: " << this->GetNumberOfZeroVolumeTets() << "\n";
   os << indent << "NumberOfReorientedTets: " << this->GetNumberOfReorientedTets() << "\n";
+  os << indent << "NumberOfCollapsedTets: " << this->GetNumberOfCollapsedTets() << "\n";
   os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
   os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";
   os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";

@@ -16,9 +16,10 @@
  * Volume property: RGB or gray colour and scalar opacity of component 0, and the
  * scalar opacity unit distance. Not supported, and warned about once: shading,
  * gradient opacity, dependent components (IndependentComponents off), components
- * other than 0, blend modes other than composite, clipping planes. Colour and opacity
- * functions with non-default midpoints or sharpness, or colour spaces other than RGB,
- * are sampled into a piecewise-linear table (1024 pieces).
+ * other than 0, blend modes other than composite, clipping planes. Colour functions in
+ * colour spaces other than RGB (ParaView's default Diverging, Lab, HSV) are sampled
+ * into a piecewise-linear table (1024 pieces); so are colour and opacity functions with
+ * non-default midpoints, sharpness or log scale, with a warning, once.
  *
  * The layout is built once per change of the input or of the scalar selection
  * (NumberOfLayoutBuilds counts the builds); a change of camera, transfer function or
@@ -38,7 +39,10 @@
  * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
  * are not errors: they are kept (and reoriented) by the layout and counted
  * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), and zero-volume ones are
- * reported with one vtkWarningMacro per layout build.
+ * reported with one vtkWarningMacro per layout build. Nor are tets that repeat a point
+ * id (collapsed cells, which merging coincident points makes, as ParaView's parallel
+ * redistribution does): with point scalars they are left out, with one warning per
+ * layout build (GetNumberOfCollapsedTets).
  *
  * @sa
  * vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeMapper
@@ -152,8 +156,8 @@ public:
   ///@{
   /**
    * Figures of the current layout: bytes per tet (all memory the backend holds for the
-   * mesh over the tet count), tets, boundary faces, zero-volume and reoriented tets.
-   * 0 without a layout.
+   * mesh over the tet count), tets, boundary faces, zero-volume and reoriented tets, and
+   * the input's tets left out for repeating a point. 0 without a layout.
    */
   double GetBytesPerTet();
   vtkTypeUInt64 GetLayoutBytes();
@@ -161,6 +165,7 @@ public:
   vtkIdType GetNumberOfBoundaryFaces();
   vtkIdType GetNumberOfZeroVolumeTets();
   vtkIdType GetNumberOfReorientedTets();
+  vtkIdType GetNumberOfCollapsedTets();
   ///@}
 
   ///@{

@@ -153,16 +153,20 @@ void colorNodes(vtkColorTransferFunction* f, std::vector<vfray::ColorPoint>& out
   std::vector<std::string>& warnings)
 {
   const int n = f->GetSize();
-  bool linear = f->GetColorSpace() == VTK_CTF_RGB && f->GetScale() == VTK_CTF_LINEAR;
+  // Midpoints, sharpness and log scale reshape the function between its nodes, possibly
+  // into near-steps, which the user should hear of; another colour space (ParaView's
+  // default Diverging, Lab) only bends a smooth curve, which the samples follow closely.
+  bool shaped = f->GetScale() != VTK_CTF_LINEAR;
   double lo = 0.0, hi = 0.0;
   for (int i = 0; i < n; ++i)
   {
     double node[6];
     f->GetNodeValue(i, node);
-    linear = linear && node[4] == 0.5 && node[5] == 0.0;
+    shaped = shaped || node[4] != 0.5 || node[5] != 0.0;
     lo = i == 0 ? node[0] : std::min(lo, node[0]);
     hi = i == 0 ? node[0] : std::max(hi, node[0]);
   }
+  const bool linear = !shaped && f->GetColorSpace() == VTK_CTF_RGB;
   if (linear || n < 2)
     for (int i = 0; i < n; ++i)
     {
@@ -172,9 +176,10 @@ void colorNodes(vtkColorTransferFunction* f, std::vector<vfray::ColorPoint>& out
     }
   else
   {
-    warnings.push_back("colour transfer function is not linear between its nodes (colour space, "
-                       "midpoint or sharpness): sampled in " +
-      std::to_string(kSamples) + " pieces");
+    if (shaped)
+      warnings.push_back("colour transfer function is not linear between its nodes (midpoint, "
+                         "sharpness or log scale): sampled in " +
+        std::to_string(kSamples) + " pieces");
     for (int k = 0; k <= kSamples; ++k)
     {
       const double x = lo + (hi - lo) * k / kSamples;

@@ -203,9 +203,10 @@ TEST(MapperBadInput, UnsupportedCellType)
     "cell 1 has the unsupported type vtkTriangle");
 }
 
-TEST(MapperBadInput, RepeatedVertex)
+TEST(MapperBadInput, OnlyCollapsedTets)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 2 } } }, { 0, 1, 2, 3 }), "repeat");
+  // A tet that repeats a point is left out; with nothing else the grid is empty.
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 2 } } }, { 0, 1, 2, 3 }), "empty");
 }
 
 TEST(MapperBadInput, EmptyGrid)
@@ -237,6 +238,38 @@ TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
   s.renderer->GetActiveCamera()->Azimuth(10.0);
   s.window->Render();
   EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+}
+
+TEST(MapperInput, CollapsedTetsAreLeftOut)
+{
+  // Two tets sharing the face (0, 1, 2), and two that repeat a point: one lying on that
+  // face (it would make the face look shared by four cells), one between points 1, 3, 4.
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3, 0.3, -1 };
+  const std::vector<double> s = { 0, 1, 2, 3, 1 };
+  const std::vector<std::pair<int, std::vector<vtkIdType>>> proper = {
+    { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TETRA, { 0, 2, 1, 4 } } };
+  auto withCollapsed = proper;
+  withCollapsed.insert(withCollapsed.begin() + 1, { VTK_TETRA, { 0, 1, 2, 2 } });
+  withCollapsed.push_back({ VTK_TETRA, { 1, 1, 3, 4 } });
+  auto property = propertyOf(unitTF());
+  std::vector<float> images[2];
+  for (int k = 0; k < 2; ++k)
+  {
+    Stage st(gridOf(xyz, k ? withCollapsed : proper, s), property, 40, 40);
+    st.orbit(25, 15);
+    EventLog errors(st.mapper);
+    EventLog warnings(st.mapper, vtkCommand::WarningEvent);
+    st.window->Render();
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    EXPECT_EQ(st.mapper->GetNumberOfTets(), 2);
+    EXPECT_EQ(st.mapper->GetNumberOfCollapsedTets(), k ? 2 : 0);
+    EXPECT_EQ(warnings.contains("the input has 2 tetrahedra that repeat a point"), k == 1)
+      << warnings.all();
+    EXPECT_TRUE(drew(st.mapper));
+    images[k] = lastImage(st.mapper);
+  }
+  // Left out, they change nothing: the same layout, the same rays.
+  EXPECT_EQ(rgbError(images[0], images[1]).max, 0.0);
 }
 
 TEST(MapperInput, HexahedraAndVoxelsSplitConformingly)
