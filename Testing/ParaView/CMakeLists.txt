@@ -81,3 +81,9 @@ if(VFRAY_PARAVIEW)
       PASS_REGULAR_EXPRESSION "Success =  true"
       FAIL_REGULAR_EXPRESSION "critical:|FAILED")
 endif()
+
+if(VFRAY_PVBATCH)
+  # The README's Python example, as written there.
+  vfray_paraview_test(readme
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_readme.py ${PROJECT_SOURCE_DIR}/README.md ${_pv_out})
+endif()
