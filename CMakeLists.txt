@@ -89,10 +89,10 @@ if(BUILD_TESTING)
   endif()
 endif()
 # The VTK mapper: a VTK module, Python-wrapped as the package `vfray`.
-if(VTK_FOUND AND TARGET VTK::RenderingVolume AND TARGET VTK::RenderingVolumeOpenGL2)
+if(VTK_FOUND AND TARGET VTK::RenderingVolume AND TARGET VTK::RenderingOpenGL2)
   include(vtkVFRayMapper/module.cmake)
 elseif(VTK_FOUND)
-  message(STATUS "VF-Ray: VTK lacks RenderingVolume(OpenGL2); vtkVFRayMapper not built")
+  message(STATUS "VF-Ray: VTK lacks RenderingVolume or RenderingOpenGL2; vtkVFRayMapper not built")
 endif()
 
 add_subdirectory(Testing)

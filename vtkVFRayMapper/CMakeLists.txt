@@ -4,6 +4,7 @@ vtk_module_add_module(VFRay::vtkVFRayMapper
   CLASSES
     vtkVFRayMapper
   PRIVATE_CLASSES
+    vtkVFRayDisplay
     vtkVFRayInput
     vtkVFRayView)
 vtk_module_link(VFRay::vtkVFRayMapper PRIVATE vfray_core)

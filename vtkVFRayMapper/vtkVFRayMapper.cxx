@@ -1,5 +1,6 @@
 #include "vtkVFRayMapper.h"
 
+#include "vtkVFRayDisplay.h"
 #include "vtkVFRayInput.h"
 #include "vtkVFRayView.h"
 
@@ -13,7 +14,6 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkAlgorithmOutput.h>
-#include <vtkAutoInit.h>
 #include <vtkFloatArray.h>
 #include <vtkMath.h>
 #include <vtkMatrix4x4.h>
@@ -21,7 +21,6 @@
 #include <vtkObjectFactory.h>
 #include <vtkPlaneCollection.h>
 #include <vtkPiecewiseFunction.h>
-#include <vtkRayCastImageDisplayHelper.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkTransform.h>
@@ -39,11 +38,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-// The display helper is abstract; its OpenGL implementation comes through the object
-// factory of RenderingVolumeOpenGL2, registered here so that no program using the
-// mapper has to.
-VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 
 namespace
 {
@@ -118,7 +112,8 @@ public:
 
   vfray::Image Image;
   std::vector<float> Depth;
-  std::vector<unsigned short> Texture;
+  vtkvfray::View View; ///< of the last image
+  vtkvfray::ImageDisplay ImageDisplay;
   vtkNew<vtkFloatArray> ZBuffer;
 
   /// Render time (s) per renderer and volume, for AutoAdjustSampleDistances.
@@ -136,8 +131,6 @@ vtkVFRayMapper::vtkVFRayMapper()
 
 vtkVFRayMapper::~vtkVFRayMapper()
 {
-  if (this->ImageDisplayHelper)
-    this->ImageDisplayHelper->Delete();
   delete this->Internals;
 }
 
@@ -200,8 +193,7 @@ void vtkVFRayMapper::GetLastImage(vtkFloatArray* rgba)
 
 void vtkVFRayMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
-  if (this->ImageDisplayHelper)
-    this->ImageDisplayHelper->ReleaseGraphicsResources(win);
+  this->Internals->ImageDisplay.releaseGraphicsResources(win);
 }
 
 void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -258,7 +250,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     int w = 0, h = 0;
     vtkvfray::imageSize(viewport, this->ImageSampleDistance, w, h);
-    const vtkvfray::View view = vtkvfray::makeView(ren, vol, w, h);
+    in.View = vtkvfray::makeView(ren, vol, w, h);
+    const vtkvfray::View& view = in.View;
     for (const std::string& warning : view.warnings)
       this->WarnOnce(warning);
     const vfray::Camera camera = vfray::Camera::fromDesc(view.camera);
@@ -295,7 +288,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
 
-    this->Display(ren, vol, w, h);
+    this->Display(ren, vol);
 
     const double ms = msSince(start) - buildMs;
     this->LastRenderTimeMs = ms;
@@ -458,37 +451,25 @@ void vtkVFRayMapper::AdjustSampleDistance(vtkRenderer* ren, vtkVolume* vol)
   this->ImageSampleDistance = std::max(d, this->MinimumImageSampleDistance);
 }
 
-void vtkVFRayMapper::Display(vtkRenderer* ren, vtkVolume* vol, int w, int h)
+void vtkVFRayMapper::Display(vtkRenderer* ren, vtkVolume* vol)
 {
-  vtkInternals& in = *this->Internals;
-  // A 16-bit texture: the framebuffer is the only 8-bit rounding.
-  in.Texture.resize(std::size_t(w) * h * 4);
-  for (std::size_t p = 0; p < in.Image.rgba.size(); ++p)
-    for (int k = 0; k < 4; ++k)
-    {
-      const float c = std::min(std::max(in.Image.rgba[p][k], 0.0f), 1.0f);
-      in.Texture[p * 4 + k] = static_cast<unsigned short>(c * 65535.0f + 0.5f);
-    }
-  if (!this->ImageDisplayHelper)
-  {
-    // Made at the first frame, when the OpenGL factory overrides are registered.
-    this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
-    if (!this->ImageDisplayHelper)
-      throw vfray::Error("no vtkRayCastImageDisplayHelper implementation (RenderingVolumeOpenGL2)");
-    this->ImageDisplayHelper->PreMultipliedColorsOn();
-  }
-  int imageSize[2] = { w, h };
-  int imageOrigin[2] = { 0, 0 };
-  float depth = -1.0f;
+  // The depth of the image, as VTK's ray casters draw theirs (vtkRayCastImageDisplayHelper):
+  // with IntermixIntersectingGeometry the nearest depth of the volume's bounds, so
+  // geometry in front of the whole volume still hides it, kept in front of the far
+  // plane and behind the near one; else the depth of the volume's centre.
+  double depth = 0.0;
   if (this->IntermixIntersectingGeometry)
+    depth = 2.0 * std::min(1.0, std::max(this->MinimumBoundsDepth(ren, vol), 1e-6)) - 1.0;
+  else
   {
-    // As VTK's ray caster: the image at the nearest depth of the volume's bounds, so
-    // geometry in front of the whole volume still hides it; kept in front of the far
-    // plane and behind the near one.
-    depth = float(std::min(1.0, std::max(this->MinimumBoundsDepth(ren, vol), 1e-6)));
+    const double* c = vol->GetCenter();
+    ren->SetWorldPoint(c[0], c[1], c[2], 1.0);
+    ren->WorldToDisplay();
+    depth = ren->GetDisplayPoint()[2];
   }
-  this->ImageDisplayHelper->RenderTexture(vol, ren, imageSize, imageSize, imageSize, imageOrigin,
-    depth, in.Texture.data());
+  vtkInternals& in = *this->Internals;
+  static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "the image is w x h x 4 floats");
+  in.ImageDisplay.draw(ren, in.View, &in.Image.rgba[0][0], depth);
 }
 
 double vtkVFRayMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)
@@ -541,5 +522,4 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";
   os << indent << "LastImageSize: " << this->LastImageSize[0] << " x " << this->LastImageSize[1]
      << "\n";
-  os << indent << "ImageDisplayHelper: " << this->ImageDisplayHelper << "\n";
 }

@@ -29,8 +29,12 @@
  *
  * ImageSampleDistance, Minimum/MaximumImageSampleDistance, AutoAdjustSampleDistances
  * and IntermixIntersectingGeometry mean what they mean in
- * vtkUnstructuredGridVolumeRayCastMapper. The image is drawn, premultiplied, through
- * vtkRayCastImageDisplayHelper.
+ * vtkUnstructuredGridVolumeRayCastMapper. At ImageSampleDistance 1 ray (i, j) goes through
+ * the centre of viewport pixel (i, j), and the image is drawn as a float texture, one
+ * texel per pixel without filtering: each pixel gets exactly its ray's premultiplied
+ * colour, composited over what is there. At other sample distances the image's square
+ * texels span the viewport's height, each ray at its texel's centre, and are filtered
+ * linearly.
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
  * out-of-range point ids, faces shared by more than two cells, polyhedra or other
@@ -54,7 +58,6 @@
 class vtkDataArray;
 class vtkDataSet;
 class vtkFloatArray;
-class vtkRayCastImageDisplayHelper;
 class vtkRenderer;
 class vtkUnstructuredGridBase;
 class vtkVolume;
@@ -177,8 +180,9 @@ public:
   ///@{
   /**
    * The image of the last render: width x height premultiplied RGBA tuples (row 0 at the
-   * bottom), before display. Ray (i, j) goes through the viewport point where the
-   * display helper draws texel (i, j). For tests and benchmarks.
+   * bottom), before display. Ray (i, j) goes through the centre of texel (i, j) as it is
+   * drawn: at ImageSampleDistance 1, the centre of viewport pixel (i, j). For tests and
+   * benchmarks.
    */
   vtkGetVector2Macro(LastImageSize, int);
   void GetLastImage(vtkFloatArray* rgba);
@@ -190,7 +194,7 @@ public:
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
 
   /**
-   * Releases the display helper's texture.
+   * Releases the image's texture and shader.
    */
   void ReleaseGraphicsResources(vtkWindow* win) override;
 
@@ -215,8 +219,6 @@ protected:
   double LastLayoutBuildTimeMs = 0.0;
   int LastImageSize[2] = { 0, 0 };
 
-  vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
-
   /// The scalars to render; throws vfray::Error naming what is missing.
   vtkDataArray* ChooseScalars(vtkDataSet* input, int& cellFlag);
   /// Builds the layout unless the cached one fits; returns the build time in ms (0 when
@@ -230,8 +232,8 @@ protected:
   void WarnOnce(const std::string& what);
   /// AutoAdjustSampleDistances: the new ImageSampleDistance for this frame.
   void AdjustSampleDistance(vtkRenderer* ren, vtkVolume* vol);
-  /// Draws the last image (w x h) through the display helper.
-  void Display(vtkRenderer* ren, vtkVolume* vol, int w, int h);
+  /// Draws the last image into the current framebuffer.
+  void Display(vtkRenderer* ren, vtkVolume* vol);
   /// Nearest normalized depth (0 at the near plane) of the volume's bounds' corners.
   double MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol);
 

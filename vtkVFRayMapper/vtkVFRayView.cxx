@@ -25,8 +25,10 @@ constexpr int kSamples = 1024; // pieces of a sampled (non-linear) function
 
 void imageSize(const int viewport[2], float sampleDistance, int& w, int& h)
 {
-  h = std::max(2, int(float(viewport[1]) / sampleDistance));
-  w = std::max(2, 1 + int(std::lround(double(h - 1) * viewport[0] / viewport[1])));
+  h = std::max(1, int(float(viewport[1]) / sampleDistance));
+  // W h / H texels of H / h pixels span W; the tolerance keeps a whole number whole.
+  const double across = double(viewport[0]) * h / viewport[1];
+  w = std::max(1, int(std::ceil(across - 1e-9 * across)));
 }
 
 bool isSimilarity(vtkMatrix4x4* m, double& scale)
@@ -86,15 +88,14 @@ View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
   d.width = w;
   d.height = h;
 
-  // Texel centres span the viewport (see View): the pitch is the viewport's height over
-  // h - 1 texels, which the library's camera (pitch = view height / h) gets from a
-  // view height scaled by h / (h - 1).
-  const double stretch = double(h) / double(h - 1);
+  // h texels span the view height, as the library's camera has it (pitch = view height
+  // / h), centred on the view as the viewport is.
+  v.pitch = double(v.viewport[1]) / double(h);
   double halfTan = std::tan(0.5 * cam->GetViewAngle() * kPi / 180.0);
   if (cam->GetUseHorizontalViewAngle())
     halfTan /= aspect;
-  d.viewAngle = 2.0 * std::atan(halfTan * stretch) * 180.0 / kPi;
-  d.parallelScale = cam->GetParallelScale() * stretch / s;
+  d.viewAngle = 2.0 * std::atan(halfTan) * 180.0 / kPi;
+  d.parallelScale = cam->GetParallelScale() / s;
 
   const double* wc = cam->GetWindowCenter();
   if (wc[0] != 0.0 || wc[1] != 0.0)
@@ -120,12 +121,14 @@ void zbufferToDepth(const View& v, const float* zbuf, std::vector<float>& depth)
   const vfray::Camera c = vfray::Camera::fromDesc(v.camera);
   const int w = c.width, h = c.height, W = v.viewport[0], H = v.viewport[1];
   depth.assign(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity());
+  // The pixel under each ray (see View); at sample distance 1, pixel (i, j) itself.
+  auto under = [](double x, int n) { return std::min(n - 1, std::max(0, int(std::floor(x)))); };
   for (int j = 0; j < h; ++j)
   {
-    const int py = std::min(H - 1, int(double(j) * H / (h - 1)));
+    const int py = under((j + 0.5) * v.pitch, H);
     for (int i = 0; i < w; ++i)
     {
-      const int px = std::min(W - 1, int(double(i) * W / (w - 1)));
+      const int px = under(0.5 * W + (i + 0.5 - 0.5 * w) * v.pitch, W);
       const float z = zbuf[std::size_t(py) * W + px];
       if (!(z < 1.0f))
         continue;

@@ -18,14 +18,16 @@ class vtkVolumeProperty;
 namespace vtkvfray
 {
 
-/// The camera of a frame. The image is width x height texels over a viewport of
-/// viewport[0] x viewport[1] pixels; vtkRayCastImageDisplayHelper draws texel (i, j)'s
-/// centre at viewport point (i * W / (w - 1), j * H / (h - 1)) (its quad's corners are
-/// texel centres), so that is where ray (i, j) goes.
+/// The camera of a frame. The image is width x height square texels of `pitch` viewport
+/// pixels over a viewport of viewport[0] x viewport[1] = W x H pixels: it spans the
+/// viewport's height, and its width (at least W) is centred on the viewport. Ray (i, j)
+/// goes through the centre of texel (i, j), viewport point (0.5 W + (i + 0.5 - 0.5 w)
+/// pitch, (j + 0.5) pitch): at sample distance 1, the centre of viewport pixel (i, j).
 struct View
 {
   vfray::CameraDesc camera; ///< in the volume's data coordinates
   int viewport[2] = { 0, 0 };
+  double pitch = 1.0;       ///< viewport pixels per texel (H / h)
   double scale = 1.0;       ///< world length per data length (the volume matrix's scale)
   /// Projection matrix entries (2,2), (2,3), (3,2), (3,3): normalized depth of a point
   /// at view depth d is (-p22 d + p23) / (-p32 d + p33).
@@ -34,8 +36,8 @@ struct View
 };
 
 /// Image size for a viewport and sample distance: h = int(H / d) as VTK's ray caster
-/// has it, and w such that texels are as square as the display helper allows
-/// ((w - 1) / (h - 1) closest to W / H); both at least 2.
+/// has it, and w the fewest square texels of H / h pixels that cover the viewport's
+/// width; both at least 1. At d = 1, w x h = W x H.
 void imageSize(const int viewport[2], float sampleDistance, int& w, int& h);
 
 /// Whether the matrix (data to world) is a similarity: rotation, translation and a

@@ -195,11 +195,11 @@ int main(int argc, char** argv)
     vfray::Scene ref;
     ref.mesh = hostMesh(grid);
     ref.tf = s.tf;
-    ref.camera = cameraOf(ren, a.size, a.size, false);
+    ref.camera = cameraOf(ren, a.size, a.size);
     auto t0 = std::chrono::steady_clock::now();
     const vfref::Image refWindow = vfref::render(ref);
     const double refMs = msSince(t0);
-    ref.camera = cameraOf(ren, w, h, true);
+    ref.camera = cameraOf(ren, w, h);
     const vfref::Image refRays = vfref::render(ref);
 
     const char* gl = win->ReportCapabilities();

@@ -132,12 +132,10 @@ inline vfray::HostMesh hostMesh(vtkUnstructuredGrid* g)
   return m;
 }
 
-/// The renderer's camera as a vfray::CameraDesc for a w x h image. With `texels`, the
-/// rays of vtkVFRayMapper's image: vtkRayCastImageDisplayHelper draws the corner texels'
-/// centres on the viewport's edges, so the texel pitch is the view height / (h - 1), a
-/// view height scaled by h / (h - 1) in the library's terms (pitch = view height / h).
-/// Without, the rays through the centres of a w x h viewport.
-inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h, bool texels)
+/// The renderer's camera as a vfray::CameraDesc for a w x h image: the rays through the
+/// centres of a w x h viewport, which are those of vtkVFRayMapper's image of that size
+/// (at ImageSampleDistance 1, the window's pixel centres).
+inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h)
 {
   vtkCamera* cam = ren->GetActiveCamera();
   vfray::CameraDesc d;
@@ -150,9 +148,8 @@ inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h, bool texels)
   d.parallel = cam->GetParallelProjection() != 0;
   d.width = w;
   d.height = h;
-  const double stretch = texels ? double(h) / double(h - 1) : 1.0;
-  d.viewAngle = 2.0 * std::atan(std::tan(0.5 * cam->GetViewAngle() * kPi / 180.0) * stretch) * 180.0 / kPi;
-  d.parallelScale = cam->GetParallelScale() * stretch;
+  d.viewAngle = cam->GetViewAngle();
+  d.parallelScale = cam->GetParallelScale();
   return d;
 }
 

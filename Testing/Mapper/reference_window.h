@@ -1,5 +1,5 @@
-// The reference renderer's image of a regression scene as the window shows it: rendered
-// at the mapper's rays and drawn as vtkRayCastImageDisplayHelper draws them, with the
+// The reference renderer's image of a regression scene as the window should show it: at
+// the window's pixel centres (magnified as the mapper draws a smaller image), with the
 // pixels where that comparison is not meaningful marked. Used by the check of the
 // baselines and by the README's script test.
 #pragma once
@@ -31,11 +31,15 @@ inline std::vector<float> readPNG(const std::string& path, int& w, int& h)
 }
 
 /// Per pixel, t along the reference's (unit) ray of the first hit of the sphere, +inf
-/// where it misses.
-inline std::vector<double> sphereHits(const vfray::CameraDesc& desc, const Sphere& sp)
+/// where it misses; `closest`, if given, receives the ray's closest distance to the
+/// centre over the radius.
+inline std::vector<double> sphereHits(const vfray::CameraDesc& desc, const Sphere& sp,
+  std::vector<double>* closest = nullptr)
 {
   const vfref::RayCamera c = vfref::RayCamera::fromDesc(desc);
   std::vector<double> t(std::size_t(c.width) * c.height, INFINITY);
+  if (closest)
+    closest->assign(t.size(), INFINITY);
   const vfref::Vec3 centre{ sp.centre.x, sp.centre.y, sp.centre.z };
   for (int j = 0; j < c.height; ++j)
     for (int i = 0; i < c.width; ++i)
@@ -45,41 +49,46 @@ inline std::vector<double> sphereHits(const vfray::CameraDesc& desc, const Spher
       const vfref::Vec3 oc = o - centre;
       const double b = vfref::dot(oc, d), q = vfref::dot(oc, oc) - sp.radius * sp.radius;
       const double disc = b * b - q;
+      if (closest && b < 0.0)
+        (*closest)[std::size_t(j) * c.width + i] = std::sqrt(std::max(q + sp.radius * sp.radius - b * b, 0.0)) / sp.radius;
       if (disc >= 0.0 && -b - std::sqrt(disc) > 0.0)
         t[std::size_t(j) * c.width + i] = -b - std::sqrt(disc);
     }
   return t;
 }
 
-/// The w x h premultiplied image as vtkRayCastImageDisplayHelper shows it in a W x H
-/// viewport: a 16-bit texture whose corner texel centres lie on the viewport's edges,
-/// linearly filtered at the window's pixel centres, over a black background.
+/// The w x h premultiplied image as vtkVFRayMapper draws it in a W x H viewport (a
+/// smaller image, ImageSampleDistance > 1): square texels of H / h pixels spanning the
+/// viewport's height, centred across, linearly filtered at the window's pixel centres
+/// (clamped at the edges), over a black background.
 inline std::vector<double> magnify(const std::vector<double>& img, int w, int h, int W, int H)
 {
-  auto texel = [&](int i, int j, int k) {
-    const double c = std::min(std::max(img[4 * (std::size_t(j) * w + i) + k], 0.0), 1.0);
-    return std::floor(c * 65535.0 + 0.5) / 65535.0;
-  };
+  const double pitch = double(H) / h;
   std::vector<double> out(4 * std::size_t(W) * H, 0.0);
   for (int J = 0; J < H; ++J)
     for (int I = 0; I < W; ++I)
     {
-      const double x = (I + 0.5) / W * (w - 1), y = (J + 0.5) / H * (h - 1);
-      const int i = std::min(int(x), w - 2), j = std::min(int(y), h - 2);
+      // Continuous texel coordinates (texel centres at k + 0.5) of the pixel centre.
+      const double x = std::min(std::max((I + 0.5 - 0.5 * W) / pitch + 0.5 * w - 0.5, 0.0), w - 1.0);
+      const double y = std::min(std::max((J + 0.5) / pitch - 0.5, 0.0), h - 1.0);
+      const int i = std::min(int(x), std::max(w - 2, 0)), j = std::min(int(y), std::max(h - 2, 0));
+      const int i1 = std::min(i + 1, w - 1), j1 = std::min(j + 1, h - 1);
       const double fx = x - i, fy = y - j;
+      auto at = [&](int ii, int jj, int k) { return img[4 * (std::size_t(jj) * w + ii) + k]; };
       for (int k = 0; k < 4; ++k)
-        out[4 * (std::size_t(J) * W + I) + k] = (1 - fy) * ((1 - fx) * texel(i, j, k) + fx * texel(i + 1, j, k)) +
-          fy * ((1 - fx) * texel(i, j + 1, k) + fx * texel(i + 1, j + 1, k));
+        out[4 * (std::size_t(J) * W + I) + k] = (1 - fy) * ((1 - fx) * at(i, j, k) + fx * at(i1, j, k)) +
+          fy * ((1 - fx) * at(i, j1, k) + fx * at(i1, j1, k));
     }
   return out;
 }
 
-/// The mapper's image size for a viewport (vtkVFRayView's imageSize): h rays down,
-/// w across as square as whole numbers allow.
+/// The mapper's image size for a viewport (vtkVFRayView's imageSize): h rays down, w
+/// square texels across that cover the width.
 inline void rayGridSize(const int viewport[2], float sampleDistance, int& w, int& h)
 {
-  h = std::max(2, int(float(viewport[1]) / sampleDistance));
-  w = std::max(2, 1 + int(std::lround(double(h - 1) * viewport[0] / viewport[1])));
+  h = std::max(1, int(float(viewport[1]) / sampleDistance));
+  const double across = double(viewport[0]) * h / viewport[1];
+  w = std::max(1, int(std::ceil(across - 1e-9 * across)));
 }
 
 /// The window of scene `s` (s.size x s.size) as the reference renders it, RGBA
@@ -94,17 +103,13 @@ inline std::vector<double> referenceWindow(const RegressionScene& s, std::vector
   vfray::Scene ref;
   ref.mesh = s.referenceMesh ? *s.referenceMesh : hostMesh(s.grid);
   ref.tf = s.tf;
-  // The reference at the mapper's rays, shown as the display helper shows them. The
-  // helper puts the corner texel centres on the viewport's edges, so even at sample
-  // distance 1 the rays are not at the window's pixel centres (up to half a pixel off)
-  // and each window pixel mixes two rays per axis: against a reference at the pixel
-  // centres, that shift is an error at every silhouette (RMSE 2.7e-3 on the C shell) that
-  // says nothing about the rays. At sample distance 2 a full-resolution reference would
-  // measure the magnification, not the rays.
+  // The reference at the mapper's rays: at sample distance 1 the window's pixel centres,
+  // which the window shows as they are. A smaller image is magnified as the mapper draws
+  // it (a full-resolution reference would measure the magnification, not the rays).
   int w = 0, h = 0;
   const int viewport[2] = { W, H };
   rayGridSize(viewport, s.sampleDistance, w, h);
-  ref.camera = cameraOf(st.renderer, w, h, true);
+  ref.camera = cameraOf(st.renderer, w, h);
   std::vector<double> far = planeDistance(st.renderer, ref.camera, s.plane);
   if (s.sphere)
   {
@@ -112,31 +117,26 @@ inline std::vector<double> referenceWindow(const RegressionScene& s, std::vector
     for (std::size_t p = 0; p < far.size(); ++p)
       far[p] = std::min(far[p], hit[p]);
   }
-  std::vector<double> expected = magnify(vfref::render(ref, {}, &far).rgba, w, h, W, H);
+  std::vector<double> expected = vfref::render(ref, {}, &far).rgba;
+  if (w != W || h != H)
+    expected = magnify(expected, w, h, W, H);
   compared.assign(std::size_t(W) * H, 1);
   if (s.sphere)
   {
     // The volume in front of the sphere over the sphere's colour at each window pixel.
-    // At the silhouette a window pixel mixes rays on both sides, whose Z-buffer depth the
-    // mapper reads at the pixel under each ray (up to half a pixel away): the image there
-    // depends on where the sphere's edge crosses the pixels, not on the volume, so pixels
-    // next to a pixel on the other side of the silhouette are not compared.
-    const std::vector<double> hit = sphereHits(cameraOf(st.renderer, W, H, false), *s.sphere);
-    for (int j = 0; j < H; ++j)
-      for (int i = 0; i < W; ++i)
-      {
-        const std::size_t p = std::size_t(j) * W + i;
-        if (std::isfinite(hit[p]))
-          for (int k = 0; k < 3; ++k)
-            expected[4 * p + k] += (1.0 - expected[4 * p + 3]) * s.sphere->color[k];
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di)
-          {
-            const int ii = std::min(std::max(i + di, 0), W - 1), jj = std::min(std::max(j + dj, 0), H - 1);
-            if (std::isfinite(hit[std::size_t(jj) * W + ii]) != std::isfinite(hit[p]))
-              compared[p] = 0;
-          }
-      }
+    // The window's sphere is a polygon inscribed in the reference's (within 0.1% of its
+    // radius), so the two differ at pixel centres near the silhouette: in whether they
+    // hit, and in depth (the polygon's lags by up to a quarter of a world unit there).
+    // Pixels whose ray passes within 1% of the radius of the silhouette are not compared.
+    std::vector<double> closest;
+    const std::vector<double> hit = sphereHits(cameraOf(st.renderer, W, H), *s.sphere, &closest);
+    for (std::size_t p = 0; p < hit.size(); ++p)
+    {
+      if (std::isfinite(hit[p]))
+        for (int k = 0; k < 3; ++k)
+          expected[4 * p + k] += (1.0 - expected[4 * p + 3]) * s.sphere->color[k];
+      compared[p] = std::fabs(closest[p] - 1.0) >= 0.01;
+    }
   }
   return expected;
 }

@@ -1,6 +1,6 @@
 // vtkVFRayMapper's images against the kernel library's own image of the same scene and
 // against the independent reference renderer: its internal image (the rays it casts)
-// and what reaches the framebuffer through vtkRayCastImageDisplayHelper.
+// and what reaches the framebuffer.
 #include "mapper_test_util.h"
 
 
@@ -26,6 +26,9 @@ vfray::Image renderLibrary(const vfray::Scene& s)
 struct Result
 {
   Error vsLibrary, vsReference, framebufferVsReference;
+  /// At sample distance 1 the window shows each ray rounded to 8 bits, so it is as far
+  /// from the reference as the rays are, plus half an 8-bit step.
+  double framebufferBound() const { return 0.5 / 255.0 + vsReference.max + 1e-6; }
 };
 
 /// Renders `grid` with the mapper in a W x H window and compares.
@@ -49,14 +52,14 @@ Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W
   vfray::Scene scene;
   scene.mesh = hostMesh(grid);
   scene.tf = tf;
-  scene.camera = cameraOf(stage.renderer, w, h, true);
+  scene.camera = cameraOf(stage.renderer, w, h);
   Result r;
   r.vsLibrary = rgbError(flat(renderLibrary(scene)), mine);
   const vfref::Image ref = vfref::render(scene);
   r.vsReference = rgbError(toFloat(ref.rgba), mine);
 
   // What the window shows, against the reference at the window's pixel centres.
-  scene.camera = cameraOf(stage.renderer, W, H, false);
+  scene.camera = cameraOf(stage.renderer, W, H);
   const vfref::Image refWindow = vfref::render(scene);
   r.framebufferVsReference = rgbError(toFloat(refWindow.rgba), fb);
   std::printf("RMSE(RGB) / max: vs library %.3g / %.3g, vs reference %.3g / %.3g, framebuffer vs "
@@ -81,17 +84,17 @@ TEST(MapperImage, WaveletSquare)
   const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 128, 128);
   EXPECT_LT(r.vsLibrary.max, 1e-5);
   EXPECT_LT(r.vsReference.rmse, 1e-5);
-  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+  EXPECT_LE(r.framebufferVsReference.max, r.framebufferBound());
 }
 
 TEST(MapperImage, WaveletWide)
 {
-  // A wide viewport: w is chosen so the texels stay (nearly) square.
+  // A wide viewport: one ray per pixel all the same.
   auto grid = wavelet(8);
   const Result r = check(grid, rainbow(grid, 0.8f, 4.0f), 160, 96);
   EXPECT_LT(r.vsLibrary.max, 1e-5);
   EXPECT_LT(r.vsReference.rmse, 1e-5);
-  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+  EXPECT_LE(r.framebufferVsReference.max, r.framebufferBound());
 }
 
 TEST(MapperImage, WaveletSampleDistance)
@@ -114,5 +117,5 @@ TEST(MapperImage, BluntFin512)
   const Result r = check(grid, rainbow(grid, 0.6f, 0.5f), 512, 512);
   EXPECT_LT(r.vsLibrary.max, 1e-5);
   EXPECT_LE(r.vsReference.rmse, 2e-3);
-  EXPECT_LE(r.framebufferVsReference.rmse, 2e-3);
+  EXPECT_LE(r.framebufferVsReference.max, r.framebufferBound());
 }

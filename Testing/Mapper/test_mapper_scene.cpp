@@ -120,7 +120,7 @@ void checkIntermix(bool parallel)
   vfray::Scene scene;
   scene.mesh = hostMesh(grid);
   scene.tf = waveletTF();
-  scene.camera = cameraOf(s.renderer, w, h, true);
+  scene.camera = cameraOf(s.renderer, w, h);
   const vfray::Camera c = vfray::Camera::fromDesc(scene.camera);
   const double dist = glm::length(f - eye);
   std::vector<double> farT(std::size_t(w) * h);

@@ -74,5 +74,7 @@ TEST(Readme, ScriptRendersTheDefaultScene)
               "against the 8-bit reference\n",
     100.0 * e.covered, e.rmse, e.max);
   EXPECT_GT(e.covered, 0.1) << "blank image";
-  EXPECT_LE(e.rmse, 2e-3);
+  // As test_baselines: at most one 8-bit step from the 8-bit reference.
+  EXPECT_LE(e.rmse, 1e-3);
+  EXPECT_LE(e.max, 1.0 / 255 + 1e-6);
 }

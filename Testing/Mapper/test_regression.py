@@ -14,7 +14,6 @@ import sys
 import numpy as np
 
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (the OpenGL render window)
-import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401  (the ray-cast image display)
 from vtkmodules.test import Testing
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction

@@ -1,0 +1,46 @@
+// How vtkVFRayMapper draws its premultiplied float image into the current framebuffer:
+// a quad over the renderer's viewport textured with the image, texel centres where their
+// rays were cast (vtkVFRayView.h). Not part of the public API.
+#ifndef vtkVFRayDisplay_h
+#define vtkVFRayDisplay_h
+
+#include <memory>
+
+class vtkOpenGLQuadHelper;
+class vtkOpenGLRenderWindow;
+class vtkRenderer;
+class vtkTextureObject;
+class vtkWindow;
+
+namespace vtkvfray
+{
+
+struct View;
+
+class ImageDisplay
+{
+public:
+  ImageDisplay();
+  ~ImageDisplay();
+  ImageDisplay(const ImageDisplay&) = delete;
+  ImageDisplay& operator=(const ImageDisplay&) = delete;
+
+  /// Composites the view's image (w x h premultiplied RGBA floats, row 0 at the bottom)
+  /// over the current framebuffer in the renderer's viewport (blend ONE,
+  /// ONE_MINUS_SRC_ALPHA), at normalized depth `depth` in [-1, 1], tested against the
+  /// depth buffer and not written to it. With one texel per pixel every pixel gets
+  /// exactly its ray; a smaller image is magnified bilinearly. The OpenGL state it
+  /// changes is restored. Throws vfray::Error without an OpenGL render window.
+  void draw(vtkRenderer* ren, const View& view, const float* rgba, double depth);
+
+  void releaseGraphicsResources(vtkWindow* win);
+
+private:
+  vtkOpenGLRenderWindow* Context = nullptr; ///< where Quad was made
+  vtkTextureObject* Texture = nullptr;
+  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+};
+
+} // namespace vtkvfray
+
+#endif
