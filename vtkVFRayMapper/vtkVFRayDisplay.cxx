@@ -4,6 +4,7 @@
 
 #include "vfray/error.h"
 
+#include <vtkFloatArray.h>
 #include <vtkOpenGLQuadHelper.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkOpenGLShaderCache.h>
@@ -44,6 +45,40 @@ const char* kFragmentShader = "//VTK::System::Dec\n"
                               "}\n";
 
 } // namespace
+
+bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtkFloatArray* depth)
+{
+  vtkOpenGLRenderWindow* win = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!win)
+    return false;
+  const int W = viewport[0], H = viewport[1];
+  vtkOpenGLState* state = win->GetState();
+  unsigned int drawBinding = 0, drawBuffer = 0;
+  state->GetCurrentDrawFramebufferState(drawBinding, drawBuffer);
+  GLint samples = 0;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  if (samples > 0)
+    return win->GetZbufferData(origin[0], origin[1], origin[0] + W - 1, origin[1] + H - 1, depth) &&
+      depth->GetNumberOfTuples() == vtkIdType(W) * H;
+  // vtkRenderWindow::GetZbufferData reads the window's own framebuffer, which a render
+  // pass drawing into a framebuffer of its own has not touched: read the one drawn to,
+  // at the viewport it has set for this renderer.
+  int gl[4] = { 0, 0, 0, 0 };
+  state->vtkglGetIntegerv(GL_VIEWPORT, gl);
+  const int x = gl[2] == W && gl[3] == H ? gl[0] : origin[0];
+  const int y = gl[2] == W && gl[3] == H ? gl[1] : origin[1];
+  depth->SetNumberOfComponents(1);
+  depth->SetNumberOfTuples(vtkIdType(W) * H);
+  state->PushReadFramebufferBinding();
+  state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  glReadPixels(x, y, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth->GetPointer(0));
+  const bool ok = glGetError() == GL_NO_ERROR;
+  state->PopReadFramebufferBinding();
+  return ok;
+}
 
 ImageDisplay::ImageDisplay() = default;
 

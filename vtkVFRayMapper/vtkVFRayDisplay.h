@@ -1,11 +1,13 @@
-// How vtkVFRayMapper draws its premultiplied float image into the current framebuffer:
-// a quad over the renderer's viewport textured with the image, texel centres where their
-// rays were cast (vtkVFRayView.h). Not part of the public API.
+// What vtkVFRayMapper exchanges with the current framebuffer (the window's, or that of a
+// render pass such as ParaView's compositing): the depth it reads, and its premultiplied
+// float image, drawn as a quad over the renderer's viewport with texel centres where
+// their rays were cast (vtkVFRayView.h). Not part of the public API.
 #ifndef vtkVFRayDisplay_h
 #define vtkVFRayDisplay_h
 
 #include <memory>
 
+class vtkFloatArray;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkRenderer;
@@ -16,6 +18,11 @@ namespace vtkvfray
 {
 
 struct View;
+
+/// The depth buffer (window depth in [0, 1]) of the renderer's viewport (size
+/// `viewport`, at `origin` in the window) in the framebuffer being drawn to; false if it
+/// cannot be read. A multisampled one is read, resolved, from the window.
+bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtkFloatArray* depth);
 
 class ImageDisplay
 {

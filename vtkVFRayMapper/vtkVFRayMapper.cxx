@@ -259,12 +259,12 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vfray::RenderOptions options;
     options.earlyTermination = this->EarlyTerminationThreshold;
     options.numThreads = this->NumberOfThreads;
-    if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered())
+    // Not only when ren->GetNumberOfPropsRendered(): under a render pass (ParaView's
+    // compositing passes, vtkRenderStepsPass) that count is made after the frame.
+    // Where nothing was drawn the depth is 1 and the rays go through.
+    if (this->IntermixIntersectingGeometry)
     {
-      vtkRenderWindow* win = ren->GetRenderWindow();
-      if (win->GetZbufferData(origin[0], origin[1], origin[0] + viewport[0] - 1,
-            origin[1] + viewport[1] - 1, in.ZBuffer) &&
-        in.ZBuffer->GetNumberOfTuples() == vtkIdType(viewport[0]) * viewport[1])
+      if (vtkvfray::readDepth(ren, viewport, origin, in.ZBuffer))
       {
         vtkvfray::zbufferToDepth(view, in.ZBuffer->GetPointer(0), in.Depth);
         options.farDepth = in.Depth.data();
