@@ -37,6 +37,8 @@ set_tests_properties(vtkVFRayMapper.test_mapper_image.bluntfin PROPERTIES LABELS
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)
+# The window against the mapper's own rays, in 8 bits and in a float framebuffer.
+vfray_mapper_test(test_mapper_display)
 
 # Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
 # of every baseline against the reference renderer.
