@@ -190,8 +190,8 @@ int main(int argc, char** argv)
     const Timing tb = timeFrames(win, ren, a.vtkFrames);
     const std::vector<float> windowBunyk = grab(win);
 
-    // The reference at the window's pixel centres (what each window should show), and at
-    // VF-Ray's rays (what its image should hold).
+    // The reference at the window's pixel centres: what each window should show, and
+    // what VF-Ray's image should hold, its rays going through those centres.
     vfray::Scene ref;
     ref.mesh = hostMesh(grid);
     ref.tf = s.tf;
@@ -199,8 +199,8 @@ int main(int argc, char** argv)
     auto t0 = std::chrono::steady_clock::now();
     const vfref::Image refWindow = vfref::render(ref);
     const double refMs = msSince(t0);
-    ref.camera = cameraOf(ren, w, h);
-    const vfref::Image refRays = vfref::render(ref);
+    if (w != a.size || h != a.size)
+      throw std::runtime_error("vtkVFRayMapper's image is not one ray per pixel");
 
     const char* gl = win->ReportCapabilities();
     std::string renderer = "unknown";
@@ -218,10 +218,17 @@ int main(int argc, char** argv)
     std::printf("vtkVFRayMapper: backend %s, bytes/tet: %.2f (layout %llu bytes, built in %.0f ms)\n",
       vtkVFRayMapper::GetBackendAsString(vfray->GetActiveBackend()), vfray->GetBytesPerTet(),
       static_cast<unsigned long long>(vfray->GetLayoutBytes()), vfray->GetLastLayoutBuildTimeMs());
-    const Error own = rgbError(toFloat(refRays.rgba), rays);
+    const Error own = rgbError(toFloat(refWindow.rgba), rays);
     std::printf("vtkVFRayMapper's image (%dx%d rays) vs reference at its rays: RMSE(RGB) %.2e, "
-                "max %.2e\n\n",
+                "max %.2e\n",
       w, h, own.rmse, own.max);
+    // Its window shows each ray as it is: the rays rounded to 8 bits.
+    std::vector<float> rounded(rays.size());
+    for (std::size_t p = 0; p < rays.size(); ++p)
+      rounded[p] = float(std::round(std::min(std::max(double(rays[p]), 0.0), 1.0) * 255.0) / 255.0);
+    const Error shown = rgbError(rounded, windowVF);
+    std::printf("vtkVFRayMapper's window vs its rays rounded to 8 bits: RMSE(RGB) %.2e, max %.2e\n\n",
+      shown.rmse, shown.max);
 
     std::printf("%-48s %9s %9s %10s %9s\n", "window vs reference (8-bit, pixel centres)",
       "ms/frame", "1st (ms)", "RMSE(RGB)", "max(RGB)");
