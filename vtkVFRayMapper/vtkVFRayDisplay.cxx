@@ -69,6 +69,9 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
   const int y = gl[2] == W && gl[3] == H ? gl[1] : origin[1];
   depth->SetNumberOfComponents(1);
   depth->SetNumberOfTuples(vtkIdType(W) * H);
+  int alignment = 4;
+  state->vtkglGetIntegerv(GL_PACK_ALIGNMENT, &alignment);
+  state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1); // rows of W floats, unpadded
   state->PushReadFramebufferBinding();
   state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
   while (glGetError() != GL_NO_ERROR)
@@ -77,6 +80,7 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
   glReadPixels(x, y, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth->GetPointer(0));
   const bool ok = glGetError() == GL_NO_ERROR;
   state->PopReadFramebufferBinding();
+  state->vtkglPixelStorei(GL_PACK_ALIGNMENT, alignment);
   return ok;
 }
 
