@@ -12,6 +12,7 @@ add_library(vfray_core STATIC
   src/frame_params.cpp
   src/generate.cpp
   src/layout.cpp
+  src/psi_table.cpp
   src/render_openmp.cpp
   src/renderer.cpp
   src/scene.cpp

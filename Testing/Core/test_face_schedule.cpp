@@ -1,6 +1,7 @@
 // The face schedule's per-ray pieces (traceSegment with the computedFaces cache, then
 // compositeSegments) run here on the host, so any machine checks that they give the
-// pixel schedule's image; the cuda-face tests check the kernels on the device.
+// pixel schedule's image, in every integration mode; the cuda-face tests check the
+// kernels on the device.
 #include "render_test_util.h"
 
 #include "vfray/face_cache.h"
@@ -11,13 +12,10 @@
 namespace
 {
 
-template <class Fetch>
-vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c,
-  float stopAlpha, Fetch fetch)
+template <vfray::IntegrationMode M, class Fetch>
+vfray::Image faceScheduleOnHost(const vfray::FrameParams& F, const vfray::Layout& L, const vfray::Camera& c,
+  Fetch fetch)
 {
-  vfray::RenderOptions opt;
-  opt.earlyTermination = stopAlpha;
-  const vfray::FrameParams F = vfray::frameParams(L, tf, c, opt);
   const vfray::MeshView& m = F.trace.mesh;
   const glm::vec3 centre = 0.5f * (L.stats.boundsMin + L.stats.boundsMax);
   const float radius = 0.5f * glm::length(L.stats.boundsMax - L.stats.boundsMin);
@@ -40,7 +38,7 @@ vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf
         const int p = j * c.width + i;
         uint32_t steps;
         bool cut;
-        segs[p].push_back(vfray::traceSegment(F, r, p, k, face, t, s, fetch, steps, cut));
+        segs[p].push_back(vfray::traceSegment<M>(F, r, p, k, face, t, s, fetch, steps, cut));
       }
   }
   vfray::Image img;
@@ -56,9 +54,22 @@ vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf
         continue;
       uint32_t steps;
       bool cut;
-      vfray::compositeSegments(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
+      vfray::compositeSegments<M>(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
     }
   return img;
+}
+
+/// The face schedule on the host, in the options' integration mode.
+template <class Fetch>
+vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c,
+  float stopAlpha, Fetch fetch, vfray::IntegrationMode mode)
+{
+  vfray::RenderOptions opt;
+  opt.earlyTermination = stopAlpha;
+  opt.integration = mode;
+  const vfray::FrameParams F = vfray::frameParams(L, tf, c, opt);
+  return vfray::withIntegrationMode(
+    mode, [&](auto tag) { return faceScheduleOnHost<decltype(tag)::value>(F, L, c, fetch); });
 }
 
 vfray::Scene shellScene(double azimuth, int size)
@@ -71,33 +82,48 @@ vfray::Scene shellScene(double azimuth, int size)
   return s;
 }
 
+/// In every integration mode.
 void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
 {
   const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
   const vfray::TFTable tf(s.tf);
   const vfray::Camera c = vfray::Camera::fromDesc(s.camera);
-  vfray::RenderOptions opt;
-  opt.earlyTermination = stopAlpha;
-  vfray::Image pixel;
-  vfray::OpenMPRenderer().render(L, tf, c, opt, pixel);
-  const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, vfray::NoFaceCache{});
-  // Pieces composited after the fact against one accumulation: float rounding only.
-  // With early termination each piece stops on its own opacity, so a ray that crosses
-  // the threshold in a later piece keeps that whole piece: at most 1 - stopAlpha more,
-  // the bound early termination has anyway.
-  if (stopAlpha == 1.0f)
+  vfray::Image exactPixel;
+  for (vfray::IntegrationMode mode :
+    { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
   {
-    EXPECT_LE(vfray_test::rmse(direct, pixel), 1e-6);
+    SCOPED_TRACE(vfray::integrationModeName(mode));
+    vfray::RenderOptions opt;
+    opt.earlyTermination = stopAlpha;
+    opt.integration = mode;
+    vfray::Image pixel;
+    vfray::OpenMPRenderer().render(L, tf, c, opt, pixel);
+    // The modes give other images (so each mode's own image is what is checked).
+    if (mode == vfray::IntegrationMode::Exact)
+      exactPixel = pixel;
+    else
+      EXPECT_NE(vfray_test::flat(pixel), vfray_test::flat(exactPixel));
+    const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, vfray::NoFaceCache{}, mode);
+    // Pieces composited after the fact against one accumulation: float rounding only.
+    // With early termination each piece stops on its own opacity, so a ray that crosses
+    // the threshold in a later piece keeps that whole piece: at most 1 - stopAlpha more,
+    // the bound early termination has anyway.
+    if (stopAlpha == 1.0f)
+    {
+      EXPECT_LE(vfray_test::rmse(direct, pixel), 1e-6);
+    }
+    EXPECT_LE(vfray_test::maxDifference(direct, pixel), 1.0 - double(stopAlpha) + 1e-6);
+    std::size_t depthMismatch = 0;
+    for (std::size_t p = 0; p < pixel.depth.size(); ++p)
+      depthMismatch += direct.depth[p] == pixel.depth[p] ? 0 : 1;
+    EXPECT_EQ(depthMismatch, 0u);
+    // The cache returns what the layout holds, so it changes nothing, at any size: one
+    // slot collides all the time, 32 is the device's.
+    EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<32>{}, mode)),
+      vfray_test::flat(direct));
+    EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<1>{}, mode)),
+      vfray_test::flat(direct));
   }
-  EXPECT_LE(vfray_test::maxDifference(direct, pixel), 1.0 - double(stopAlpha) + 1e-6);
-  std::size_t depthMismatch = 0;
-  for (std::size_t p = 0; p < pixel.depth.size(); ++p)
-    depthMismatch += direct.depth[p] == pixel.depth[p] ? 0 : 1;
-  EXPECT_EQ(depthMismatch, 0u);
-  // The cache returns what the layout holds, so it changes nothing, at any size: one
-  // slot collides all the time, 32 is the device's.
-  EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<32>{})), vfray_test::flat(direct));
-  EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<1>{})), vfray_test::flat(direct));
 }
 
 } // namespace

@@ -164,7 +164,7 @@ vfray::RayAccum integrate(const vfray::TFTable& t, float s0, float s1, float len
 {
   vfray::RayAccum acc;
   int piece = -1;
-  vfray::integrateSegment(t.view(), s0, s1, length, acc, piece);
+  vfray::integrateSegment<vfray::IntegrationMode::Exact>(t.view(), {}, s0, s1, length, acc, piece);
   return acc;
 }
 } // namespace
@@ -208,7 +208,7 @@ TEST(IntegrateSegment, MillionThinCells) // case 5: total opacity 1 - e^-1
   vfray::RayAccum acc;
   int piece = -1;
   for (int i = 0; i < 1000000; ++i)
-    vfray::integrateSegment(t.view(), 0.3f, 0.6f, 1e-6f, acc, piece);
+    vfray::integrateSegment<vfray::IntegrationMode::Exact>(t.view(), {}, 0.3f, 0.6f, 1e-6f, acc, piece);
   const double alpha = 1.0 - std::exp(-1.0);
   EXPECT_NEAR(acc.alpha, alpha, 2e-6);
   EXPECT_NEAR(acc.color.x, alpha, 2e-6);

@@ -154,8 +154,9 @@ __global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
 }
 
 /// MinBlocks caps the registers (65536 / (kPixelBlock * MinBlocks)): more warps in
-/// flight hide the traversal's dependent loads, fewer registers may spill.
-template <int MinBlocks>
+/// flight hide the traversal's dependent loads, fewer registers may spill. M: the
+/// integration mode.
+template <int MinBlocks, IntegrationMode M>
 __global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(FrameParams F, const uint32_t* active,
   uint32_t numActive, const uint32_t* offsets, Entry* entries, glm::vec4* rgba, float* depth, Counters* counters)
 {
@@ -166,13 +167,13 @@ __global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(Fram
   {
     const uint32_t p = active[q];
     const int i = int(p % uint32_t(F.camera.width)), j = int(p / uint32_t(F.camera.width));
-    tracePixel(F, i, j, entries + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], depth[p], steps, truncated);
+    tracePixel<M>(F, i, j, entries + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], depth[p], steps, truncated);
     hit = depth[p] < INFINITY;
   }
   addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
 }
 
-template <class Cache>
+template <class Cache, IntegrationMode M>
 __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
   const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
   Segment* segments, Counters* counters)
@@ -201,7 +202,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FramePara
     const int p = j * F.camera.width + i;
     uint32_t n = 0;
     bool cut = false;
-    const Segment seg = traceSegment(F, r, p, visible[k], face, t, s, cache, n, cut);
+    const Segment seg = traceSegment<M>(F, r, p, visible[k], face, t, s, cache, n, cut);
     segments[offsets[p] + atomicAdd(&cursor[p], 1u)] = seg;
     steps += n;
     truncated += cut ? 1 : 0;
@@ -209,6 +210,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FramePara
   addCounters(counters, steps, 0, truncated);
 }
 
+template <IntegrationMode M>
 __global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, const uint32_t* offsets,
   Segment* segments, glm::vec4* rgba, float* depth, Counters* counters)
 {
@@ -227,7 +229,7 @@ __global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, co
     else
     {
       const int i = int(p % std::size_t(F.camera.width)), j = int(p / std::size_t(F.camera.width));
-      compositeSegments(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
+      compositeSegments<M>(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
       hit = depth[p] < INFINITY;
     }
   }
@@ -315,19 +317,27 @@ void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActiv
     return v ? std::atoi(v) : 0;
   }();
   const unsigned grid = blocksFor(numActive, kPixelBlock);
-  switch (minBlocks)
+  constexpr IntegrationMode Exact = IntegrationMode::Exact;
+  // The register-cap variants exist for Exact only, to keep the build's kernel count down.
+  switch (F.trace.integration == Exact ? minBlocks : 0)
   {
     case 4:
-      tracePixelsKernel<4><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      tracePixelsKernel<4, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
+        counters);
       break;
     case 6:
-      tracePixelsKernel<6><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      tracePixelsKernel<6, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
+        counters);
       break;
     case 8:
-      tracePixelsKernel<8><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      tracePixelsKernel<8, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
+        counters);
       break;
     default:
-      tracePixelsKernel<1><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
+      withIntegrationMode(F.trace.integration, [&](auto mode) {
+        tracePixelsKernel<1, decltype(mode)::value><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets,
+          entries, rgba, depth, counters);
+      });
   }
   VFRAY_CUDA_CHECK_LAUNCH();
 }
@@ -343,12 +353,15 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
     const char* v = std::getenv("VFRAY_CUDA_FACE_CACHE");
     return !(v && std::strcmp(v, "0") == 0);
   }();
-  if (cached)
-    traceFacesKernel<FaceCache<kFaceCacheSlots>><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre,
-      radius, offsets, cursor, segments, counters);
+  // The uncached variant exists for Exact only (benchmarks of the cache).
+  if (!cached && F.trace.integration == IntegrationMode::Exact)
+    traceFacesKernel<NoFaceCache, IntegrationMode::Exact><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds,
+      centre, radius, offsets, cursor, segments, counters);
   else
-    traceFacesKernel<NoFaceCache><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius,
-      offsets, cursor, segments, counters);
+    withIntegrationMode(F.trace.integration, [&](auto mode) {
+      traceFacesKernel<FaceCache<kFaceCacheSlots>, decltype(mode)::value><<<n, kFaceScheduleBlock, 0, stream>>>(F,
+        visible, bounds, centre, radius, offsets, cursor, segments, counters);
+    });
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 
@@ -356,8 +369,10 @@ void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* seg
   float* depth, Counters* counters, cudaStream_t stream)
 {
   const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
-  compositeKernel<<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets, segments, rgba, depth,
-    counters);
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    compositeKernel<decltype(mode)::value><<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets,
+      segments, rgba, depth, counters);
+  });
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 

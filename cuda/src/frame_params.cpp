@@ -60,6 +60,10 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   F.trace.mesh = layout.view();
   F.trace.tf = tf.view();
   F.trace.stopAlpha = opt.earlyTermination;
+  F.trace.integration = opt.integration;
+  // The table is built on the first PsiTable frame; the other modes never touch it.
+  if (opt.integration == IntegrationMode::PsiTable)
+    F.trace.psi = psiTableView();
   F.trace.maxSteps = opt.maxStepsPerRay ? opt.maxStepsPerRay : uint32_t(std::min<std::size_t>(
     2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
   F.camera = camera;

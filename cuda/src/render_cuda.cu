@@ -81,6 +81,9 @@ struct CudaRenderer::Impl
       return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() + Nodes.bytes();
     }
   } M;
+  /// PsiTable mode's table: uploaded on the first frame in that mode and kept across
+  /// layouts and transfer functions, which it does not depend on.
+  DeviceBuffer<float> Psi;
   MeshView Mesh;
   TFView TF;
   glm::vec3 Centre{ 0.0f };
@@ -106,7 +109,7 @@ struct CudaRenderer::Impl
     LayoutId = TFId = 0;
   }
 
-  std::size_t meshBytes() const { return M.bytes(); }
+  std::size_t meshBytes() const { return M.bytes() + Psi.bytes(); }
 
   std::size_t uploadLayout(const Layout& L)
   {
@@ -148,6 +151,19 @@ struct CudaRenderer::Impl
     TF = TFView{ M.Nodes.data() + 1, int(nodes.size()) - 2 };
     TFId = tf.id();
     return nodes.size() * sizeof(TFNode);
+  }
+
+  std::size_t uploadPsiTable(PsiTableView& view)
+  {
+    std::size_t bytes = 0;
+    if (Psi.bytes() == 0)
+    {
+      const std::vector<float>& table = psiTable();
+      Psi.upload(table.data(), table.size(), Budget, "Psi table", Stream.get());
+      bytes = table.size() * sizeof(float);
+    }
+    view = PsiTableView{ Psi.data(), kPsiTableCells };
+    return bytes;
   }
 
   uint32_t readCount(const uint32_t* d)
@@ -213,6 +229,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
 
     F.trace.mesh = d.Mesh;
     F.trace.tf = d.TF;
+    if (opt.integration == IntegrationMode::PsiTable)
+      uploaded += d.uploadPsiTable(F.trace.psi);
 
     const std::size_t numExt = layout.extFaces.size();
     const std::size_t tiled = kernels::tiledPixels(W, H);
@@ -312,6 +330,7 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     // Whatever failed (memory, say), the device keeps nothing half-made: the next frame
     // starts afresh, and a caller falling back to OpenMP gets the memory back.
     d.releaseMesh();
+    d.Psi = DeviceBuffer<float>{};
     d.Frame = Impl::FrameBuffers{};
     throw;
   }

@@ -107,25 +107,28 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   image.rgba.resize(numPixels);
   image.depth.resize(numPixels);
   std::size_t hit = 0, steps = 0, truncated = 0;
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    constexpr IntegrationMode M = decltype(mode)::value;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i)
-    {
-      const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
-      const int count = int(b.offsets[p + 1] - b.offsets[p]);
-      if (count == 0 && F.eyeTet < 0)
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i)
       {
-        image.rgba[p] = glm::vec4(0.0f);
-        image.depth[p] = INFINITY;
-        continue;
+        const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
+        const int count = int(b.offsets[p + 1] - b.offsets[p]);
+        if (count == 0 && F.eyeTet < 0)
+        {
+          image.rgba[p] = glm::vec4(0.0f);
+          image.depth[p] = INFINITY;
+          continue;
+        }
+        uint32_t n = 0;
+        bool cut = false;
+        tracePixel<M>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
+        hit += image.depth[p] < INFINITY ? 1 : 0;
+        steps += n;
+        truncated += cut ? 1 : 0;
       }
-      uint32_t n = 0;
-      bool cut = false;
-      tracePixel(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
-      hit += image.depth[p] < INFINITY ? 1 : 0;
-      steps += n;
-      truncated += cut ? 1 : 0;
-    }
+  });
 
   if (stats)
   {
@@ -136,7 +139,8 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
     stats->truncatedRays = truncated;
     stats->eyeInside = F.eyeTet >= 0;
     stats->backend = Backend::OpenMP;
-    stats->meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode);
+    stats->meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode) +
+      (F.trace.integration == IntegrationMode::PsiTable ? psiTable().size() * sizeof(float) : 0);
     stats->uploadedBytes = 0;
     stats->deviceMilliseconds = 0.0;
     stats->frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) +

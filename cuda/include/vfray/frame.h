@@ -104,7 +104,9 @@ VFRAY_HD inline void sortByDepth(T* items, int count)
   }
 }
 
-/// Stage 3 for one pixel: sorts its entries (in place) and traces them.
+/// Stage 3 for one pixel: sorts its entries (in place) and traces them in mode M
+/// (F.trace.integration, which the launcher turns into M).
+template <IntegrationMode M>
 VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
@@ -117,7 +119,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   if (F.eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<M>(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {
@@ -132,7 +134,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
       depth = math::max(t, 0.0f);
     if (t >= st.tFar)
       break;
-    traceFrom(F.trace, r, ext >> 2, face, t, s, st);
+    traceFrom<M>(F.trace, r, ext >> 2, face, t, s, st);
   }
   rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
@@ -157,8 +159,8 @@ struct Segment
 };
 
 /// Traces pixel `pixel`'s ray from its entry (face, t, s) through boundary face `ext`
-/// (index k into extFaces) on its own, as tracePixel would from there.
-template <class Fetch>
+/// (index k into extFaces) on its own, as tracePixel<M> would from there.
+template <IntegrationMode M, class Fetch>
 VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, int pixel, uint32_t k,
   const CrossFace& face, float t, float s, Fetch& fetch, uint32_t& steps, bool& truncated)
 {
@@ -174,7 +176,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
   st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
   if (t >= st.tFar)
     return seg; // counts for the depth, adds nothing
-  traceFrom(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
+  traceFrom<M>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
   seg.rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
   truncated = st.truncated;
@@ -183,7 +185,8 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 
 /// The face schedule's last pass for one pixel: sorts its segments (in place) and
 /// composites them front to back after the eye's own segment, stopping where
-/// tracePixel would.
+/// tracePixel would (M: the eye's own segment).
+template <IntegrationMode M>
 VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
@@ -195,7 +198,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   if (F.eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside(F.trace, rayFrame(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<M>(F.trace, rayFrame(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {

@@ -1,9 +1,12 @@
 // Integration of one ray segment inside a tet: the scalar runs linearly from s0 to s1
 // over the length, so the segment is split where it crosses transfer-function nodes;
-// each piece then has linear colour and attenuation and the closed form of psi.h.
+// each piece then has linear colour and attenuation, integrated as the mode says
+// (integration_mode.h): the closed form of psi.h, the mean values, or the Psi table.
 #pragma once
 
+#include "vfray/integration_mode.h"
 #include "vfray/psi.h"
+#include "vfray/psi_table.h"
 #include "vfray/transfer_function.h"
 
 namespace vfray
@@ -52,11 +55,38 @@ VFRAY_HD_INLINE void evalPiece(const TFView& tf, int k, float x, glm::vec3& colo
   tau = lo.tau + w * (hi.tau - lo.tau);
 }
 
+/// Averaged: the piece's mean colour (c_f + c_b) / 2 and mean attenuation, so the
+/// opacity 1 - exp(-(a + b) / 2) is the exact one (the mean of a linear attenuation is
+/// its integral) and each colour weighs half of it. Extremes as pieceWeights.
+VFRAY_HD_INLINE PieceWeights<float> averagedWeights(float a, float b)
+{
+  if (!(a >= 0.0f) || !(b >= 0.0f))
+    return { 0.0f, 0.0f, 1.0f, 0.0f };
+  const float h = 0.5f * a + 0.5f * b;
+  const float opacity = -math::expm1(-h);
+  return { 0.5f * opacity, 0.5f * opacity, math::exp(-h), opacity };
+}
+
+/// Weights of one piece of front and back depths a, b in mode M.
+template <IntegrationMode M>
+VFRAY_HD_INLINE PieceWeights<float> modeWeights(const PsiTableView& psi, float a, float b)
+{
+  if constexpr (M == IntegrationMode::Averaged)
+    return averagedWeights(a, b);
+  else if constexpr (M == IntegrationMode::PsiTable)
+    return psiTableWeights(psi, a, b);
+  else
+    return pieceWeights(a, b);
+}
+
 /// Composites the segment (scalar s0 at its front, s1 at its back, given length) onto
-/// acc. Pieces are visited in increasing scalar: front to back when s1 > s0, back to
-/// front otherwise, with the matching compositing order. `piece` carries the piece of
-/// the last segment from call to call (any value to start).
-VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, float length, RayAccum& acc, int& piece)
+/// acc in mode M (`psi` is read by PsiTable only). Pieces are visited in increasing
+/// scalar: front to back when s1 > s0, back to front otherwise, with the matching
+/// compositing order. `piece` carries the piece of the last segment from call to call
+/// (any value to start).
+template <IntegrationMode M>
+VFRAY_HD_INLINE void integrateSegment(const TFView& tf, const PsiTableView& psi, float s0, float s1, float length,
+  RayAccum& acc, int& piece)
 {
   if (!(length > 0.0f))
     return;
@@ -78,7 +108,7 @@ VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, floa
     evalPiece(tf, k, s1, c1, t1);
     if (t0 > 0.0f || t1 > 0.0f)
     {
-      const PieceWeights<float> w = pieceWeights(t0 * length, t1 * length);
+      const PieceWeights<float> w = modeWeights<M>(psi, t0 * length, t1 * length);
       acc.add(w.front * c0 + w.back * c1, w.opacity);
     }
     return;
@@ -103,7 +133,7 @@ VFRAY_HD_INLINE void integrateSegment(const TFView& tf, float s0, float s1, floa
       const float d = span > 0.0f ? length * ((sb - sa) / span) : length;
       // Travel order: ascending runs sa -> sb, descending sb -> sa.
       const PieceWeights<float> w =
-        ascending ? pieceWeights(ta * d, tb * d) : pieceWeights(tb * d, ta * d);
+        ascending ? modeWeights<M>(psi, ta * d, tb * d) : modeWeights<M>(psi, tb * d, ta * d);
       const glm::vec3 c = ascending ? w.front * ca + w.back * cb : w.front * cb + w.back * ca;
       if (ascending)
         segColor += segT * c;

@@ -21,6 +21,8 @@ struct RenderOptions
   /// Tet visits per ray; 0: twice the tet count plus 64 (a line crosses a convex cell
   /// once, so only a broken mesh reaches the bound).
   uint32_t maxStepsPerRay = 0;
+  /// How each segment is integrated (integration_mode.h; bounds in the README).
+  IntegrationMode integration = IntegrationMode::Exact;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or

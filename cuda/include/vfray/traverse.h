@@ -16,6 +16,8 @@ struct TraceParams
 {
   MeshView mesh;
   TFView tf;
+  IntegrationMode integration = IntegrationMode::Exact; ///< what the launcher specialises on
+  PsiTableView psi;                                     ///< read in PsiTable mode only
   float stopAlpha = 1.0f; ///< early termination once the opacity reaches this
   uint32_t maxSteps = 0;  ///< tet visits per ray
 };
@@ -33,6 +35,9 @@ struct RayState
 };
 
 /// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
+/// Every function from here up to the kernels takes the integration mode M as a
+/// template parameter, so each mode is compiled on its own (no per-segment branch).
+template <IntegrationMode M>
 VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
 {
   const float ta = math::max(t0, st.tCursor);
@@ -46,7 +51,7 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
       sa = s0 + (s1 - s0) * ((ta - t0) * inv);
       sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     }
-    integrateSegment(P.tf, sa, sb, tb - ta, st.acc, st.piece);
+    integrateSegment<M>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece);
     st.tCursor = tb;
     if (st.acc.alpha >= P.stopAlpha)
       st.done = true;
@@ -148,6 +153,7 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
 
 /// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
 /// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
+template <IntegrationMode M>
 VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1,
   float& s1, RayState& st)
 {
@@ -158,7 +164,7 @@ VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFac
   }
   t1 = math::max(t1, t0);
   if (!P.mesh.isZeroVolume(tet))
-    integrateClipped(P, t0, s0, t1, s1, st);
+    integrateClipped<M>(P, t0, s0, t1, s1, st);
   else if (t1 >= st.tFar)
     st.done = true;
   return !st.done;
@@ -207,7 +213,7 @@ struct DirectFetch
 /// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
 /// F.w[k] (known), -x_(k+1) and x_k: all negative again.
 /// `fetch` reads what a step needs of the tet it enters (DirectFetch: the layout).
-template <class Fetch>
+template <IntegrationMode M, class Fetch>
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
   float s0, RayState& st, Fetch& fetch)
 {
@@ -262,7 +268,7 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
       for (float& w : F.w)
         w = math::min(w, -0.0f); // the fallback may carry a wrong sign
     float t1, s1;
-    if (!crossTet(P, tet, F, t0, s0, t1, s1, st))
+    if (!crossTet<M>(P, tet, F, t0, s0, t1, s1, st))
       return;
 
     // The exit face is the one opposite the omitted vertex v_i: local face (i + 1) & 3.
@@ -275,15 +281,17 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
   }
 }
 
+template <IntegrationMode M>
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, const CrossFace& F,
   float t0, float s0, RayState& st)
 {
   DirectFetch fetch;
-  traceFrom(P, r, tet, F, t0, s0, st, fetch);
+  traceFrom<M>(P, r, tet, F, t0, s0, st, fetch);
 }
 
 /// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
 /// all outward sides positive (or, after rounding, the closest to it).
+template <IntegrationMode M>
 VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0,
   RayState& st)
 {
@@ -307,13 +315,13 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
   for (float& w : best.w)
     w = math::max(w, 0.0f);
   float t1, s1;
-  if (!crossTet(P, tet, best, t0, s0, t1, s1, st))
+  if (!crossTet<M>(P, tet, best, t0, s0, t1, s1, st))
     return;
   const int next = component(m.conTet[tet], bestFace);
   if (next < 0)
     return;
   reverseFace(best);
-  traceFrom(P, r, uint32_t(next) >> 2, best, t1, s1, st);
+  traceFrom<M>(P, r, uint32_t(next) >> 2, best, t1, s1, st);
 }
 
 } // namespace vfray
