@@ -1,6 +1,8 @@
 // The closed form of one piece against a long-double quadrature of its definition, over
-// a grid of optical depths from 0 to inf, and the integrator's stiff cases (DESIGN.md
-// cases 1-5, 7, 8) at segment level.
+// a grid of optical depths from 0 to inf and of colours (the README's stress bounds),
+// each integration mode against its documented bound, and the integrator's stiff cases
+// (DESIGN.md cases 1-5, 7, 8) at segment level.
+#include "exact_weights.h"
 #include "ref_quadrature.h"
 
 #include "vfray/error.h"
@@ -10,60 +12,24 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 namespace
 {
+using vfray::IntegrationMode;
 using vfray::PieceWeights;
+using vfray_test::ExactWeights;
+using vfray_test::exactWeights;
 
-/// front = int (1 - T), back = int (T - T(1)), T(u) = exp(-a u - (b - a) u^2 / 2), by
-/// 16-point Gauss-Legendre on the geometric intervals [2^-(k+1), 2^-k] (and [0, 2^-80]),
-/// which resolve the boundary layer of width 1/a at u = 0.
-struct Exact
-{
-  long double front, back, zeta, opacity;
-};
-
-Exact exactWeights(long double a, long double b)
-{
-  static const long double x[8] = { 0.0950125098376374401853193354249581L, 0.281603550779258913230460501460496L,
-    0.458016777657227386342419442983578L, 0.617876244402643748446671764048791L,
-    0.755404408355003033895101194847442L, 0.865631202387831743880467897712393L,
-    0.944575023073232576077988415534608L, 0.989400934991649932596154173450333L };
-  static const long double w[8] = { 0.189450610455068496285396723208283L, 0.182603415044923588866763667969220L,
-    0.169156519395002538189312079030360L, 0.149595988816576732081501730547479L,
-    0.124628971255533872052476282192016L, 0.0951585116824927848099251076022463L,
-    0.0622535239386478928628438369943776L, 0.0271524594117540948517805724560181L };
-  const long double k = 0.5L * (b - a);
-  auto phi = [&](long double u) { return a * u + k * u * u; };
-  const long double phi1 = phi(1.0L);
-  Exact e{ 0.0L, 0.0L, std::exp(-phi1), -std::expm1(-phi1) };
-  auto add = [&](long double lo, long double hi) {
-    const long double c = 0.5L * (lo + hi), r = 0.5L * (hi - lo);
-    for (int i = 0; i < 8; ++i)
-      for (int sgn = -1; sgn <= 1; sgn += 2)
-      {
-        const long double u = c + sgn * r * x[i];
-        const long double p = phi(u);
-        e.front += r * w[i] * -std::expm1(-p);
-        e.back += r * w[i] * std::exp(-p) * -std::expm1(-(phi1 - p));
-      }
-  };
-  add(0.0L, std::ldexp(1.0L, -80));
-  for (int j = 80; j >= 1; --j)
-  {
-    // Subdivide each dyadic interval further so the quadrature converges for large a.
-    const long double lo = std::ldexp(1.0L, -j), hi = std::ldexp(1.0L, -j + 1);
-    for (int m = 0; m < 8; ++m)
-      add(lo + (hi - lo) * m / 8, lo + (hi - lo) * (m + 1) / 8);
-  }
-  return e;
-}
-
+/// Every decade from 1e-9 to 1e9, 0, and the series' switch points.
 std::vector<double> depths()
 {
-  return { 0.0, 1e-9, 1e-7, 1e-5, 1e-3, 1e-2, 0.049, 0.051, 0.1, 0.3, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 50.0,
-    100.0, 1e3, 1e5, 1e7, 1e9 };
+  std::vector<double> d = { 0.0, 0.049, 0.051, 0.3, 0.5, 2.0, 5.0, 30.0, 50.0 };
+  for (int e = -9; e <= 9; ++e)
+    d.push_back(std::pow(10.0, e));
+  std::sort(d.begin(), d.end());
+  return d;
 }
 
 /// Error against the exact value: colour weights and opacity relative to the piece's
@@ -84,7 +50,7 @@ double worstError(double& atA, double& atB)
   {
     const Real ar = Real(a), br = Real(b);
     const PieceWeights<Real> got = vfray::pieceWeights(ar, br);
-    const Exact ex = exactWeights((long double)ar, (long double)br);
+    const ExactWeights ex = exactWeights((long double)ar, (long double)br);
     const double opacity = double(ex.opacity);
     double err = 0.0;
     if (opacity > 0.0)
@@ -108,7 +74,8 @@ double worstError(double& atA, double& atB)
 } // namespace
 
 // Float: a few ulps, amplified at most ~20x where 1 - zeta is small (the series switch
-// at (a+b)/2 = 0.05) and by erfcx/Dawson's own error.
+// at (a+b)/2 = 0.05) and by erfcx/Dawson's own error. Over the decade grid from 0 to
+// 1e9 and the a ~ b pairs.
 TEST(PieceWeights, FloatMatchesQuadratureEverywhere)
 {
   double a = 0, b = 0;
@@ -147,6 +114,300 @@ TEST(PieceWeights, ZeroOnOneSide) // case 4: a = 0, b = 50
   const double psi = std::sqrt(M_PI) / 10.0 * std::erf(5.0);
   EXPECT_NEAR(w.front, 1.0 - psi, 1e-6);
   EXPECT_NEAR(w.back, psi - std::exp(-25.0), 1e-6);
+}
+
+namespace
+{
+/// Colours (front, back) of the stress grid: equal, different both ways, one zero.
+const std::pair<float, float> kColours[] = { { 0.6f, 0.6f }, { 0.9f, 0.1f }, { 0.2f, 0.8f }, { 0.0f, 1.0f },
+  { 1.0f, 0.0f } };
+
+/// 0, every decade from 1e-9 to 1e9, and infinity.
+std::vector<double> stressDepths()
+{
+  std::vector<double> d = { 0.0 };
+  for (int e = -9; e <= 9; ++e)
+    d.push_back(std::pow(10.0, e));
+  d.push_back(std::numeric_limits<double>::infinity());
+  return d;
+}
+
+/// Errors of one piece's result against a long-double one: colour relative to
+/// (1 - zeta) max(c_f, c_b), the most this piece can add; opacity relative to itself;
+/// transmittance absolute (it multiplies colours <= 1). Where 1 - zeta is 0 the result
+/// must be exactly 0.
+struct PieceError
+{
+  double colour = 0.0, opacity = 0.0, transmittance = 0.0;
+  double colourA = 0.0, colourB = 0.0, opacityA = 0.0, opacityB = 0.0;
+
+  void add(double a, double b, const PieceWeights<float>& got, double gotColour, const ExactWeights& ex, double cf,
+    double cb)
+  {
+    const double op = double(ex.opacity);
+    const double exColour = double(ex.front) * cf + double(ex.back) * cb;
+    const double scale = op * std::max(cf, cb);
+    const double ec = scale > 0.0 ? std::fabs(gotColour - exColour) / scale : (gotColour == 0.0 ? 0.0 : 1.0);
+    const double eo = op > 0.0 ? std::fabs(double(got.opacity) - op) / op : (got.opacity == 0.0f ? 0.0 : 1.0);
+    if (!std::isfinite(gotColour) || !std::isfinite(got.opacity) || !std::isfinite(got.transmittance))
+      colour = opacity = 1e30;
+    if (ec > colour)
+    {
+      colour = ec;
+      colourA = a;
+      colourB = b;
+    }
+    if (eo > opacity)
+    {
+      opacity = eo;
+      opacityA = a;
+      opacityB = b;
+    }
+    transmittance = std::max(transmittance, std::fabs(double(got.transmittance) - double(ex.zeta)));
+  }
+};
+
+template <typename Real>
+PieceWeights<float> toFloat(const PieceWeights<Real>& w)
+{
+  return { float(w.front), float(w.back), float(w.transmittance), float(w.opacity) };
+}
+
+/// The stress grid (depths x depths x colours) in precision Real, colours formed as
+/// the integrator forms them, against the long-double quadrature.
+template <typename Real>
+PieceError stressGrid(double& colourDouble)
+{
+  PieceError e;
+  colourDouble = 0.0;
+  for (double a : stressDepths())
+    for (double b : stressDepths())
+    {
+      const Real ar = Real(a), br = Real(b);
+      const PieceWeights<Real> w = vfray::pieceWeights(ar, br);
+      const ExactWeights ex = exactWeights((long double)ar, (long double)br);
+      for (auto [cf, cb] : kColours)
+      {
+        const Real colour = w.front * Real(cf) + w.back * Real(cb);
+        PieceWeights<float> wf = toFloat(w);
+        if (sizeof(Real) == sizeof(double))
+        {
+          // Doubles' own errors, kept apart from the float conversion.
+          const double op = double(ex.opacity), scale = op * std::max(cf, cb);
+          if (scale > 0.0)
+            colourDouble = std::max(colourDouble,
+              std::fabs(double(colour) - double(ex.front * cf + ex.back * cb)) / scale);
+          wf.opacity = float(ex.opacity); // checked apart below
+        }
+        e.add(a, b, wf, double(colour), ex, cf, cb);
+      }
+    }
+  return e;
+}
+} // namespace
+
+// The README's stress bounds for Exact in float, on the grid {0, 1e-9, ..., 1e9, inf}^2
+// and five colour pairs (equal, different, one zero): colour within 5e-7 of the most
+// the piece can add, opacity within 2e-7 of itself, transmittance within 5e-8
+// (measured 4.2e-7, 1.2e-7, 4.2e-8).
+TEST(StressGrid, FloatColourAndOpacity)
+{
+  double unused = 0.0;
+  const PieceError e = stressGrid<float>(unused);
+  std::printf("float: colour %.3g (a=%g b=%g), opacity %.3g (a=%g b=%g), transmittance %.3g\n", e.colour,
+    e.colourA, e.colourB, e.opacity, e.opacityA, e.opacityB, e.transmittance);
+  EXPECT_LE(e.colour, 5e-7) << "a=" << e.colourA << " b=" << e.colourB;
+  EXPECT_LE(e.opacity, 2e-7) << "a=" << e.opacityA << " b=" << e.opacityB;
+  EXPECT_LE(e.transmittance, 5e-8);
+}
+
+// The same closed form in double (the Psi table's source) on the same grid (measured
+// 2.3e-14, 4.5e-15, 1.1e-16).
+TEST(StressGrid, DoubleColourAndOpacity)
+{
+  double colour = 0.0;
+  stressGrid<double>(colour);
+  double opacity = 0.0, transmittance = 0.0;
+  for (double a : stressDepths())
+    for (double b : stressDepths())
+    {
+      const PieceWeights<double> w = vfray::pieceWeights(a, b);
+      const ExactWeights ex = exactWeights((long double)a, (long double)b);
+      if (ex.opacity > 0.0L)
+        opacity = std::max(opacity, std::fabs(w.opacity - double(ex.opacity)) / double(ex.opacity));
+      else
+        EXPECT_EQ(w.opacity, 0.0);
+      transmittance = std::max(transmittance, std::fabs(w.transmittance - double(ex.zeta)));
+    }
+  std::printf("double: colour %.3g, opacity %.3g, transmittance %.3g\n", colour, opacity, transmittance);
+  EXPECT_LE(colour, 5e-14);
+  EXPECT_LE(opacity, 1e-14);
+  EXPECT_LE(transmittance, 2.3e-16);
+}
+
+namespace
+{
+/// The documented bound of mode M on one piece's colour, beyond Exact's float error:
+/// a multiple of |c_b - c_f| (integration_mode.h).
+double modeColourBound(IntegrationMode m, double a, double b, double dc)
+{
+  const double h = 0.5 * (a + b);
+  const double opacity = std::isinf(h) ? 1.0 : -std::expm1(-h);
+  switch (m)
+  {
+    case IntegrationMode::Averaged:
+      return dc * std::min(0.5 * opacity, (std::fabs(b - a) + h * h) / 12.0);
+    case IntegrationMode::PsiTable:
+      return dc * std::min(vfray::kPsiTableMaxError, vfray::kPsiTableMaxRelativeError * opacity);
+    case IntegrationMode::Exact:
+      break;
+  }
+  return 0.0;
+}
+
+template <IntegrationMode M>
+PieceWeights<float> weightsOf(float a, float b)
+{
+  return vfray::modeWeights<M>(M == IntegrationMode::PsiTable ? vfray::psiTableView() : vfray::PsiTableView{}, a, b);
+}
+
+/// Worst colour error of mode M over the bound (plus Exact's float error) on the stress
+/// grid (long-double reference) and on log-uniform depths 1e-10 to 1e10, a ~ b pairs
+/// and table cell centres (double closed-form reference, which the tests above hold to
+/// 1e-12). Opacity must be Exact's.
+/// frontError, frontRelative: the worst error in the front weight (the colour error per
+/// unit |c_b - c_f|), absolute and over the opacity.
+template <IntegrationMode M>
+void expectWithinBound(double& worstRatio, double& worstError, double& frontError, double& frontRelative)
+{
+  worstRatio = worstError = frontError = frontRelative = 0.0;
+  double worstOpacity = 0.0;
+  auto check = [&](double a, double b, long double front, long double back, long double opacity) {
+    const PieceWeights<float> w = weightsOf<M>(float(a), float(b));
+    ASSERT_TRUE(std::isfinite(w.front) && std::isfinite(w.back) && std::isfinite(w.opacity)) << a << " " << b;
+    const double df = std::fabs(double(w.front) - double(front));
+    frontError = std::max(frontError, df);
+    if (opacity > 0.0L)
+      frontRelative = std::max(frontRelative, df / double(opacity));
+    const double af = double(float(a)), bf = double(float(b));
+    for (auto [cf, cb] : kColours)
+    {
+      const double got = double(w.front * cf + w.back * cb);
+      const double exact = double(front * cf + back * cb);
+      const double err = std::fabs(got - exact);
+      const double floatTol = 2e-6 * double(opacity) * std::max(cf, cb);
+      const double bound = modeColourBound(M, af, bf, std::fabs(double(cb) - double(cf)));
+      EXPECT_LE(err, bound + floatTol) << "a=" << a << " b=" << b << " c=" << cf << "," << cb;
+      worstError = std::max(worstError, err);
+      if (bound > 0.0)
+        worstRatio = std::max(worstRatio, (err - floatTol) / bound);
+    }
+    if (opacity > 0.0L)
+      worstOpacity = std::max(worstOpacity, std::fabs(double(w.opacity) - double(opacity)) / double(opacity));
+    else
+      EXPECT_EQ(w.opacity, 0.0f);
+  };
+  for (double a : stressDepths())
+    for (double b : stressDepths())
+    {
+      const ExactWeights ex = exactWeights((long double)float(a), (long double)float(b));
+      check(a, b, ex.front, ex.back, ex.opacity);
+    }
+  std::vector<std::pair<double, double>> pairs;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> decade(-10.0, 10.0);
+  for (int k = 0; k < 20000; ++k)
+    pairs.push_back({ std::pow(10.0, decade(rng)), std::pow(10.0, decade(rng)) });
+  for (int k = 0; k < 2000; ++k)
+  {
+    const double a = std::pow(10.0, decade(rng));
+    pairs.push_back({ a, a * (1.0 + std::pow(10.0, -3.0 - 5.0 * k / 2000.0)) });
+    pairs.push_back({ 0.0, a });
+    pairs.push_back({ a, 0.0 });
+  }
+  auto depthAt = [](double g) { return g / ((1.0 - g) * (1.0 - g)); };
+  for (int i = 0; i < vfray::kPsiTableCells; i += 3)
+    for (int j = 0; j < vfray::kPsiTableCells; j += 3)
+      pairs.push_back({ depthAt((i + 0.5) / vfray::kPsiTableCells), depthAt((j + 0.5) / vfray::kPsiTableCells) });
+  for (auto [a, b] : pairs)
+  {
+    const PieceWeights<double> ex = vfray::pieceWeights(double(float(a)), double(float(b)));
+    check(a, b, ex.front, ex.back, ex.opacity);
+  }
+  EXPECT_LE(worstOpacity, 1e-6);
+}
+} // namespace
+
+// Averaged: the colour error is |c_b - c_f| |(1 + zeta) / 2 - Psi|, at most
+// |c_b - c_f| min((1 - zeta) / 2, (|b - a| + h^2) / 12); both limits are reached (the
+// opaque piece, and a = b -> 0), so the bound is the error's own size.
+TEST(IntegrationModes, AveragedWithinItsBound)
+{
+  double ratio = 0.0, worst = 0.0, front = 0.0, relative = 0.0;
+  expectWithinBound<IntegrationMode::Averaged>(ratio, worst, front, relative);
+  std::printf("averaged: worst colour error %.3g, %.3f of the bound\n", worst, ratio);
+  EXPECT_GT(ratio, 0.9) << "the bound should be tight";
+  EXPECT_NEAR(worst, 0.5, 1e-6) << "an opaque piece between colours 0 and 1 is off by 1 / 2";
+}
+
+// PsiTable: the colour error is |c_b - c_f| times the table's interpolation error in
+// 1 - Psi, measured at most kPsiTableMaxError and kPsiTableMaxRelativeError (1 - zeta).
+TEST(IntegrationModes, PsiTableWithinItsBound)
+{
+  double ratio = 0.0, worst = 0.0, front = 0.0, relative = 0.0;
+  expectWithinBound<IntegrationMode::PsiTable>(ratio, worst, front, relative);
+  std::printf("psitable: worst colour error %.3g, %.3f of the bound; 1 - Psi off by %.3g, %.3g of the opacity\n",
+    worst, ratio, front, relative);
+  EXPECT_GT(ratio, 0.5) << "the bound should be tight";
+}
+
+// Exact through modeWeights is pieceWeights itself.
+TEST(IntegrationModes, ExactIsTheClosedForm)
+{
+  for (double a : stressDepths())
+    for (double b : stressDepths())
+    {
+      const PieceWeights<float> w = weightsOf<IntegrationMode::Exact>(float(a), float(b));
+      const PieceWeights<float> p = vfray::pieceWeights(float(a), float(b));
+      EXPECT_EQ(w.front, p.front);
+      EXPECT_EQ(w.back, p.back);
+      EXPECT_EQ(w.opacity, p.opacity);
+    }
+}
+
+// The table's indices stay inside it for every depth a float can hold, and invalid
+// depths add nothing, as in Exact.
+TEST(IntegrationModes, PsiTableExtremeDepths)
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  const float depths[] = { 0.0f, -0.0f, 1e-45f, 1e-38f, 1e-9f, 1.0f, 9.99e11f, 1e12f, 1e13f, 1e30f, 3e38f,
+    std::numeric_limits<float>::max(), inf };
+  for (float t : depths)
+  {
+    const float g = vfray::psiTableCoordinate(t);
+    EXPECT_TRUE(g >= 0.0f && g <= 1.0f) << t;
+  }
+  EXPECT_EQ(vfray::psiTableCoordinate(inf), 1.0f);
+  for (float a : depths)
+    for (float b : depths)
+    {
+      const PieceWeights<float> w = weightsOf<IntegrationMode::PsiTable>(a, b);
+      const PieceWeights<float> e = vfray::pieceWeights(a, b);
+      ASSERT_TRUE(std::isfinite(w.front) && std::isfinite(w.back) && std::isfinite(w.transmittance)) << a << " " << b;
+      EXPECT_GE(w.front, 0.0f);
+      EXPECT_GE(w.back, 0.0f);
+      EXPECT_NEAR(w.opacity, e.opacity, 1e-6f * e.opacity) << a << " " << b;
+      EXPECT_NEAR(w.front, e.front, vfray::kPsiTableMaxError) << a << " " << b;
+    }
+  for (auto [a, b] : { std::pair{ std::nanf(""), 1.0f }, { 1.0f, std::nanf("") }, { -1.0f, 1.0f } })
+  {
+    const PieceWeights<float> w = weightsOf<IntegrationMode::PsiTable>(a, b);
+    EXPECT_EQ(w.opacity, 0.0f);
+    EXPECT_EQ(w.transmittance, 1.0f);
+    const PieceWeights<float> v = weightsOf<IntegrationMode::Averaged>(a, b);
+    EXPECT_EQ(v.opacity, 0.0f);
+    EXPECT_EQ(v.transmittance, 1.0f);
+  }
 }
 
 namespace

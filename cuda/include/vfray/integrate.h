@@ -62,7 +62,7 @@ VFRAY_HD_INLINE PieceWeights<float> averagedWeights(float a, float b)
 {
   if (!(a >= 0.0f) || !(b >= 0.0f))
     return { 0.0f, 0.0f, 1.0f, 0.0f };
-  const float h = 0.5f * a + 0.5f * b;
+  const float h = 0.5f * (a + b);
   const float opacity = -math::expm1(-h);
   return { 0.5f * opacity, 0.5f * opacity, math::exp(-h), opacity };
 }

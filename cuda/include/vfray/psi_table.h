@@ -29,6 +29,11 @@ static_assert(std::is_trivially_copyable_v<PsiTableView>);
 
 /// Cells per axis of the table.
 constexpr int kPsiTableCells = 512;
+/// The table's error in 1 - Psi, measured (test_integrate) and documented: at most
+/// kPsiTableMaxError, and at most kPsiTableMaxRelativeError times the opacity
+/// 1 - exp(-(a + b) / 2). A piece's colour is off by |c_b - c_f| times as much.
+constexpr double kPsiTableMaxError = 2.5e-4;
+constexpr double kPsiTableMaxRelativeError = 2.5e-3;
 
 /// g(t), the inverse of t = g / (1 - g)^2, rationalised so tiny t keep their relative
 /// precision; beyond 1e12, 1 - 1 / sqrt(t) (exact to float rounding), so huge and
@@ -47,7 +52,7 @@ VFRAY_HD_INLINE PieceWeights<float> psiTableWeights(const PsiTableView& T, float
 {
   if (!(a >= 0.0f) || !(b >= 0.0f))
     return { 0.0f, 0.0f, 1.0f, 0.0f };
-  const float h = 0.5f * a + 0.5f * b; // finite unless a depth is
+  const float h = 0.5f * (a + b);
   const float opacity = -math::expm1(-h);
   const float n = float(T.n);
   const float x = psiTableCoordinate(a) * n, y = psiTableCoordinate(b) * n;
