@@ -67,7 +67,6 @@ TFTable::TFTable(const TransferFunction& tf)
   std::sort(s.begin(), s.end());
   s.erase(std::unique(s.begin(), s.end()), s.end());
 
-  const float invUnit = 1.0f / tf.unitDistance;
   auto node = [&](float x, int side) {
     TFNode n;
     n.s = x;
@@ -75,7 +74,11 @@ TFTable::TFTable(const TransferFunction& tf)
       limitAt(color, x, side, [](const ColorPoint& p) { return p.g; }),
       limitAt(color, x, side, [](const ColorPoint& p) { return p.b; }) };
     const float a = limitAt(opacity, x, side, [](const OpacityPoint& p) { return p.a; });
-    n.tau = std::max(a, 0.0f) * invUnit;
+    // Attenuations past the float range (unit distances below about 3e-39) are kept at
+    // FLT_MAX: a depth over any length above 1 is then infinite, and a lerp between two
+    // such nodes stays finite (inf - inf would be NaN, a transparent piece).
+    n.tau = float(std::min(double(std::max(a, 0.0f)) / double(tf.unitDistance),
+      double(std::numeric_limits<float>::max())));
     n.invWidth = 0.0f;
     return n;
   };
