@@ -25,14 +25,17 @@ function(vfray_image_test_executable name)
   target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
 endfunction()
 
-vfray_image_test_executable(test_render)
-gtest_discover_tests(test_render DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
-if(VFRAY_HAVE_CUDA)
-  foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
-    gtest_discover_tests(test_render DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
-      PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 ENVIRONMENT "${VFRAY_GPU_ENV_${variant}}")
-  endforeach()
-endif()
+# Image tests, on OpenMP and again on the device with each schedule.
+foreach(name test_render test_stiff)
+  vfray_image_test_executable(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
+  if(VFRAY_HAVE_CUDA)
+    foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
+        PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 ENVIRONMENT "${VFRAY_GPU_ENV_${variant}}")
+    endforeach()
+  endif()
+endforeach()
 
 if(VFRAY_HAVE_CUDA)
   vfray_image_test_executable(test_cuda_backend)

@@ -200,18 +200,29 @@ TEST(Render, GradedMeshClosedForm)
   EXPECT_NEAR(c.z, 0.8 * alpha, 2e-6);
 }
 
-// DESIGN.md case 5 at scene level: 10,000 thin layers, tau d = 1e-4 each.
+// DESIGN.md case 5 at scene level: 10,000 thin layers (not 1e6: 6e4 tets keep the test
+// under a second), tau d = 1e-4 each, total opacity 1 - e^-1, in every integration
+// mode (constant colour: each mode's colour error, a multiple of |c_b - c_f|, is 0).
 TEST(Render, ManyThinCells)
 {
   const vfray::Scene s = constantColumn(
     vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube, constantField),
     { 1.0f, 1.0f, 1.0f }, 1.0f, 1.0f, 0.43, 0.61, 8);
-  vfray::RenderStats stats;
-  const vfray::Image img = renderLibrary(s, {}, &stats);
-  const double alpha = 1.0 - std::exp(-1.0);
-  EXPECT_NEAR(img.rgba[4 * 8 + 4].w, alpha, 1e-5);
-  EXPECT_NEAR(img.rgba[4 * 8 + 4].x, alpha, 1e-5);
-  EXPECT_EQ(stats.truncatedRays, 0u);
+  for (vfray::IntegrationMode mode :
+    { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+  {
+    SCOPED_TRACE(vfray::integrationModeName(mode));
+    vfray::RenderOptions opt;
+    opt.integration = mode;
+    vfray::RenderStats stats;
+    const vfray::Image img = renderLibrary(s, opt, &stats);
+    const double alpha = 1.0 - std::exp(-1.0);
+    EXPECT_NEAR(img.rgba[4 * 8 + 4].w, alpha, 1e-5);
+    EXPECT_NEAR(img.rgba[4 * 8 + 4].x, alpha, 1e-5);
+    EXPECT_EQ(stats.truncatedRays, 0u);
+    for (const glm::vec4& c : img.rgba)
+      EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w));
+  }
 }
 
 // DESIGN.md case 10: a zero-volume tet and inverted tets change nothing, seen from the
