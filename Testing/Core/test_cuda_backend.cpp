@@ -52,6 +52,37 @@ TEST(CudaBackend, UploadsOnlyWhatChanged)
   EXPECT_EQ(r.layoutUploads(), 1u);
 }
 
+// PsiTable's table goes up on the first frame in that mode only, and stays across new
+// transfer functions and layouts; other modes never upload it.
+TEST(CudaBackend, PsiTableUploadedOnce)
+{
+  Fixture f;
+  const vfray::TFTable tf(f.s.tf);
+  const vfray::Camera cam = vfray::Camera::fromDesc(f.s.camera);
+  const std::size_t tableBytes = vfray::psiTable().size() * sizeof(float);
+  const std::size_t tfBytes = tf.storage().size() * sizeof(vfray::TFNode);
+  vfray::CudaRenderer r;
+  vfray::Image img;
+  vfray::RenderStats stats;
+  r.render(f.layout, tf, cam, {}, img, &stats);
+  EXPECT_EQ(stats.uploadedBytes, f.layout.bytes() + tfBytes);
+  vfray::RenderOptions psi;
+  psi.integration = vfray::IntegrationMode::PsiTable;
+  r.render(f.layout, tf, cam, psi, img, &stats);
+  EXPECT_EQ(stats.uploadedBytes, tableBytes);
+  EXPECT_EQ(stats.meshBytes, f.layout.bytes() + tfBytes + tableBytes);
+  r.render(f.layout, tf, cam, psi, img, &stats);
+  EXPECT_EQ(stats.uploadedBytes, 0u);
+  vfray::TransferFunction other = f.s.tf;
+  other.unitDistance *= 2.0f;
+  const vfray::TFTable tf2(other);
+  r.render(f.layout, tf2, cam, psi, img, &stats);
+  EXPECT_EQ(stats.uploadedBytes, tf2.storage().size() * sizeof(vfray::TFNode));
+  const vfray::Layout again = vfray::buildLayout(vfray::arraysOf(f.s.mesh));
+  r.render(again, tf2, cam, psi, img, &stats);
+  EXPECT_EQ(stats.uploadedBytes, again.bytes() + tf2.storage().size() * sizeof(vfray::TFNode));
+}
+
 // A cap below the mesh's size: CUDA says so, Auto falls back to OpenMP with the reason
 // and the same image, and memory is given back.
 TEST(CudaBackend, MemoryCapFallsBackCleanly)

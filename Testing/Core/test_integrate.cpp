@@ -532,6 +532,20 @@ TEST(TFTable, MergesStepsAndClamps)
   EXPECT_EQ(t.view().pieceOf(7.0f), 3);
 }
 
+// Attenuation past the float range stays finite (FLT_MAX), zero opacity stays zero, and
+// a piece between two such nodes is opaque, not NaN (case 3 at unit distance 1e-45).
+TEST(TFTable, HugeAttenuationStaysFinite)
+{
+  const auto t = table({ { 0, 1, 0, 0 }, { 1, 0, 0, 1 } }, { { 0, 0 }, { 0.5f, 0.7f }, { 1, 1 } }, 1e-45f);
+  const auto n = t.nodes();
+  EXPECT_EQ(n[0].tau, 0.0f);
+  EXPECT_EQ(n[1].tau, std::numeric_limits<float>::max());
+  EXPECT_EQ(n[2].tau, std::numeric_limits<float>::max());
+  const auto acc = integrate(t, 0.6f, 0.9f, 2.0f);
+  EXPECT_EQ(acc.alpha, 1.0f);
+  EXPECT_NEAR(acc.color.x, 0.4f, 1e-6f); // the entry colour
+}
+
 TEST(TFTable, RejectsBadFunctions)
 {
   vfray::TransferFunction tf;
