@@ -156,6 +156,21 @@ const char* vtkVFRayMapper::GetBackendAsString(int backend)
   }
 }
 
+const char* vtkVFRayMapper::GetIntegrationModeAsString(int mode)
+{
+  switch (mode)
+  {
+    case IntegrationExact:
+      return "Exact";
+    case IntegrationAveraged:
+      return "Averaged";
+    case IntegrationPsiTable:
+      return "PsiTable";
+    default:
+      return "none";
+  }
+}
+
 double vtkVFRayMapper::GetBytesPerTet()
 {
   return this->Internals->Layout ? this->Internals->Layout->bytesPerTet() : 0.0;
@@ -266,6 +281,9 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vfray::RenderOptions options;
     options.earlyTermination = this->EarlyTerminationThreshold;
     options.numThreads = this->NumberOfThreads;
+    options.integration = this->IntegrationMode == IntegrationAveraged ? vfray::IntegrationMode::Averaged
+      : this->IntegrationMode == IntegrationPsiTable                   ? vfray::IntegrationMode::PsiTable
+                                                                       : vfray::IntegrationMode::Exact;
     if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered())
     {
       vtkRenderWindow* win = ren->GetRenderWindow();
@@ -519,6 +537,7 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Backend: " << GetBackendAsString(this->Backend) << "\n";
   os << indent << "ActiveBackend: " << GetBackendAsString(this->ActiveBackend) << "\n";
+  os << indent << "IntegrationMode: " << GetIntegrationModeAsString(this->IntegrationMode) << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";

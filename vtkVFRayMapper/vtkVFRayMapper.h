@@ -32,6 +32,10 @@
  * vtkUnstructuredGridVolumeRayCastMapper. The image is drawn, premultiplied, through
  * vtkRayCastImageDisplayHelper.
  *
+ * IntegrationMode picks how each segment is integrated: exactly (the default), with
+ * mean values (Bunyk's segment) or with Moreland and Angel's Psi table; the README gives
+ * each mode's error bound.
+ *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
  * out-of-range point ids, faces shared by more than two cells, polyhedra or other
  * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the
@@ -94,6 +98,28 @@ public:
    */
   int GetActiveBackend() const { return this->ActiveBackend; }
   static const char* GetBackendAsString(int backend);
+
+  /// Integration modes of the kernel library (error bounds in the README).
+  enum IntegrationModeType
+  {
+    IntegrationExact = 0,    ///< the closed form, exact for piecewise-linear functions
+    IntegrationAveraged = 1, ///< mean colour and attenuation per piece (Bunyk's segment)
+    IntegrationPsiTable = 2  ///< Moreland and Angel's partial pre-integration (Psi table)
+  };
+
+  ///@{
+  /**
+   * How each cell's segment of a ray is integrated (default IntegrationExact). Averaged
+   * and PsiTable trade colour accuracy for speed; opacity is exact in every mode.
+   * Changing it re-renders without rebuilding the layout.
+   */
+  vtkSetClampMacro(IntegrationMode, int, IntegrationExact, IntegrationPsiTable);
+  vtkGetMacro(IntegrationMode, int);
+  void SetIntegrationModeToExact() { this->SetIntegrationMode(IntegrationExact); }
+  void SetIntegrationModeToAveraged() { this->SetIntegrationMode(IntegrationAveraged); }
+  void SetIntegrationModeToPsiTable() { this->SetIntegrationMode(IntegrationPsiTable); }
+  static const char* GetIntegrationModeAsString(int mode);
+  ///@}
 
   ///@{
   /**
@@ -200,6 +226,7 @@ protected:
 
   int Backend = Auto;
   int ActiveBackend = -1;
+  int IntegrationMode = IntegrationExact;
   float ImageSampleDistance = 1.0f;
   float MinimumImageSampleDistance = 1.0f;
   float MaximumImageSampleDistance = 10.0f;

@@ -18,6 +18,10 @@ def main():
     assert isinstance(m, vtkUnstructuredGridVolumeMapper), type(m).__mro__
     assert m.GetBackend() == vtkVFRayMapper.Auto
     assert m.GetActiveBackend() == -1
+    assert m.GetIntegrationMode() == vtkVFRayMapper.IntegrationExact
+    m.SetIntegrationModeToPsiTable()
+    assert m.GetIntegrationModeAsString(m.GetIntegrationMode()) == "PsiTable"
+    m.SetIntegrationMode(vtkVFRayMapper.IntegrationExact)
 
     src = vtkRTAnalyticSource()
     src.SetWholeExtent(-6, 6, -6, 6, -6, 6)

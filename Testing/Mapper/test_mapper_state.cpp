@@ -1,5 +1,5 @@
 // vtkVFRayMapper's state across frames: the layout cache and its counters, progress
-// events, the backend property, the sample distance, PrintSelf.
+// events, the backend and integration-mode properties, the sample distance, PrintSelf.
 #include "vfray/backend.h"
 #include "mapper_test_util.h"
 
@@ -175,6 +175,43 @@ TEST(MapperBackend, CUDAWithoutADeviceIsAnErrorAndDrawsNothing)
   EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(s.mapper->GetActiveBackend()), "OpenMP");
 }
 
+// The integration mode changes the image, not the layout; back to Exact gives the
+// first image again.
+TEST(MapperIntegration, ModeChangesTheImageNotTheLayout)
+{
+  auto grid = wavelet(6);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 48, 48);
+  s.orbit(30.0, 20.0);
+  EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationExact);
+  s.window->Render();
+  const std::vector<float> exact = lastImage(s.mapper);
+  ASSERT_TRUE(drew(exact));
+  s.mapper->SetIntegrationModeToAveraged();
+  s.window->Render();
+  const std::vector<float> averaged = lastImage(s.mapper);
+  EXPECT_GT(rgbError(averaged, exact).max, 1e-4) << "Averaged should differ visibly";
+  s.mapper->SetIntegrationModeToPsiTable();
+  s.window->Render();
+  const std::vector<float> table = lastImage(s.mapper);
+  EXPECT_NE(table, exact);
+  EXPECT_LT(rgbError(table, exact).max, 1e-3) << "PsiTable is close to Exact on a smooth scene";
+  s.mapper->SetIntegrationModeToExact();
+  s.window->Render();
+  EXPECT_EQ(lastImage(s.mapper), exact);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(s.mapper->GetBytesUploaded(), s.mapper->GetLayoutBytes());
+
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(vtkVFRayMapper::IntegrationExact), "Exact");
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(vtkVFRayMapper::IntegrationAveraged), "Averaged");
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(vtkVFRayMapper::IntegrationPsiTable), "PsiTable");
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(9), "none");
+  s.mapper->SetIntegrationMode(9);
+  EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationPsiTable);
+  s.mapper->SetIntegrationMode(-3);
+  EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationExact);
+}
+
 TEST(MapperSampleDistance, AutoAdjustFollowsTheAllocatedTime)
 {
   auto grid = wavelet(6);
@@ -204,7 +241,8 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
   vtkNew<vtkVFRayMapper> m;
   std::ostringstream os;
   m->Print(os);
-  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "ImageSampleDistance: 1",
+  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "IntegrationMode: Exact",
+         "ImageSampleDistance: 1",
          "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10",
          "AutoAdjustSampleDistances: On", "IntermixIntersectingGeometry: On",
          "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0", "NumberOfLayoutBuilds: 0",
