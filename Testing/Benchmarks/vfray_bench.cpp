@@ -33,6 +33,7 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --size WxH            image size (default: the scene's, 512x512 for generated)
   --backend NAME        auto (default: CUDA where usable, else OpenMP), cuda, openmp
   --schedule NAME       CUDA stage 3: pixel (default) or face (the paper's)
+  --integration NAME    exact (default), averaged or psitable (see the README)
   --threads T           OpenMP threads (default: all)
   --frames N            timed frames (default 10)
   --warmup N            untimed frames first (default 2)
@@ -46,7 +47,8 @@ const char* kUsage = R"(usage: vfray-bench [options]
 
 struct Args
 {
-  std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel";
+  std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel",
+    integration = "exact";
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
   bool reference = false, compareOpenMP = false;
@@ -69,6 +71,8 @@ Args parse(int argc, char** argv)
       a.mesh = value();
     else if (k == "--schedule")
       a.schedule = value();
+    else if (k == "--integration")
+      a.integration = value();
     else if (k == "--compare-openmp")
       a.compareOpenMP = true;
     else if (k == "--scene")
@@ -162,6 +166,7 @@ int main(int argc, char** argv)
   {
     const Args a = parse(argc, argv);
     const vfray::Backend backend = vfray::parseBackend(a.backend);
+    const vfray::IntegrationMode integration = vfray::parseIntegrationMode(a.integration);
     std::string description;
     vfray::Scene scene = makeScene(a, description);
     if (!a.saveSnapshot.empty())
@@ -181,6 +186,7 @@ int main(int argc, char** argv)
     opt.numThreads = a.threads > 0 ? a.threads : omp_get_max_threads();
     opt.earlyTermination = float(a.early);
     opt.schedule = vfray::parseSchedule(a.schedule);
+    opt.integration = integration;
     vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
@@ -214,12 +220,12 @@ int main(int argc, char** argv)
     {
       std::string name;
       vfray::cudaUsable(opt.cudaDevice, nullptr, &name);
-      std::printf("image: %dx%d, backend: cuda (%s), schedule %s\n", scene.camera.width, scene.camera.height,
-        name.c_str(), vfray::scheduleName(opt.schedule));
+      std::printf("image: %dx%d, backend: cuda (%s), schedule %s, integration %s\n", scene.camera.width,
+        scene.camera.height, name.c_str(), vfray::scheduleName(opt.schedule), vfray::integrationModeName(opt.integration));
     }
     else
-      std::printf("image: %dx%d, backend: openmp (%d threads)\n", scene.camera.width, scene.camera.height,
-        opt.numThreads);
+      std::printf("image: %dx%d, backend: openmp (%d threads), integration %s\n", scene.camera.width,
+        scene.camera.height, opt.numThreads, vfray::integrationModeName(opt.integration));
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
