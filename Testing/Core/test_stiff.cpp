@@ -318,5 +318,8 @@ TEST(StiffScene, ModesAgainstReference)
     const vfref::ImageError e = vfref::compare(ref.rgba, vfray_test::flat(img));
     std::printf("%s vs reference: RMSE %.3g max %.3g (%.2f of its bound)\n", vfray::integrationModeName(mode),
       e.rmseRGBA, e.maxRGBA, excess);
+    // Far inside the bound on this smooth scene; as measured (8.4e-5 and 1.7e-7), so a
+    // regression shows.
+    EXPECT_LT(e.rmseRGBA, mode == IntegrationMode::Averaged ? 2e-4 : 5e-7);
   }
 }
