@@ -258,7 +258,7 @@ double modeColourBound(IntegrationMode m, double a, double b, double dc)
     case IntegrationMode::Averaged:
       return dc * std::min(0.5 * opacity, (std::fabs(b - a) + h * h) / 12.0);
     case IntegrationMode::PsiTable:
-      return dc * std::min(vfray::kPsiTableMaxError, vfray::kPsiTableMaxRelativeError * opacity);
+      return dc * vfray::kPsiTableMaxError * opacity;
     case IntegrationMode::Exact:
       break;
   }
@@ -351,7 +351,8 @@ TEST(IntegrationModes, AveragedWithinItsBound)
 }
 
 // PsiTable: the colour error is |c_b - c_f| times the table's interpolation error in
-// 1 - Psi, measured at most kPsiTableMaxError and kPsiTableMaxRelativeError (1 - zeta).
+// 1 - Psi, measured at most kPsiTableMaxError (1 - zeta); below (a + b) / 2 = 0.05,
+// where the table is not read, Exact's.
 TEST(IntegrationModes, PsiTableWithinItsBound)
 {
   double ratio = 0.0, worst = 0.0, front = 0.0, relative = 0.0;
@@ -397,7 +398,7 @@ TEST(IntegrationModes, PsiTableExtremeDepths)
       EXPECT_GE(w.front, 0.0f);
       EXPECT_GE(w.back, 0.0f);
       EXPECT_NEAR(w.opacity, e.opacity, 1e-6f * e.opacity) << a << " " << b;
-      EXPECT_NEAR(w.front, e.front, vfray::kPsiTableMaxError) << a << " " << b;
+      EXPECT_NEAR(w.front, e.front, vfray::kPsiTableMaxError * e.opacity) << a << " " << b;
     }
   for (auto [a, b] : { std::pair{ std::nanf(""), 1.0f }, { 1.0f, std::nanf("") }, { -1.0f, 1.0f } })
   {

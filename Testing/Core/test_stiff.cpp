@@ -90,8 +90,7 @@ RayBudget budgetOf(const vfray::TFTable& table, double s0, double s1, double len
 /// segments i, T_i |dc_i| times the per-piece factor, which is at most
 /// Averaged: min((1 - zeta_i) / 2, (|b_i - a_i| + h_i^2) / 12), giving
 ///   dc min(alpha / 2, (V + A^2) / 12);
-/// PsiTable: min(kPsiTableMaxError, kPsiTableMaxRelativeError (1 - zeta_i)), giving
-///   dc min(kPsiTableMaxError, kPsiTableMaxRelativeError alpha).
+/// PsiTable: kPsiTableMaxError (1 - zeta_i), giving dc kPsiTableMaxError alpha.
 double modeBound(IntegrationMode m, const RayBudget& r, int channel, double alpha)
 {
   const double dc = r.colourVariation[channel];
@@ -100,7 +99,7 @@ double modeBound(IntegrationMode m, const RayBudget& r, int channel, double alph
     case IntegrationMode::Averaged:
       return dc * std::min(0.5 * alpha, (r.depthSpread + r.maxDepth * r.maxDepth) / 12.0);
     case IntegrationMode::PsiTable:
-      return dc * std::min(vfray::kPsiTableMaxError, vfray::kPsiTableMaxRelativeError * alpha);
+      return dc * vfray::kPsiTableMaxError * alpha;
     case IntegrationMode::Exact:
       break;
   }
@@ -276,7 +275,7 @@ double maxSegmentColourChange(const vfray::Scene& s)
 
 // Every mode on the non-convex shell (case 12) against the reference renderer: per pixel,
 // |mode - reference| <= |Exact - reference| + K dc alpha, K = 1/2 (Averaged) or
-// kPsiTableMaxRelativeError (PsiTable), dc the largest colour change of one segment.
+// kPsiTableMaxError (PsiTable), dc the largest colour change of one segment.
 TEST(StiffScene, ModesAgainstReference)
 {
   vfray::Scene s;
@@ -299,7 +298,7 @@ TEST(StiffScene, ModesAgainstReference)
     opt.integration = mode;
     const vfray::Image img = vfray_test::renderLibrary(s, opt);
     vfray_test::expectSaneAgainst(ref.rgba, img);
-    const double K = mode == IntegrationMode::Averaged ? 0.5 : vfray::kPsiTableMaxRelativeError;
+    const double K = mode == IntegrationMode::Averaged ? 0.5 : vfray::kPsiTableMaxError;
     double excess = 0.0;
     for (std::size_t p = 0; p < img.rgba.size(); ++p)
     {

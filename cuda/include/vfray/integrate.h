@@ -57,12 +57,18 @@ VFRAY_HD_INLINE void evalPiece(const TFView& tf, int k, float x, glm::vec3& colo
 
 /// Averaged: the piece's mean colour (c_f + c_b) / 2 and mean attenuation, so the
 /// opacity 1 - exp(-(a + b) / 2) is the exact one (the mean of a linear attenuation is
-/// its integral) and each colour weighs half of it. Extremes as pieceWeights.
+/// its integral; computed as Exact does) and each colour weighs half of it. Extremes as
+/// pieceWeights.
 VFRAY_HD_INLINE PieceWeights<float> averagedWeights(float a, float b)
 {
   if (!(a >= 0.0f) || !(b >= 0.0f))
     return { 0.0f, 0.0f, 1.0f, 0.0f };
   const float h = 0.5f * (a + b);
+  if (h < math::Limits<float>::smallDepth)
+  {
+    const float opacity = smallDepthOpacity(h);
+    return { 0.5f * opacity, 0.5f * opacity, 1.0f - opacity, opacity };
+  }
   const float opacity = -math::expm1(-h);
   return { 0.5f * opacity, 0.5f * opacity, math::exp(-h), opacity };
 }

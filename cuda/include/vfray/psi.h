@@ -88,6 +88,43 @@ VFRAY_HD inline Real dawson(Real x)
   return Real(0.56418958354775628695) * math::exp(-xp * xp) * sum;
 }
 
+/// 1 - exp(-h) for 0 <= h < Limits::smallDepth as a polynomial of degree 4 or 7
+/// (math::Limits), to full relative precision.
+template <typename Real>
+VFRAY_HD_INLINE Real smallDepthOpacity(Real h)
+{
+  if (h < math::Limits<Real>::lowDegreeDepth)
+    return h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))));
+  return h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
+    h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
+}
+
+/// Weights of a piece with h = (a + b) / 2 < Limits::smallDepth, k = (b - a) / 2:
+/// 1 - Psi = integral_0^1 (1 - T(u)) du as a polynomial in (h, k), |k| <= h, of total
+/// degree 3 or 5 (math::Limits); zeta needs only absolute precision.
+template <typename Real>
+VFRAY_HD_INLINE PieceWeights<Real> smallDepthWeights(Real h, Real k)
+{
+  Real front;
+  if (h < math::Limits<Real>::lowDegreeDepth)
+    front = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))) +
+      k * ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
+            k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
+  else
+  {
+    const Real f0 = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
+    const Real f1 = Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
+    const Real f2 = Real(-1.0 / 60) + h * (Real(1.0 / 120) - h * (Real(1.0 / 420) - h * Real(1.0 / 2016)));
+    const Real f3 = Real(-1.0 / 840) + h * (Real(1.0 / 1680) - h * Real(1.0 / 6048));
+    const Real f4 = Real(-1.0 / 15120) + h * Real(1.0 / 30240);
+    const Real f5 = Real(-1.0 / 332640);
+    front = f0 + k * (f1 + k * (f2 + k * (f3 + k * (f4 + k * f5))));
+  }
+  const Real oneMinusZeta = smallDepthOpacity(h);
+  front = math::clamp(front, Real(0), oneMinusZeta);
+  return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
+}
+
 /// Weights of one piece. a, b are optical depths (attenuation times length) at its
 /// front and back, >= 0, possibly huge or infinite.
 template <typename Real>
@@ -97,33 +134,7 @@ VFRAY_HD_INLINE PieceWeights<Real> pieceWeights(Real a, Real b)
   const Real k = Real(0.5) * (b - a);
   // The common case first; the comparisons are false for NaN.
   if (h < math::Limits<Real>::smallDepth && a >= Real(0) && b >= Real(0))
-  {
-    // 1 - Psi = integral_0^1 (1 - T(u)) du and 1 - zeta = -expm1(-h) as polynomials in
-    // (h, k), |k| <= h, of total degree 3 or 5 (math::Limits); zeta needs only absolute
-    // precision.
-    Real front, oneMinusZeta;
-    if (h < math::Limits<Real>::lowDegreeDepth)
-    {
-      front = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))) +
-        k * ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
-              k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
-      oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))));
-    }
-    else
-    {
-      const Real f0 = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
-      const Real f1 = Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
-      const Real f2 = Real(-1.0 / 60) + h * (Real(1.0 / 120) - h * (Real(1.0 / 420) - h * Real(1.0 / 2016)));
-      const Real f3 = Real(-1.0 / 840) + h * (Real(1.0 / 1680) - h * Real(1.0 / 6048));
-      const Real f4 = Real(-1.0 / 15120) + h * Real(1.0 / 30240);
-      const Real f5 = Real(-1.0 / 332640);
-      front = f0 + k * (f1 + k * (f2 + k * (f3 + k * (f4 + k * f5))));
-      oneMinusZeta = h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
-        h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
-    }
-    front = math::clamp(front, Real(0), oneMinusZeta);
-    return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
-  }
+    return smallDepthWeights(h, k);
 
   if (!(a >= Real(0)) || !(b >= Real(0)))
     return { Real(0), Real(0), Real(1), Real(0) }; // NaN or negative: contributes nothing

@@ -6,7 +6,7 @@
 // Angel's t = g / (1 - g) leaves Psi ~ sqrt(pi / 2b) ~ sqrt(1 - g) along the edge of
 // large b, whose interpolation error is 0.3 sqrt(1 / n) (0.013 at n = 512, measured);
 // with the square, Psi is linear in 1 - g there and the error is 50 times smaller. Near
-// 0, g ~ t, so Psi stays linear in g and the error stays proportional to the opacity.
+// 0, g ~ t, so Psi stays linear in g; below (a + b) / 2 = 0.05 the table is not read.
 #pragma once
 
 #include "vfray/math.h"
@@ -29,11 +29,10 @@ static_assert(std::is_trivially_copyable_v<PsiTableView>);
 
 /// Cells per axis of the table.
 constexpr int kPsiTableCells = 512;
-/// The table's error in 1 - Psi, measured (test_integrate) and documented: at most
-/// kPsiTableMaxError, and at most kPsiTableMaxRelativeError times the opacity
-/// 1 - exp(-(a + b) / 2). A piece's colour is off by |c_b - c_f| times as much.
+/// The error in 1 - Psi, measured (test_integrate) and documented: at most
+/// kPsiTableMaxError times the opacity 1 - exp(-(a + b) / 2). A piece's colour is off by
+/// |c_b - c_f| times as much.
 constexpr double kPsiTableMaxError = 2.5e-4;
-constexpr double kPsiTableMaxRelativeError = 2.5e-3;
 
 /// g(t), the inverse of t = g / (1 - g)^2, rationalised so tiny t keep their relative
 /// precision; beyond 1e12, 1 - 1 / sqrt(t) (exact to float rounding), so huge and
@@ -47,12 +46,16 @@ VFRAY_HD_INLINE Real psiTableCoordinate(Real t)
 }
 
 /// Weights of one piece from the table. a, b >= 0 (NaN or negative: nothing, as
-/// pieceWeights). Indices are clamped to the table, so no depth reads outside it.
+/// pieceWeights). Below (a + b) / 2 = Limits::smallDepth Exact's series is used: it is
+/// exact and cheaper than a lookup. Indices are clamped to the table, so no depth reads
+/// outside it.
 VFRAY_HD_INLINE PieceWeights<float> psiTableWeights(const PsiTableView& T, float a, float b)
 {
   if (!(a >= 0.0f) || !(b >= 0.0f))
     return { 0.0f, 0.0f, 1.0f, 0.0f };
   const float h = 0.5f * (a + b);
+  if (h < math::Limits<float>::smallDepth)
+    return smallDepthWeights(h, 0.5f * (b - a));
   const float opacity = -math::expm1(-h);
   const float n = float(T.n);
   const float x = psiTableCoordinate(a) * n, y = psiTableCoordinate(b) * n;
