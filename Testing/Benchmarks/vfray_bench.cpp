@@ -221,7 +221,8 @@ int main(int argc, char** argv)
       std::string name;
       vfray::cudaUsable(opt.cudaDevice, nullptr, &name);
       std::printf("image: %dx%d, backend: cuda (%s), schedule %s, integration %s\n", scene.camera.width,
-        scene.camera.height, name.c_str(), vfray::scheduleName(opt.schedule), vfray::integrationModeName(opt.integration));
+        scene.camera.height, name.c_str(), vfray::scheduleName(opt.schedule),
+        vfray::integrationModeName(opt.integration));
     }
     else
       std::printf("image: %dx%d, backend: openmp (%d threads), integration %s\n", scene.camera.width,

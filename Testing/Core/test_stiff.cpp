@@ -224,7 +224,8 @@ TEST(StiffScene, EqualEntryAndExitScalar)
   for (double value : { 0.3, 0.5 })
   {
     SCOPED_TRACE(value);
-    vfray::TransferFunction tf = ramp(kRed, kBlue, { { 0.0f, 0.1f }, { 0.5f, 0.2f }, { 0.5f, 0.9f }, { 1.0f, 1.0f } }, 0.5f);
+    const vfray::TransferFunction tf =
+      ramp(kRed, kBlue, { { 0.0f, 0.1f }, { 0.5f, 0.2f }, { 0.5f, 0.9f }, { 1.0f, 1.0f } }, 0.5f);
     const vfray::Scene s = slab(3, 1.5, value, value, tf);
     const SlabResult r = expectSlab(s, value, value, 1.5);
     print("equal scalars", r);
@@ -239,7 +240,8 @@ TEST(StiffScene, StepTransferFunction)
 {
   for (auto [s0, s1] : { std::pair{ 0.0, 1.0 }, { 1.0, 0.0 }, { 0.2, 0.9 } })
   {
-    vfray::TransferFunction tf = ramp(kRed, kBlue, { { 0.0f, 0.0f }, { 0.5f, 0.0f }, { 0.5f, 1.0f }, { 1.0f, 1.0f } }, 0.5f);
+    const vfray::TransferFunction tf =
+      ramp(kRed, kBlue, { { 0.0f, 0.0f }, { 0.5f, 0.0f }, { 0.5f, 1.0f }, { 1.0f, 1.0f } }, 0.5f);
     const vfray::Scene s = slab(3, 1.0, s0, s1, tf);
     print("step", expectSlab(s, s0, s1, 1.0));
   }
