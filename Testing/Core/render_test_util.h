@@ -140,6 +140,60 @@ inline vfref::ImageError compareWithReference(const vfray::Scene& s, vfray::Rend
   return vfref::compare(ref.rgba, flat(img));
 }
 
+/// The largest colour change inside one transfer-function piece over one tet's scalar
+/// range: what any segment's |c_b - c_f| can be.
+inline double maxSegmentColourChange(const vfray::Scene& s)
+{
+  const std::vector<vfray::TFNode> n = vfray::TFTable(s.tf).nodes();
+  double slope = 0.0; // colour per unit scalar, the steepest piece
+  for (std::size_t k = 0; k + 1 < n.size(); ++k)
+    if (n[k + 1].s > n[k].s)
+      for (int c = 0; c < 3; ++c)
+        slope = std::max(slope, double(std::fabs(n[k + 1].color[c] - n[k].color[c])) / double(n[k + 1].s - n[k].s));
+  double range = 0.0;
+  for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
+  {
+    double lo = 1e300, hi = -1e300;
+    for (int v = 0; v < 4; ++v)
+    {
+      const double x = s.mesh.scalars[std::size_t(s.mesh.tets[4 * t + v])];
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    range = std::max(range, hi - lo);
+  }
+  return std::min(1.0, slope * range);
+}
+
+/// K of a mode's scene bound: a pixel's colour is within K dc alpha of Exact's, dc the
+/// largest colour change of one segment (maxSegmentColourChange), alpha its opacity.
+inline double modeFactor(vfray::IntegrationMode m)
+{
+  return m == vfray::IntegrationMode::Averaged ? 0.5 : m == vfray::IntegrationMode::PsiTable ? vfray::kPsiTableMaxError : 0.0;
+}
+
+/// Every pixel's colour within tol + K dc alpha of the exact image (and its opacity
+/// within tol); returns the largest colour error.
+inline double expectWithinModeBound(const std::vector<double>& exact, const vfray::Image& img,
+  vfray::IntegrationMode mode, double dc, double tol)
+{
+  double worst = 0.0;
+  std::size_t outside = 0;
+  for (std::size_t p = 0; p < img.rgba.size(); ++p)
+  {
+    const double alpha = exact[4 * p + 3];
+    outside += std::fabs(double(img.rgba[p].w) - alpha) <= tol ? 0 : 1;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double err = std::fabs(double(img.rgba[p][k]) - exact[4 * p + k]);
+      worst = std::max(worst, err);
+      outside += err <= tol + modeFactor(mode) * dc * alpha ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(outside, 0u) << vfray::integrationModeName(mode) << ": values outside the mode's bound";
+  return worst;
+}
+
 /// The analytic image of a field that is linear on the unit cube: every ray's chord of
 /// the cube carries a linear scalar, integrated by the reference's quadrature.
 inline std::vector<double> analyticCube(const vfray::Scene& s, double (*field)(const glm::dvec3&))

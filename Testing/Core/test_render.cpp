@@ -1,5 +1,6 @@
 // Image tests of the OpenMP backend against the independent reference renderer and
-// against analytic integrals (DESIGN.md stiff cases 6, 9-12 at scene level).
+// against analytic integrals (DESIGN.md stiff cases 5, 6, 9-12 at scene level; 5, 6 and
+// 9-11 also in the other integration modes, within their bounds).
 #include "render_test_util.h"
 #include "ref_camera.h"
 
@@ -12,6 +13,16 @@ namespace
 {
 using vfray_test::compareWithReference;
 using vfray_test::renderLibrary;
+
+constexpr vfray::IntegrationMode kModes[] = { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged,
+  vfray::IntegrationMode::PsiTable };
+
+vfray::RenderOptions inMode(vfray::IntegrationMode m)
+{
+  vfray::RenderOptions opt;
+  opt.integration = m;
+  return opt;
+}
 
 double linearField(const glm::dvec3& p)
 {
@@ -67,24 +78,31 @@ TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
     s.camera.focalPoint = { 0.46875, 0.46875, 0.0 };
     s.camera.viewUp = { 0.0, 1.0, 0.0 };
     const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
-    const vfray::Image img = renderLibrary(s);
-    double worst = 0.0;
-    std::size_t compared = 0;
-    for (int j = 0; j < 32; ++j)
-      for (int i = 0; i < 32; ++i)
-      {
-        // The footprint's own border (x or y = 0 or 1) is a ray along a boundary face:
-        // inside or outside are both right there.
-        if (i <= 8 || i >= 24 || j <= 8 || j >= 24)
-          continue;
-        ++compared;
-        for (int k = 0; k < 4; ++k)
-          worst = std::max(worst, std::fabs(double(img.rgba[j * 32 + i][k]) - exact[4 * (j * 32 + i) + k]));
-      }
-    EXPECT_EQ(compared, 15u * 15u);
-    EXPECT_LT(worst, 1e-5);
-    for (const auto& c : img.rgba)
-      EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.w));
+    const double dc = vfray_test::maxSegmentColourChange(s);
+    for (vfray::IntegrationMode mode : kModes)
+    {
+      SCOPED_TRACE(vfray::integrationModeName(mode));
+      const vfray::Image img = renderLibrary(s, inMode(mode));
+      double worst = 0.0;
+      std::size_t compared = 0;
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 32; ++i)
+        {
+          // The footprint's own border (x or y = 0 or 1) is a ray along a boundary face:
+          // inside or outside are both right there.
+          if (i <= 8 || i >= 24 || j <= 8 || j >= 24)
+            continue;
+          ++compared;
+          const std::size_t p = std::size_t(j) * 32 + std::size_t(i);
+          const double bound = vfray_test::modeFactor(mode) * dc * exact[4 * p + 3];
+          for (int k = 0; k < 4; ++k)
+            worst = std::max(worst, std::fabs(double(img.rgba[p][k]) - exact[4 * p + k]) - (k < 3 ? bound : 0.0));
+        }
+      EXPECT_EQ(compared, 15u * 15u);
+      EXPECT_LT(worst, 1e-5) << "beyond the mode's bound";
+      for (const auto& c : img.rgba)
+        EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w));
+    }
   }
 }
 
@@ -98,14 +116,23 @@ TEST(Render, CameraInsideTheMesh)
     s.camera.position = eye;
     s.camera.focalPoint = eye + glm::dvec3(1.0, 0.3, -0.2);
     s.camera.viewAngle = 60.0;
-    vfray::RenderStats stats;
-    const vfray::Image img = renderLibrary(s, {}, &stats);
-    EXPECT_TRUE(stats.eyeInside);
     const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
-    vfray_test::expectSaneAgainst(exact, img);
-    const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
-    EXPECT_LT(e.rmseRGBA, 1e-4);
-    EXPECT_LT(e.maxRGBA, 1e-3);
+    const double dc = vfray_test::maxSegmentColourChange(s);
+    for (vfray::IntegrationMode mode : kModes)
+    {
+      SCOPED_TRACE(vfray::integrationModeName(mode));
+      vfray::RenderStats stats;
+      const vfray::Image img = renderLibrary(s, inMode(mode), &stats);
+      EXPECT_TRUE(stats.eyeInside);
+      vfray_test::expectSaneAgainst(exact, img);
+      vfray_test::expectWithinModeBound(exact, img, mode, dc, 1e-3);
+      if (mode == vfray::IntegrationMode::Exact)
+      {
+        const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
+        EXPECT_LT(e.rmseRGBA, 1e-4);
+        EXPECT_LT(e.maxRGBA, 1e-3);
+      }
+    }
   }
 }
 
@@ -193,11 +220,14 @@ TEST(Render, GradedMeshClosedForm)
   const vfray::Scene s = constantColumn(vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
     [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); },
     constantField), { 0.2f, 0.4f, 0.8f }, 0.7f, 0.5f, 0.51, 0.47, 16);
-  const vfray::Image img = renderLibrary(s);
   const double alpha = -std::expm1(-0.7 / 0.5 * 1.0);
-  const glm::vec4 c = img.rgba[8 * 16 + 8];
-  EXPECT_NEAR(c.w, alpha, 2e-6);
-  EXPECT_NEAR(c.z, 0.8 * alpha, 2e-6);
+  for (vfray::IntegrationMode mode : kModes) // constant colour: every mode is exact
+  {
+    SCOPED_TRACE(vfray::integrationModeName(mode));
+    const glm::vec4 c = renderLibrary(s, inMode(mode)).rgba[8 * 16 + 8];
+    EXPECT_NEAR(c.w, alpha, 2e-6);
+    EXPECT_NEAR(c.z, 0.8 * alpha, 2e-6);
+  }
 }
 
 // DESIGN.md case 5 at scene level: 10,000 thin layers (not 1e6: 6e4 tets keep the test
@@ -208,14 +238,11 @@ TEST(Render, ManyThinCells)
   const vfray::Scene s = constantColumn(
     vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube, constantField),
     { 1.0f, 1.0f, 1.0f }, 1.0f, 1.0f, 0.43, 0.61, 8);
-  for (vfray::IntegrationMode mode :
-    { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+  for (vfray::IntegrationMode mode : kModes)
   {
     SCOPED_TRACE(vfray::integrationModeName(mode));
-    vfray::RenderOptions opt;
-    opt.integration = mode;
     vfray::RenderStats stats;
-    const vfray::Image img = renderLibrary(s, opt, &stats);
+    const vfray::Image img = renderLibrary(s, inMode(mode), &stats);
     const double alpha = 1.0 - std::exp(-1.0);
     EXPECT_NEAR(img.rgba[4 * 8 + 4].w, alpha, 1e-5);
     EXPECT_NEAR(img.rgba[4 * 8 + 4].x, alpha, 1e-5);
@@ -226,19 +253,17 @@ TEST(Render, ManyThinCells)
 }
 
 // DESIGN.md case 10: a zero-volume tet and inverted tets change nothing, seen from the
-// side where rays enter through the zero-volume tet and from the side where they leave.
+// side where rays enter through the zero-volume tet and from the side where they leave,
+// in every integration mode.
 TEST(Render, ZeroVolumeAndInvertedTetsChangeNothing)
 {
   for (double elevation : { 20.0, -70.0 })
   {
     vfray::Scene s = cubeScene(vfray::structuredTets(3, 3, 3, vfray::HexSplit::Five, vfray::unitCube, linearField), 48);
     s.camera = vfray::orbitCamera(s.mesh, 30.0, elevation, 30.0, 48, 48);
-    const auto base = vfray_test::flat(renderLibrary(s));
-
     vfray::Scene inverted = s;
     for (std::size_t t = 0; t < inverted.mesh.numTets(); t += 2)
       std::swap(inverted.mesh.tets[4 * t], inverted.mesh.tets[4 * t + 3]);
-    const auto inv = vfray_test::flat(renderLibrary(inverted));
 
     // A flat tet glued onto a boundary face on z = 0 (its fourth point in that plane).
     vfray::Scene flat = s;
@@ -255,16 +280,22 @@ TEST(Render, ZeroVolumeAndInvertedTetsChangeNothing)
     const int64_t id = int64_t(flat.mesh.numPoints() - 1);
     flat.mesh.tets.insert(flat.mesh.tets.end(), { a, b, c, id });
     EXPECT_EQ(vfray::buildLayout(vfray::arraysOf(flat.mesh)).stats.numZeroVolume, 1u);
-    const auto fl = vfray_test::flat(renderLibrary(flat));
 
-    double dInv = 0.0, dFlat = 0.0;
-    for (std::size_t k = 0; k < base.size(); ++k)
+    for (vfray::IntegrationMode mode : kModes)
     {
-      dInv = std::max(dInv, double(std::fabs(inv[k] - base[k])));
-      dFlat = std::max(dFlat, double(std::fabs(fl[k] - base[k])));
+      SCOPED_TRACE(vfray::integrationModeName(mode));
+      const auto base = vfray_test::flat(renderLibrary(s, inMode(mode)));
+      const auto inv = vfray_test::flat(renderLibrary(inverted, inMode(mode)));
+      const auto fl = vfray_test::flat(renderLibrary(flat, inMode(mode)));
+      double dInv = 0.0, dFlat = 0.0;
+      for (std::size_t k = 0; k < base.size(); ++k)
+      {
+        dInv = std::max(dInv, double(std::fabs(inv[k] - base[k])));
+        dFlat = std::max(dFlat, double(std::fabs(fl[k] - base[k])));
+      }
+      EXPECT_LT(dInv, 1e-5) << "elevation " << elevation;
+      EXPECT_LT(dFlat, 1e-5) << "elevation " << elevation;
     }
-    EXPECT_LT(dInv, 1e-5) << "elevation " << elevation;
-    EXPECT_LT(dFlat, 1e-5) << "elevation " << elevation;
   }
 }
 

@@ -247,34 +247,6 @@ TEST(StiffScene, StepTransferFunction)
   }
 }
 
-namespace
-{
-/// The largest colour change inside one transfer-function piece over one tet's scalar
-/// range: what any segment's |c_b - c_f| can be.
-double maxSegmentColourChange(const vfray::Scene& s)
-{
-  const std::vector<vfray::TFNode> n = vfray::TFTable(s.tf).nodes();
-  double slope = 0.0; // colour per unit scalar, the steepest piece
-  for (std::size_t k = 0; k + 1 < n.size(); ++k)
-    if (n[k + 1].s > n[k].s)
-      for (int c = 0; c < 3; ++c)
-        slope = std::max(slope, double(std::fabs(n[k + 1].color[c] - n[k].color[c])) / double(n[k + 1].s - n[k].s));
-  double range = 0.0;
-  for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
-  {
-    double lo = 1e300, hi = -1e300;
-    for (int v = 0; v < 4; ++v)
-    {
-      const double x = s.mesh.scalars[std::size_t(s.mesh.tets[4 * t + v])];
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    range = std::max(range, hi - lo);
-  }
-  return std::min(1.0, slope * range);
-}
-} // namespace
-
 // Every mode on the non-convex shell (case 12) against the reference renderer: per pixel,
 // |mode - reference| <= |Exact - reference| + K dc alpha, K = 1/2 (Averaged) or
 // kPsiTableMaxError (PsiTable), dc the largest colour change of one segment.
@@ -285,7 +257,7 @@ TEST(StiffScene, ModesAgainstReference)
   const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
   s.tf = vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f);
   s.camera = vfray::orbitCamera(s.mesh, 75.0, 15.0, 30.0, 64, 64);
-  const double dc = maxSegmentColourChange(s);
+  const double dc = vfray_test::maxSegmentColourChange(s);
   const vfref::Image ref = vfref::render(s);
   vfray::RenderOptions opt;
   opt.earlyTermination = 1.0f;
@@ -300,7 +272,7 @@ TEST(StiffScene, ModesAgainstReference)
     opt.integration = mode;
     const vfray::Image img = vfray_test::renderLibrary(s, opt);
     vfray_test::expectSaneAgainst(ref.rgba, img);
-    const double K = mode == IntegrationMode::Averaged ? 0.5 : vfray::kPsiTableMaxError;
+    const double K = vfray_test::modeFactor(mode);
     double excess = 0.0;
     for (std::size_t p = 0; p < img.rgba.size(); ++p)
     {
