@@ -6,8 +6,8 @@
 //             paper's and Bunyk's segment): opacity as Exact, colour off by
 //             |c_b - c_f| |(1 + zeta) / 2 - Psi| <= |c_b - c_f| (1 - zeta) / 2;
 //   PsiTable  Moreland and Angel's partial pre-integration: 1 - Psi from a 2D table
-//             (psi_table.h), opacity as Exact, colour off by |c_b - c_f| times the
-//             table's interpolation error.
+//             (psi_table.h) where h >= 0.05, Exact's series below; opacity as Exact,
+//             colour off by at most |c_b - c_f| kPsiTableMaxError (1 - zeta).
 #pragma once
 
 #include <string>
