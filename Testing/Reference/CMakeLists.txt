@@ -1,6 +1,7 @@
 # The independent float64 reference renderer (no code shared with the kernel library:
 # only the plain data structs of vfray/scene.h) and its tests.
 add_library(vfray_reference STATIC
+  ref_analytic.cpp
   ref_binning.cpp
   ref_camera.cpp
   ref_quadrature.cpp
