@@ -13,6 +13,13 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
   target_link_libraries(vfray-demo PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
   target_compile_options(vfray-demo PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS vfray-demo MODULES ${_vfray_demo_vtk})
+  # vfray-mappers (make bench): every mapper on every scene against the reference.
+  add_executable(vfray-mappers vfray_mappers.cxx)
+  target_include_directories(vfray-mappers PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+  target_link_libraries(vfray-mappers PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
+    ${_vfray_demo_vtk} VTK::FiltersCore)
+  target_compile_options(vfray-mappers PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS vfray-mappers MODULES ${_vfray_demo_vtk} VTK::FiltersCore)
   if(BUILD_TESTING)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
     add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1

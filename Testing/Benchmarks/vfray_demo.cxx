@@ -6,27 +6,25 @@
 //   vfray-demo [--size N] [--frames N] [--vtk-frames N] [--threads N] [--out PREFIX]
 // Writes PREFIX.vtu (the scene, for README.md's script) and PREFIX.png (VF-Ray's window).
 // Run it under an X server (xvfb-run -a).
+#include "bench_window.h"
 #include "regression_scenes.h"
 
-#include <vtkMultiThreader.h>
 #include <vtkPNGWriter.h>
 #include <vtkProjectedTetrahedraMapper.h>
-#include <vtkSMPTools.h>
 #include <vtkUnstructuredGridVolumeRayCastMapper.h>
 #include <vtkVersion.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <iostream>
 #include <string>
 #include <thread>
 
 using namespace mapper_test;
+using bench::Timing;
+using bench::msSince;
+using bench::timeFrames;
 
 namespace
 {
@@ -67,52 +65,6 @@ Args parse(int argc, char** argv)
   return a;
 }
 
-double msSince(std::chrono::steady_clock::time_point t0)
-{
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-struct Timing
-{
-  double firstMs = 0.0, medianMs = 0.0, minMs = 0.0, maxMs = 0.0;
-};
-
-/// One untimed first frame (it builds each mapper's structures), then `frames` window
-/// renders, each a new view (azimuth +0.5, -0.5, ... degrees), as while the user turns
-/// the view; then the scene's own view again, for the image.
-Timing timeFrames(vtkRenderWindow* win, vtkRenderer* ren, int frames)
-{
-  vtkCamera* cam = ren->GetActiveCamera();
-  Timing t;
-  auto t0 = std::chrono::steady_clock::now();
-  win->Render();
-  win->WaitForCompletion();
-  t.firstMs = msSince(t0);
-  std::vector<double> ms;
-  for (int f = 0; f < frames; ++f)
-  {
-    cam->Azimuth(f % 2 ? -0.5 : 0.5);
-    t0 = std::chrono::steady_clock::now();
-    win->Render();
-    win->WaitForCompletion();
-    ms.push_back(msSince(t0));
-  }
-  if (frames % 2)
-    cam->Azimuth(-0.5);
-  win->Render();
-  t.medianMs = median(ms);
-  t.minMs = *std::min_element(ms.begin(), ms.end());
-  t.maxMs = *std::max_element(ms.begin(), ms.end());
-  return t;
-}
-
 } // namespace
 
 int main(int argc, char** argv)
@@ -120,13 +72,7 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
-    // Every renderer gets the same cores: VTK's thread pools, Mesa's llvmpipe (read when
-    // the GL library loads, before the first window) and VF-Ray's OpenMP backend.
-    const std::string threads = std::to_string(a.threads);
-    setenv("LP_NUM_THREADS", threads.c_str(), 0);
-    vtkMultiThreader::SetGlobalMaximumNumberOfThreads(a.threads);
-    vtkMultiThreader::SetGlobalDefaultNumberOfThreads(a.threads);
-    vtkSMPTools::Initialize(a.threads);
+    bench::shareCores(a.threads);
 
     const RegressionScene s = regressionScene("Default"); // the C shell, rainbow 0.6 / 0.2
     vtkUnstructuredGrid* grid = s.grid;
@@ -202,14 +148,7 @@ int main(int argc, char** argv)
     ref.camera = cameraOf(ren, w, h, true);
     const vfref::Image refRays = vfref::render(ref);
 
-    const char* gl = win->ReportCapabilities();
-    std::string renderer = "unknown";
-    if (const char* r = gl ? std::strstr(gl, "OpenGL renderer string:") : nullptr)
-    {
-      r += std::strlen("OpenGL renderer string:");
-      r += std::strspn(r, " ");
-      renderer = std::string(r, std::strcspn(r, "\n"));
-    }
+    const std::string renderer = bench::glRenderer(win);
     std::printf("scene: the embedded default scene, a non-convex C-shaped shell (%lld points, "
                 "%lld tets, %lld boundary faces), %dx%d, %d threads, VTK %s, OpenGL %s\n",
       static_cast<long long>(grid->GetNumberOfPoints()), static_cast<long long>(vfray->GetNumberOfTets()),
