@@ -1,15 +1,17 @@
-# The two commands of the README: `make demo` and `make test`. Both install what is
-# missing (setup.sh), configure and build first.
-BUILD := build
+# The commands of the README: `make demo`, `make test` and `make bench`. Each installs
+# what is missing (setup.sh), configures and builds first.
+# PRESET and BUILD pick another configuration, e.g. PRESET=no-cuda BUILD=build-nocuda.
+PRESET ?= default
+BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup configure build demo test clean
+.PHONY: setup configure build demo test bench clean
 
 setup:
 	@./setup.sh
 
 configure: setup
-	@cmake --preset default > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@cmake --preset $(PRESET) > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
@@ -21,6 +23,17 @@ build: configure
 # as vfray-demo.vtu.
 demo: build
 	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-demo --size 512 --out vfray-demo
+
+# Error against run time of every mapper on every scene (vfray-mappers, 256x256, about
+# 10 minutes on 2 cores), then the table and the plot (bench_report.py). Writes
+# $(BENCH_OUT)/mappers.csv, report.md and error_vs_time.png.
+BENCH_OUT ?= Testing/Benchmarks/report
+BENCH_ARGS ?= --size 256
+bench: build
+	@mkdir -p $(BENCH_OUT)
+	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-mappers $(BENCH_ARGS) \
+	  --bluntfin $(CURDIR)/../shared/data/bluntfin --out $(BENCH_OUT)
+	/usr/bin/python3 Testing/Benchmarks/bench_report.py $(BENCH_OUT)
 
 test: build
 	cd $(BUILD) && xvfb-run -a ctest --output-on-failure -j $(JOBS)

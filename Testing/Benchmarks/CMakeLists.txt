@@ -26,5 +26,10 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
       --out "${CMAKE_CURRENT_BINARY_DIR}/vfray-demo-small")
     set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk
       PASS_REGULAR_EXPRESSION "vtkUnstructuredGridVolumeRayCastMapper \\(Bunyk\\) +[0-9]")
+    # make bench's tool and report on a tiny window: every mapper's rows in the CSV.
+    add_test(NAME vfray-mappers.small COMMAND ${VFRAY_PYTHON}
+      ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
+      ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120)
   endif()
 endif()

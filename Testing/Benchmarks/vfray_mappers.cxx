@@ -2,7 +2,7 @@
 // mapper we know, on the same scenes, cameras and transfer functions in one run.
 //   vfray-mappers [--size N] [--frames N] [--vtk-frames N] [--slow-frames N]
 //     [--threads N] [--scenes a,b,...] [--resample 64,128,256] [--bluntfin DIR]
-//     [--out DIR]
+//     [--mappers vfray,pt,bunyk,zsweep,resample] [--out DIR]
 // Scenes: bluntfin (skipped with a message where the data is not there), cshell (the
 // embedded default scene), cube (a linear field on the unit cube: analytic reference),
 // stiff and transparent (the C shell at unit distance 1e-3 and 1e3).
@@ -62,6 +62,7 @@ struct Args
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> scenes = { "bluntfin", "cshell", "cube", "stiff", "transparent" };
   std::vector<int> resample = { 64, 128, 256 };
+  std::vector<std::string> mappers = { "vfray", "pt", "bunyk", "zsweep", "resample" };
   std::string bluntfin;
   std::string out = ".";
 };
@@ -103,6 +104,8 @@ Args parse(int argc, char** argv)
       for (const std::string& n : split(v))
         a.resample.push_back(std::stoi(n));
     }
+    else if (k == "--mappers")
+      a.mappers = split(v);
     else if (k == "--bluntfin")
       a.bluntfin = v;
     else if (k == "--out")
@@ -229,10 +232,14 @@ BenchScene makeScene(const std::string& name)
 }
 
 /// The view of the acceptance scenes (as vfray-demo): ResetCamera, azimuth 30,
-/// elevation 20; or the scene's parallel view.
+/// elevation 20; or the scene's parallel view. From the grid's bounds, not the
+/// renderer's props: the volume has no mapper yet, and near and far planes that do not
+/// hold the grid would clip what the OpenGL mappers draw, but not the reference.
 void setCamera(vtkRenderer* ren, const BenchScene& s)
 {
   vtkCamera* cam = ren->GetActiveCamera();
+  double bounds[6];
+  s.grid->GetBounds(bounds);
   if (s.parallel)
   {
     cam->SetPosition(s.camera[0].x, s.camera[0].y, s.camera[0].z);
@@ -245,12 +252,12 @@ void setCamera(vtkRenderer* ren, const BenchScene& s)
   {
     cam->SetParallelProjection(0);
     cam->SetViewAngle(30.0);
-    ren->ResetCamera();
+    ren->ResetCamera(bounds);
     cam->Azimuth(30.0);
     cam->Elevation(20.0);
     cam->OrthogonalizeViewUp();
   }
-  ren->ResetCameraClippingRange();
+  ren->ResetCameraClippingRange(bounds);
 }
 
 /// VTK's image mappers take the scalar opacity o' as the opacity of a step of one unit
@@ -280,6 +287,17 @@ std::string cpuModel()
     if (line.rfind("model name", 0) == 0)
       return line.substr(line.find(':') + 2);
   return "unknown";
+}
+
+/// The 1, 5 and 15 minute load averages: the cores are shared with other work.
+std::string loadAverage()
+{
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  in >> a >> b >> c;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
+  return in ? buf : "unknown";
 }
 
 std::size_t nonFinite(const std::vector<float>& v)
@@ -442,6 +460,7 @@ void report(Csv& csv, Totals& tot, const Row& r)
 /// Every mapper on one scene.
 void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& tot, std::string& cudaStatus)
 {
+  auto wanted = [&](const char* m) { return std::find(a.mappers.begin(), a.mappers.end(), m) != a.mappers.end(); };
   // vtkVFRayMapper: each backend that renders here, mode, sample distance, threshold.
   vtkNew<vtkVFRayMapper> vf;
   vf->SetInputData(s.grid);
@@ -450,6 +469,8 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   EventLog errors(vf);
   for (int backend : { int(vtkVFRayMapper::OpenMP), int(vtkVFRayMapper::CUDA) })
   {
+    if (!wanted("vfray"))
+      break;
     vf->SetBackend(backend);
     if (backend == vtkVFRayMapper::CUDA)
     {
@@ -459,8 +480,11 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
       b.run(vf, 1);
       if (!errors.messages.empty() || vf->GetActiveBackend() != vtkVFRayMapper::CUDA)
       {
-        cudaStatus = "not usable here: " + (errors.messages.empty() ? std::string("fell back") : errors.messages[0]);
-        std::printf("  %-12s vtkVFRayMapper CUDA skipped (%s)\n", s.name.c_str(), cudaStatus.c_str());
+        std::string why = errors.messages.empty() ? std::string("fell back") : errors.messages[0];
+        why = why.substr(why.find("): ") == std::string::npos ? 0 : why.find("): ") + 3);
+        why.erase(std::remove(why.begin(), why.end(), '\n'), why.end());
+        cudaStatus = "not usable here (" + why + ")";
+        std::printf("  %-12s vtkVFRayMapper CUDA skipped: %s\n", s.name.c_str(), cudaStatus.c_str());
         errors.messages.clear();
         continue;
       }
@@ -495,6 +519,8 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   }
 
   auto vtkRow = [&](vtkAbstractVolumeMapper* m, const std::string& name, int frames, double isd = 1.0) {
+    std::printf("  %-12s %s: 1 + %d frames ...\n", s.name.c_str(), name.c_str(), frames);
+    std::fflush(stdout);
     EventLog log(m);
     Row r = b.run(m, frames);
     if (!log.messages.empty())
@@ -508,10 +534,13 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   };
   vtkNew<vtkProjectedTetrahedraMapper> pt;
   pt->SetInputData(s.grid);
-  vtkRow(pt, "vtkProjectedTetrahedraMapper", a.vtkFrames);
+  if (wanted("pt"))
+    vtkRow(pt, "vtkProjectedTetrahedraMapper", a.vtkFrames);
 
   for (bool linear : { false, true })
   {
+    if (!wanted("bunyk"))
+      break;
     vtkNew<vtkUnstructuredGridVolumeRayCastMapper> bunyk;
     bunyk->SetInputData(s.grid);
     bunyk->AutoAdjustSampleDistancesOff();
@@ -529,7 +558,8 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   zs->SetInputData(s.grid);
   zs->AutoAdjustSampleDistancesOff();
   zs->SetImageSampleDistance(1.0f);
-  vtkRow(zs, "vtkUnstructuredGridVolumeZSweepMapper", a.slowFrames);
+  if (wanted("zsweep"))
+    vtkRow(zs, "vtkUnstructuredGridVolumeZSweepMapper", a.slowFrames);
 
   // Resample To Image: the grid sampled on n^3 points over its bounds, drawn by the GPU
   // ray caster (llvmpipe here) with the converted opacity. Points outside the mesh (the
@@ -539,10 +569,14 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   auto imageProperty = imagePropertyOf(s.tf);
   for (int n : a.resample)
   {
+    if (!wanted("resample"))
+      break;
     vtkNew<vtkResampleToImage> rs;
     rs->SetInputDataObject(s.grid);
     rs->UseInputBoundsOn();
     rs->SetSamplingDimensions(n, n, n);
+    std::printf("  %-12s resampling to %d^3 ...\n", s.name.c_str(), n);
+    std::fflush(stdout);
     const auto t0 = std::chrono::steady_clock::now();
     rs->Update();
     const double setupMs = bench::msSince(t0);
@@ -695,6 +729,7 @@ int main(int argc, char** argv)
     Totals tot;
 
     const auto start = std::chrono::steady_clock::now();
+    const std::string loadBefore = loadAverage();
     slabCheck(win, ren, target, a.threads, a.out + "/slab.csv", tot);
     const std::string gl = bench::glRenderer(win);
 
@@ -748,7 +783,9 @@ int main(int argc, char** argv)
          << "frames: median of " << a.frames << " (vtkVFRayMapper), " << a.vtkFrames
          << " (projected tetra, Bunyk, resampled image), " << a.slowFrames
          << " (Z sweep) timed window renders after one first frame, each a new view (azimuth +-0.5 deg)\n"
-         << "run time: " << int(totalS + 0.5) << " s\n";
+         << "run time: " << int(totalS + 0.5) << " s\n"
+         << "load average (1, 5, 15 min; the 2 cores are shared): " << loadBefore << " at the start, "
+         << loadAverage() << " at the end\n";
     for (const std::string& l : sceneLines)
       cond << "scene " << l << "\n";
     std::printf("wrote %s/mappers.csv (%zu rows), %s/slab.csv, %s/conditions.txt in %.0f s\n", a.out.c_str(),
