@@ -19,7 +19,7 @@ matplotlib.use("Agg")  # no display: the plot goes to a file
 import matplotlib.pyplot as plt  # noqa: E402
 
 DEFAULT_ET = 0.999  # vtkVFRayMapper's default EarlyTerminationThreshold
-FLOOR = 1e-9  # errors below it are drawn at it (log axis)
+FLOOR = 1e-12  # errors below it are drawn at it (log axis)
 
 
 def read_rows(path):
@@ -68,18 +68,20 @@ def default_row(rows, measured="window"):
     return (exact or ours or [None])[0]
 
 
-def checks(scene, rows):
+def checks(scene, rows, rays):
     """The acceptance lines of one scene (window rows)."""
     d = default_row(rows)
+    own = default_row(rays, "rays")
     if d is None:
-        return [f"| {scene} | no default row | | | |"]
+        return [f"| {scene} | no default row | | | | | | |"]
     vtk = [r for r in rows if r["mapper"] != "vtkVFRayMapper"]
     worst = min(vtk, key=lambda r: r["rmse_rgba"]) if vtk else None
     err_ok = worst is None or d["rmse_rgba"] < worst["rmse_rgba"]
     slow = [r for r in vtk if r["mapper"].startswith("Bunyk") or "ZSweep" in r["mapper"]]
     fastest_slow = min(slow, key=lambda r: r["ms_median"]) if slow else None
     time_ok = fastest_slow is None or d["ms_median"] < fastest_slow["ms_median"]
-    return [f"| {scene} | {d['rmse_rgba']:.2e} | {worst['rmse_rgba']:.2e} ({label(worst)}) | "
+    own_rmse = f"{own['rmse_rgba']:.2e}" if own else ""
+    return [f"| {scene} | {d['rmse_rgba']:.2e} | {own_rmse} | {worst['rmse_rgba']:.2e} ({label(worst)}) | "
             f"{'yes' if err_ok else '**no**'} | {d['ms_median']:.1f} | "
             f"{fastest_slow['ms_median']:.1f} ({label(fastest_slow)}) | {'yes' if time_ok else '**no**'} |"]
 
@@ -173,10 +175,11 @@ def main():
 
     md += ["## Acceptance", "",
            "Our default (Exact, OpenMP, ISD 1, ET 0.999) against VTK's mappers, window against window:", "",
-           "| scene | default RMSE | best VTK RMSE | lower | default ms/frame | fastest of Bunyk and Z sweep (ms/frame) | faster |",
-           "|---|---:|---|:---:|---:|---|:---:|"]
+           "| scene | default RMSE (window) | its own image at its rays | best VTK RMSE (window) | lower | "
+           "default ms/frame | fastest of Bunyk and Z sweep (ms/frame) | faster |",
+           "|---|---:|---:|---|:---:|---:|---|:---:|"]
     for s in scenes:
-        md += checks(s, window[s])
+        md += checks(s, window[s], rays[s])
     md += ["", f"NaN or infinite values over all images: {nonfinite}.", ""]
 
     md += ["## Float read-back check (constant slab)", "",

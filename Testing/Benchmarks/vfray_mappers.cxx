@@ -191,7 +191,8 @@ BenchScene makeScene(const std::string& name)
   }
   else if (name == "cshell" || name == "stiff" || name == "transparent")
   {
-    const RegressionScene r = regressionScene("Default");
+    // One grid for the three, so that each is resampled once (ResampledImages).
+    static const RegressionScene r = regressionScene("Default");
     s.grid = r.grid;
     s.tf = r.tf;
     s.what = "the embedded C shell (non-convex, smooth field), rainbow, opacity 0.6, unit distance ";
@@ -437,6 +438,51 @@ private:
   double RefMs = 0.0;
 };
 
+/// Resample To Image's images (and valid-point masks), once per grid and size: at 256^3
+/// the resampling takes one to two minutes here, and three scenes share a grid.
+class ResampledImages
+{
+public:
+  struct Entry
+  {
+    vtkSmartPointer<vtkUnstructuredGrid> grid; ///< held, so that no other grid takes its address
+    vtkSmartPointer<vtkImageData> image, mask;
+    double ms = 0.0; ///< the resampling's time
+  };
+  const Entry& get(vtkUnstructuredGrid* grid, int n)
+  {
+    auto it = Cache.find({ grid, n });
+    if (it != Cache.end())
+      return it->second;
+    Entry e;
+    e.grid = grid;
+    vtkNew<vtkResampleToImage> rs;
+    rs->SetInputDataObject(grid);
+    rs->UseInputBoundsOn();
+    rs->SetSamplingDimensions(n, n, n);
+    const auto t0 = std::chrono::steady_clock::now();
+    rs->Update();
+    e.ms = bench::msSince(t0);
+    e.image = vtkSmartPointer<vtkImageData>::New();
+    e.image->ShallowCopy(rs->GetOutput());
+    e.image->GetPointData()->SetActiveScalars(grid->GetPointData()->GetScalars()->GetName());
+    // The mask as unsigned char: VTK 9.2's volume textures have no format for the
+    // filter's signed char array (an assertion).
+    vtkDataArray* valid = e.image->GetPointData()->GetArray(rs->GetMaskArrayName());
+    vtkNew<vtkUnsignedCharArray> maskValues;
+    maskValues->SetNumberOfTuples(valid->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < valid->GetNumberOfTuples(); ++i)
+      maskValues->SetValue(i, valid->GetTuple1(i) != 0.0 ? 255 : 0);
+    e.mask = vtkSmartPointer<vtkImageData>::New();
+    e.mask->CopyStructure(e.image);
+    e.mask->GetPointData()->SetScalars(maskValues);
+    return Cache.emplace(std::make_pair(grid, n), std::move(e)).first->second;
+  }
+
+private:
+  std::map<std::pair<vtkUnstructuredGrid*, int>, Entry> Cache;
+};
+
 struct Totals
 {
   std::size_t rows = 0, nonfinite = 0;
@@ -458,7 +504,8 @@ void report(Csv& csv, Totals& tot, const Row& r)
 }
 
 /// Every mapper on one scene.
-void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& tot, std::string& cudaStatus)
+void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& resampled, Csv& csv, Totals& tot,
+  std::string& cudaStatus)
 {
   auto wanted = [&](const char* m) { return std::find(a.mappers.begin(), a.mappers.end(), m) != a.mappers.end(); };
   // vtkVFRayMapper: each backend that renders here, mode, sample distance, threshold.
@@ -565,37 +612,18 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
   // ray caster (llvmpipe here) with the converted opacity. Points outside the mesh (the
   // C shell's hole) are masked out by vtkResampleToImage's valid-point mask, so they
   // neither absorb nor emit.
-  const std::string scalars = s.grid->GetPointData()->GetScalars()->GetName();
   auto imageProperty = imagePropertyOf(s.tf);
   for (int n : a.resample)
   {
     if (!wanted("resample"))
       break;
-    vtkNew<vtkResampleToImage> rs;
-    rs->SetInputDataObject(s.grid);
-    rs->UseInputBoundsOn();
-    rs->SetSamplingDimensions(n, n, n);
     std::printf("  %-12s resampling to %d^3 ...\n", s.name.c_str(), n);
     std::fflush(stdout);
-    const auto t0 = std::chrono::steady_clock::now();
-    rs->Update();
-    const double setupMs = bench::msSince(t0);
-    vtkNew<vtkImageData> image;
-    image->ShallowCopy(rs->GetOutput());
-    image->GetPointData()->SetActiveScalars(scalars.c_str());
-    // The mask as unsigned char: VTK 9.2's volume textures have no format for the
-    // filter's signed char array (an assertion).
-    vtkDataArray* valid = image->GetPointData()->GetArray(rs->GetMaskArrayName());
-    vtkNew<vtkUnsignedCharArray> maskValues;
-    maskValues->SetNumberOfTuples(valid->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < valid->GetNumberOfTuples(); ++i)
-      maskValues->SetValue(i, valid->GetTuple1(i) != 0.0 ? 255 : 0);
-    vtkNew<vtkImageData> mask;
-    mask->CopyStructure(image);
-    mask->GetPointData()->SetScalars(maskValues);
+    const ResampledImages::Entry& res = resampled.get(s.grid, n);
+    vtkImageData* image = res.image;
     vtkNew<vtkGPUVolumeRayCastMapper> gm;
     gm->SetInputData(image);
-    gm->SetMaskInput(mask);
+    gm->SetMaskInput(res.mask);
     gm->SetMaskTypeToBinary();
     gm->AutoAdjustSampleDistancesOff();
     const double* sp = image->GetSpacing();
@@ -612,7 +640,7 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, Csv& csv, Totals& 
     }
     r.mapper = "Resample To Image + vtkGPUVolumeRayCastMapper";
     r.samples = n;
-    r.setupMs = setupMs;
+    r.setupMs = res.ms;
     report(csv, tot, r);
   }
 }
@@ -735,6 +763,7 @@ int main(int argc, char** argv)
 
     Csv csv(a.out + "/mappers.csv");
     std::string cudaStatus = "not tried";
+    ResampledImages resampled;
     std::vector<std::string> sceneLines;
     win->SetSize(a.size, a.size);
     for (const std::string& name : a.scenes)
@@ -755,7 +784,7 @@ int main(int argc, char** argv)
         s.what.c_str());
       std::fflush(stdout);
       Bench b(win, ren, target, s, a.size);
-      benchScene(a, b, s, csv, tot, cudaStatus);
+      benchScene(a, b, s, resampled, csv, tot, cudaStatus);
       char line[512];
       std::snprintf(line, sizeof line, "%s: %s; %lld points, %lld tets; reference %.1f s", name.c_str(),
         s.what.c_str(), static_cast<long long>(s.grid->GetNumberOfPoints()),
