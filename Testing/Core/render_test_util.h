@@ -141,4 +141,7 @@ inline vfref::ImageError compareWithReference(const vfray::Scene& s, vfray::Rend
   return vfref::compare(ref.rgba, flat(img));
 }
 
+/// The analytic image of a field that is linear on the unit cube: every ray's chord of
+/// the cube carries a linear scalar, integrated by the reference's quadrature.
+using vfref::analyticCube;
 } // namespace vfray_test

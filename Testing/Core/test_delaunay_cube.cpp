@@ -15,7 +15,7 @@ TEST(Render, LinearCubeDelaunayIsAnalytic)
   const vfray::Scene s = vfray::readSnapshot(path);
   ASSERT_GT(s.mesh.numTets(), 2000u);
   const std::vector<double> exact =
-    vfref::analyticCube(s, [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
+    vfray_test::analyticCube(s, [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
   const vfray::Image img = vfray_test::renderLibrary(s);
   vfray_test::expectSaneAgainst(exact, img);
   const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));

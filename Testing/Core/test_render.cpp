@@ -42,7 +42,7 @@ TEST(Render, LinearCubeEveryTessellationIsAnalytic)
   for (const auto& [name, mesh] : meshes)
   {
     const vfray::Scene s = cubeScene(mesh, 96);
-    const std::vector<double> exact = vfref::analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     const vfray::Image img = renderLibrary(s);
     vfray_test::expectSaneAgainst(exact, img);
     const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
@@ -66,7 +66,7 @@ TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
     s.camera.position = { 0.46875, 0.46875, 3.0 };
     s.camera.focalPoint = { 0.46875, 0.46875, 0.0 };
     s.camera.viewUp = { 0.0, 1.0, 0.0 };
-    const std::vector<double> exact = vfref::analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     const vfray::Image img = renderLibrary(s);
     double worst = 0.0;
     std::size_t compared = 0;
@@ -101,7 +101,7 @@ TEST(Render, CameraInsideTheMesh)
     vfray::RenderStats stats;
     const vfray::Image img = renderLibrary(s, {}, &stats);
     EXPECT_TRUE(stats.eyeInside);
-    const std::vector<double> exact = vfref::analyticCube(s, linearField);
+    const std::vector<double> exact = vfray_test::analyticCube(s, linearField);
     vfray_test::expectSaneAgainst(exact, img);
     const vfref::ImageError e = vfref::compare(exact, vfray_test::flat(img));
     EXPECT_LT(e.rmseRGBA, 1e-4);
