@@ -159,6 +159,29 @@ void setIntegrationMode(M* m, int mode)
     (void)m, (void)mode;
 }
 
+// The reference camera at the window's pixel centres, or at vtkVFRayMapper's rays for
+// its w x h image. cameraOf's `texels` flag puts the mapper's rays where
+// vtkRayCastImageDisplayHelper draws the corner texels (on the viewport's edges); a
+// cameraOf without the flag is that of a display whose pixels are the rays, at the
+// pixel centres of a w x h viewport.
+template <class R, class = void>
+struct TexelCamera : std::false_type
+{
+};
+template <class R>
+struct TexelCamera<R, std::void_t<decltype(cameraOf(std::declval<R*>(), 0, 0, true))>> : std::true_type
+{
+};
+
+template <class R>
+vfray::CameraDesc referenceCamera(R* ren, int w, int h, bool mapperRays)
+{
+  if constexpr (TexelCamera<R>::value)
+    return cameraOf(ren, w, h, mapperRays);
+  else
+    return (void)mapperRays, cameraOf(ren, w, h);
+}
+
 double cubeField(const glm::dvec3& p)
 {
   return p.x + 2.0 * p.y + 3.0 * p.z;
@@ -380,7 +403,7 @@ public:
     auto it = Refs.find(key);
     if (it != Refs.end())
       return it->second;
-    Ref.camera = cameraOf(Ren, w, h, texels);
+    Ref.camera = referenceCamera(Ren, w, h, texels);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<double> img = S.analytic ? vfref::analyticCube(Ref, S.analytic) : vfref::render(Ref).rgba;
     RefMs += bench::msSince(t0);
