@@ -26,14 +26,15 @@ demo: build
 
 # Error against run time of every mapper on every scene (vfray-mappers, 256x256, about
 # 10 minutes on 2 cores), then the table and the plot (bench_report.py). Writes
-# $(BENCH_OUT)/mappers.csv, report.md and error_vs_time.png.
+# $(BENCH_OUT)/mappers.csv, report.md and error_vs_time.png; fails (after writing the
+# report) when an image holds a NaN or an infinity or a mapper reports an error.
 BENCH_OUT ?= Testing/Benchmarks/report
 BENCH_ARGS ?= --size 256
 bench: build
 	@mkdir -p $(BENCH_OUT)
 	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-mappers $(BENCH_ARGS) \
-	  --bluntfin $(CURDIR)/../shared/data/bluntfin --out $(BENCH_OUT)
-	/usr/bin/python3 Testing/Benchmarks/bench_report.py $(BENCH_OUT)
+	  --bluntfin $(CURDIR)/../shared/data/bluntfin --out $(BENCH_OUT); status=$$?; \
+	  /usr/bin/python3 Testing/Benchmarks/bench_report.py $(BENCH_OUT) && exit $$status
 
 test: build
 	cd $(BUILD) && xvfb-run -a ctest --output-on-failure -j $(JOBS)
