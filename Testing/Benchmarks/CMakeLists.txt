@@ -13,11 +13,23 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
   target_link_libraries(vfray-demo PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
   target_compile_options(vfray-demo PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS vfray-demo MODULES ${_vfray_demo_vtk})
+  # vfray-mappers (make bench): every mapper on every scene against the reference.
+  add_executable(vfray-mappers vfray_mappers.cxx)
+  target_include_directories(vfray-mappers PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+  target_link_libraries(vfray-mappers PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
+    ${_vfray_demo_vtk} VTK::FiltersCore)
+  target_compile_options(vfray-mappers PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS vfray-mappers MODULES ${_vfray_demo_vtk} VTK::FiltersCore)
   if(BUILD_TESTING)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
     add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
       --out "${CMAKE_CURRENT_BINARY_DIR}/vfray-demo-small")
     set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk
       PASS_REGULAR_EXPRESSION "vtkUnstructuredGridVolumeRayCastMapper \\(Bunyk\\) +[0-9]")
+    # make bench's tool and report on a tiny window: every mapper's rows in the CSV.
+    add_test(NAME vfray-mappers.small COMMAND ${VFRAY_PYTHON}
+      ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
+      ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120)
   endif()
 endif()
