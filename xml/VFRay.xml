@@ -30,6 +30,26 @@
           on the CPU.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="VFRayIntegration"
+                         label="Integration"
+                         command="SetIntegrationMode"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Exact" />
+          <Entry value="1" text="Averaged" />
+          <Entry value="2" text="Psi Table" />
+        </EnumerationDomain>
+        <Documentation>
+          How each cell's stretch of a ray is integrated. Exact: the closed form for the
+          piecewise-linear colour map and opacity (float rounding only). Averaged: the
+          mean colour and attenuation of each stretch (the paper's and Bunyk's; exact
+          opacity; colour off by up to half the colour change across the stretch, times
+          its opacity).
+          Psi Table: Moreland and Angel's partial pre-integration (colour within 2.5e-4
+          of the colour change, times the opacity). See the README for the bounds and what each costs.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="VFRayEarlyTermination"
                             label="Early Termination"
                             command="SetEarlyTerminationThreshold"
@@ -98,6 +118,7 @@
         <ExposedProperties>
           <PropertyGroup label="VF-Ray">
             <Property name="VFRayBackend" />
+            <Property name="VFRayIntegration" />
             <Property name="VFRayEarlyTermination" />
             <Property name="VFRaySampleDistance" />
             <Property name="VFRayNumberOfThreads" />

@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize cache occupancy profile)
+#          sanitize modes cache occupancy profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -89,6 +89,17 @@ for step in "$@"; do
       bench bfx64-pixel --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024
       wait
       [ -f /tmp/delaunay6m.vfs ] && bench delaunay6m-pixel --mesh /tmp/delaunay6m.vfs --size 1024x1024
+      ;;
+    modes)
+      # Each integration mode, early termination on (the default 0.999) and off, side by side.
+      phase modes
+      for m in exact averaged psitable; do
+        bench bf512-$m --snapshot "$D/bf512.vfs" --integration $m --compare-openmp
+        bench bf1024-$m --snapshot "$D/bf512.vfs" --size 1024x1024 --integration $m
+        bench bf1024-$m-noet --snapshot "$D/bf512.vfs" --size 1024x1024 --integration $m --early 1
+        bench default1024-$m --scene default --size 1024x1024 --integration $m --compare-openmp
+        bench bfx64-$m --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --integration $m
+      done
       ;;
     cache)
       phase cache

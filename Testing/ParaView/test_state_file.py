@@ -14,7 +14,8 @@ from paraview import simple as pvs
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import vfray_pv  # noqa: E402
 
-SETTINGS = {'VFRayBackend': 'OpenMP', 'VFRayEarlyTermination': 0.95,
+SETTINGS = {'VFRayBackend': 'OpenMP', 'VFRayIntegration': 'Psi Table',
+            'VFRayEarlyTermination': 0.95,
             'VFRaySampleDistance': 2.0, 'VFRayNumberOfThreads': 1,
             'ScalarOpacityUnitDistance': 3.0}
 

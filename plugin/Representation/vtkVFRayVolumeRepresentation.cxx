@@ -58,6 +58,20 @@ int vtkVFRayVolumeRepresentation::GetBackend()
   return this->Mapper->GetBackend();
 }
 
+void vtkVFRayVolumeRepresentation::SetIntegrationMode(int mode)
+{
+  if (mode != this->Mapper->GetIntegrationMode())
+  {
+    this->Mapper->SetIntegrationMode(mode);
+    this->Modified();
+  }
+}
+
+int vtkVFRayVolumeRepresentation::GetIntegrationMode()
+{
+  return this->Mapper->GetIntegrationMode();
+}
+
 void vtkVFRayVolumeRepresentation::SetEarlyTerminationThreshold(double threshold)
 {
   if (static_cast<float>(threshold) != this->Mapper->GetEarlyTerminationThreshold())

@@ -10,8 +10,9 @@
  * (each rank renders its piece, which may be non-convex; the pieces are composited in
  * depth order).
  *
- * The mapper's own settings are forwarded: the backend, the early-termination
- * threshold, the image sample distance and the number of OpenMP threads. Sample
+ * The mapper's own settings are forwarded: the backend, the integration mode, the
+ * early-termination threshold, the image sample distance and the number of OpenMP
+ * threads. Sample
  * distances are not adjusted to the desired update rate: ParaView's LOD takes that
  * role, and a still render always uses ImageSampleDistance.
  *
@@ -37,12 +38,15 @@ public:
 
   ///@{
   /**
-   * Forwarded to vtkVFRayMapper: backend (0 Auto, 1 CUDA, 2 OpenMP), early ray
-   * termination opacity (1 disables it), image sample distance (pixels per ray, 1 casts
-   * one ray per pixel) and OpenMP threads (0: all).
+   * Forwarded to vtkVFRayMapper: backend (0 Auto, 1 CUDA, 2 OpenMP), integration mode
+   * (0 Exact, 1 Averaged, 2 PsiTable), early ray termination opacity (1 disables it),
+   * image sample distance (pixels per ray, 1 casts one ray per pixel) and OpenMP threads
+   * (0: all).
    */
   void SetBackend(int backend);
   int GetBackend();
+  void SetIntegrationMode(int mode);
+  int GetIntegrationMode();
   void SetEarlyTerminationThreshold(double threshold);
   double GetEarlyTerminationThreshold();
   void SetImageSampleDistance(double distance);
