@@ -32,7 +32,7 @@ print('client-server: the client rendered with backend %r (none: the server did)
 # The server renders with the same mapper as pvbatch; its image reaches the client as
 # 8-bit colour and alpha that the client blends over the background again, which moves
 # a few hundred partly transparent pixels by up to four 8-bit steps (measured: RMSE
-# 2.8e-4, max 4/255). The limits leave room for that and not for a wrong image.
+# 2.8e-4 to 3.1e-4, max 4/255). The limits leave room for that and not for a wrong image.
 failed = client_backend != 'none' or rmse > 1e-3 or dmax > 6.0 / 255.0
 vfray_pv.close_views()
 pvs.Disconnect()
