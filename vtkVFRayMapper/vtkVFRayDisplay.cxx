@@ -86,12 +86,7 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
 
 ImageDisplay::ImageDisplay() = default;
 
-ImageDisplay::~ImageDisplay()
-{
-  this->Quad.reset();
-  if (this->Texture)
-    this->Texture->Delete();
-}
+ImageDisplay::~ImageDisplay() = default;
 
 void ImageDisplay::draw(vtkRenderer* ren, const View& view, const float* rgba, double depth)
 {
@@ -107,7 +102,7 @@ void ImageDisplay::draw(vtkRenderer* ren, const View& view, const float* rgba, d
   const int W = view.viewport[0], H = view.viewport[1];
   if (!this->Texture)
   {
-    this->Texture = vtkTextureObject::New();
+    this->Texture = vtkSmartPointer<vtkTextureObject>::New();
     this->Texture->SetWrapS(vtkTextureObject::ClampToEdge);
     this->Texture->SetWrapT(vtkTextureObject::ClampToEdge);
   }

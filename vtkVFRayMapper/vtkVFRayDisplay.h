@@ -5,13 +5,15 @@
 #ifndef vtkVFRayDisplay_h
 #define vtkVFRayDisplay_h
 
+#include <vtkSmartPointer.h>
+#include <vtkTextureObject.h>
+
 #include <memory>
 
 class vtkFloatArray;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkRenderer;
-class vtkTextureObject;
 class vtkWindow;
 
 namespace vtkvfray
@@ -44,7 +46,7 @@ public:
 
 private:
   vtkOpenGLRenderWindow* Context = nullptr; ///< where Quad was made
-  vtkTextureObject* Texture = nullptr;
+  vtkSmartPointer<vtkTextureObject> Texture;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
 };
 

@@ -26,6 +26,8 @@ endfunction()
 if(VFRAY_PVBATCH)
   vfray_paraview_test(pvbatch_scenes
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_pvbatch_scenes.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
+  vfray_paraview_test(settings
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_settings.py ${_pv_out})
   vfray_paraview_test(state_file.save
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_state_file.py save ${_pv_out}
     PROPERTIES FIXTURES_SETUP vfray_state)

@@ -46,11 +46,7 @@ vtkVFRayMapper* vtkVFRayVolumeRepresentation::GetVFRayMapper()
 //------------------------------------------------------------------------------
 void vtkVFRayVolumeRepresentation::SetBackend(int backend)
 {
-  if (backend != this->Mapper->GetBackend())
-  {
-    this->Mapper->SetBackend(backend);
-    this->Modified();
-  }
+  this->Mapper->SetBackend(backend);
 }
 
 int vtkVFRayVolumeRepresentation::GetBackend()
@@ -60,11 +56,7 @@ int vtkVFRayVolumeRepresentation::GetBackend()
 
 void vtkVFRayVolumeRepresentation::SetIntegrationMode(int mode)
 {
-  if (mode != this->Mapper->GetIntegrationMode())
-  {
-    this->Mapper->SetIntegrationMode(mode);
-    this->Modified();
-  }
+  this->Mapper->SetIntegrationMode(mode);
 }
 
 int vtkVFRayVolumeRepresentation::GetIntegrationMode()
@@ -74,11 +66,7 @@ int vtkVFRayVolumeRepresentation::GetIntegrationMode()
 
 void vtkVFRayVolumeRepresentation::SetEarlyTerminationThreshold(double threshold)
 {
-  if (static_cast<float>(threshold) != this->Mapper->GetEarlyTerminationThreshold())
-  {
-    this->Mapper->SetEarlyTerminationThreshold(static_cast<float>(threshold));
-    this->Modified();
-  }
+  this->Mapper->SetEarlyTerminationThreshold(static_cast<float>(threshold));
 }
 
 double vtkVFRayVolumeRepresentation::GetEarlyTerminationThreshold()
@@ -88,11 +76,7 @@ double vtkVFRayVolumeRepresentation::GetEarlyTerminationThreshold()
 
 void vtkVFRayVolumeRepresentation::SetImageSampleDistance(double distance)
 {
-  if (static_cast<float>(distance) != this->Mapper->GetImageSampleDistance())
-  {
-    this->Mapper->SetImageSampleDistance(static_cast<float>(distance));
-    this->Modified();
-  }
+  this->Mapper->SetImageSampleDistance(static_cast<float>(distance));
 }
 
 double vtkVFRayVolumeRepresentation::GetImageSampleDistance()
@@ -102,11 +86,7 @@ double vtkVFRayVolumeRepresentation::GetImageSampleDistance()
 
 void vtkVFRayVolumeRepresentation::SetNumberOfThreads(int threads)
 {
-  if (threads != this->Mapper->GetNumberOfThreads())
-  {
-    this->Mapper->SetNumberOfThreads(threads);
-    this->Modified();
-  }
+  this->Mapper->SetNumberOfThreads(threads);
 }
 
 int vtkVFRayVolumeRepresentation::GetNumberOfThreads()
