@@ -558,3 +558,137 @@ TEST(TFTable, RejectsBadFunctions)
   tf.unitDistance = 0.0f;
   EXPECT_THROW(vfray::TFTable{ tf }, vfray::Error);
 }
+
+namespace
+{
+float below(float x)
+{
+  return std::nextafter(x, -std::numeric_limits<float>::infinity());
+}
+float above(float x)
+{
+  return std::nextafter(x, std::numeric_limits<float>::infinity());
+}
+} // namespace
+
+// clear(lo, hi): the integration of [lo, hi] meets only zero attenuation. A piece that
+// starts exactly at hi is not integrated; one that starts at lo is.
+TEST(TFTable, ClearRangeStepsAndNodes)
+{
+  // Opacity 0 to 0.4, a step up to 1, 1 to 0.6, a step down to 0, 0 after; colour
+  // nodes inside the zero stretches add pieces there.
+  const auto t = table({ { 0, 1, 0, 0 }, { 0.1f, 0, 1, 0 }, { 0.3f, 0, 0, 1 }, { 0.7f, 1, 1, 0 }, { 0.9f, 0, 1, 1 } },
+    { { 0.4f, 0 }, { 0.4f, 1 }, { 0.6f, 1 }, { 0.6f, 0 } }, 1.0f);
+  const vfray::TFView v = t.view();
+  const float big = std::numeric_limits<float>::max();
+  EXPECT_TRUE(v.clear(0.0f, 0.4f)); // touches the step from below
+  EXPECT_FALSE(v.clear(0.0f, above(0.4f)));
+  EXPECT_TRUE(v.clear(0.05f, 0.35f)); // three zero pieces
+  EXPECT_FALSE(v.clear(0.4f, 0.4f));  // the right limit at the step is opaque
+  EXPECT_TRUE(v.clear(below(0.4f), 0.4f));
+  EXPECT_FALSE(v.clear(0.5f, 0.55f));
+  EXPECT_FALSE(v.clear(below(0.6f), 0.9f));
+  EXPECT_TRUE(v.clear(0.6f, 0.6f)); // the right limit at the step down is zero
+  EXPECT_TRUE(v.clear(0.6f, 0.95f));
+  // Below the first node and above the last: the sentinels' constant extensions.
+  EXPECT_TRUE(v.clear(-big, -1e30f));
+  EXPECT_TRUE(v.clear(-big, 0.4f));
+  EXPECT_TRUE(v.clear(0.6f, big));
+  EXPECT_TRUE(v.clear(5.0f, big));
+  EXPECT_FALSE(v.clear(-big, big));
+}
+
+TEST(TFTable, ClearRangeRampsAndClampedEnds)
+{
+  // A tent 0.2 -> 0.5 -> 0.8: a linear piece is nonzero as a whole even where one end is 0.
+  const auto tent = table({ { 0, 1, 1, 1 } }, { { 0.2f, 0 }, { 0.5f, 1 }, { 0.8f, 0 } }, 0.5f);
+  const vfray::TFView v = tent.view();
+  EXPECT_TRUE(v.clear(-3.0f, 0.2f));
+  EXPECT_FALSE(v.clear(-3.0f, above(0.2f)));
+  EXPECT_FALSE(v.clear(0.2f, 0.21f));
+  EXPECT_FALSE(v.clear(below(0.8f), 0.9f));
+  EXPECT_TRUE(v.clear(0.8f, 2.0f));
+  // Nonzero at both ends: clamping extends it below the first node and above the last.
+  const auto ends = table({ { 0, 1, 1, 1 } }, { { 0, 1 }, { 0.1f, 0 }, { 0.9f, 0 }, { 1, 1 } }, 1.0f);
+  const vfray::TFView e = ends.view();
+  EXPECT_FALSE(e.clear(-5.0f, -4.0f));
+  EXPECT_FALSE(e.clear(2.0f, 3.0f));
+  EXPECT_TRUE(e.clear(0.1f, 0.9f));
+  EXPECT_FALSE(e.clear(below(0.1f), 0.5f));
+  EXPECT_FALSE(e.clear(0.5f, above(0.9f)));
+  // All zero: everything is clear.
+  const auto none = table({ { 0, 1, 1, 1 } }, { { 0, 0 }, { 1, 0 } }, 1.0f);
+  EXPECT_TRUE(none.view().clear(-std::numeric_limits<float>::max(), std::numeric_limits<float>::max()));
+  // The sentinels carry it too (what a backend uploads).
+  const auto& n = tent.storage();
+  EXPECT_EQ(n.front().clearTo, 0.2f);
+  EXPECT_EQ(n.back().clearTo, std::numeric_limits<float>::infinity());
+}
+
+// Against the integration itself, on intervals between nodes, on them and one ulp to
+// either side: clear exactly when the unskipped integration adds nothing (lo < hi; at
+// lo = hi a linear piece may vanish at its zero end, and clear need only imply it), and
+// the skipping integration gives the same result bit for bit, in every mode.
+TEST(TFTable, ClearRangeMatchesIntegration)
+{
+  const std::vector<vfray::TFTable> tables = [] {
+    std::vector<vfray::TFTable> v;
+    v.push_back(table({ { 0, 1, 0, 0 }, { 0.3f, 0, 1, 0 }, { 1, 0, 0, 1 } },
+      { { 0.4f, 0 }, { 0.4f, 1 }, { 0.6f, 1 }, { 0.6f, 0 } }, 1.0f));
+    v.push_back(table({ { 0, 1, 1, 1 }, { 0.7f, 0, 1, 1 } }, { { 0.2f, 0 }, { 0.5f, 1 }, { 0.8f, 0 } }, 0.5f));
+    v.push_back(table({ { 0, 1, 1, 1 } }, { { 0, 1 }, { 0.1f, 0 }, { 0.9f, 0 }, { 1, 1 } }, 1.0f));
+    v.push_back(table({ { 0, 1, 1, 1 }, { 1, 0, 0, 0 } }, { { 0.475f, 0 }, { 0.4875f, 1 }, { 0.5125f, 1 }, { 0.525f, 0 } },
+      0.2f));
+    return v;
+  }();
+  std::size_t clearCount = 0, opaqueCount = 0;
+  for (const vfray::TFTable& t : tables)
+  {
+    std::vector<float> s = { -1.0f, 0.05f, 0.25f, 0.45f, 0.55f, 0.65f, 0.95f, 2.0f };
+    for (const vfray::TFNode& node : t.nodes())
+      for (float x : { below(node.s), node.s, above(node.s) })
+        s.push_back(x);
+    for (float lo : s)
+      for (float hi : s)
+      {
+        if (hi < lo)
+          continue;
+        const bool clear = t.view().clear(lo, hi);
+        for (auto [s0, s1] : { std::pair{ lo, hi }, { hi, lo } })
+          for (float L : { 1e-3f, 1.0f, 1e6f })
+          {
+            vfray::RayAccum plain, skipped;
+            int p0 = -1, p1 = -1;
+            vfray::integrateSegment<vfray::IntegrationMode::Exact>(t.view(), {}, s0, s1, L, plain, p0, false);
+            vfray::integrateSegment<vfray::IntegrationMode::Exact>(t.view(), {}, s0, s1, L, skipped, p1, true);
+            if (lo < hi)
+            {
+              EXPECT_EQ(clear, plain.alpha == 0.0f) << lo << " " << hi << " " << L;
+            }
+            else if (clear)
+            {
+              EXPECT_EQ(plain.alpha, 0.0f) << lo << " " << L;
+            }
+            EXPECT_EQ(plain.alpha, skipped.alpha);
+            EXPECT_EQ(plain.color, skipped.color);
+            EXPECT_EQ(p0, p1); // the same search hint for the next segment
+            for (vfray::IntegrationMode m : { vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+            {
+              vfray::RayAccum a, b;
+              int q0 = -1, q1 = -1;
+              vfray::withIntegrationMode(m, [&](auto mode) {
+                constexpr vfray::IntegrationMode M = decltype(mode)::value;
+                vfray::integrateSegment<M>(t.view(), vfray::psiTableView(), s0, s1, L, a, q0, false);
+                vfray::integrateSegment<M>(t.view(), vfray::psiTableView(), s0, s1, L, b, q1, true);
+              });
+              EXPECT_EQ(a.alpha, b.alpha);
+              EXPECT_EQ(a.color, b.color);
+            }
+          }
+        (clear ? clearCount : opaqueCount) += 1;
+      }
+  }
+  // Both answers occur often.
+  EXPECT_GT(clearCount, 100u);
+  EXPECT_GT(opaqueCount, 100u);
+}

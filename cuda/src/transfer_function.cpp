@@ -80,6 +80,7 @@ TFTable::TFTable(const TransferFunction& tf)
     n.tau = float(std::min(double(std::max(a, 0.0f)) / double(tf.unitDistance),
       double(std::numeric_limits<float>::max())));
     n.invWidth = 0.0f;
+    n.clearTo = 0.0f; // set once the table is complete
     return n;
   };
   for (float x : s)
@@ -99,6 +100,20 @@ TFTable::TFTable(const TransferFunction& tf)
   below.invWidth = above.invWidth = 0.0f;
   Nodes.insert(Nodes.begin(), below);
   Nodes.push_back(above);
+
+  // clearTo, from the top: piece k lies between Nodes[k] and Nodes[k + 1] (here with
+  // the sentinels, so from 0); zero-width pieces are never integrated, so they never
+  // count as nonzero.
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  float bound = inf;
+  Nodes.back().clearTo = inf;
+  for (std::size_t k = Nodes.size() - 1; k-- > 0;)
+  {
+    const bool nonzero = Nodes[k + 1].s > Nodes[k].s && (Nodes[k].tau > 0.0f || Nodes[k + 1].tau > 0.0f);
+    if (nonzero)
+      bound = Nodes[k].s;
+    Nodes[k].clearTo = nonzero ? -inf : bound;
+  }
 }
 
 } // namespace vfray

@@ -89,10 +89,12 @@ VFRAY_HD_INLINE PieceWeights<float> modeWeights(const PsiTableView& psi, float a
 /// acc in mode M (`psi` is read by PsiTable only). Pieces are visited in increasing
 /// scalar: front to back when s1 > s0, back to front otherwise, with the matching
 /// compositing order. `piece` carries the piece of the last segment from call to call
-/// (any value to start).
+/// (any value to start). With skipClear, a segment whose scalars meet only zero
+/// attenuation (TFView::clearFrom) returns after the piece lookup: every piece of it
+/// would add nothing.
 template <IntegrationMode M>
 VFRAY_HD_INLINE void integrateSegment(const TFView& tf, const PsiTableView& psi, float s0, float s1, float length,
-  RayAccum& acc, int& piece)
+  RayAccum& acc, int& piece, bool skipClear = true)
 {
   if (!(length > 0.0f))
     return;
@@ -101,10 +103,10 @@ VFRAY_HD_INLINE void integrateSegment(const TFView& tf, const PsiTableView& psi,
   const float hi = ascending ? s1 : s0;
   const float span = hi - lo;
 
-  int k = tf.pieceOf(lo, piece);
-  while (!(tf.nodes[k + 1].s > lo)) // at a step, the right limit (the sentinel stops it)
-    ++k;
+  int k = tf.firstPiece(lo, piece);
   piece = k;
+  if (skipClear && tf.clearFrom(k, hi))
+    return;
   if (!(tf.nodes[k + 1].s < hi))
   {
     // The common case: one piece holds the whole segment.

@@ -41,6 +41,12 @@ struct TFNode
   glm::vec3 color;
   float tau;
   float invWidth; ///< 1 / (next node's s - s), 0 for the last node or a step
+  /// A segment whose integration starts in this node's piece (see TFView::firstPiece)
+  /// and ends at a scalar <= clearTo meets only zero attenuation: the start of the next
+  /// piece above with nonzero attenuation (+infinity if none), -infinity when this
+  /// piece's own attenuation is nonzero. Kept in the node so that it travels with the
+  /// table (uploads, byte counts) and costs the lookup the integration does anyway.
+  float clearTo;
 };
 
 /// Trivially copyable view of the table for per-ray code. nodes[-1] and nodes[numNodes]
@@ -76,6 +82,22 @@ struct TFView
       return hint;
     return pieceOf(x);
   }
+
+  /// The first piece a segment with scalars from lo up integrates: pieceOf(lo, hint),
+  /// past the zero-width pieces of a step at lo (the right limit).
+  VFRAY_HD int firstPiece(float lo, int hint) const
+  {
+    int k = pieceOf(lo, hint);
+    while (!(nodes[k + 1].s > lo)) // the upper sentinel stops it
+      ++k;
+    return k;
+  }
+
+  /// Is the attenuation zero over every piece a segment integrates whose scalars run
+  /// over [lo, hi], k = firstPiece(lo)? O(1): it integrates the pieces from k up to
+  /// the one holding hi, and a piece starting at hi is not one of them.
+  VFRAY_HD bool clearFrom(int k, float hi) const { return hi <= nodes[k].clearTo; }
+  VFRAY_HD bool clear(float lo, float hi) const { return clearFrom(firstPiece(lo, -1), hi); }
 };
 static_assert(std::is_trivially_copyable_v<TFView>);
 
