@@ -61,6 +61,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   F.trace.tf = tf.view();
   F.trace.stopAlpha = opt.earlyTermination;
   F.trace.integration = opt.integration;
+  F.trace.skipTransparent = opt.skipTransparent;
   // The table is built on the first PsiTable frame; the other modes never touch it.
   if (opt.integration == IntegrationMode::PsiTable)
     F.trace.psi = psiTableView();

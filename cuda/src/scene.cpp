@@ -204,4 +204,12 @@ TransferFunction rainbowTF(float smin, float smax, float maxOpacity, float unitD
   return tf;
 }
 
+TransferFunction bandTF(float smin, float smax, float lo, float hi, float opacity, float unitDistance)
+{
+  TransferFunction tf = rainbowTF(smin, smax, 0.0f, unitDistance);
+  const float q = 0.25f * (hi - lo);
+  tf.opacity = { { lo, 0.0f }, { lo + q, opacity }, { hi - q, opacity }, { hi, 0.0f } };
+  return tf;
+}
+
 } // namespace vfray

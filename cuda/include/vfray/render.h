@@ -23,6 +23,9 @@ struct RenderOptions
   uint32_t maxStepsPerRay = 0;
   /// How each segment is integrated (integration_mode.h; bounds in the README).
   IntegrationMode integration = IntegrationMode::Exact;
+  /// Segments whose scalars meet only zero opacity are traversed but not integrated
+  /// (the image is the same up to float rounding); off: every segment is integrated.
+  bool skipTransparent = true;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or

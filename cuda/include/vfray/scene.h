@@ -47,4 +47,9 @@ CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevation
 /// [smin, smax]; opacity linear 0 -> maxOpacity.
 TransferFunction rainbowTF(float smin, float smax, float maxOpacity, float unitDistance);
 
+/// rainbowTF's colours with opacity zero outside the band [lo, hi], rising linearly over
+/// its first and last quarters to `opacity` (a shell of one iso-range; the rest of the
+/// volume transparent).
+TransferFunction bandTF(float smin, float smax, float lo, float hi, float opacity, float unitDistance);
+
 } // namespace vfray

@@ -20,6 +20,7 @@ struct TraceParams
   PsiTableView psi;                                     ///< read in PsiTable mode only
   float stopAlpha = 1.0f; ///< early termination once the opacity reaches this
   uint32_t maxSteps = 0;  ///< tet visits per ray
+  bool skipTransparent = true; ///< segments meeting only zero attenuation skip integration
 };
 static_assert(std::is_trivially_copyable_v<TraceParams>);
 
@@ -51,7 +52,7 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
       sa = s0 + (s1 - s0) * ((ta - t0) * inv);
       sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     }
-    integrateSegment<M>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece);
+    integrateSegment<M>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece, P.skipTransparent);
     st.tCursor = tb;
     if (st.acc.alpha >= P.stopAlpha)
       st.done = true;
