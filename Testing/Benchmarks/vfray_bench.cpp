@@ -39,6 +39,10 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --warmup N            untimed frames first (default 2)
   --rotate DEG          azimuth step between frames (default 0.5; 0 keeps the camera)
   --early X             early-termination opacity (default 0.999)
+  --tf NAME             rainbow (default: a generated scene's, or the snapshot's own) or
+                        band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
+                        elsewhere, with the rainbow's colours
+  --no-skip-transparent integrate segments that meet only zero opacity too
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -48,10 +52,10 @@ const char* kUsage = R"(usage: vfray-bench [options]
 struct Args
 {
   std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel",
-    integration = "exact";
+    integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
-  bool reference = false, compareOpenMP = false;
+  bool reference = false, compareOpenMP = false, skipTransparent = true;
 };
 
 Args parse(int argc, char** argv)
@@ -99,6 +103,10 @@ Args parse(int argc, char** argv)
       a.rotate = std::stod(value());
     else if (k == "--early")
       a.early = std::stod(value());
+    else if (k == "--tf")
+      a.tf = value();
+    else if (k == "--no-skip-transparent")
+      a.skipTransparent = false;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -139,6 +147,19 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
     s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" && a.mesh.empty() ? 0.2f : 0.5f);
     s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 512, 512);
+  }
+  if (!a.tf.empty())
+  {
+    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+    const float lo = *range.first, hi = *range.second, w = hi - lo;
+    const float unit = s.tf.unitDistance;
+    if (a.tf == "rainbow")
+      s.tf = vfray::rainbowTF(lo, hi, 0.6f, unit);
+    else if (a.tf == "band")
+      s.tf = vfray::bandTF(lo, hi, lo + 0.475f * w, lo + 0.525f * w, 1.0f, unit);
+    else
+      throw vfray::Error("unknown transfer function '" + a.tf + "' (rainbow, band)");
+    description += ", tf " + a.tf;
   }
   for (int r = 0; r < a.refine; ++r)
     s.mesh = vfray::refine8(s.mesh);
@@ -187,6 +208,7 @@ int main(int argc, char** argv)
     opt.earlyTermination = float(a.early);
     opt.schedule = vfray::parseSchedule(a.schedule);
     opt.integration = integration;
+    opt.skipTransparent = a.skipTransparent;
     vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
@@ -220,13 +242,14 @@ int main(int argc, char** argv)
     {
       std::string name;
       vfray::cudaUsable(opt.cudaDevice, nullptr, &name);
-      std::printf("image: %dx%d, backend: cuda (%s), schedule %s, integration %s\n", scene.camera.width,
+      std::printf("image: %dx%d, backend: cuda (%s), schedule %s, integration %s%s\n", scene.camera.width,
         scene.camera.height, name.c_str(), vfray::scheduleName(opt.schedule),
-        vfray::integrationModeName(opt.integration));
+        vfray::integrationModeName(opt.integration), opt.skipTransparent ? "" : ", transparent segments integrated");
     }
     else
-      std::printf("image: %dx%d, backend: openmp (%d threads), integration %s\n", scene.camera.width,
-        scene.camera.height, opt.numThreads, vfray::integrationModeName(opt.integration));
+      std::printf("image: %dx%d, backend: openmp (%d threads), integration %s%s\n", scene.camera.width,
+        scene.camera.height, opt.numThreads, vfray::integrationModeName(opt.integration),
+        opt.skipTransparent ? "" : ", transparent segments integrated");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
