@@ -43,6 +43,8 @@ const char* kUsage = R"(usage: vfray-bench [options]
                         band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
                         elsewhere, with the rainbow's colours
   --no-skip-transparent integrate segments that meet only zero opacity too
+  --interleave-skip     time every frame also with the skip off (the two in alternating
+                        order) and print both medians and the per-frame ratio
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -55,7 +57,7 @@ struct Args
     integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
-  bool reference = false, compareOpenMP = false, skipTransparent = true;
+  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false;
 };
 
 Args parse(int argc, char** argv)
@@ -107,6 +109,8 @@ Args parse(int argc, char** argv)
       a.tf = value();
     else if (k == "--no-skip-transparent")
       a.skipTransparent = false;
+    else if (k == "--interleave-skip")
+      a.interleaveSkip = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -212,15 +216,29 @@ int main(int argc, char** argv)
     vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
-    std::vector<double> times, hostTimes;
+    std::vector<double> times, hostTimes, timesOff, ratios;
     std::size_t steps = 0;
+    vfray::RenderOptions optOff = opt;
+    optOff.skipTransparent = false;
+    vfray::Image imageOff;
+    vfray::RenderStats statsOff;
+    auto frameMs = [](const vfray::RenderStats& s) {
+      return s.backend == vfray::Backend::CUDA ? s.deviceMilliseconds : s.milliseconds;
+    };
     for (int f = 0; f < a.warmup + a.frames; ++f)
     {
       // Rotating the camera a little between frames makes each frame do a full frame's
       // work; frame 0 (and the image) is the scene's own camera.
       const vfray::CameraDesc desc = vfray::azimuth(scene.camera, a.rotate * (f % 2));
       const vfray::Camera cam = vfray::Camera::fromDesc(desc);
+      // The frame without the skip goes first every other pair of frames, so that
+      // neither order nor camera favours one of them.
+      const bool offFirst = a.interleaveSkip && (f / 2) % 2 == 1;
+      if (offFirst)
+        renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       renderer.render(layout, tf, cam, opt, image, &stats);
+      if (a.interleaveSkip && !offFirst)
+        renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       if (f == 0)
       {
         first = image;
@@ -232,7 +250,12 @@ int main(int argc, char** argv)
       {
         // Device frames are timed with CUDA events (stages 1 to 3); the host time adds
         // the image's copy back.
-        times.push_back(stats.backend == vfray::Backend::CUDA ? stats.deviceMilliseconds : stats.milliseconds);
+        times.push_back(frameMs(stats));
+        if (a.interleaveSkip)
+        {
+          timesOff.push_back(frameMs(statsOff));
+          ratios.push_back(frameMs(stats) / frameMs(statsOff));
+        }
         hostTimes.push_back(stats.milliseconds);
         steps += stats.tetSteps;
       }
@@ -259,6 +282,14 @@ int main(int argc, char** argv)
     std::printf("ms/frame: %.3f (median of %d after %d warm-up; min %.3f, max %.3f%s)\n", ms, a.frames, a.warmup,
       *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
       onDevice ? "; CUDA events" : "");
+    if (a.interleaveSkip)
+    {
+      std::printf("ms/frame, transparent segments integrated: %.3f (median, the same frames; min %.3f, max %.3f)\n",
+        median(timesOff), *std::min_element(timesOff.begin(), timesOff.end()),
+        *std::max_element(timesOff.begin(), timesOff.end()));
+      std::printf("skip/no-skip time per frame: %.3f (median; min %.3f, max %.3f)\n", median(ratios),
+        *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
+    }
     if (onDevice)
       std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
     std::printf("rays: %zu hit, %zu entries, %.1f mean tets/ray, %zu truncated, visible faces %zu%s\n",
