@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes cache occupancy profile)
+#          sanitize modes transparent cache occupancy profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -32,7 +32,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|bytes|ms/frame|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|image|bytes|ms/frame|skip|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 for step in "$@"; do
@@ -99,6 +99,15 @@ for step in "$@"; do
         bench bf1024-$m-noet --snapshot "$D/bf512.vfs" --size 1024x1024 --integration $m --early 1
         bench default1024-$m --scene default --size 1024x1024 --integration $m --compare-openmp
         bench bfx64-$m --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --integration $m
+      done
+      ;;
+    transparent)
+      # Transparent ranges: the 5% band and the rainbow, each frame with and without the
+      # skip (--interleave-skip).
+      phase transparent
+      for tf in band rainbow; do
+        bench bf1024-$tf-skip --snapshot "$D/bf512.vfs" --size 1024x1024 --tf $tf --interleave-skip
+        bench default1024-$tf-skip --scene default --size 1024x1024 --tf $tf --interleave-skip
       done
       ;;
     cache)
