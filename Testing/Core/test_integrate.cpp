@@ -547,6 +547,23 @@ TEST(TFTable, HugeAttenuationStaysFinite)
   EXPECT_NEAR(acc.color.x, 0.4f, 1e-6f); // the entry colour
 }
 
+// Scalars at the ends of the float range are finite, so the layout accepts them: the
+// first piece of a segment there is the constant extension, within the table, and the
+// segment integrates to the end colour and opacity.
+TEST(TFTable, ScalarsAtTheFloatRange)
+{
+  const float big = std::numeric_limits<float>::max();
+  const auto t = table({ { 0, 1, 0, 0 }, { 1, 0, 0, 1 } }, { { 0, 0.2f }, { 1, 0.8f } }, 1.0f);
+  const vfray::TFView v = t.view();
+  EXPECT_EQ(v.firstPiece(big, -1), v.numNodes - 1);
+  EXPECT_EQ(v.firstPiece(-big, -1), -1);
+  const auto hi = integrate(t, big, big, 1.0f);
+  EXPECT_NEAR(hi.alpha, 1.0f - std::exp(-0.8f), 1e-6f);
+  EXPECT_NEAR(hi.color.z, 1.0f - std::exp(-0.8f), 1e-6f);
+  const auto lo = integrate(t, -big, -big, 1.0f);
+  EXPECT_NEAR(lo.alpha, 1.0f - std::exp(-0.2f), 1e-6f);
+}
+
 TEST(TFTable, RejectsBadFunctions)
 {
   vfray::TransferFunction tf;

@@ -88,7 +88,9 @@ struct TFView
   VFRAY_HD int firstPiece(float lo, int hint) const
   {
     int k = pieceOf(lo, hint);
-    while (!(nodes[k + 1].s > lo)) // the upper sentinel stops it
+    // Past steps at lo; the last piece (up to the upper sentinel) ends it, also for
+    // lo = FLT_MAX, which the sentinel equals.
+    while (k < numNodes - 1 && !(nodes[k + 1].s > lo))
       ++k;
     return k;
   }
