@@ -16,11 +16,14 @@ set(_pv_plugin "${VFRAY_PARAVIEW_PLUGIN_DIR}/VFRay.so")
 set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
   "PYTHONPATH=${VFRAY_PYTHONPATH}")
 
+# ParaView's programs run one at a time: started together on one Xvfb, one in ten or
+# twenty fails to open the display ("bad X server connection"; measured on the 2-core
+# machine with nothing else running, never when started one after another).
 function(vfray_paraview_test name)
   cmake_parse_arguments(_t "" "" "COMMAND;PROPERTIES" ${ARGN})
   add_test(NAME paraview.${name} COMMAND ${_t_COMMAND})
   set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env}"
-    ${_t_PROPERTIES})
+    RUN_SERIAL ON ${_t_PROPERTIES})
 endfunction()
 
 if(VFRAY_PVBATCH)
@@ -40,7 +43,7 @@ if(VFRAY_PVPYTHON)
   add_test(NAME paraview.plugin_path
     COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${VFRAY_PARAVIEW_PLUGIN_DIR}"
       ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out})
-  set_tests_properties(paraview.plugin_path PROPERTIES LABELS paraview
+  set_tests_properties(paraview.plugin_path PROPERTIES LABELS paraview RUN_SERIAL ON
     ENVIRONMENT "${_pv_env}")
   # cmake --install into a folder of the build tree; the installed plugin must load from
   # there alone (its run path finds the installed libvtkVFRay).
@@ -52,7 +55,7 @@ if(VFRAY_PVPYTHON)
     COMMAND ${CMAKE_COMMAND} -E env
       "PV_PLUGIN_PATH=${_pv_prefix}/${CMAKE_INSTALL_LIBDIR}/${VFRAY_PARAVIEW_PLUGIN_SUBDIR}/VFRay"
       ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out}/install)
-  set_tests_properties(paraview.installed_plugin PROPERTIES LABELS paraview
+  set_tests_properties(paraview.installed_plugin PROPERTIES LABELS paraview RUN_SERIAL ON
     FIXTURES_REQUIRED vfray_install ENVIRONMENT "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
     PASS_REGULAR_EXPRESSION "loaded from PV_PLUGIN_PATH=${_pv_prefix}")
 endif()
@@ -61,7 +64,7 @@ if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
   # Blunt Fin at 512x512 on 1 and 4 ranks; skipped (125) without the data.
   vfray_paraview_test(distributed
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR} 512 5
-    PROPERTIES SKIP_RETURN_CODE 125 TIMEOUT 900 RUN_SERIAL ON)
+    PROPERTIES SKIP_RETURN_CODE 125 TIMEOUT 900)
 endif()
 
 if(VFRAY_PVSERVER AND VFRAY_PVPYTHON)

@@ -30,8 +30,18 @@ for ranks in (1, 4):
     threads = max(1, cores // ranks)
     cmd = ['mpiexec', '--oversubscribe', '-n', str(ranks), 'pvbatch', '--symmetric', script,
            image, folder, str(size), str(frames), str(threads)]
-    print(' '.join(cmd), flush=True)
-    subprocess.run(cmd, env=env, check=True, timeout=900)
+    # The ranks start together, and on one Xvfb a start now and then fails to open the
+    # display (see CMakeLists.txt): such a run, and only such a run, is tried once more.
+    for attempt in (1, 2):
+        print(' '.join(cmd), flush=True)
+        run = subprocess.run(cmd, env=env, timeout=900, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+        print(run.stdout, flush=True)
+        if run.returncode == 0 or 'bad X server connection' not in run.stdout or attempt == 2:
+            break
+        print('a rank could not open the X display: once more', flush=True)
+    if run.returncode != 0:
+        sys.exit('%s failed with exit code %d' % (cmd[0], run.returncode))
     with open(os.path.splitext(image)[0] + '.json') as f:
         runs[ranks] = json.load(f)
     runs[ranks]['image'] = image
