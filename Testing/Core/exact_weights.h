@@ -85,14 +85,22 @@ inline void pieceAt(const std::vector<vfray::TFNode>& n, double mid, double x, l
 
 /// A stretch with the scalar linear from s0 (front) to s1 (back) over `length`, split
 /// at the table's nodes, each piece by quadrature, composited in long double.
-inline ExactRGBA exactStretch(const vfray::TFTable& table, double s0, double s1, double length)
+/// The scalars where a stretch from s0 to s1 is split: its ends and the table's nodes
+/// strictly between them, ascending (repeats kept).
+inline std::vector<double> stretchCuts(const std::vector<vfray::TFNode>& n, double s0, double s1)
 {
-  const std::vector<vfray::TFNode> n = table.nodes();
   std::vector<double> cuts = { s0, s1 };
   for (const vfray::TFNode& node : n)
     if (double(node.s) > std::min(s0, s1) && double(node.s) < std::max(s0, s1))
       cuts.push_back(double(node.s));
   std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
+
+inline ExactRGBA exactStretch(const vfray::TFTable& table, double s0, double s1, double length)
+{
+  const std::vector<vfray::TFNode> n = table.nodes();
+  std::vector<double> cuts = stretchCuts(n, s0, s1);
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   if (s1 < s0)
     std::reverse(cuts.begin(), cuts.end());

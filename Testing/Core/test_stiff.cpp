@@ -63,11 +63,7 @@ struct RayBudget
 RayBudget budgetOf(const vfray::TFTable& table, double s0, double s1, double length)
 {
   const std::vector<vfray::TFNode> n = table.nodes();
-  std::vector<double> cuts = { s0, s1 };
-  for (const vfray::TFNode& node : n)
-    if (double(node.s) > std::min(s0, s1) && double(node.s) < std::max(s0, s1))
-      cuts.push_back(double(node.s));
-  std::sort(cuts.begin(), cuts.end());
+  const std::vector<double> cuts = vfray_test::stretchCuts(n, s0, s1);
   RayBudget r;
   double tauMin = std::numeric_limits<double>::infinity(), tauMax = 0.0;
   for (std::size_t k = 0; k + 1 < std::max<std::size_t>(cuts.size(), 2); ++k)
