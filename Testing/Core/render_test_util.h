@@ -68,11 +68,9 @@ inline double maxDifference(const vfray::Image& a, const vfray::Image& b)
 /// Renders with the test backend. On CUDA the frame is also rendered on OpenMP and
 /// the two must agree (RGBA RMSE 1e-5, depth of the same pixels hit), so every image
 /// test checks the backends against each other as well as against its own reference.
-inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+inline vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
+  vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
 {
-  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
-  const vfray::TFTable tf(s.tf);
-  const vfray::Camera camera = vfray::Camera::fromDesc(s.camera);
   vfray::Image img;
   if (testBackend() != vfray::Backend::CUDA)
   {
@@ -108,6 +106,13 @@ inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions op
     EXPECT_EQ(stats->raysHit, cpuStats.raysHit);
   }
   return img;
+}
+
+/// renderLayout on the scene's own layout, transfer function and camera.
+inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+{
+  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  return renderLayout(layout, vfray::TFTable(s.tf), vfray::Camera::fromDesc(s.camera), opt, stats);
 }
 
 /// Every value finite, and every pixel the reference covers covered here too.

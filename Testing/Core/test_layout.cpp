@@ -129,11 +129,24 @@ TEST(Layout, SameResultForAnyThreadCount)
 
 TEST(Layout, BytesPerTetCountsEveryArray)
 {
+  // No zero-volume tet: no bitset is held.
   const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(grid(4, vfray::HexSplit::Six)));
+  ASSERT_EQ(L.stats.numZeroVolume, 0u);
+  EXPECT_TRUE(L.zeroVolume.empty());
+  EXPECT_EQ(L.view().zeroVolume, nullptr);
   const double nt = double(L.stats.numTets);
-  const double expected = (16.0 * L.stats.numPoints + 32.0 * nt + 4.0 * L.stats.numBoundaryFaces +
-                            4.0 * std::ceil(nt / 32.0)) / nt;
-  EXPECT_DOUBLE_EQ(L.bytesPerTet(), expected);
+  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 32.0 * nt + 4.0 * L.stats.numBoundaryFaces) / nt);
+
+  // One flattened tet: the bitset, one bit per tet in 32-bit words.
+  vfray::HostMesh m = grid(4, vfray::HexSplit::Six);
+  const int64_t* t = &m.tets[0];
+  for (int d = 0; d < 3; ++d)
+    m.points[3 * std::size_t(t[3]) + d] = m.points[3 * std::size_t(t[0]) + d] +
+      (m.points[3 * std::size_t(t[1]) + d] - m.points[3 * std::size_t(t[0]) + d]) * 0.5f;
+  const vfray::Layout Z = vfray::buildLayout(vfray::arraysOf(m));
+  ASSERT_GT(Z.stats.numZeroVolume, 0u);
+  EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 32.0 * nt + 4.0 * Z.stats.numBoundaryFaces +
+                                      4.0 * std::ceil(nt / 32.0)) / nt);
 }
 
 TEST(LayoutErrors, EmptyMesh)

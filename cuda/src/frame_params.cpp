@@ -46,6 +46,11 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
   double d[4];
   subVolumes(layout, found, p, d);
   const double sum = d[0] + d[1] + d[2] + d[3];
+  if (layout.stats.cellScalars)
+  {
+    scalar = layout.cellScalars[std::size_t(found)];
+    return found;
+  }
   const glm::ivec4 ids = layout.tetList[found];
   scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w +
                    d[2] * layout.vertList[ids.z].w + d[3] * layout.vertList[ids.w].w) / sum);

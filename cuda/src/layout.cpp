@@ -169,7 +169,54 @@ std::size_t orientZeroVolumeTets(Layout& L)
   }
   return flipped;
 }
+/// Throws for the first NaN or infinite scalar.
+void checkScalars(const float* values, std::size_t n, bool perTet)
+{
+  const std::size_t bad = firstBad(n, [&](std::size_t i) { return !std::isfinite(values[i]); });
+  if (bad < n)
+    throw Error(std::string("mesh: the scalar of ") + (perTet ? "tet " : "point ") + std::to_string(bad) +
+      " is NaN or infinite");
+}
+
+void setScalarRange(Layout& L)
+{
+  float lo = std::numeric_limits<float>::max(), hi = -lo;
+  if (L.stats.cellScalars)
+    for (float s : L.cellScalars)
+    {
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+  else
+    for (const glm::vec4& v : L.vertList)
+    {
+      lo = std::min(lo, v.w);
+      hi = std::max(hi, v.w);
+    }
+  L.stats.scalarMin = lo;
+  L.stats.scalarMax = hi;
+}
 } // namespace
+
+void updateScalars(Layout& L, const float* values, std::size_t count)
+{
+  const bool perTet = L.stats.cellScalars;
+  const std::size_t want = perTet ? L.tetList.size() : L.vertList.size();
+  if (!values || count != want)
+    throw Error("mesh: updateScalars got " + std::to_string(values ? count : 0) + " values for a layout of " +
+      std::to_string(want) + (perTet ? " tets (cell scalars)" : " points (point scalars)"));
+  checkScalars(values, count, perTet);
+  if (perTet)
+    std::copy(values, values + count, L.cellScalars.begin());
+  else
+  {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(count); ++i)
+      L.vertList[i].w = values[i];
+  }
+  setScalarRange(L);
+  L.scalarsId = Identity{};
+}
 
 Identity::Identity()
 {
@@ -181,7 +228,7 @@ std::size_t Layout::bytes() const
 {
   return vertList.size() * sizeof(glm::vec4) + tetList.size() * sizeof(glm::ivec4) +
     conTet.size() * sizeof(glm::ivec4) + extFaces.size() * sizeof(uint32_t) +
-    zeroVolume.size() * sizeof(uint32_t);
+    zeroVolume.size() * sizeof(uint32_t) + cellScalars.size() * sizeof(float);
 }
 
 MeshView Layout::view() const
@@ -191,7 +238,8 @@ MeshView Layout::view() const
   v.tets = tetList.data();
   v.conTet = conTet.data();
   v.extFaces = extFaces.data();
-  v.zeroVolume = zeroVolume.data();
+  v.zeroVolume = zeroVolume.empty() ? nullptr : zeroVolume.data();
+  v.cellScalars = cellScalars.empty() ? nullptr : cellScalars.data();
   v.numTets = uint32_t(tetList.size());
   v.numExtFaces = uint32_t(extFaces.size());
   return v;
@@ -202,8 +250,11 @@ Layout buildLayout(const MeshArrays& m)
   if (m.numPoints == 0 || m.numTets == 0)
     throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " +
       std::to_string(m.numTets) + " tets)");
-  if (!m.points || !m.scalars || !m.tets)
-    throw Error("mesh: missing points, scalars or cells");
+  if (!m.points || !m.tets)
+    throw Error("mesh: missing points or cells");
+  if (!m.scalars == !m.cellScalars)
+    throw Error(m.scalars ? "mesh: both point and cell scalars given; a layout takes one"
+                          : "mesh: missing scalars (neither point nor cell scalars given)");
   if (m.numTets > kMaxTets)
     throw Error("mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " +
       std::to_string(kMaxTets));
@@ -217,9 +268,7 @@ Layout buildLayout(const MeshArrays& m)
   });
   if (bad < np)
     throw Error("mesh: point " + std::to_string(bad) + " has a NaN or infinite coordinate");
-  bad = firstBad(np, [&](std::size_t i) { return !std::isfinite(m.scalars[i]); });
-  if (bad < np)
-    throw Error("mesh: the scalar of point " + std::to_string(bad) + " is NaN or infinite");
+  checkScalars(m.scalars ? m.scalars : m.cellScalars, m.scalars ? np : nt, !m.scalars);
   bad = firstBad(nt, [&](std::size_t t) {
     for (int k = 0; k < 4; ++k)
       if (m.tets[4 * t + k] < 0 || m.tets[4 * t + k] >= int64_t(np))
@@ -240,10 +289,13 @@ Layout buildLayout(const MeshArrays& m)
   Layout L;
   L.stats.numPoints = np;
   L.stats.numTets = nt;
+  L.stats.cellScalars = m.cellScalars != nullptr;
   L.vertList.resize(np);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
-    L.vertList[i] = { m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2], m.scalars[i] };
+    L.vertList[i] = { m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2], m.scalars ? m.scalars[i] : 0.0f };
+  if (m.cellScalars)
+    L.cellScalars.assign(m.cellScalars, m.cellScalars + nt);
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const auto& v : L.vertList)
   {
@@ -252,9 +304,7 @@ Layout buildLayout(const MeshArrays& m)
   }
   L.stats.boundsMin = lo;
   L.stats.boundsMax = hi;
-  const auto range = std::minmax_element(m.scalars, m.scalars + np);
-  L.stats.scalarMin = *range.first;
-  L.stats.scalarMax = *range.second;
+  setScalarRange(L);
 
   // Orientation: flip inverted tets; mark zero-volume ones (relative to the longest edge,
   // so the test does not depend on the mesh's units).
@@ -283,6 +333,8 @@ Layout buildLayout(const MeshArrays& m)
   }
   L.stats.numReoriented = flipped;
   L.stats.numZeroVolume = zero;
+  if (zero == 0)
+    L.zeroVolume = {}; // the bitset is held (and read) only where a tet needs it
 
   std::size_t faces = connectFaces(L);
   if (orientZeroVolumeTets(L) > 0)

@@ -74,11 +74,13 @@ struct CudaRenderer::Impl
     DeviceBuffer<glm::vec4> Verts;
     DeviceBuffer<glm::ivec4> Tets, ConTet;
     DeviceBuffer<uint32_t> ExtFaces, ZeroVolume;
+    DeviceBuffer<float> CellScalars;
     DeviceBuffer<TFNode> Nodes;
 
     std::size_t bytes() const
     {
-      return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() + Nodes.bytes();
+      return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() +
+        CellScalars.bytes() + Nodes.bytes();
     }
   } M;
   /// PsiTable mode's table: uploaded on the first frame in that mode and kept across
@@ -128,12 +130,14 @@ struct CudaRenderer::Impl
     M.ConTet.upload(L.conTet.data(), L.conTet.size(), Budget, "conTet", s);
     M.ExtFaces.upload(L.extFaces.data(), L.extFaces.size(), Budget, "extFaces", s);
     M.ZeroVolume.upload(L.zeroVolume.data(), L.zeroVolume.size(), Budget, "zero-volume bits", s);
+    M.CellScalars.upload(L.cellScalars.data(), L.cellScalars.size(), Budget, "cell scalars", s);
     Mesh = L.view();
     Mesh.verts = M.Verts.data();
     Mesh.tets = M.Tets.data();
     Mesh.conTet = M.ConTet.data();
     Mesh.extFaces = M.ExtFaces.data();
-    Mesh.zeroVolume = M.ZeroVolume.data();
+    Mesh.zeroVolume = L.zeroVolume.empty() ? nullptr : M.ZeroVolume.data();
+    Mesh.cellScalars = L.cellScalars.empty() ? nullptr : M.CellScalars.data();
     const glm::vec3 lo = L.stats.boundsMin, hi = L.stats.boundsMax;
     Centre = 0.5f * (lo + hi);
     Radius = 0.5f * glm::length(hi - lo);

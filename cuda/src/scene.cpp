@@ -106,6 +106,8 @@ glm::dvec3 getVec(Reader& r)
 void writeSnapshot(const std::string& path, const Scene& s)
 {
   const HostMesh& m = s.mesh;
+  if (!m.cellScalars.empty())
+    throw Error("snapshot: version 1 holds point scalars; this mesh has cell scalars");
   if (m.points.size() != 3 * m.scalars.size() || m.tets.size() % 4 != 0)
     throw Error("snapshot: inconsistent mesh arrays");
   Writer w(path);

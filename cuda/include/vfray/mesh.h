@@ -33,20 +33,23 @@ VFRAY_HD_INLINE int component(const glm::ivec4& v, int i)
   return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
 }
 
-/// A tetrahedral mesh as flat host arrays: xyz per point, one scalar per point, four
-/// point ids per tet. Owned by whoever fills it (a generator, a snapshot, a VTK grid).
+/// A tetrahedral mesh as flat host arrays: xyz per point, four point ids per tet, and
+/// one scalar per point or (cellScalars, with scalars empty) one per tet. Owned by
+/// whoever fills it (a generator, a snapshot, a VTK grid).
 struct HostMesh
 {
-  std::vector<float> points;  ///< 3 per point
-  std::vector<float> scalars; ///< 1 per point
-  std::vector<int64_t> tets;  ///< 4 per tet
+  std::vector<float> points;      ///< 3 per point
+  std::vector<float> scalars;     ///< 1 per point, or empty
+  std::vector<int64_t> tets;      ///< 4 per tet
+  std::vector<float> cellScalars; ///< 1 per tet, or empty
 
-  std::size_t numPoints() const { return scalars.size(); }
+  std::size_t numPoints() const { return points.size() / 3; }
   std::size_t numTets() const { return tets.size() / 4; }
 };
 
 /// Non-owning view of the input arrays, so callers with their own storage (VTK) need
-/// not copy into a HostMesh.
+/// not copy into a HostMesh. Exactly one of scalars (per point) and cellScalars (per
+/// tet) is set.
 struct MeshArrays
 {
   const float* points = nullptr;
@@ -54,11 +57,13 @@ struct MeshArrays
   const int64_t* tets = nullptr;
   std::size_t numPoints = 0;
   std::size_t numTets = 0;
+  const float* cellScalars = nullptr;
 };
 
 inline MeshArrays arraysOf(const HostMesh& m)
 {
-  return { m.points.data(), m.scalars.data(), m.tets.data(), m.numPoints(), m.numTets() };
+  return { m.points.data(), m.scalars.empty() ? nullptr : m.scalars.data(), m.tets.data(), m.numPoints(),
+    m.numTets(), m.cellScalars.empty() ? nullptr : m.cellScalars.data() };
 }
 
 /// What the layout build found, for reports and tests.
@@ -70,6 +75,7 @@ struct LayoutStats
   std::size_t numBoundaryFaces = 0; ///< triangles of one tet
   std::size_t numReoriented = 0;    ///< inverted tets whose orientation was flipped
   std::size_t numZeroVolume = 0;    ///< kept for connectivity, contribute nothing
+  bool cellScalars = false;         ///< one scalar per tet (else one per point)
   float scalarMin = 0.0f;
   float scalarMax = 0.0f;
   glm::vec3 boundsMin{ 0.0f }; ///< axis-aligned bounds of the points
@@ -83,11 +89,15 @@ struct MeshView
   const glm::ivec4* tets = nullptr;    ///< 4 vertex ids, positively oriented
   const glm::ivec4* conTet = nullptr;  ///< per face: (neighbour << 2 | its face), -1 at the boundary
   const uint32_t* extFaces = nullptr;  ///< (tet << 2 | face) of each boundary face
-  const uint32_t* zeroVolume = nullptr; ///< bit t set when tet t has zero volume
+  const uint32_t* zeroVolume = nullptr; ///< bit t set when tet t has zero volume; null: none has
+  const float* cellScalars = nullptr;   ///< per tet, or null: the scalars are vertex w
   uint32_t numTets = 0;
   uint32_t numExtFaces = 0;
 
-  VFRAY_HD bool isZeroVolume(uint32_t t) const { return (zeroVolume[t >> 5] >> (t & 31)) & 1u; }
+  VFRAY_HD bool isZeroVolume(uint32_t t) const
+  {
+    return zeroVolume && ((zeroVolume[t >> 5] >> (t & 31)) & 1u);
+  }
 };
 static_assert(std::is_trivially_copyable_v<MeshView>);
 
@@ -116,13 +126,15 @@ private:
 /// The compact layout on the host. Move-only: it is large.
 struct Layout
 {
-  std::vector<glm::vec4> vertList;
+  std::vector<glm::vec4> vertList; ///< x, y, z and the point's scalar (0 with cell scalars)
   std::vector<glm::ivec4> tetList;
   std::vector<glm::ivec4> conTet;
   std::vector<uint32_t> extFaces;
-  std::vector<uint32_t> zeroVolume;
+  std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume
+  std::vector<float> cellScalars;   ///< per tet with cell scalars, else empty
   LayoutStats stats;
-  Identity id; ///< new for every layout built
+  Identity id;        ///< new for every layout built: geometry and connectivity
+  Identity scalarsId; ///< new whenever the scalars change (built, or updateScalars)
 
   Layout() = default;
   Layout(Layout&&) = default;
@@ -142,7 +154,15 @@ constexpr std::size_t kMaxTets = std::size_t(1) << 29;
 /// Validates the input and builds the layout in O(n log n), in parallel. Throws
 /// vfray::Error naming the problem (and the first offending point or cell) for NaN or
 /// infinite coordinates or scalars, out-of-range ids, a vertex repeated in a tet, a face
-/// shared by more than two tets, or an empty mesh.
+/// shared by more than two tets, an empty mesh, or neither or both of scalars and
+/// cellScalars.
 Layout buildLayout(const MeshArrays& mesh);
+
+/// Replaces the scalars of a layout (same geometry, another array or component): `count`
+/// values, per point when the layout has point scalars, per tet when it has cell
+/// scalars. O(n); renews scalarsId and keeps id, so a backend moves only the scalars.
+/// Throws vfray::Error (the layout unchanged) for a wrong count or a NaN or infinite
+/// value.
+void updateScalars(Layout& layout, const float* values, std::size_t count);
 
 } // namespace vfray

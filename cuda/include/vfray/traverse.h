@@ -164,6 +164,13 @@ VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFac
     s1 = s0;
   }
   t1 = math::max(t1, t0);
+  if (P.mesh.cellScalars)
+  {
+    // Constant in the cell: the segment's scalar is the tet's own, whatever the face
+    // interpolation (of vertex w, unused) gives.
+    s0 = P.mesh.cellScalars[tet];
+    s1 = s0;
+  }
   if (!P.mesh.isZeroVolume(tet))
     integrateClipped<M>(P, t0, s0, t1, s1, st);
   else if (t1 >= st.tFar)
