@@ -50,7 +50,7 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   b.visibleFlag.resize(std::size_t(numExt));
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::ptrdiff_t k = 0; k < numExt; ++k)
-    b.visibleFlag[k] = faceMayBeVisible(m, camera, m.extFaces[k]) ? 1 : 0;
+    b.visibleFlag[k] = faceMayBeVisible(m, camera, m.extFaces[k], opt.cullFootprint) ? 1 : 0;
   b.visible.clear();
   for (std::ptrdiff_t k = 0; k < numExt; ++k)
     if (b.visibleFlag[k])
@@ -59,9 +59,14 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   // Stage 2: screen bounds.
   const std::ptrdiff_t numVisible = std::ptrdiff_t(b.visible.size());
   b.bounds.resize(b.visible.size());
-#pragma omp parallel for num_threads(threads) schedule(static)
+  std::size_t boxPixels = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : boxPixels)
   for (std::ptrdiff_t k = 0; k < numVisible; ++k)
-    b.bounds[k] = faceBounds(m, camera, m.extFaces[b.visible[k]]);
+  {
+    const glm::ivec4 box = faceBounds(m, camera, m.extFaces[b.visible[k]], opt.cullFootprint);
+    b.bounds[k] = box;
+    boxPixels += box.z > box.x && box.w > box.y ? std::size_t(box.z - box.x) * std::size_t(box.w - box.y) : 0;
+  }
 
   // Stage 3a: pixels inside each visible face become entries.
   b.perThread.resize(std::size_t(threads));
@@ -133,6 +138,7 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   if (stats)
   {
     stats->visibleFaces = b.visible.size();
+    stats->boxPixels = boxPixels;
     stats->entries = total;
     stats->raysHit = hit;
     stats->tetSteps = steps;

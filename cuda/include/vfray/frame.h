@@ -1,7 +1,9 @@
 // Per-frame, per-face and per-pixel stages of a frame (paper §4.2-4.4), written once
 // for the OpenMP and CUDA backends:
-//   1. visible faces: boundary faces the rays may enter through (back faces culled),
-//   2. projection: each visible face's screen bounding box,
+//   1. visible faces: boundary faces the rays may enter through (back faces and faces
+//      wholly outside the view culled),
+//   2. projection: each visible face's screen bounding box (of its part in front of a
+//      perspective eye),
 //   3. ray casting: pixels inside a face (watertight test, so a pixel on a shared edge
 //      belongs to one face) become entries; each pixel sorts its entries by depth and
 //      traces them front to back, so non-convex meshes composite every interval in
@@ -9,6 +11,7 @@
 #pragma once
 
 #include "vfray/camera.h"
+#include "vfray/footprint.h"
 #include "vfray/traverse.h"
 
 namespace vfray
@@ -40,17 +43,20 @@ VFRAY_HD inline RayFrame rayFrame(const Camera& c, int i, int j)
   return { ray.origin, ray.dir, c.right, c.up };
 }
 
-/// Stage 1: may rays enter through boundary face `ext`? Culls only faces that are
-/// clearly back-facing; the watertight per-pixel test decides the rest.
-VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32_t ext)
+/// Stage 1: may rays enter through boundary face `ext`? Culls faces that are clearly
+/// back-facing and, with cullFootprint, faces wholly outside the view (outsideView);
+/// the watertight per-pixel test decides the rest.
+VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32_t ext, bool cullFootprint = true)
 {
   const uint32_t tet = ext >> 2;
-  if (m.isZeroVolume(tet))
-    return true;
   const int f = int(ext & 3);
   const glm::ivec4 ids = m.tets[tet];
   const glm::vec3 a(m.verts[component(ids, faceVertex(f, 0))]), b(m.verts[component(ids, faceVertex(f, 1))]),
     cc(m.verts[component(ids, faceVertex(f, 2))]);
+  if (cullFootprint && outsideView(c, a, b, cc))
+    return false;
+  if (m.isZeroVolume(tet))
+    return true;
   const glm::vec3 n = faceOutwardSign(f) * glm::cross(b - a, cc - a);
   const glm::vec3 view = c.parallel ? c.forward : (a + b + cc) * (1.0f / 3.0f) - c.eye;
   const float d = glm::dot(n, view);
@@ -59,8 +65,9 @@ VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32
 
 /// Stage 2: pixel range [x0, x1) x [y0, y1) that may hold centres inside the face;
 /// empty when the face is off screen. A face reaching behind a perspective eye gets the
-/// whole screen.
-VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32_t ext)
+/// pixels whose rays may cross it (enteringPixels) with cullFootprint, else the whole
+/// screen.
+VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32_t ext, bool cullFootprint = true)
 {
   const uint32_t tet = ext >> 2;
   const int f = int(ext & 3);
@@ -70,7 +77,18 @@ VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32
   {
     glm::vec2 q;
     if (!c.project(glm::vec3(m.verts[component(ids, faceVertex(f, k))]), q))
-      return { 0, 0, c.width, c.height };
+    {
+      if (!cullFootprint)
+        return { 0, 0, c.width, c.height };
+      // boundaryEntry's winding: (f, f+1, f+2) where that is outward, else reversed.
+      const bool out = faceOutwardSign(f) > 0.0f;
+      const glm::vec3 a(m.verts[component(ids, faceVertex(f, 0))]);
+      const glm::vec3 b(m.verts[component(ids, faceVertex(f, out ? 1 : 2))]);
+      const glm::vec3 cc(m.verts[component(ids, faceVertex(f, out ? 2 : 1))]);
+      if (!enteringPixels(c, a, b, cc, lo, hi))
+        return { 0, 0, 0, 0 };
+      break;
+    }
     lo = glm::min(lo, q);
     hi = glm::max(hi, q);
   }

@@ -26,6 +26,11 @@ struct RenderOptions
   /// Segments whose scalars meet only zero opacity are traversed but not integrated
   /// (the image is the same up to float rounding); off: every segment is integrated.
   bool skipTransparent = true;
+  /// Only pixels inside the mesh's footprint on the screen do work: faces wholly behind
+  /// the eye or beside the view are culled in stage 1, and a face reaching behind a
+  /// perspective eye is bounded by the pixels that can see it (the image is the same);
+  /// off: such faces are kept, and get the whole screen as their box.
+  bool cullFootprint = true;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or
@@ -50,7 +55,8 @@ struct Image
 
 struct RenderStats
 {
-  std::size_t visibleFaces = 0;
+  std::size_t visibleFaces = 0;  ///< boundary faces stage 1 keeps
+  std::size_t boxPixels = 0;     ///< pixels of the visible faces' boxes: stage 3a's entry tests
   std::size_t entries = 0;       ///< ray entries into the mesh (pixels inside visible faces)
   std::size_t raysHit = 0;       ///< pixels whose ray met the mesh
   std::size_t tetSteps = 0;      ///< tet visits, all rays
