@@ -56,7 +56,8 @@ struct VisibleFace
 {
   MeshView m;
   Camera c;
-  __device__ bool operator()(uint32_t k) const { return faceMayBeVisible(m, c, m.extFaces[k]); }
+  bool cullFootprint;
+  __device__ bool operator()(uint32_t k) const { return faceMayBeVisible(m, c, m.extFaces[k], cullFootprint); }
 };
 
 /// Tile-order index -> pixel index (or ~0 outside the image).
@@ -82,13 +83,13 @@ struct HasWork
 
 using TiledPixels = thrust::transform_iterator<TileToPixel, thrust::counting_iterator<uint32_t>>;
 
-__global__ void boundsKernel(MeshView m, Camera c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
-  unsigned long long* areas)
+__global__ void boundsKernel(MeshView m, Camera c, bool cullFootprint, const uint32_t* visible, uint32_t n,
+  glm::ivec4* bounds, unsigned long long* areas)
 {
   const uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < n)
   {
-    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[visible[k]]);
+    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[visible[k]], cullFootprint);
     bounds[k] = box;
     const int w = box.z - box.x, h = box.w - box.y;
     areas[k] = w > 0 && h > 0 ? (unsigned long long)w * (unsigned long long)h : 0ull;
@@ -252,17 +253,19 @@ std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::si
   return std::max(std::max(a, b), std::max(c, d));
 }
 
-void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
-  std::size_t bytes, cudaStream_t stream)
+void selectVisible(const MeshView& m, const Camera& c, bool cullFootprint, uint32_t* visible, uint32_t* count,
+  void* scratch, std::size_t bytes, cudaStream_t stream)
 {
   VFRAY_CUDA_CHECK(cub::DeviceSelect::If(scratch, bytes, thrust::counting_iterator<uint32_t>(0), visible, count,
-    m.numExtFaces, VisibleFace{ m, c }, stream));
+    m.numExtFaces, VisibleFace{ m, c, cullFootprint }, stream));
 }
 
-void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
-  unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t bytes, cudaStream_t stream)
+void faceBounds(const MeshView& m, const Camera& c, bool cullFootprint, const uint32_t* visible, uint32_t n,
+  glm::ivec4* bounds, unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t bytes,
+  cudaStream_t stream)
 {
-  boundsKernel<<<blocksFor(std::size_t(n) + 1, 128), 128, 0, stream>>>(m, c, visible, n, bounds, areas);
+  boundsKernel<<<blocksFor(std::size_t(n) + 1, 128), 128, 0, stream>>>(m, c, cullFootprint, visible, n, bounds,
+    areas);
   VFRAY_CUDA_CHECK_LAUNCH();
   VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scratch, bytes, areas, starts, std::size_t(n) + 1, stream));
 }

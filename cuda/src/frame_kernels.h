@@ -29,15 +29,16 @@ inline std::size_t tiledPixels(int w, int h)
 /// Temporary storage CUB needs for the compactions and the scan below.
 std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::size_t numTiledPixels);
 
-/// Stage 1: indices k of the boundary faces that may be visible -> visible, count.
-void selectVisible(const MeshView& m, const Camera& c, uint32_t* visible, uint32_t* count, void* scratch,
-  std::size_t scratchBytes, cudaStream_t stream);
+/// Stage 1: indices k of the boundary faces that may be visible -> visible, count
+/// (cullFootprint: RenderOptions').
+void selectVisible(const MeshView& m, const Camera& c, bool cullFootprint, uint32_t* visible, uint32_t* count,
+  void* scratch, std::size_t scratchBytes, cudaStream_t stream);
 /// Stage 2: screen bounds of each visible face, and where each box's pixels start in
 /// the numbering of all boxes' pixels (starts: n + 1, the last one the total; areas:
 /// n + 1 of room).
-void faceBounds(const MeshView& m, const Camera& c, const uint32_t* visible, uint32_t n, glm::ivec4* bounds,
-  unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t scratchBytes,
-  cudaStream_t stream);
+void faceBounds(const MeshView& m, const Camera& c, bool cullFootprint, const uint32_t* visible, uint32_t n,
+  glm::ivec4* bounds, unsigned long long* areas, unsigned long long* starts, void* scratch,
+  std::size_t scratchBytes, cudaStream_t stream);
 /// Stage 3a: entries per pixel (counts, numPixels + 1 of them, zeroed by the caller).
 void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
   const unsigned long long* starts, uint32_t n, uint32_t* counts, cudaStream_t stream);

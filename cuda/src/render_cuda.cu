@@ -260,10 +260,11 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
 
     VFRAY_CUDA_CHECK(cudaEventRecord(d.Start.get(), s));
     // Stage 1 and 2.
-    kernels::selectVisible(m, camera, b.Visible.data(), b.Numbers.data(), b.Scratch.data(), b.Scratch.bytes(), s);
+    kernels::selectVisible(m, camera, opt.cullFootprint, b.Visible.data(), b.Numbers.data(), b.Scratch.data(),
+      b.Scratch.bytes(), s);
     const uint32_t numVisible = d.readCount(b.Numbers.data());
-    kernels::faceBounds(m, camera, b.Visible.data(), numVisible, b.Bounds.data(), b.Areas.data(), b.Starts.data(),
-      b.Scratch.data(), b.Scratch.bytes(), s);
+    kernels::faceBounds(m, camera, opt.cullFootprint, b.Visible.data(), numVisible, b.Bounds.data(), b.Areas.data(),
+      b.Starts.data(), b.Scratch.data(), b.Scratch.bytes(), s);
     // Stage 3a: entries per pixel, their offsets.
     VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
     VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
@@ -271,6 +272,11 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     kernels::countEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible, b.Counts.data(),
       s);
     kernels::scanOffsets(b.Counts.data(), b.Offsets.data(), numPixels, b.Scratch.data(), b.Scratch.bytes(), s);
+    // The scan's last element is the boxes' total; read with the entry count's sync.
+    unsigned long long boxPixels = 0;
+    if (stats)
+      VFRAY_CUDA_CHECK(cudaMemcpyAsync(&boxPixels, b.Starts.data() + numVisible, sizeof boxPixels,
+        cudaMemcpyDeviceToHost, s));
     const uint32_t numEntries = d.readCount(b.Offsets.data() + numPixels);
 
     if (opt.schedule == Schedule::Pixel)
@@ -315,6 +321,7 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
       float ms = 0.0f;
       VFRAY_CUDA_CHECK(cudaEventElapsedTime(&ms, d.Start.get(), d.Stop.get()));
       stats->visibleFaces = numVisible;
+      stats->boxPixels = boxPixels;
       stats->entries = numEntries;
       stats->raysHit = counters.raysHit;
       stats->tetSteps = counters.tetSteps;
