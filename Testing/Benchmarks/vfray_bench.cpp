@@ -38,6 +38,10 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --frames N            timed frames (default 10)
   --warmup N            untimed frames first (default 2)
   --rotate DEG          azimuth step between frames (default 0.5; 0 keeps the camera)
+  --zoom F              dolly the camera to 1/F of its distance from the focal point
+                        (F > 1: closer, the mesh overfilling the screen)
+  --eye-inside          move the camera (view direction kept) so that the eye is at the
+                        centroid of the tet whose centroid is nearest the focal point
   --early X             early-termination opacity (default 0.999)
   --tf NAME             rainbow (default: a generated scene's, or the snapshot's own) or
                         band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
@@ -45,6 +49,10 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --no-skip-transparent integrate segments that meet only zero opacity too
   --interleave-skip     time every frame also with the skip off (the two in alternating
                         order) and print both medians and the per-frame ratio
+  --no-cull-footprint   keep faces outside the view, and give a face reaching behind the
+                        eye the whole screen (RenderOptions::cullFootprint off)
+  --interleave-cull     time every frame also with the footprint cull off, as
+                        --interleave-skip does with the skip
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -56,8 +64,9 @@ struct Args
   std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel",
     integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
-  double rotate = 0.5, early = 0.999;
-  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false;
+  double rotate = 0.5, early = 0.999, zoom = 1.0;
+  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false,
+    cullFootprint = true, interleaveCull = false, eyeInside = false;
 };
 
 Args parse(int argc, char** argv)
@@ -111,6 +120,18 @@ Args parse(int argc, char** argv)
       a.skipTransparent = false;
     else if (k == "--interleave-skip")
       a.interleaveSkip = true;
+    else if (k == "--no-cull-footprint")
+      a.cullFootprint = false;
+    else if (k == "--interleave-cull")
+      a.interleaveCull = true;
+    else if (k == "--zoom")
+    {
+      a.zoom = std::stod(value());
+      if (!(a.zoom > 0.0))
+        throw vfray::Error("--zoom takes a positive factor");
+    }
+    else if (k == "--eye-inside")
+      a.eyeInside = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -125,7 +146,32 @@ Args parse(int argc, char** argv)
     else
       throw vfray::Error("unknown option '" + k + "'\n" + kUsage);
   }
+  if (a.interleaveSkip && a.interleaveCull)
+    throw vfray::Error("--interleave-skip and --interleave-cull: one at a time");
   return a;
+}
+
+/// The centroid of the tet whose centroid is nearest p: a point inside the mesh near p.
+glm::dvec3 tetCentroidNearest(const vfray::HostMesh& m, const glm::dvec3& p)
+{
+  glm::dvec3 best(p);
+  double bestD = INFINITY;
+  for (std::size_t t = 0; t < m.numTets(); ++t)
+  {
+    glm::dvec3 c(0.0);
+    for (int v = 0; v < 4; ++v)
+    {
+      const std::size_t id = std::size_t(m.tets[4 * t + std::size_t(v)]);
+      c += 0.25 * glm::dvec3(m.points[3 * id], m.points[3 * id + 1], m.points[3 * id + 2]);
+    }
+    const double d = glm::length(c - p);
+    if (d < bestD)
+    {
+      bestD = d;
+      best = c;
+    }
+  }
+  return best;
 }
 
 vfray::Scene makeScene(const Args& a, std::string& description)
@@ -174,6 +220,21 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     s.camera.width = a.width;
     s.camera.height = a.height;
   }
+  if (a.zoom != 1.0)
+  {
+    s.camera.position = s.camera.focalPoint + (s.camera.position - s.camera.focalPoint) / a.zoom;
+    description += ", zoom " + std::to_string(a.zoom).substr(0, 4);
+  }
+  if (a.eyeInside)
+  {
+    const glm::dvec3 eye = tetCentroidNearest(s.mesh, s.camera.focalPoint);
+    const glm::dvec3 shift = eye - s.camera.position;
+    s.camera.position += shift;
+    s.camera.focalPoint += shift;
+    char where[96];
+    std::snprintf(where, sizeof where, ", eye inside at (%.3g, %.3g, %.3g)", eye.x, eye.y, eye.z);
+    description += where;
+  }
   return s;
 }
 
@@ -213,15 +274,21 @@ int main(int argc, char** argv)
     opt.schedule = vfray::parseSchedule(a.schedule);
     opt.integration = integration;
     opt.skipTransparent = a.skipTransparent;
+    opt.cullFootprint = a.cullFootprint;
     vfray::Renderer renderer(backend);
-    vfray::Image image, first;
+    vfray::Image image, first, firstOff;
     vfray::RenderStats stats, firstStats;
     std::vector<double> times, hostTimes, timesOff, ratios;
     std::size_t steps = 0;
+    // The interleaved frames: the same options with the skip, or the footprint cull, off.
+    const bool interleave = a.interleaveSkip || a.interleaveCull;
     vfray::RenderOptions optOff = opt;
-    optOff.skipTransparent = false;
+    if (a.interleaveSkip)
+      optOff.skipTransparent = false;
+    if (a.interleaveCull)
+      optOff.cullFootprint = false;
     vfray::Image imageOff;
-    vfray::RenderStats statsOff;
+    vfray::RenderStats statsOff, firstStatsOff;
     auto frameMs = [](const vfray::RenderStats& s) {
       return s.backend == vfray::Backend::CUDA ? s.deviceMilliseconds : s.milliseconds;
     };
@@ -231,18 +298,20 @@ int main(int argc, char** argv)
       // work; frame 0 (and the image) is the scene's own camera.
       const vfray::CameraDesc desc = vfray::azimuth(scene.camera, a.rotate * (f % 2));
       const vfray::Camera cam = vfray::Camera::fromDesc(desc);
-      // The frame without the skip goes first every other pair of frames, so that
-      // neither order nor camera favours one of them.
-      const bool offFirst = a.interleaveSkip && (f / 2) % 2 == 1;
+      // The frame without the skip (or cull) goes first every other pair of frames, so
+      // that neither order nor camera favours one of them.
+      const bool offFirst = interleave && (f / 2) % 2 == 1;
       if (offFirst)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       renderer.render(layout, tf, cam, opt, image, &stats);
-      if (a.interleaveSkip && !offFirst)
+      if (interleave && !offFirst)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       if (f == 0)
       {
         first = image;
         firstStats = stats;
+        firstStatsOff = statsOff;
+        firstOff = imageOff;
         if (!renderer.fallbackReason().empty())
           std::printf("CUDA not used: %s\n", renderer.fallbackReason().c_str());
       }
@@ -251,7 +320,7 @@ int main(int argc, char** argv)
         // Device frames are timed with CUDA events (stages 1 to 3); the host time adds
         // the image's copy back.
         times.push_back(frameMs(stats));
-        if (a.interleaveSkip)
+        if (interleave)
         {
           timesOff.push_back(frameMs(statsOff));
           ratios.push_back(frameMs(stats) / frameMs(statsOff));
@@ -282,12 +351,13 @@ int main(int argc, char** argv)
     std::printf("ms/frame: %.3f (median of %d after %d warm-up; min %.3f, max %.3f%s)\n", ms, a.frames, a.warmup,
       *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
       onDevice ? "; CUDA events" : "");
-    if (a.interleaveSkip)
+    if (interleave)
     {
-      std::printf("ms/frame, transparent segments integrated: %.3f (median, the same frames; min %.3f, max %.3f)\n",
-        median(timesOff), *std::min_element(timesOff.begin(), timesOff.end()),
-        *std::max_element(timesOff.begin(), timesOff.end()));
-      std::printf("skip/no-skip time per frame: %.3f (median; min %.3f, max %.3f)\n", median(ratios),
+      std::printf("ms/frame, %s: %.3f (median, the same frames; min %.3f, max %.3f)\n",
+        a.interleaveSkip ? "transparent segments integrated" : "footprint not culled", median(timesOff),
+        *std::min_element(timesOff.begin(), timesOff.end()), *std::max_element(timesOff.begin(), timesOff.end()));
+      std::printf("%s time per frame: %.3f (median; min %.3f, max %.3f)\n",
+        a.interleaveSkip ? "skip/no-skip" : "cull/no-cull", median(ratios),
         *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
     }
     if (onDevice)
@@ -296,6 +366,19 @@ int main(int argc, char** argv)
       firstStats.raysHit, firstStats.entries,
       firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0,
       firstStats.truncatedRays, firstStats.visibleFaces, firstStats.eyeInside ? ", eye inside" : "");
+    std::printf("visible faces: %zu%s\n", firstStats.visibleFaces, opt.cullFootprint ? "" : " (footprint not culled)");
+    std::printf("box pixels: %zu (stage 3a's entry tests, %.2f per pixel)\n", firstStats.boxPixels,
+      double(firstStats.boxPixels) / pixels);
+    if (a.interleaveCull)
+    {
+      std::printf("visible faces, footprint not culled: %zu\n", firstStatsOff.visibleFaces);
+      std::printf("box pixels, footprint not culled: %zu (%.2f per pixel)\n", firstStatsOff.boxPixels,
+        double(firstStatsOff.boxPixels) / pixels);
+      const bool same = first.rgba.size() == firstOff.rgba.size() &&
+        std::memcmp(first.rgba.data(), firstOff.rgba.data(), first.rgba.size() * sizeof(glm::vec4)) == 0 &&
+        std::memcmp(first.depth.data(), firstOff.depth.data(), first.depth.size() * sizeof(float)) == 0;
+      std::printf("first frame with and without the cull: %s\n", same ? "identical (RGBA and depth)" : "DIFFERENT");
+    }
     std::printf("tet steps/s: %.3g\n", double(steps) / (double(a.frames) * ms * 1e-3));
 
     if (a.compareOpenMP)
