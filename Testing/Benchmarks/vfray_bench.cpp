@@ -41,7 +41,8 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --zoom F              dolly the camera to 1/F of its distance from the focal point
                         (F > 1: closer, the mesh overfilling the screen)
   --eye-inside          move the camera (view direction kept) so that the eye is at the
-                        centroid of the tet whose centroid is nearest the focal point
+                        centroid of the tet whose centroid is nearest the focal point, and
+                        the focal point just ahead of it (--rotate turns about the eye)
   --early X             early-termination opacity (default 0.999)
   --tf NAME             rainbow (default: a generated scene's, or the snapshot's own) or
                         band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
@@ -227,10 +228,14 @@ vfray::Scene makeScene(const Args& a, std::string& description)
   }
   if (a.eyeInside)
   {
+    // The focal point just ahead of the eye, so that --rotate turns the view about the
+    // eye's neighbourhood rather than swinging the eye out of the mesh.
     const glm::dvec3 eye = tetCentroidNearest(s.mesh, s.camera.focalPoint);
-    const glm::dvec3 shift = eye - s.camera.position;
-    s.camera.position += shift;
-    s.camera.focalPoint += shift;
+    double b[6];
+    vfray::meshBounds(s.mesh, b);
+    const double reach = 1e-3 * glm::length(glm::dvec3(b[1] - b[0], b[3] - b[2], b[5] - b[4]));
+    s.camera.focalPoint = eye + reach * glm::normalize(s.camera.focalPoint - s.camera.position);
+    s.camera.position = eye;
     char where[96];
     std::snprintf(where, sizeof where, ", eye inside at (%.3g, %.3g, %.3g)", eye.x, eye.y, eye.z);
     description += where;
