@@ -74,7 +74,8 @@ VFRAY_HD inline bool enteringPixels(const Camera& c, const glm::vec3& a, const g
   {
     const glm::vec3& pa = p[e];
     const glm::vec3& pb = p[e == 2 ? 0 : e + 1];
-    // As edgeSide forms it (from one end, with the edge vector), so that both round alike.
+    // Formed as edgeSide forms its side (from one end, with the edge vector), so that
+    // its rounding scales with the edge's length, as the slack below assumes.
     const glm::vec3 m = glm::cross(pa, pb - pa);
     const float A = c.pixelSize * glm::dot(m, c.right), B = c.pixelSize * glm::dot(m, c.up);
     const float C = glm::dot(m, c.forward);
