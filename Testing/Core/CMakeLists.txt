@@ -26,7 +26,7 @@ function(vfray_image_test_executable name)
 endfunction()
 
 # Image tests, on OpenMP and again on the device with each schedule.
-foreach(name test_render test_stiff test_transparent test_cell_scalars)
+foreach(name test_render test_stiff test_transparent test_cell_scalars test_specialise)
   vfray_image_test_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
   if(VFRAY_HAVE_CUDA)

@@ -38,7 +38,7 @@ vfray::Image faceScheduleOnHost(const vfray::FrameParams& F, const vfray::Layout
         const int p = j * c.width + i;
         uint32_t steps;
         bool cut;
-        segs[p].push_back(vfray::traceSegment<M>(F, r, p, k, face, t, s, fetch, steps, cut));
+        segs[p].push_back(vfray::traceSegment<vfray::Unspecialised<M>>(F, r, p, k, face, t, s, fetch, steps, cut));
       }
   }
   vfray::Image img;
@@ -54,7 +54,7 @@ vfray::Image faceScheduleOnHost(const vfray::FrameParams& F, const vfray::Layout
         continue;
       uint32_t steps;
       bool cut;
-      vfray::compositeSegments<M>(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
+      vfray::compositeSegments<vfray::Unspecialised<M>>(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
     }
   return img;
 }

@@ -64,7 +64,10 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   FrameParams F;
   F.trace.mesh = layout.view();
   F.trace.tf = tf.view();
-  F.trace.stopAlpha = opt.earlyTermination;
+  // A threshold of 1 is no early termination: rays go on through opaque layers, as with
+  // the feature compiled out (FrameSpec::stop).
+  F.trace.stopAlpha = opt.earlyTermination < 1.0f ? opt.earlyTermination : INFINITY;
+  F.trace.depth = opt.farDepth != nullptr;
   F.trace.integration = opt.integration;
   F.trace.skipTransparent = opt.skipTransparent;
   // The table is built on the first PsiTable frame; the other modes never touch it.
@@ -74,6 +77,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
     2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
   F.camera = camera;
   F.farDepth = opt.farDepth;
+  F.specialise = opt.specialise;
   // A perspective eye inside the mesh starts every ray in its tet.
   if (!camera.parallel)
   {

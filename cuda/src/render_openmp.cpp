@@ -107,8 +107,9 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
   image.rgba.resize(numPixels);
   image.depth.resize(numPixels);
   std::size_t hit = 0, steps = 0, truncated = 0;
-  withIntegrationMode(F.trace.integration, [&](auto mode) {
-    constexpr IntegrationMode M = decltype(mode)::value;
+  // Each mode and set of features runs its own compiled loop (frame_spec.h).
+  withFrameSpec(F, [&](auto spec) {
+    using S = decltype(spec);
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
     for (int j = 0; j < H; ++j)
       for (int i = 0; i < W; ++i)
@@ -123,7 +124,7 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
         }
         uint32_t n = 0;
         bool cut = false;
-        tracePixel<M>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
+        tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
         hit += image.depth[p] < INFINITY ? 1 : 0;
         steps += n;
         truncated += cut ? 1 : 0;

@@ -62,10 +62,13 @@ struct Camera
     return { float(i) + 0.5f - 0.5f * float(width), float(j) + 0.5f - 0.5f * float(height) };
   }
 
-  VFRAY_HD Ray ray(int i, int j) const
+  VFRAY_HD Ray ray(int i, int j) const { return ray(i, j, parallel); }
+
+  /// The ray with the projection given (a specialised launcher knows it at compile time).
+  VFRAY_HD Ray ray(int i, int j, bool parallelRays) const
   {
     const glm::vec2 c = centreOffset(i, j) * pixelSize;
-    if (parallel)
+    if (parallelRays)
       return { eye + c.x * right + c.y * up, forward };
     return { eye, glm::normalize(forward + c.x * right + c.y * up) };
   }

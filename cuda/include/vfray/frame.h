@@ -22,8 +22,25 @@ struct FrameParams
   const float* farDepth = nullptr; ///< per pixel t of opaque geometry, or null
   int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
   float eyeScalar = 0.0f;
+  bool specialise = true; ///< launchers: the frame's FrameSpec, or else the Unspecialised one
 };
 static_assert(std::is_trivially_copyable_v<FrameParams>);
+
+/// What the launchers specialise a frame on.
+inline FrameFeatures frameFeatures(const FrameParams& F)
+{
+  return { F.camera.parallel, F.trace.depth, F.trace.stopAlpha <= 1.0f, F.trace.mesh.cellScalars != nullptr };
+}
+
+/// Calls f(S{}) with the FrameSpec the frame runs: its mode and features (or the
+/// Unspecialised one of its mode).
+template <class F>
+void withFrameSpec(const FrameParams& P, F&& f)
+{
+  withIntegrationMode(P.trace.integration, [&](auto mode) {
+    withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f);
+  });
+}
 
 /// An entry of a ray into the mesh through a boundary face.
 struct Entry
@@ -37,6 +54,13 @@ struct Entry
 VFRAY_HD inline RayFrame rayFrame(const Camera& c, int i, int j)
 {
   const Ray ray = c.ray(i, j);
+  return { ray.origin, ray.dir, c.right, c.up };
+}
+
+template <class S>
+VFRAY_HD inline RayFrame rayFrame(const Camera& c, int i, int j)
+{
+  const Ray ray = c.ray(i, j, S::parallel(c));
   return { ray.origin, ray.dir, c.right, c.up };
 }
 
@@ -104,22 +128,22 @@ VFRAY_HD inline void sortByDepth(T* items, int count)
   }
 }
 
-/// Stage 3 for one pixel: sorts its entries (in place) and traces them in mode M
-/// (F.trace.integration, which the launcher turns into M).
-template <IntegrationMode M>
+/// Stage 3 for one pixel: sorts its entries (in place) and traces them as the frame's
+/// FrameSpec S says (see withFrameSpec).
+template <class S>
 VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(entries, count);
   const int pixel = j * F.camera.width + i;
-  const RayFrame r = rayFrame(F.camera, i, j);
+  const RayFrame r = rayFrame<S>(F.camera, i, j);
   RayState st;
-  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
   depth = INFINITY;
   if (F.eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside<M>(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<S>(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {
@@ -128,13 +152,13 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
     float t, s;
     // Behind a perspective eye is not in view; a parallel ray starting inside the mesh
     // is integrated from t = 0 on (st.tCursor).
-    if (!boundaryEntry(F.trace.mesh, r, ext, face, t, s) || (t < 0.0f && !F.camera.parallel))
+    if (!boundaryEntry(F.trace.mesh, r, ext, face, t, s) || (t < 0.0f && !S::parallel(F.camera)))
       continue;
     if (depth == INFINITY)
       depth = math::max(t, 0.0f);
-    if (t >= st.tFar)
+    if (S::depth(F.trace.depth) && t >= st.tFar)
       break;
-    traceFrom<M>(F.trace, r, ext >> 2, face, t, s, st);
+    traceFrom<S>(F.trace, r, ext >> 2, face, t, s, st);
   }
   rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
@@ -159,24 +183,24 @@ struct Segment
 };
 
 /// Traces pixel `pixel`'s ray from its entry (face, t, s) through boundary face `ext`
-/// (index k into extFaces) on its own, as tracePixel<M> would from there.
-template <IntegrationMode M, class Fetch>
+/// (index k into extFaces) on its own, as tracePixel<S> would from there.
+template <class S, class Fetch>
 VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, int pixel, uint32_t k,
   const CrossFace& face, float t, float s, Fetch& fetch, uint32_t& steps, bool& truncated)
 {
   Segment seg{ t, k, glm::vec4(0.0f) };
   steps = 0;
   truncated = false;
-  if (t < 0.0f && !F.camera.parallel)
+  if (t < 0.0f && !S::parallel(F.camera))
   {
     seg.t = INFINITY; // behind the eye
     return seg;
   }
   RayState st;
-  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
-  if (t >= st.tFar)
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
+  if (S::depth(F.trace.depth) && t >= st.tFar)
     return seg; // counts for the depth, adds nothing
-  traceFrom<M>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
+  traceFrom<S>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
   seg.rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
   truncated = st.truncated;
@@ -185,20 +209,20 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 
 /// The face schedule's last pass for one pixel: sorts its segments (in place) and
 /// composites them front to back after the eye's own segment, stopping where
-/// tracePixel would (M: the eye's own segment).
-template <IntegrationMode M>
+/// tracePixel would (S: the eye's own segment).
+template <class S>
 VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(segs, count);
   const int pixel = j * F.camera.width + i;
   RayState st;
-  st.tFar = F.farDepth ? F.farDepth[pixel] : INFINITY;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
   depth = INFINITY;
   if (F.eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside<M>(F.trace, rayFrame(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<S>(F.trace, rayFrame<S>(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {
@@ -207,7 +231,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
       break; // only unused entries follow
     if (depth == INFINITY)
       depth = math::max(seg.t, 0.0f);
-    if (seg.t >= st.tFar || st.acc.alpha >= F.trace.stopAlpha)
+    if ((S::depth(F.trace.depth) && seg.t >= st.tFar) || (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
       break;
     st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
   }

@@ -26,6 +26,10 @@ struct RenderOptions
   /// Segments whose scalars meet only zero opacity are traversed but not integrated
   /// (the image is the same up to float rounding); off: every segment is integrated.
   bool skipTransparent = true;
+  /// Run the per-ray code compiled for this frame's mode and features (frame_spec.h);
+  /// off: the one that tests every feature at run time (what tests and benchmarks
+  /// compare the specialisations with). The image is the same up to float rounding.
+  bool specialise = true;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or

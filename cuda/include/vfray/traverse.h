@@ -3,6 +3,7 @@
 // far depth is reached, it is opaque enough to stop, or its step bound is spent.
 #pragma once
 
+#include "vfray/frame_spec.h"
 #include "vfray/integrate.h"
 #include "vfray/mesh.h"
 #include "vfray/plucker.h"
@@ -18,9 +19,10 @@ struct TraceParams
   TFView tf;
   IntegrationMode integration = IntegrationMode::Exact; ///< what the launcher specialises on
   PsiTableView psi;                                     ///< read in PsiTable mode only
-  float stopAlpha = 1.0f; ///< early termination once the opacity reaches this
-  uint32_t maxSteps = 0;  ///< tet visits per ray
+  float stopAlpha = INFINITY; ///< early termination once the opacity reaches this (infinity: none)
+  uint32_t maxSteps = 0;      ///< tet visits per ray
   bool skipTransparent = true; ///< segments meeting only zero attenuation skip integration
+  bool depth = false;          ///< rays stop at a per-pixel far depth (FrameParams::farDepth)
 };
 static_assert(std::is_trivially_copyable_v<TraceParams>);
 
@@ -36,13 +38,13 @@ struct RayState
 };
 
 /// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
-/// Every function from here up to the kernels takes the integration mode M as a
-/// template parameter, so each mode is compiled on its own (no per-segment branch).
-template <IntegrationMode M>
+/// Every function from here up to the kernels takes the frame's FrameSpec S as a
+/// template parameter: each mode, and each set of features, compiled on its own.
+template <class S>
 VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
 {
   const float ta = math::max(t0, st.tCursor);
-  const float tb = math::min(t1, st.tFar);
+  const float tb = S::depth(P.depth) ? math::min(t1, st.tFar) : t1;
   if (tb > ta)
   {
     float sa = s0, sb = s1;
@@ -52,12 +54,12 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
       sa = s0 + (s1 - s0) * ((ta - t0) * inv);
       sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     }
-    integrateSegment<M>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece, P.skipTransparent);
+    integrateSegment<S::mode>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece, P.skipTransparent);
     st.tCursor = tb;
-    if (st.acc.alpha >= P.stopAlpha)
+    if (S::stop(P.stopAlpha) && st.acc.alpha >= P.stopAlpha)
       st.done = true;
   }
-  if (t1 >= st.tFar)
+  if (S::depth(P.depth) && t1 >= st.tFar)
     st.done = true;
 }
 
@@ -154,7 +156,7 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
 
 /// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
 /// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
-template <IntegrationMode M>
+template <class S>
 VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1,
   float& s1, RayState& st)
 {
@@ -164,7 +166,7 @@ VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFac
     s1 = s0;
   }
   t1 = math::max(t1, t0);
-  if (P.mesh.cellScalars)
+  if (S::cell(P.mesh))
   {
     // Constant in the cell: the segment's scalar is the tet's own, whatever the face
     // interpolation (of vertex w, unused) gives.
@@ -172,8 +174,8 @@ VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFac
     s1 = s0;
   }
   if (!P.mesh.isZeroVolume(tet))
-    integrateClipped<M>(P, t0, s0, t1, s1, st);
-  else if (t1 >= st.tFar)
+    integrateClipped<S>(P, t0, s0, t1, s1, st);
+  else if (S::depth(P.depth) && t1 >= st.tFar)
     st.done = true;
   return !st.done;
 }
@@ -221,7 +223,7 @@ struct DirectFetch
 /// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
 /// F.w[k] (known), -x_(k+1) and x_k: all negative again.
 /// `fetch` reads what a step needs of the tet it enters (DirectFetch: the layout).
-template <IntegrationMode M, class Fetch>
+template <class S, class Fetch>
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
   float s0, RayState& st, Fetch& fetch)
 {
@@ -276,7 +278,7 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
       for (float& w : F.w)
         w = math::min(w, -0.0f); // the fallback may carry a wrong sign
     float t1, s1;
-    if (!crossTet<M>(P, tet, F, t0, s0, t1, s1, st))
+    if (!crossTet<S>(P, tet, F, t0, s0, t1, s1, st))
       return;
 
     // The exit face is the one opposite the omitted vertex v_i: local face (i + 1) & 3.
@@ -289,17 +291,17 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
   }
 }
 
-template <IntegrationMode M>
+template <class S>
 VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, const CrossFace& F,
   float t0, float s0, RayState& st)
 {
   DirectFetch fetch;
-  traceFrom<M>(P, r, tet, F, t0, s0, st, fetch);
+  traceFrom<S>(P, r, tet, F, t0, s0, st, fetch);
 }
 
 /// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
 /// all outward sides positive (or, after rounding, the closest to it).
-template <IntegrationMode M>
+template <class S>
 VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0,
   RayState& st)
 {
@@ -323,13 +325,13 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
   for (float& w : best.w)
     w = math::max(w, 0.0f);
   float t1, s1;
-  if (!crossTet<M>(P, tet, best, t0, s0, t1, s1, st))
+  if (!crossTet<S>(P, tet, best, t0, s0, t1, s1, st))
     return;
   const int next = component(m.conTet[tet], bestFace);
   if (next < 0)
     return;
   reverseFace(best);
-  traceFrom<M>(P, r, uint32_t(next) >> 2, best, t1, s1, st);
+  traceFrom<S>(P, r, uint32_t(next) >> 2, best, t1, s1, st);
 }
 
 } // namespace vfray
