@@ -31,8 +31,9 @@ if(VFRAY_ENABLE_CUDA)
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
     if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-      # Real code for Turing through Hopper, plus PTX for newer cards.
-      set(CMAKE_CUDA_ARCHITECTURES 75-real 80-real 86-real 89-real 90-real 90-virtual)
+      # Real code for Turing through Hopper (sm_80 code runs on 8.6 and 8.9 cards too),
+      # plus PTX for newer cards. Each arch compiles every specialised kernel.
+      set(CMAKE_CUDA_ARCHITECTURES 75-real 80-real 90-real 90-virtual)
     endif()
     enable_language(CUDA)
     find_package(CUDAToolkit REQUIRED)

@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache occupancy profile)
+#          sanitize modes transparent cache profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -116,12 +116,6 @@ for step in "$@"; do
         bench bf$size-face-cache --snapshot "$D/bf512.vfs" --size $size --schedule face
         VFRAY_CUDA_FACE_CACHE=0 bench bf$size-face-nocache --snapshot "$D/bf512.vfs" --size $size --schedule face
         bench bf$size-pixel --snapshot "$D/bf512.vfs" --size $size
-      done
-      ;;
-    occupancy)
-      phase occupancy
-      for mb in 4 6 8; do
-        VFRAY_CUDA_MIN_BLOCKS=$mb bench bf1024-pixel-minblocks$mb --snapshot "$D/bf512.vfs" --size 1024x1024
       done
       ;;
     large)

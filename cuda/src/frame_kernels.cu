@@ -2,6 +2,7 @@
 // shared per-face and per-pixel code of frame.h; compaction and scans go through CUB.
 #include "device_buffer.h"
 #include "frame_kernels.h"
+#include "kernel_util.cuh"
 
 #include "vfray/face_cache.h"
 
@@ -18,39 +19,11 @@ namespace vfray::kernels
 {
 namespace
 {
-constexpr int kWarp = 32;
 /// Stages 3a and 3b: a grid-stride loop over every visible face's box pixels, sized
 /// to fill any current GPU several times over.
 constexpr int kEntryBlock = 256, kEntryGrid = 2048;
-constexpr int kPixelBlock = 128; ///< stage 3c: four 8 x 4 tiles
 constexpr int kFaceScheduleBlock = 64;
 constexpr int kFaceCacheSlots = 32;
-
-unsigned blocksFor(std::size_t n, int block)
-{
-  return unsigned((n + std::size_t(block) - 1) / std::size_t(block));
-}
-
-/// Warp sum of the counters, one atomic per warp. Every lane of the warp must call it.
-__device__ void addCounters(Counters* c, unsigned long long steps, unsigned long long hit,
-  unsigned long long truncated)
-{
-  for (int o = kWarp / 2; o > 0; o >>= 1)
-  {
-    steps += __shfl_down_sync(0xffffffffu, steps, o);
-    hit += __shfl_down_sync(0xffffffffu, hit, o);
-    truncated += __shfl_down_sync(0xffffffffu, truncated, o);
-  }
-  if ((threadIdx.x & (kWarp - 1)) == 0)
-  {
-    if (steps)
-      atomicAdd(&c->tetSteps, steps);
-    if (hit)
-      atomicAdd(&c->raysHit, hit);
-    if (truncated)
-      atomicAdd(&c->truncated, truncated);
-  }
-}
 
 struct VisibleFace
 {
@@ -153,26 +126,7 @@ __global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
   }
 }
 
-/// MinBlocks caps the registers (65536 / (kPixelBlock * MinBlocks)): more warps in
-/// flight hide the traversal's dependent loads, fewer registers may spill. M: the
-/// integration mode.
-template <int MinBlocks, IntegrationMode M>
-__global__ void __launch_bounds__(kPixelBlock, MinBlocks) tracePixelsKernel(FrameParams F, const uint32_t* active,
-  uint32_t numActive, const uint32_t* offsets, Entry* entries, glm::vec4* rgba, float* depth, Counters* counters)
-{
-  const uint32_t q = blockIdx.x * blockDim.x + threadIdx.x;
-  uint32_t steps = 0;
-  bool truncated = false, hit = false;
-  if (q < numActive)
-  {
-    const uint32_t p = active[q];
-    const int i = int(p % uint32_t(F.camera.width)), j = int(p / uint32_t(F.camera.width));
-    tracePixel<M>(F, i, j, entries + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], depth[p], steps, truncated);
-    hit = depth[p] < INFINITY;
-  }
-  addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
-}
-
+// The face schedule (a benchmark of the paper's) runs the unspecialised code of its mode.
 template <class Cache, IntegrationMode M>
 __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
   const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
@@ -202,7 +156,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FramePara
     const int p = j * F.camera.width + i;
     uint32_t n = 0;
     bool cut = false;
-    const Segment seg = traceSegment<M>(F, r, p, visible[k], face, t, s, cache, n, cut);
+    const Segment seg = traceSegment<Unspecialised<M>>(F, r, p, visible[k], face, t, s, cache, n, cut);
     segments[offsets[p] + atomicAdd(&cursor[p], 1u)] = seg;
     steps += n;
     truncated += cut ? 1 : 0;
@@ -229,7 +183,7 @@ __global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, co
     else
     {
       const int i = int(p % std::size_t(F.camera.width)), j = int(p / std::size_t(F.camera.width));
-      compositeSegments<M>(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
+      compositeSegments<Unspecialised<M>>(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
       hit = depth[p] < INFINITY;
     }
   }
@@ -311,35 +265,9 @@ void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActiv
 {
   if (numActive == 0)
     return;
-  // VFRAY_CUDA_MIN_BLOCKS (benchmarks only) picks the register cap; see RESULTS.md.
-  static const int minBlocks = [] {
-    const char* v = std::getenv("VFRAY_CUDA_MIN_BLOCKS");
-    return v ? std::atoi(v) : 0;
-  }();
-  const unsigned grid = blocksFor(numActive, kPixelBlock);
-  constexpr IntegrationMode Exact = IntegrationMode::Exact;
-  // The register-cap variants exist for Exact only, to keep the build's kernel count down.
-  switch (F.trace.integration == Exact ? minBlocks : 0)
-  {
-    case 4:
-      tracePixelsKernel<4, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
-        counters);
-      break;
-    case 6:
-      tracePixelsKernel<6, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
-        counters);
-      break;
-    case 8:
-      tracePixelsKernel<8, Exact><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth,
-        counters);
-      break;
-    default:
-      withIntegrationMode(F.trace.integration, [&](auto mode) {
-        tracePixelsKernel<1, decltype(mode)::value><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets,
-          entries, rgba, depth, counters);
-      });
-  }
-  VFRAY_CUDA_CHECK_LAUNCH();
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    launchTracePixels<decltype(mode)::value>(F, active, numActive, offsets, entries, rgba, depth, counters, stream);
+  });
 }
 
 void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
