@@ -32,7 +32,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|bytes|ms/frame|skip|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 for step in "$@"; do

@@ -43,8 +43,16 @@ const char* kUsage = R"(usage: vfray-bench [options]
                         band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
                         elsewhere, with the rainbow's colours
   --no-skip-transparent integrate segments that meet only zero opacity too
-  --interleave-skip     time every frame also with the skip off (the two in alternating
-                        order) and print both medians and the per-frame ratio
+  --no-specialise       run the unspecialised per-ray code (every feature tested at run
+                        time) instead of the frame's specialisation
+  --interleave SAVING   time every frame also with SAVING off (the two in alternating
+                        order) and print both medians and the per-frame ratio; SAVING:
+                        skip-transparent, specialise
+  --interleave-skip     --interleave skip-transparent
+  --parallel            parallel projection (the view's height kept at the focal point)
+  --depth               opaque geometry: a plane through the volume's centre, facing the
+                        camera, over the left half of the image
+  --cell-scalars        one scalar per tet (the mean of its vertices'), for point scalars
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -57,8 +65,22 @@ struct Args
     integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
-  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false;
+  std::string interleave; ///< a saving timed on and off, frame by frame
+  bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
+       depth = false, cellScalars = false;
 };
+
+/// opt with the saving `name` turned off.
+vfray::RenderOptions without(vfray::RenderOptions opt, const std::string& name)
+{
+  if (name == "skip-transparent")
+    opt.skipTransparent = false;
+  else if (name == "specialise")
+    opt.specialise = false;
+  else
+    throw vfray::Error("unknown saving '" + name + "' (skip-transparent, specialise)");
+  return opt;
+}
 
 Args parse(int argc, char** argv)
 {
@@ -110,7 +132,17 @@ Args parse(int argc, char** argv)
     else if (k == "--no-skip-transparent")
       a.skipTransparent = false;
     else if (k == "--interleave-skip")
-      a.interleaveSkip = true;
+      a.interleave = "skip-transparent";
+    else if (k == "--interleave")
+      a.interleave = value();
+    else if (k == "--no-specialise")
+      a.specialise = false;
+    else if (k == "--parallel")
+      a.parallel = true;
+    else if (k == "--depth")
+      a.depth = true;
+    else if (k == "--cell-scalars")
+      a.cellScalars = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -174,7 +206,43 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     s.camera.width = a.width;
     s.camera.height = a.height;
   }
+  if (a.parallel)
+  {
+    s.camera.parallel = true;
+    s.camera.parallelScale =
+      glm::length(s.camera.focalPoint - s.camera.position) * std::tan(glm::radians(0.5 * s.camera.viewAngle));
+    description += ", parallel";
+  }
+  if (a.cellScalars)
+  {
+    s.mesh.cellScalars.resize(s.mesh.numTets());
+    for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
+    {
+      float sum = 0.0f;
+      for (int k = 0; k < 4; ++k)
+        sum += s.mesh.scalars[std::size_t(s.mesh.tets[4 * t + k])];
+      s.mesh.cellScalars[t] = 0.25f * sum;
+    }
+    s.mesh.scalars.clear();
+    description += ", cell scalars";
+  }
   return s;
+}
+
+/// Per pixel, the distance to a plane through the volume's centre facing the camera,
+/// on the left half of the image; infinity elsewhere.
+std::vector<float> centrePlaneDepth(const vfray::Layout& layout, const vfray::Camera& cam)
+{
+  const glm::vec3 centre = 0.5f * (layout.stats.boundsMin + layout.stats.boundsMax);
+  std::vector<float> far(std::size_t(cam.width) * std::size_t(cam.height), INFINITY);
+  for (int j = 0; j < cam.height; ++j)
+    for (int i = 0; i < cam.width / 2; ++i)
+    {
+      const vfray::Ray r = cam.ray(i, j);
+      far[std::size_t(j) * std::size_t(cam.width) + std::size_t(i)] =
+        glm::dot(centre - r.origin, cam.forward) / glm::dot(r.dir, cam.forward);
+    }
+  return far;
 }
 
 double median(std::vector<double> v)
@@ -190,6 +258,8 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
+    if (a.cellScalars && a.reference)
+      throw vfray::Error("--reference takes point scalars; --cell-scalars has none");
     const vfray::Backend backend = vfray::parseBackend(a.backend);
     const vfray::IntegrationMode integration = vfray::parseIntegrationMode(a.integration);
     std::string description;
@@ -213,13 +283,19 @@ int main(int argc, char** argv)
     opt.schedule = vfray::parseSchedule(a.schedule);
     opt.integration = integration;
     opt.skipTransparent = a.skipTransparent;
+    opt.specialise = a.specialise;
+    // The plane is fixed in the scene (the camera turns by at most a degree between frames).
+    const std::vector<float> far = a.depth ? centrePlaneDepth(layout, vfray::Camera::fromDesc(scene.camera))
+                                           : std::vector<float>{};
+    if (a.depth)
+      opt.farDepth = far.data();
+    const bool interleave = !a.interleave.empty();
     vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
     std::vector<double> times, hostTimes, timesOff, ratios;
     std::size_t steps = 0;
-    vfray::RenderOptions optOff = opt;
-    optOff.skipTransparent = false;
+    const vfray::RenderOptions optOff = interleave ? without(opt, a.interleave) : opt;
     vfray::Image imageOff;
     vfray::RenderStats statsOff;
     auto frameMs = [](const vfray::RenderStats& s) {
@@ -233,11 +309,11 @@ int main(int argc, char** argv)
       const vfray::Camera cam = vfray::Camera::fromDesc(desc);
       // The frame without the skip goes first every other pair of frames, so that
       // neither order nor camera favours one of them.
-      const bool offFirst = a.interleaveSkip && (f / 2) % 2 == 1;
+      const bool offFirst = interleave && (f / 2) % 2 == 1;
       if (offFirst)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       renderer.render(layout, tf, cam, opt, image, &stats);
-      if (a.interleaveSkip && !offFirst)
+      if (interleave && !offFirst)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       if (f == 0)
       {
@@ -251,7 +327,7 @@ int main(int argc, char** argv)
         // Device frames are timed with CUDA events (stages 1 to 3); the host time adds
         // the image's copy back.
         times.push_back(frameMs(stats));
-        if (a.interleaveSkip)
+        if (interleave)
         {
           timesOff.push_back(frameMs(statsOff));
           ratios.push_back(frameMs(stats) / frameMs(statsOff));
@@ -273,6 +349,9 @@ int main(int argc, char** argv)
       std::printf("image: %dx%d, backend: openmp (%d threads), integration %s%s\n", scene.camera.width,
         scene.camera.height, opt.numThreads, vfray::integrationModeName(opt.integration),
         opt.skipTransparent ? "" : ", transparent segments integrated");
+    std::printf("features: %s, %s, %s, %s scalars; code %s\n", scene.camera.parallel ? "parallel" : "perspective",
+      a.depth ? "opaque depth" : "no depth", opt.earlyTermination < 1.0f ? "early termination" : "no early termination",
+      a.cellScalars ? "cell" : "point", opt.specialise ? "specialised" : "unspecialised");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
@@ -282,13 +361,13 @@ int main(int argc, char** argv)
     std::printf("ms/frame: %.3f (median of %d after %d warm-up; min %.3f, max %.3f%s)\n", ms, a.frames, a.warmup,
       *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
       onDevice ? "; CUDA events" : "");
-    if (a.interleaveSkip)
+    if (interleave)
     {
-      std::printf("ms/frame, transparent segments integrated: %.3f (median, the same frames; min %.3f, max %.3f)\n",
+      std::printf("ms/frame without %s: %.3f (median, the same frames; min %.3f, max %.3f)\n", a.interleave.c_str(),
         median(timesOff), *std::min_element(timesOff.begin(), timesOff.end()),
         *std::max_element(timesOff.begin(), timesOff.end()));
-      std::printf("skip/no-skip time per frame: %.3f (median; min %.3f, max %.3f)\n", median(ratios),
-        *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
+      std::printf("with/without %s time per frame: %.3f (median; min %.3f, max %.3f)\n", a.interleave.c_str(),
+        median(ratios), *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
     }
     if (onDevice)
       std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
