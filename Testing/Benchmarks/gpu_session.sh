@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache profile)
+#          sanitize modes transparent cache savings profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -131,6 +131,13 @@ for step in "$@"; do
           bench delaunay6m-$s --mesh /tmp/delaunay6m.vfs --size 1024x1024 --schedule $s
         done
       fi
+      ;;
+    savings)
+      # Each saving of issue 7 with and without it, side by side (savings.sh), and the table.
+      phase savings
+      BENCH=$BENCH SNAP=$D/bf512.vfs SIZE=1024x1024 Testing/Benchmarks/savings.sh cuda "$OUT/savings" | tee -a "$SUMMARY"
+      python3 Testing/Benchmarks/savings_report.py "$OUT/savings" > "$OUT/savings.md" 2>&1
+      cat "$OUT/savings.md" >> "$SUMMARY"
       ;;
     profile)
       phase profile

@@ -53,6 +53,9 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --depth               opaque geometry: a plane through the volume's centre, facing the
                         camera, over the left half of the image
   --cell-scalars        one scalar per tet (the mean of its vertices'), for point scalars
+  --split-cells         those cell scalars as point scalars on vertices of each tet's
+                        own (no shared faces: how cell data was drawn before the
+                        layout took cell scalars)
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -67,7 +70,7 @@ struct Args
   double rotate = 0.5, early = 0.999;
   std::string interleave; ///< a saving timed on and off, frame by frame
   bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
-       depth = false, cellScalars = false;
+       depth = false, cellScalars = false, splitCells = false;
 };
 
 /// opt with the saving `name` turned off.
@@ -143,6 +146,8 @@ Args parse(int argc, char** argv)
       a.depth = true;
     else if (k == "--cell-scalars")
       a.cellScalars = true;
+    else if (k == "--split-cells")
+      a.splitCells = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -213,18 +218,38 @@ vfray::Scene makeScene(const Args& a, std::string& description)
       glm::length(s.camera.focalPoint - s.camera.position) * std::tan(glm::radians(0.5 * s.camera.viewAngle));
     description += ", parallel";
   }
-  if (a.cellScalars)
+  if (a.cellScalars || a.splitCells)
   {
-    s.mesh.cellScalars.resize(s.mesh.numTets());
+    std::vector<float> cells(s.mesh.numTets());
     for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
     {
       float sum = 0.0f;
       for (int k = 0; k < 4; ++k)
         sum += s.mesh.scalars[std::size_t(s.mesh.tets[4 * t + k])];
-      s.mesh.cellScalars[t] = 0.25f * sum;
+      cells[t] = 0.25f * sum;
     }
-    s.mesh.scalars.clear();
-    description += ", cell scalars";
+    if (a.splitCells)
+    {
+      vfray::HostMesh split;
+      split.points.resize(12 * s.mesh.numTets());
+      split.scalars.resize(4 * s.mesh.numTets());
+      split.tets.resize(4 * s.mesh.numTets());
+      for (std::size_t v = 0; v < split.tets.size(); ++v)
+      {
+        const std::size_t from = std::size_t(s.mesh.tets[v]);
+        std::copy_n(s.mesh.points.begin() + std::ptrdiff_t(3 * from), 3, split.points.begin() + std::ptrdiff_t(3 * v));
+        split.scalars[v] = cells[v / 4];
+        split.tets[v] = int64_t(v);
+      }
+      s.mesh = std::move(split);
+      description += ", cell scalars on split cells";
+    }
+    else
+    {
+      s.mesh.cellScalars = std::move(cells);
+      s.mesh.scalars.clear();
+      description += ", cell scalars";
+    }
   }
   return s;
 }
@@ -258,7 +283,7 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
-    if (a.cellScalars && a.reference)
+    if ((a.cellScalars || a.splitCells) && a.reference)
       throw vfray::Error("--reference takes point scalars; --cell-scalars has none");
     const vfray::Backend backend = vfray::parseBackend(a.backend);
     const vfray::IntegrationMode integration = vfray::parseIntegrationMode(a.integration);
@@ -351,7 +376,7 @@ int main(int argc, char** argv)
         opt.skipTransparent ? "" : ", transparent segments integrated");
     std::printf("features: %s, %s, %s, %s scalars; code %s\n", scene.camera.parallel ? "parallel" : "perspective",
       a.depth ? "opaque depth" : "no depth", opt.earlyTermination < 1.0f ? "early termination" : "no early termination",
-      a.cellScalars ? "cell" : "point", opt.specialise ? "specialised" : "unspecialised");
+      a.cellScalars ? "cell" : a.splitCells ? "split-cell" : "point", opt.specialise ? "specialised" : "unspecialised");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Table of the savings of a frame from the logs of savings.sh.
+
+usage: savings_report.py LOGDIR [LOGDIR ...] > table.md
+
+One row per case: the scene's features, ms/frame with the saving and, for interleaved
+cases, without it (the same frames, alternating) and their ratio, and bytes per tet.
+Each LOGDIR is one backend's run; its device (or host) is read from the logs.
+"""
+import pathlib
+import re
+import sys
+
+
+def parse(path):
+    text = path.read_text(errors="replace")
+    row = {"case": path.stem}
+
+    def grab(pattern, key, cast=str):
+        m = re.search(pattern, text, re.M)
+        if m:
+            row[key] = cast(m.group(1))
+
+    grab(r"^image: (.*)$", "image")
+    grab(r"^features: (.*)$", "features")
+    grab(r"integration ([a-z]+)", "integration")
+    grab(r"^ms/frame: ([0-9.]+)", "ms", float)
+    grab(r"^ms/frame without ([a-z-]+):", "saving")
+    grab(r"^ms/frame without [a-z-]+: ([0-9.]+)", "ms_without", float)
+    grab(r"^with/without [a-z-]+ time per frame: ([0-9.]+)", "ratio", float)
+    grab(r"^bytes/tet: ([0-9.]+)", "bytes_per_tet", float)
+    grab(r"^mesh: (.*)$", "mesh")
+    grab(r"^rc: ([0-9]+)", "rc", int)
+    return row
+
+
+def table(rows):
+    out = ["| case | features | ms/frame with | ms/frame without | with/without | bytes/tet |",
+           "|---|---|---|---|---|---|"]
+    for r in rows:
+        if r.get("rc", 1) != 0:
+            out.append(f"| {r['case']} | failed (rc {r.get('rc', '?')}) | | | | |")
+            continue
+        saving = r.get("saving")
+        without = f"{r['ms_without']:.3f} (no {saving})" if saving else ""
+        ratio = f"{r['ratio']:.3f}" if "ratio" in r else ""
+        out.append(f"| {r['case']} | {r.get('features', '')}, {r.get('integration', '')} | {r.get('ms', float('nan')):.3f} | {without} | "
+                   f"{ratio} | {r.get('bytes_per_tet', float('nan')):.2f} |")
+    return "\n".join(out)
+
+
+def main():
+    for d in sys.argv[1:]:
+        rows = [parse(p) for p in sorted(pathlib.Path(d).glob("*.log"))]
+        images = sorted({r.get("image", "") for r in rows if r.get("image")})
+        print(f"### {d}\n")
+        for i in images:
+            print(f"- {i}")
+        print()
+        print(table(rows))
+        print()
+
+
+if __name__ == "__main__":
+    main()
