@@ -5,11 +5,12 @@
 // list), which any point-scalar renderer draws exactly. updateScalars must give the
 // image of a layout built on the new scalars, bit for bit.
 //
-// Tolerance (native against split cells) 2e-6 per RGBA value: the two paths find each
-// cell's entry and exit distances from the same face vertices but in another winding
-// order and, for the split mesh, from two coincident faces, so the lengths differ by
-// float rounding (a few ulps of the distance); a cell integrated at a wrong value or
-// skipped changes pixels by 1e-2 or more in these scenes.
+// Tolerance (native against split cells) 1e-5 per RGBA value: the two paths find each
+// cell's entry and exit distances on different paths (a traversal step against a
+// boundary entry of a coincident face), so each distance differs by a few ulps of the
+// eye distance, and each cell's opacity with it. Measured: 1.7e-6 on OpenMP, 2.8e-6 on
+// an H100 (whose contracted multiply-adds round differently). A cell integrated at a
+// wrong value or skipped changes pixels by 1e-2 or more in these scenes.
 #include "render_test_util.h"
 
 #include "vfray/error.h"
@@ -79,7 +80,7 @@ CellScene cellScene()
   return s;
 }
 
-constexpr double kTolerance = 2e-6;
+constexpr double kTolerance = 1e-5;
 
 TEST(CellScalars, LayoutKeepsSharedFaces)
 {
