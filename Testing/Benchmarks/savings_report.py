@@ -35,17 +35,20 @@ def parse(path):
 
 
 def table(rows):
-    out = ["| case | features | ms/frame with | ms/frame without | with/without | bytes/tet |",
-           "|---|---|---|---|---|---|"]
+    # A feature's cost: its specialised frame against the one without any (spec-perspective).
+    base = next((r["ms"] for r in rows if r["case"] == "spec-perspective" and "ms" in r), None)
+    out = ["| case | features | ms/frame with | ms/frame without | with/without | vs spec-perspective | bytes/tet |",
+           "|---|---|---|---|---|---|---|"]
     for r in rows:
         if r.get("rc", 1) != 0:
-            out.append(f"| {r['case']} | failed (rc {r.get('rc', '?')}) | | | | |")
+            out.append(f"| {r['case']} | failed (rc {r.get('rc', '?')}) | | | | | |")
             continue
         saving = r.get("saving")
         without = f"{r['ms_without']:.3f} (no {saving})" if saving else ""
         ratio = f"{r['ratio']:.3f}" if "ratio" in r else ""
+        cost = f"{r['ms'] / base:.3f}" if base and "ms" in r and r["case"].startswith(("spec-", "cells-")) else ""
         out.append(f"| {r['case']} | {r.get('features', '')}, {r.get('integration', '')} | {r.get('ms', float('nan')):.3f} | {without} | "
-                   f"{ratio} | {r.get('bytes_per_tet', float('nan')):.2f} |")
+                   f"{ratio} | {cost} | {r.get('bytes_per_tet', float('nan')):.2f} |")
     return "\n".join(out)
 
 
