@@ -48,12 +48,22 @@ const char* kUsage = R"(usage: vfray-bench [options]
                         band: opacity 1 on 5% of the scalar range (47.5% to 52.5%), 0
                         elsewhere, with the rainbow's colours
   --no-skip-transparent integrate segments that meet only zero opacity too
-  --interleave-skip     time every frame also with the skip off (the two in alternating
-                        order) and print both medians and the per-frame ratio
+  --no-specialise       run the unspecialised per-ray code (every feature tested at run
+                        time) instead of the frame's specialisation
   --no-cull-footprint   keep faces outside the view, and give a face reaching behind the
                         eye the whole screen (RenderOptions::cullFootprint off)
-  --interleave-cull     time every frame also with the footprint cull off, as
-                        --interleave-skip does with the skip
+  --interleave SAVING   time every frame also with SAVING off (the two in alternating
+                        order) and print both medians and the per-frame ratio; SAVING:
+                        skip-transparent, specialise, cull-footprint
+  --interleave-skip     --interleave skip-transparent
+  --interleave-cull     --interleave cull-footprint
+  --parallel            parallel projection (the view's height kept at the focal point)
+  --depth               opaque geometry: a plane through the volume's centre, facing the
+                        camera, over the left half of the image
+  --cell-scalars        one scalar per tet (the mean of its vertices'), for point scalars
+  --split-cells         those cell scalars as point scalars on vertices of each tet's
+                        own (no shared faces: how cell data was drawn before the
+                        layout took cell scalars)
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
   --image FILE          write the first frame (.ppm or .pfm)
@@ -66,9 +76,24 @@ struct Args
     integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999, zoom = 1.0;
-  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false,
-    cullFootprint = true, interleaveCull = false, eyeInside = false;
+  std::string interleave; ///< a saving timed on and off, frame by frame
+  bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
+       depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false;
 };
+
+/// opt with the saving `name` turned off.
+vfray::RenderOptions without(vfray::RenderOptions opt, const std::string& name)
+{
+  if (name == "skip-transparent")
+    opt.skipTransparent = false;
+  else if (name == "specialise")
+    opt.specialise = false;
+  else if (name == "cull-footprint")
+    opt.cullFootprint = false;
+  else
+    throw vfray::Error("unknown saving '" + name + "' (skip-transparent, specialise, cull-footprint)");
+  return opt;
+}
 
 Args parse(int argc, char** argv)
 {
@@ -120,11 +145,11 @@ Args parse(int argc, char** argv)
     else if (k == "--no-skip-transparent")
       a.skipTransparent = false;
     else if (k == "--interleave-skip")
-      a.interleaveSkip = true;
+      a.interleave = "skip-transparent";
+    else if (k == "--interleave-cull")
+      a.interleave = "cull-footprint";
     else if (k == "--no-cull-footprint")
       a.cullFootprint = false;
-    else if (k == "--interleave-cull")
-      a.interleaveCull = true;
     else if (k == "--zoom")
     {
       a.zoom = std::stod(value());
@@ -133,6 +158,18 @@ Args parse(int argc, char** argv)
     }
     else if (k == "--eye-inside")
       a.eyeInside = true;
+    else if (k == "--interleave")
+      a.interleave = value();
+    else if (k == "--no-specialise")
+      a.specialise = false;
+    else if (k == "--parallel")
+      a.parallel = true;
+    else if (k == "--depth")
+      a.depth = true;
+    else if (k == "--cell-scalars")
+      a.cellScalars = true;
+    else if (k == "--split-cells")
+      a.splitCells = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -147,8 +184,6 @@ Args parse(int argc, char** argv)
     else
       throw vfray::Error("unknown option '" + k + "'\n" + kUsage);
   }
-  if (a.interleaveSkip && a.interleaveCull)
-    throw vfray::Error("--interleave-skip and --interleave-cull: one at a time");
   return a;
 }
 
@@ -240,7 +275,63 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     std::snprintf(where, sizeof where, ", eye inside at (%.3g, %.3g, %.3g)", eye.x, eye.y, eye.z);
     description += where;
   }
+  if (a.parallel)
+  {
+    s.camera.parallel = true;
+    s.camera.parallelScale =
+      glm::length(s.camera.focalPoint - s.camera.position) * std::tan(glm::radians(0.5 * s.camera.viewAngle));
+    description += ", parallel";
+  }
+  if (a.cellScalars || a.splitCells)
+  {
+    std::vector<float> cells(s.mesh.numTets());
+    for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
+    {
+      float sum = 0.0f;
+      for (int k = 0; k < 4; ++k)
+        sum += s.mesh.scalars[std::size_t(s.mesh.tets[4 * t + k])];
+      cells[t] = 0.25f * sum;
+    }
+    if (a.splitCells)
+    {
+      vfray::HostMesh split;
+      split.points.resize(12 * s.mesh.numTets());
+      split.scalars.resize(4 * s.mesh.numTets());
+      split.tets.resize(4 * s.mesh.numTets());
+      for (std::size_t v = 0; v < split.tets.size(); ++v)
+      {
+        const std::size_t from = std::size_t(s.mesh.tets[v]);
+        std::copy_n(s.mesh.points.begin() + std::ptrdiff_t(3 * from), 3, split.points.begin() + std::ptrdiff_t(3 * v));
+        split.scalars[v] = cells[v / 4];
+        split.tets[v] = int64_t(v);
+      }
+      s.mesh = std::move(split);
+      description += ", cell scalars on split cells";
+    }
+    else
+    {
+      s.mesh.cellScalars = std::move(cells);
+      s.mesh.scalars.clear();
+      description += ", cell scalars";
+    }
+  }
   return s;
+}
+
+/// Per pixel, the distance to a plane through the volume's centre facing the camera,
+/// on the left half of the image; infinity elsewhere.
+std::vector<float> centrePlaneDepth(const vfray::Layout& layout, const vfray::Camera& cam)
+{
+  const glm::vec3 centre = 0.5f * (layout.stats.boundsMin + layout.stats.boundsMax);
+  std::vector<float> far(std::size_t(cam.width) * std::size_t(cam.height), INFINITY);
+  for (int j = 0; j < cam.height; ++j)
+    for (int i = 0; i < cam.width / 2; ++i)
+    {
+      const vfray::Ray r = cam.ray(i, j);
+      far[std::size_t(j) * std::size_t(cam.width) + std::size_t(i)] =
+        glm::dot(centre - r.origin, cam.forward) / glm::dot(r.dir, cam.forward);
+    }
+  return far;
 }
 
 double median(std::vector<double> v)
@@ -256,6 +347,8 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
+    if ((a.cellScalars || a.splitCells) && a.reference)
+      throw vfray::Error("--reference takes point scalars; --cell-scalars has none");
     const vfray::Backend backend = vfray::parseBackend(a.backend);
     const vfray::IntegrationMode integration = vfray::parseIntegrationMode(a.integration);
     std::string description;
@@ -279,19 +372,20 @@ int main(int argc, char** argv)
     opt.schedule = vfray::parseSchedule(a.schedule);
     opt.integration = integration;
     opt.skipTransparent = a.skipTransparent;
+    opt.specialise = a.specialise;
     opt.cullFootprint = a.cullFootprint;
+    // The plane is fixed in the scene (the camera turns by at most a degree between frames).
+    const std::vector<float> far = a.depth ? centrePlaneDepth(layout, vfray::Camera::fromDesc(scene.camera))
+                                           : std::vector<float>{};
+    if (a.depth)
+      opt.farDepth = far.data();
+    const bool interleave = !a.interleave.empty();
     vfray::Renderer renderer(backend);
     vfray::Image image, first, firstOff;
     vfray::RenderStats stats, firstStats;
     std::vector<double> times, hostTimes, timesOff, ratios;
     std::size_t steps = 0;
-    // The interleaved frames: the same options with the skip, or the footprint cull, off.
-    const bool interleave = a.interleaveSkip || a.interleaveCull;
-    vfray::RenderOptions optOff = opt;
-    if (a.interleaveSkip)
-      optOff.skipTransparent = false;
-    if (a.interleaveCull)
-      optOff.cullFootprint = false;
+    const vfray::RenderOptions optOff = interleave ? without(opt, a.interleave) : opt;
     vfray::Image imageOff;
     vfray::RenderStats statsOff, firstStatsOff;
     auto frameMs = [](const vfray::RenderStats& s) {
@@ -303,8 +397,8 @@ int main(int argc, char** argv)
       // work; frame 0 (and the image) is the scene's own camera.
       const vfray::CameraDesc desc = vfray::azimuth(scene.camera, a.rotate * (f % 2));
       const vfray::Camera cam = vfray::Camera::fromDesc(desc);
-      // The frame without the skip (or cull) goes first every other pair of frames, so
-      // that neither order nor camera favours one of them.
+      // The frame without the skip goes first every other pair of frames, so that
+      // neither order nor camera favours one of them.
       const bool offFirst = interleave && (f / 2) % 2 == 1;
       if (offFirst)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
@@ -315,8 +409,8 @@ int main(int argc, char** argv)
       {
         first = image;
         firstStats = stats;
-        firstStatsOff = statsOff;
         firstOff = imageOff;
+        firstStatsOff = statsOff;
         if (!renderer.fallbackReason().empty())
           std::printf("CUDA not used: %s\n", renderer.fallbackReason().c_str());
       }
@@ -347,6 +441,9 @@ int main(int argc, char** argv)
       std::printf("image: %dx%d, backend: openmp (%d threads), integration %s%s\n", scene.camera.width,
         scene.camera.height, opt.numThreads, vfray::integrationModeName(opt.integration),
         opt.skipTransparent ? "" : ", transparent segments integrated");
+    std::printf("features: %s, %s, %s, %s scalars; code %s\n", scene.camera.parallel ? "parallel" : "perspective",
+      a.depth ? "opaque depth" : "no depth", opt.earlyTermination < 1.0f ? "early termination" : "no early termination",
+      a.cellScalars ? "cell" : a.splitCells ? "split-cell" : "point", opt.specialise ? "specialised" : "unspecialised");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
@@ -358,12 +455,11 @@ int main(int argc, char** argv)
       onDevice ? "; CUDA events" : "");
     if (interleave)
     {
-      std::printf("ms/frame, %s: %.3f (median, the same frames; min %.3f, max %.3f)\n",
-        a.interleaveSkip ? "transparent segments integrated" : "footprint not culled", median(timesOff),
-        *std::min_element(timesOff.begin(), timesOff.end()), *std::max_element(timesOff.begin(), timesOff.end()));
-      std::printf("%s time per frame: %.3f (median; min %.3f, max %.3f)\n",
-        a.interleaveSkip ? "skip/no-skip" : "cull/no-cull", median(ratios),
-        *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
+      std::printf("ms/frame without %s: %.3f (median, the same frames; min %.3f, max %.3f)\n", a.interleave.c_str(),
+        median(timesOff), *std::min_element(timesOff.begin(), timesOff.end()),
+        *std::max_element(timesOff.begin(), timesOff.end()));
+      std::printf("with/without %s time per frame: %.3f (median; min %.3f, max %.3f)\n", a.interleave.c_str(),
+        median(ratios), *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
     }
     if (onDevice)
       std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
@@ -374,15 +470,20 @@ int main(int argc, char** argv)
     std::printf("visible faces: %zu%s\n", firstStats.visibleFaces, opt.cullFootprint ? "" : " (footprint not culled)");
     std::printf("box pixels: %zu (stage 3a's entry tests, %.2f per pixel)\n", firstStats.boxPixels,
       double(firstStats.boxPixels) / pixels);
-    if (a.interleaveCull)
+    if (interleave)
     {
-      std::printf("visible faces, footprint not culled: %zu\n", firstStatsOff.visibleFaces);
-      std::printf("box pixels, footprint not culled: %zu (%.2f per pixel)\n", firstStatsOff.boxPixels,
+      std::printf("visible faces without %s: %zu\n", a.interleave.c_str(), firstStatsOff.visibleFaces);
+      std::printf("box pixels without %s: %zu (%.2f per pixel)\n", a.interleave.c_str(), firstStatsOff.boxPixels,
         double(firstStatsOff.boxPixels) / pixels);
-      const bool same = first.rgba.size() == firstOff.rgba.size() &&
+      const bool same =
         std::memcmp(first.rgba.data(), firstOff.rgba.data(), first.rgba.size() * sizeof(glm::vec4)) == 0 &&
         std::memcmp(first.depth.data(), firstOff.depth.data(), first.depth.size() * sizeof(float)) == 0;
-      std::printf("first frame with and without the cull: %s\n", same ? "identical (RGBA and depth)" : "DIFFERENT");
+      double worst = 0.0;
+      for (std::size_t p = 0; p < first.rgba.size(); ++p)
+        for (int k = 0; k < 4; ++k)
+          worst = std::max(worst, std::abs(double(first.rgba[p][k]) - double(firstOff.rgba[p][k])));
+      std::printf("first frame with and without %s: %s (max RGBA difference %.3g)\n", a.interleave.c_str(),
+        same ? "identical, RGBA and depth" : "different", worst);
     }
     std::printf("tet steps/s: %.3g\n", double(steps) / (double(a.frames) * ms * 1e-3));
 

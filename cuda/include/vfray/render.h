@@ -31,6 +31,10 @@ struct RenderOptions
   /// perspective eye is bounded by the pixels that can see it (the image is the same);
   /// off: such faces are kept, and get the whole screen as their box.
   bool cullFootprint = true;
+  /// Run the per-ray code compiled for this frame's mode and features (frame_spec.h);
+  /// off: the one that tests every feature at run time (what tests and benchmarks
+  /// compare the specialisations with). The image is the same up to float rounding.
+  bool specialise = true;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or
