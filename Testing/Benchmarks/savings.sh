@@ -44,6 +44,12 @@ bf spec-psitable --interleave specialise --integration psitable
 bf cells-split --split-cells
 # Transparent ranges: an opaque band on 5% of the scalar range.
 bf skip-band --interleave skip-transparent --tf band
+# The screen footprint: faces off the view culled, faces reaching behind the eye bounded
+# by the pixels that can see them (the eye close to the mesh, and inside it).
+bf cull-orbit --interleave cull-footprint
+bf cull-zoom8 --interleave cull-footprint --zoom 8
+bf cull-eye-inside --interleave cull-footprint --eye-inside
+run cull-default-eye-inside --scene default --size "$SIZE" --interleave cull-footprint --eye-inside
 # Bytes per tet of scenes that hold different arrays: no zero-volume tet (no bitset).
 run memory-default-scene --scene default --n 32 --size "$SIZE"
 run memory-default-scene-psitable --scene default --n 32 --size "$SIZE" --integration psitable
