@@ -14,6 +14,7 @@ vfray_core_test(test_integrate)
 vfray_core_test(test_layout)
 vfray_core_test(test_face_schedule)
 vfray_core_test(test_backend)
+vfray_core_test(test_residency)
 
 set(VFRAY_GPU_VARIANTS "cuda" "cuda-face")
 set(VFRAY_GPU_ENV_cuda "VFRAY_TEST_BACKEND=cuda")

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vfray/backend.h"
+#include "vfray/residency.h"
 
 #include <cuda_runtime.h>
 
@@ -37,6 +38,7 @@ struct MemoryBudget
 {
   std::size_t limit = 0; ///< 0: no cap beyond the device's own
   std::size_t held = 0;
+  std::size_t allocations = 0; ///< cudaMalloc calls so far
 };
 
 template <class T>
@@ -72,34 +74,32 @@ public:
   {
     if (n <= Capacity)
       return;
-    release();
-    const std::size_t want = slack ? n + n / 4 : n;
-    const std::size_t bytes = want * sizeof(T);
-    if (budget.limit && budget.held + bytes > budget.limit)
-      throw DeviceError(std::string("device memory limit: ") + what + " needs " + mebibytes(bytes) + ", " +
-        mebibytes(budget.limit - budget.held) + " left of the " + mebibytes(budget.limit) + " allowed");
-    void* p = nullptr;
-    const cudaError_t e = cudaMalloc(&p, bytes);
-    if (e == cudaErrorMemoryAllocation)
+    allocate(slack ? n + n / 4 : n, budget, what);
+  }
+
+  /// Room for exactly n elements unless the buffer already fits them (fitBuffer: large
+  /// enough and less than twice as large); n == 0 releases it. The contents are not kept
+  /// when it is reallocated.
+  void fit(std::size_t n, MemoryBudget& budget, const char* what)
+  {
+    switch (fitBuffer(Capacity, n))
     {
-      cudaGetLastError();
-      std::size_t freeBytes = 0, total = 0;
-      cudaMemGetInfo(&freeBytes, &total);
-      throw DeviceError(std::string("out of device memory: ") + what + " needs " + mebibytes(bytes) + ", " +
-        mebibytes(freeBytes) + " free of " + mebibytes(total));
+      case BufferFit::Keep:
+        return;
+      case BufferFit::Release:
+        release();
+        return;
+      case BufferFit::Allocate:
+        allocate(n, budget, what);
+        return;
     }
-    cudaCheck(e, "cudaMalloc", __FILE__, __LINE__);
-    Ptr = static_cast<T*>(p);
-    Capacity = want;
-    Budget = &budget;
-    budget.held += bytes;
   }
 
   /// Copies n host elements in (asynchronously on `stream`; the host data must outlive
-  /// the copy), into a buffer of exactly n when it must grow.
+  /// the copy), into a buffer fitted to n (see fit).
   void upload(const T* host, std::size_t n, MemoryBudget& budget, const char* what, cudaStream_t stream)
   {
-    reserve(n, budget, what, false);
+    fit(n, budget, what);
     if (n)
       VFRAY_CUDA_CHECK(cudaMemcpyAsync(Ptr, host, n * sizeof(T), cudaMemcpyHostToDevice, stream));
   }
@@ -121,6 +121,31 @@ public:
   std::size_t bytes() const { return Capacity * sizeof(T); }
 
 private:
+  void allocate(std::size_t want, MemoryBudget& budget, const char* what)
+  {
+    release();
+    const std::size_t bytes = want * sizeof(T);
+    if (budget.limit && budget.held + bytes > budget.limit)
+      throw DeviceError(std::string("device memory limit: ") + what + " needs " + mebibytes(bytes) + ", " +
+        mebibytes(budget.limit - budget.held) + " left of the " + mebibytes(budget.limit) + " allowed");
+    void* p = nullptr;
+    const cudaError_t e = cudaMalloc(&p, bytes);
+    if (e == cudaErrorMemoryAllocation)
+    {
+      cudaGetLastError();
+      std::size_t freeBytes = 0, total = 0;
+      cudaMemGetInfo(&freeBytes, &total);
+      throw DeviceError(std::string("out of device memory: ") + what + " needs " + mebibytes(bytes) + ", " +
+        mebibytes(freeBytes) + " free of " + mebibytes(total));
+    }
+    cudaCheck(e, "cudaMalloc", __FILE__, __LINE__);
+    ++budget.allocations;
+    Ptr = static_cast<T*>(p);
+    Capacity = want;
+    Budget = &budget;
+    budget.held += bytes;
+  }
+
   T* Ptr = nullptr;
   std::size_t Capacity = 0;
   MemoryBudget* Budget = nullptr;

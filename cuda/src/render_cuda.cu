@@ -65,10 +65,11 @@ struct CudaRenderer::Impl
   MemoryBudget Budget; // declared before the buffers, which point to it
   CudaStream Stream;
   CudaEvent Start, Stop;
-  uint64_t LayoutId = 0, TFId = 0;
-  std::size_t LayoutUploads = 0, BytesUploaded = 0;
+  Resident Held; // what the buffers below hold
+  std::size_t LayoutUploads = 0, ScalarUploads = 0, BytesUploaded = 0;
 
-  // The mesh on the device.
+  // The mesh on the device: only the arrays the layout has (zero-volume bits and cell
+  // scalars are empty buffers where it has none).
   struct MeshBuffers
   {
     DeviceBuffer<glm::vec4> Verts;
@@ -84,14 +85,16 @@ struct CudaRenderer::Impl
     }
   } M;
   /// PsiTable mode's table: uploaded on the first frame in that mode and kept across
-  /// layouts and transfer functions, which it does not depend on.
+  /// layouts and transfer functions, which it does not depend on, until a frame in
+  /// another mode releases it.
   DeviceBuffer<float> Psi;
   MeshView Mesh;
   TFView TF;
   glm::vec3 Centre{ 0.0f };
   float Radius = 0.0f;
 
-  // Per-frame buffers, kept from frame to frame.
+  // Per-frame buffers, kept from frame to frame; a schedule's own buffers only while
+  // frames use that schedule.
   struct FrameBuffers
   {
     DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
@@ -103,26 +106,48 @@ struct CudaRenderer::Impl
     DeviceBuffer<float> Depth, Far;
     DeviceBuffer<unsigned char> Scratch;
     DeviceBuffer<kernels::Counters> Counters;
+
+    std::size_t bytes() const
+    {
+      return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() +
+        Numbers.bytes() + Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() +
+        Rgba.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
+    }
   } Frame;
 
-  void releaseMesh()
+  void releaseAll()
   {
     M = MeshBuffers{};
-    LayoutId = TFId = 0;
+    Psi = DeviceBuffer<float>{};
+    Frame = FrameBuffers{};
+    Held = Resident{};
   }
 
   std::size_t meshBytes() const { return M.bytes() + Psi.bytes(); }
 
-  std::size_t uploadLayout(const Layout& L)
+  /// Every layout array, into the buffers held where they fit (fitBuffer).
+  void uploadLayout(const Layout& L)
   {
-    if (L.id.value() == LayoutId && LayoutId != 0)
-      return 0;
-    releaseMesh();
-    const std::size_t need = L.bytes();
+    // Fails early, with the mesh's size, where the device cannot take it: the buffers
+    // that must be allocated, less what reallocating them gives back.
+    std::size_t grow = 0, freed = 0;
+    auto count = [&](std::size_t capacity, std::size_t need, std::size_t size) {
+      if (fitBuffer(capacity, need) == BufferFit::Allocate)
+      {
+        grow += need * size;
+        freed += capacity * size;
+      }
+    };
+    count(M.Verts.capacity(), L.vertList.size(), sizeof(glm::vec4));
+    count(M.Tets.capacity(), L.tetList.size(), sizeof(glm::ivec4));
+    count(M.ConTet.capacity(), L.conTet.size(), sizeof(glm::ivec4));
+    count(M.ExtFaces.capacity(), L.extFaces.size(), sizeof(uint32_t));
+    count(M.ZeroVolume.capacity(), L.zeroVolume.size(), sizeof(uint32_t));
+    count(M.CellScalars.capacity(), L.cellScalars.size(), sizeof(float));
     std::size_t freeBytes = 0, total = 0;
     VFRAY_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &total));
-    if (need > freeBytes)
-      throw DeviceError("the mesh needs " + mebibytes(need) + " of device memory, " + mebibytes(freeBytes) +
+    if (grow > freeBytes + freed)
+      throw DeviceError("the mesh needs " + mebibytes(L.bytes()) + " of device memory, " + mebibytes(freeBytes) +
         " free of " + mebibytes(total));
     cudaStream_t s = Stream.get();
     M.Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
@@ -141,33 +166,35 @@ struct CudaRenderer::Impl
     const glm::vec3 lo = L.stats.boundsMin, hi = L.stats.boundsMax;
     Centre = 0.5f * (lo + hi);
     Radius = 0.5f * glm::length(hi - lo);
-    LayoutId = L.id.value();
     ++LayoutUploads;
-    return need;
   }
 
-  std::size_t uploadTF(const TFTable& tf)
+  /// The scalars alone, into the buffers of the current layout: cell scalars as they
+  /// are, point scalars into the w of each device vertex (one strided copy: 4 bytes
+  /// every 16, from the host vertList's w).
+  void uploadScalars(const Layout& L)
   {
-    if (tf.id() == TFId && TFId != 0)
-      return 0;
+    cudaStream_t s = Stream.get();
+    if (!L.cellScalars.empty())
+      VFRAY_CUDA_CHECK(cudaMemcpyAsync(M.CellScalars.data(), L.cellScalars.data(),
+        L.cellScalars.size() * sizeof(float), cudaMemcpyHostToDevice, s));
+    else
+      VFRAY_CUDA_CHECK(cudaMemcpy2DAsync(&M.Verts.data()->w, sizeof(glm::vec4), &L.vertList.data()->w,
+        sizeof(glm::vec4), sizeof(float), L.vertList.size(), cudaMemcpyHostToDevice, s));
+    ++ScalarUploads;
+  }
+
+  void uploadTF(const TFTable& tf)
+  {
     const auto& nodes = tf.storage();
     M.Nodes.upload(nodes.data(), nodes.size(), Budget, "transfer function", Stream.get());
     TF = TFView{ M.Nodes.data() + 1, int(nodes.size()) - 2 };
-    TFId = tf.id();
-    return nodes.size() * sizeof(TFNode);
   }
 
-  std::size_t uploadPsiTable(PsiTableView& view)
+  void uploadPsiTable()
   {
-    std::size_t bytes = 0;
-    if (Psi.bytes() == 0)
-    {
-      const std::vector<float>& table = psiTable();
-      Psi.upload(table.data(), table.size(), Budget, "Psi table", Stream.get());
-      bytes = table.size() * sizeof(float);
-    }
-    view = PsiTableView{ Psi.data(), kPsiTableCells };
-    return bytes;
+    const std::vector<float>& table = psiTable();
+    Psi.upload(table.data(), table.size(), Budget, "Psi table", Stream.get());
   }
 
   uint32_t readCount(const uint32_t* d)
@@ -201,13 +228,31 @@ std::size_t CudaRenderer::layoutUploads() const
 {
   return P->LayoutUploads;
 }
+std::size_t CudaRenderer::scalarUploads() const
+{
+  return P->ScalarUploads;
+}
 std::size_t CudaRenderer::bytesUploaded() const
 {
   return P->BytesUploaded;
 }
+std::size_t CudaRenderer::deviceAllocations() const
+{
+  return P->Budget.allocations;
+}
 std::size_t CudaRenderer::deviceBytes() const
 {
   return P->Budget.held;
+}
+std::vector<HeldArray> CudaRenderer::heldArrays() const
+{
+  const Impl::MeshBuffers& m = P->M;
+  std::vector<HeldArray> all = { { "vertList", m.Verts.bytes() }, { "tetList", m.Tets.bytes() },
+    { "conTet", m.ConTet.bytes() }, { "extFaces", m.ExtFaces.bytes() },
+    { "zero-volume bits", m.ZeroVolume.bytes() }, { "cell scalars", m.CellScalars.bytes() },
+    { "transfer function", m.Nodes.bytes() }, { "Psi table", P->Psi.bytes() } };
+  all.erase(std::remove_if(all.begin(), all.end(), [](const HeldArray& a) { return a.bytes == 0; }), all.end());
+  return all;
 }
 
 void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& opt,
@@ -229,12 +274,41 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
   cudaStream_t s = d.Stream.get();
   try
   {
-    std::size_t uploaded = d.uploadLayout(layout) + d.uploadTF(tf);
+    FrameNeeds need;
+    need.layout = layout.id.value();
+    need.scalars = layout.scalarsId.value();
+    need.tf = tf.id();
+    need.layoutBytes = layout.bytes();
+    need.scalarBytes = (layout.cellScalars.empty() ? layout.vertList.size() : layout.cellScalars.size()) * sizeof(float);
+    need.tfBytes = tf.storage().size() * sizeof(TFNode);
+    need.psi = opt.integration == IntegrationMode::PsiTable;
+    need.psiBytes = psiTable().size() * sizeof(float);
+    need.farDepth = opt.farDepth != nullptr;
+    need.farDepthBytes = numPixels * sizeof(float);
+    need.reuse = opt.reuseDeviceData;
+    const UploadPlan plan = planUploads(d.Held, need);
+    const std::size_t allocationsBefore = d.Budget.allocations;
+    if (plan.releaseAll)
+      d.releaseAll();
+    if (plan.layout)
+      d.uploadLayout(layout);
+    else if (plan.scalars)
+      d.uploadScalars(layout);
+    if (plan.tf)
+      d.uploadTF(tf);
+    if (plan.psi)
+      d.uploadPsiTable();
+    if (plan.releasePsi)
+      d.Psi.release();
+    if (plan.releaseFar)
+      b.Far.release();
+    d.Held = Resident{ layout.id.value(), layout.scalarsId.value(), tf.id(), need.psi };
+    const std::size_t uploaded = plan.totalBytes();
 
     F.trace.mesh = d.Mesh;
     F.trace.tf = d.TF;
-    if (opt.integration == IntegrationMode::PsiTable)
-      uploaded += d.uploadPsiTable(F.trace.psi);
+    if (need.psi)
+      F.trace.psi = PsiTableView{ d.Psi.data(), kPsiTableCells };
 
     const std::size_t numExt = layout.extFaces.size();
     const std::size_t tiled = kernels::tiledPixels(W, H);
@@ -250,11 +324,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     b.Numbers.reserve(2, d.Budget, "counts");
     b.Counters.reserve(1, d.Budget, "counters");
     b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, tiled), d.Budget, "CUB scratch");
-    if (opt.farDepth)
-    {
+    if (plan.farDepth)
       b.Far.upload(opt.farDepth, numPixels, d.Budget, "opaque depth", s);
-      uploaded += numPixels * sizeof(float);
-    }
     F.farDepth = opt.farDepth ? b.Far.data() : nullptr;
     const MeshView& m = F.trace.mesh;
 
@@ -276,6 +347,7 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     if (opt.schedule == Schedule::Pixel)
     {
       // Stage 3b and 3c: entries grouped by pixel, then one thread per pixel with work.
+      b.Segments.release();
       b.Entries.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "entries");
       b.Active.reserve(tiled, d.Budget, "active pixels");
       kernels::fillEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible,
@@ -289,6 +361,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     }
     else
     {
+      b.Entries.release();
+      b.Active.release();
       b.Segments.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "segments");
       kernels::traceFaces(F, b.Visible.data(), b.Bounds.data(), numVisible, d.Centre, d.Radius, b.Offsets.data(),
         b.Cursor.data(), b.Segments.data(), b.Counters.data(), s);
@@ -322,8 +396,13 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
       stats->eyeInside = F.eyeTet >= 0;
       stats->backend = Backend::CUDA;
       stats->meshBytes = d.meshBytes();
+      stats->frameBytes = d.Frame.bytes();
       stats->uploadedBytes = uploaded;
-      stats->frameBytes = d.Budget.held - d.meshBytes();
+      stats->uploadedMeshBytes = plan.meshBytes;
+      stats->uploadedScalarBytes = plan.scalarBytes;
+      stats->uploadedTFBytes = plan.tfBytes;
+      stats->uploadedOtherBytes = plan.otherBytes;
+      stats->deviceAllocations = d.Budget.allocations - allocationsBefore;
       stats->deviceMilliseconds = ms;
       stats->milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -333,9 +412,7 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
   {
     // Whatever failed (memory, say), the device keeps nothing half-made: the next frame
     // starts afresh, and a caller falling back to OpenMP gets the memory back.
-    d.releaseMesh();
-    d.Psi = DeviceBuffer<float>{};
-    d.Frame = Impl::FrameBuffers{};
+    d.releaseAll();
     throw;
   }
 }

@@ -42,9 +42,21 @@ std::size_t CudaRenderer::bytesUploaded() const
 {
   return 0;
 }
+std::size_t CudaRenderer::scalarUploads() const
+{
+  return 0;
+}
+std::size_t CudaRenderer::deviceAllocations() const
+{
+  return 0;
+}
 std::size_t CudaRenderer::deviceBytes() const
 {
   return 0;
+}
+std::vector<HeldArray> CudaRenderer::heldArrays() const
+{
+  return {};
 }
 
 } // namespace vfray

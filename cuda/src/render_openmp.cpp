@@ -141,7 +141,8 @@ void OpenMPRenderer::render(const Layout& layout, const TFTable& tf, const Camer
     stats->backend = Backend::OpenMP;
     stats->meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode) +
       (F.trace.integration == IntegrationMode::PsiTable ? psiTable().size() * sizeof(float) : 0);
-    stats->uploadedBytes = 0;
+    stats->uploadedBytes = stats->uploadedMeshBytes = stats->uploadedScalarBytes = 0;
+    stats->uploadedTFBytes = stats->uploadedOtherBytes = stats->deviceAllocations = 0;
     stats->deviceMilliseconds = 0.0;
     stats->frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) +
       total * (sizeof(Entry) + sizeof(uint32_t)) + b.offsets.size() * sizeof(uint32_t);

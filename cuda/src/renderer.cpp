@@ -109,9 +109,24 @@ std::size_t Renderer::layoutUploads() const
   return Cuda ? Cuda->layoutUploads() : 0;
 }
 
+std::size_t Renderer::scalarUploads() const
+{
+  return Cuda ? Cuda->scalarUploads() : 0;
+}
+
 std::size_t Renderer::bytesUploaded() const
 {
   return Cuda ? Cuda->bytesUploaded() : 0;
+}
+
+std::size_t Renderer::deviceAllocations() const
+{
+  return Cuda ? Cuda->deviceAllocations() : 0;
+}
+
+std::vector<HeldArray> Renderer::heldArrays() const
+{
+  return Cuda ? Cuda->heldArrays() : std::vector<HeldArray>{};
 }
 
 } // namespace vfray

@@ -36,6 +36,10 @@ struct RenderOptions
   Schedule schedule = Schedule::Pixel;
   int cudaDevice = 0;
   std::size_t deviceMemoryLimit = 0;
+  /// CUDA backend: keep the mesh, scalars, tables and buffers on the device between
+  /// frames and move only what changed (residency.h). Off: the naive way, everything
+  /// released, reallocated and uploaded every frame (to time the difference).
+  bool reuseDeviceData = true;
 };
 
 /// Premultiplied RGBA and the depth t of the first hit (+infinity where none); row 0 at
@@ -55,9 +59,19 @@ struct RenderStats
   std::size_t raysHit = 0;       ///< pixels whose ray met the mesh
   std::size_t tetSteps = 0;      ///< tet visits, all rays
   std::size_t truncatedRays = 0; ///< rays stopped by the step bound (a broken mesh)
-  std::size_t frameBytes = 0;    ///< per-frame working memory (entries, per-pixel lists)
-  std::size_t meshBytes = 0;     ///< the layout and transfer function as the backend holds them
-  std::size_t uploadedBytes = 0; ///< host to device bytes this frame (CUDA)
+  /// Per-frame working memory the backend holds after the frame (entries, per-pixel
+  /// lists, image, opaque depth; CUDA: every device buffer that is not meshBytes').
+  std::size_t frameBytes = 0;
+  /// The layout, transfer function and (CUDA, when held) Psi table as the backend holds
+  /// them: on the device, the arrays this scene renders, at their buffers' capacity.
+  std::size_t meshBytes = 0;
+  /// Host to device bytes this frame (CUDA; 0 on OpenMP): the total and its parts.
+  std::size_t uploadedBytes = 0;
+  std::size_t uploadedMeshBytes = 0;   ///< a new layout, its scalars included
+  std::size_t uploadedScalarBytes = 0; ///< new scalars alone (updateScalars)
+  std::size_t uploadedTFBytes = 0;     ///< the transfer function's table
+  std::size_t uploadedOtherBytes = 0;  ///< opaque depth and Psi table
+  std::size_t deviceAllocations = 0;   ///< cudaMalloc calls this frame (CUDA)
   bool eyeInside = false;
   Backend backend = Backend::OpenMP; ///< what ran
   double milliseconds = 0.0;         ///< the whole call, image on the host

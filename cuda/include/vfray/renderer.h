@@ -32,9 +32,15 @@ public:
   void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
     Image& image, RenderStats* stats = nullptr);
 
-  /// Layout uploads and bytes moved to the device since construction (0 on OpenMP).
+  /// Since construction (0 on OpenMP): layout uploads, scalars-only uploads, bytes moved
+  /// to the device and device allocations. A switch to OpenMP drops the CUDA backend and
+  /// with it these counts.
   std::size_t layoutUploads() const;
+  std::size_t scalarUploads() const;
   std::size_t bytesUploaded() const;
+  std::size_t deviceAllocations() const;
+  /// The mesh arrays the device holds now (empty on OpenMP).
+  std::vector<HeldArray> heldArrays() const;
 
 private:
   Backend Requested;
