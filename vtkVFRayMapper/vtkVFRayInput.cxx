@@ -11,6 +11,7 @@
 #include <vtkDataSetTriangleFilter.h>
 #include <vtkFloatArray.h>
 #include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -97,22 +98,9 @@ struct ProgressForward
   }
 };
 
-} // namespace
-
-vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
-  bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed)
+/// The scalars' presence, component and length for this grid.
+void checkScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component)
 {
-  if (collapsed)
-    *collapsed = 0;
-  auto report = [&](double p) {
-    if (progress)
-      progress(p);
-  };
-  if (!grid || grid->GetNumberOfCells() == 0)
-    throw vfray::Error("the input has no cells");
-  if (grid->GetNumberOfPoints() == 0)
-    throw vfray::Error("the input has no points");
   if (!scalars)
     throw vfray::Error("no scalars to render");
   if (component < 0 || component >= scalars->GetNumberOfComponents())
@@ -124,6 +112,51 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
       (scalars->GetName() ? scalars->GetName() : "") + "' have " +
       std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
       std::to_string(expectedTuples) + (cellScalars ? " cells" : " points"));
+}
+
+/// One float per point, or per kept tet from its input cell; non-finite values named
+/// by input point or cell (the library would name its own vertex or tet).
+std::vector<float> scalarValues(vtkDataArray* scalars, bool cellScalars, int component, vtkIdType numPoints,
+  const std::vector<vtkIdType>& tetCells)
+{
+  const vtkIdType numValues = scalars->GetNumberOfTuples();
+  for (vtkIdType i = 0; i < numValues; ++i)
+    if (!std::isfinite(float(scalars->GetComponent(i, component))))
+      throw vfray::Error(std::string("the scalar '") + (scalars->GetName() ? scalars->GetName() : "") + "' of " +
+        (cellScalars ? "cell " : "point ") + std::to_string(i) + " is NaN or infinite");
+  std::vector<float> v;
+  if (cellScalars)
+  {
+    v.resize(tetCells.size());
+    for (std::size_t t = 0; t < tetCells.size(); ++t)
+      v[t] = float(scalars->GetComponent(tetCells[t], component));
+  }
+  else
+  {
+    v.resize(std::size_t(numPoints));
+    for (vtkIdType i = 0; i < numPoints; ++i)
+      v[std::size_t(i)] = float(scalars->GetComponent(i, component));
+  }
+  return v;
+}
+
+} // namespace
+
+vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
+  bool cellScalars, int component, const std::function<void(double)>& progress,
+  vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed, std::vector<vtkIdType>* tetCellsOut)
+{
+  if (collapsed)
+    *collapsed = 0;
+  auto report = [&](double p) {
+    if (progress)
+      progress(p);
+  };
+  if (!grid || grid->GetNumberOfCells() == 0)
+    throw vfray::Error("the input has no cells");
+  if (grid->GetNumberOfPoints() == 0)
+    throw vfray::Error("the input has no points");
+  checkScalars(grid, scalars, cellScalars, component);
   report(0.0);
 
   // Ids are checked before anything reads points through them (the triangle filter
@@ -134,9 +167,10 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   report(0.05);
 
   // The grid the tets come from: the input itself, or its tetrahedralization. Only the
-  // geometry and the rendered array go through the filter.
+  // geometry and each tet's input cell go through the filter (the points, and so point
+  // scalars, stay as they are).
   vtkSmartPointer<vtkUnstructuredGridBase> tets = grid;
-  vtkDataArray* values = scalars;
+  vtkIdTypeArray* splitCells = nullptr; // per tet of the tetrahedralization, its cell
   if (split)
   {
     vtkNew<vtkUnstructuredGrid> bare;
@@ -148,10 +182,12 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
       grid->GetCellPoints(c, ids);
       bare->InsertNextCell(grid->GetCellType(c), ids);
     }
-    if (cellScalars)
-      bare->GetCellData()->SetScalars(scalars);
-    else
-      bare->GetPointData()->SetScalars(scalars);
+    vtkNew<vtkIdTypeArray> cellIds;
+    cellIds->SetName("vtkVFRayCell");
+    cellIds->SetNumberOfTuples(grid->GetNumberOfCells());
+    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+      cellIds->SetValue(c, c);
+    bare->GetCellData()->AddArray(cellIds);
 
     // vtkDataSetTriangleFilter splits each 3D cell with vtkOrderedTriangulator, which
     // orders the points by global id: the two cells sharing a quad face split it along
@@ -170,9 +206,9 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     if (out->GetNumberOfPoints() != grid->GetNumberOfPoints())
       throw vfray::Error("tetrahedralization changed the number of points");
     tets = out;
-    values = cellScalars ? out->GetCellData()->GetScalars() : out->GetPointData()->GetScalars();
-    if (!values)
-      throw vfray::Error("the scalars were lost in tetrahedralization");
+    splitCells = vtkIdTypeArray::SafeDownCast(out->GetCellData()->GetArray("vtkVFRayCell"));
+    if (!splitCells || splitCells->GetNumberOfTuples() != out->GetNumberOfCells())
+      throw vfray::Error("the cells of the tets were lost in tetrahedralization");
   }
   report(0.6);
 
@@ -206,77 +242,50 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     }
   report(0.7);
 
-  // Non-finite values named by input point or cell (the library would name the vertex
-  // of its own mesh, which for cell scalars is a copy).
   for (vtkIdType i = 0; i < numPoints; ++i)
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(xyz[std::size_t(i) * 3 + k]))
         throw vfray::Error("point " + std::to_string(i) + " has a NaN or infinite coordinate");
-  const vtkIdType numValues = values->GetNumberOfTuples();
-  for (vtkIdType i = 0; i < numValues; ++i)
-    if (!std::isfinite(float(values->GetComponent(i, component))))
-      throw vfray::Error(std::string("the scalar '") + (scalars->GetName() ? scalars->GetName() : "") +
-        "' of " + (cellScalars && !split ? "cell " : cellScalars ? "a cell (tet " : "point ") +
-        std::to_string(i) + (cellScalars && split ? ")" : "") + " is NaN or infinite");
 
+  // The tets, less those that repeat a point id, and each kept tet's input cell.
   vtkNew<vtkIdList> scratch;
-  if (!cellScalars)
+  std::vector<vtkIdType> tetCells;
+  tetCells.reserve(std::size_t(numTets));
+  mesh.tets.reserve(std::size_t(numTets) * 4);
+  std::size_t left = 0;
+  for (vtkIdType t = 0; t < numTets; ++t)
   {
-    mesh.points = std::move(xyz);
-    mesh.scalars.resize(std::size_t(numPoints));
-    for (vtkIdType i = 0; i < numPoints; ++i)
-      mesh.scalars[std::size_t(i)] = float(values->GetComponent(i, component));
-    mesh.tets.reserve(std::size_t(numTets) * 4);
-    std::size_t left = 0;
-    for (vtkIdType t = 0; t < numTets; ++t)
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    tets->GetCellPoints(t, n, ids, scratch);
+    if (ids[0] == ids[1] || ids[0] == ids[2] || ids[0] == ids[3] || ids[1] == ids[2] || ids[1] == ids[3] ||
+      ids[2] == ids[3])
     {
-      vtkIdType n = 0;
-      const vtkIdType* ids = nullptr;
-      tets->GetCellPoints(t, n, ids, scratch);
-      if (ids[0] == ids[1] || ids[0] == ids[2] || ids[0] == ids[3] || ids[1] == ids[2] ||
-        ids[1] == ids[3] || ids[2] == ids[3])
-      {
-        ++left;
-        continue;
-      }
-      for (int k = 0; k < 4; ++k)
-        mesh.tets.push_back(int64_t(ids[k]));
+      ++left;
+      continue;
     }
-    if (collapsed)
-      *collapsed = left;
+    for (int k = 0; k < 4; ++k)
+      mesh.tets.push_back(int64_t(ids[k]));
+    tetCells.push_back(splitCells ? splitCells->GetValue(t) : t);
   }
-  else
-  {
-    // Cell scalars are constant in each cell, and the library interpolates the scalar
-    // linearly between a tet's vertices. Averaging to the points (as
-    // vtkCellDataToPointData does) would blur every cell into its neighbours; exact is
-    // four vertices of its own per tet, all carrying the cell's value. The tets then
-    // share no vertex ids, so the layout has no shared faces: each tet is a closed
-    // surface of its own, every face is a boundary face, and a ray enters each tet it
-    // crosses from the per-pixel sorted entry list (the path non-convex meshes take)
-    // instead of walking through conTet. That costs entries and memory in proportion to
-    // the tets along a ray, but each cell is integrated once, with its own value.
-    mesh.points.resize(std::size_t(numTets) * 12);
-    mesh.scalars.resize(std::size_t(numTets) * 4);
-    mesh.tets.resize(std::size_t(numTets) * 4);
-    for (vtkIdType t = 0; t < numTets; ++t)
-    {
-      vtkIdType n = 0;
-      const vtkIdType* ids = nullptr;
-      tets->GetCellPoints(t, n, ids, scratch);
-      const float s = float(values->GetComponent(t, component));
-      for (int k = 0; k < 4; ++k)
-      {
-        const std::size_t v = std::size_t(t) * 4 + k;
-        for (int d = 0; d < 3; ++d)
-          mesh.points[v * 3 + d] = xyz[std::size_t(ids[k]) * 3 + d];
-        mesh.scalars[v] = s;
-        mesh.tets[v] = int64_t(v);
-      }
-    }
-  }
+  if (collapsed)
+    *collapsed = left;
+  mesh.points = std::move(xyz);
+  // Cell scalars stay one value per tet: the layout keeps the shared faces and
+  // integrates each cell at its own constant value.
+  (cellScalars ? mesh.cellScalars : mesh.scalars) =
+    scalarValues(scalars, cellScalars, component, numPoints, tetCells);
+  if (tetCellsOut)
+    *tetCellsOut = std::move(tetCells);
   report(0.8);
   return mesh;
+}
+
+std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars,
+  int component, const std::vector<vtkIdType>& tetCells)
+{
+  checkScalars(grid, scalars, cellScalars, component);
+  return scalarValues(scalars, cellScalars, component, grid->GetNumberOfPoints(), tetCells);
 }
 
 } // namespace vtkvfray

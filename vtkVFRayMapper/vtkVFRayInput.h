@@ -1,13 +1,17 @@
 // Input conversion of vtkVFRayMapper: a vtkUnstructuredGridBase and its chosen scalars
 // to the kernel library's HostMesh (tetrahedra, float points, one float scalar per
-// vertex). Not part of the public API.
+// point or per tet), and the scalars alone for a grid already converted. Not part of
+// the public API.
 #ifndef vtkVFRayInput_h
 #define vtkVFRayInput_h
 
 #include "vfray/mesh.h"
 
+#include <vtkType.h>
+
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 class vtkDataArray;
 class vtkMatrix4x4;
@@ -28,12 +32,20 @@ namespace vtkvfray
 /// point ids, non-finite coordinates or scalars, or scalars of the wrong length.
 /// Tets that repeat a point id (collapsed cells: merged coincident points, degenerate
 /// hexahedra) have no volume and would make their two faces look shared by more than
-/// two cells; with point scalars they are left out, and `collapsed` receives how many.
-/// (With cell scalars every tet has points of its own, so they are zero-volume tets
-/// that the layout keeps.)
+/// two cells; they are left out, and `collapsed` receives how many. Cell scalars are one
+/// value per kept tet (HostMesh::cellScalars), that of its input cell; `tetCells`
+/// receives each kept tet's input cell, which convertScalars needs.
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
   bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr, std::size_t* collapsed = nullptr);
+  vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr, std::size_t* collapsed = nullptr,
+  std::vector<vtkIdType>* tetCells = nullptr);
+
+/// The scalars of a grid convertInput converted (its geometry unchanged), for
+/// vfray::updateScalars: one value per point, or with `cellScalars` one per kept tet,
+/// `tetCells` as convertInput gave them. Throws vfray::Error as convertInput does for
+/// missing scalars, a bad component, a wrong length or non-finite values.
+std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars,
+  int component, const std::vector<vtkIdType>& tetCells);
 
 } // namespace vtkvfray
 

@@ -74,24 +74,34 @@ double msSince(std::chrono::steady_clock::time_point t0)
 
 } // namespace
 
-/// What identifies the layout: a change of any of these rebuilds it.
+/// What identifies the layout's geometry: a change of any of these rebuilds it.
 struct LayoutKey
 {
   vtkUnstructuredGridBase* input = nullptr;
   vtkMTimeType inputTime = 0;
-  vtkDataArray* scalars = nullptr;
-  vtkMTimeType scalarsTime = 0;
-  int cellScalars = 0;
-  int component = 0;
+  int cellScalars = 0; ///< point and cell scalars make different layouts
   /// For a volume matrix that is not a similarity, the points are moved by it.
   bool worldPoints = false;
   std::array<double, 16> matrix{};
 
   bool operator==(const LayoutKey& o) const
   {
-    return input == o.input && inputTime == o.inputTime && scalars == o.scalars &&
-      scalarsTime == o.scalarsTime && cellScalars == o.cellScalars && component == o.component &&
+    return input == o.input && inputTime == o.inputTime && cellScalars == o.cellScalars &&
       worldPoints == o.worldPoints && (!worldPoints || matrix == o.matrix);
+  }
+};
+
+/// What identifies the layout's scalars: a change of these alone replaces the scalars
+/// in place (vfray::updateScalars), keeping the geometry.
+struct ScalarsKey
+{
+  vtkDataArray* scalars = nullptr;
+  vtkMTimeType scalarsTime = 0;
+  int component = 0;
+
+  bool operator==(const ScalarsKey& o) const
+  {
+    return scalars == o.scalars && scalarsTime == o.scalarsTime && component == o.component;
   }
 };
 
@@ -102,9 +112,12 @@ public:
 
   std::unique_ptr<vfray::Layout> Layout;
   LayoutKey Key;
+  ScalarsKey Scalars;
   bool HaveKey = false;
   std::string LayoutError; ///< why the layout for Key could not be built ("" if it was)
+  std::string ScalarsError; ///< why the scalars for Scalars could not be converted
   std::size_t CollapsedTets = 0; ///< tets of the input left out for repeating a point
+  std::vector<vtkIdType> TetCells; ///< per layout tet, its input cell (for cell scalars)
 
   std::unique_ptr<vfray::TFTable> TF;
   vtkVolumeProperty* TFProperty = nullptr;
@@ -296,7 +309,11 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
 
     const auto castStart = std::chrono::steady_clock::now();
-    in.Renderer.render(this->Backend, *in.Layout, *in.TF, camera, options, in.Image, nullptr);
+    vfray::RenderStats stats;
+    this->LastFrameUploadedBytes = 0;
+    in.Renderer.render(this->Backend, *in.Layout, *in.TF, camera, options, in.Image, &stats);
+    this->LastFrameUploadedBytes = vtkTypeUInt64(stats.uploadedBytes);
+    this->DeviceBytesUploaded += vtkTypeUInt64(stats.uploadedBytes);
     // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
     if (!in.Renderer.fallbackReason().empty())
       vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
@@ -336,10 +353,11 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
   LayoutKey key;
   key.input = input;
   key.inputTime = input->GetMTime();
-  key.scalars = scalars;
-  key.scalarsTime = scalars->GetMTime();
   key.cellScalars = cellFlag;
-  key.component = 0;
+  ScalarsKey scalarsKey;
+  scalarsKey.scalars = scalars;
+  scalarsKey.scalarsTime = scalars->GetMTime();
+  scalarsKey.component = 0;
   // A rotation, translation and uniform scale goes into the camera; any other matrix
   // (non-uniform scale, shear, reflection) into the points, rebuilding the layout
   // whenever it changes.
@@ -358,12 +376,35 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
     volumeScale = 1.0;
   }
   double buildMs = 0.0;
-  if (!in.HaveKey || !(key == in.Key))
+  // Another array of the same kind on the same grid (or another component): the
+  // geometry stays, only the scalars are converted and replaced, and a device backend
+  // moves only them.
+  if (in.HaveKey && key == in.Key && in.Layout && !(scalarsKey == in.Scalars))
+  {
+    in.Scalars = scalarsKey;
+    in.ScalarsError.clear();
+    try
+    {
+      const std::vector<float> values =
+        vtkvfray::convertScalars(input, scalars, cellFlag != 0, scalarsKey.component, in.TetCells);
+      vfray::updateScalars(*in.Layout, values.data(), values.size());
+      ++this->NumberOfScalarUpdates;
+      this->BytesUploaded += vtkTypeUInt64(values.size() * sizeof(float));
+    }
+    catch (const std::exception& e)
+    {
+      // The layout keeps the scalars it had, which must not be drawn for these.
+      in.ScalarsError = e.what();
+    }
+  }
+  if (!in.HaveKey || !(key == in.Key) || (!in.Layout && !(scalarsKey == in.Scalars)))
   {
     in.Layout.reset();
     in.Key = key;
+    in.Scalars = scalarsKey;
     in.HaveKey = true;
     in.LayoutError.clear();
+    in.ScalarsError.clear();
     const auto t0 = std::chrono::steady_clock::now();
     try
     {
@@ -371,9 +412,9 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       this->UpdateProgress(0.0);
       bool split = false;
       std::size_t collapsed = 0;
-      vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, 0,
-        [this](double p) { this->UpdateProgress(0.8 * p); },
-        key.worldPoints ? matrix : nullptr, &split, &collapsed);
+      vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, scalarsKey.component,
+        [this](double p) { this->UpdateProgress(0.8 * p); }, key.worldPoints ? matrix : nullptr, &split,
+        &collapsed, &in.TetCells);
       in.CollapsedTets = collapsed;
       if (collapsed)
         vtkWarningMacro(<< "the input has " << collapsed
@@ -392,9 +433,6 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
             " collapsed tets: " + e.what());
         if (split)
           throw vfray::Error(std::string("in the tetrahedralization of the input: ") + e.what());
-        if (cellFlag)
-          throw vfray::Error(std::string("with cell scalars tet t is cell t, and its points are "
-                                         "copies numbered 4t to 4t + 3: ") + e.what());
         throw;
       }
       ++this->NumberOfLayoutBuilds;
@@ -417,6 +455,8 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
   }
   if (!in.Layout)
     throw vfray::Error("bad input: " + in.LayoutError);
+  if (!in.ScalarsError.empty())
+    throw vfray::Error("bad input: " + in.ScalarsError);
   return buildMs;
 }
 
@@ -544,7 +584,10 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "EarlyTerminationThreshold: " << this->EarlyTerminationThreshold << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
+  os << indent << "NumberOfScalarUpdates: " << this->NumberOfScalarUpdates << "\n";
   os << indent << "BytesUploaded: " << this->BytesUploaded << "\n";
+  os << indent << "DeviceBytesUploaded: " << this->DeviceBytesUploaded << "\n";
+  os << indent << "LastFrameUploadedBytes: " << this->LastFrameUploadedBytes << "\n";
   os << indent << "LayoutBytes: " << this->GetLayoutBytes() << "\n";
   os << indent << "BytesPerTet: " << this->GetBytesPerTet() << "\n";
   os << indent << "NumberOfTets: " << this->GetNumberOfTets() << "\n";

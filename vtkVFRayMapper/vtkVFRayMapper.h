@@ -21,9 +21,11 @@
  * into a piecewise-linear table (1024 pieces); so are colour and opacity functions with
  * non-default midpoints, sharpness or log scale, with a warning, once.
  *
- * The layout is built once per change of the input or of the scalar selection
- * (NumberOfLayoutBuilds counts the builds); a change of camera, transfer function or
- * sample distance reuses it. The volume's matrix goes into the camera when it is a
+ * The layout is built once per change of the input or between point and cell scalars
+ * (NumberOfLayoutBuilds counts the builds); choosing another array of the same kind
+ * (another point array, another cell array) replaces only the scalars
+ * (NumberOfScalarUpdates), and a device backend then moves only them; a change of
+ * camera, transfer function or sample distance reuses the layout. The volume's matrix goes into the camera when it is a
  * rotation, translation and uniform scale (moving the volume reuses the layout); any
  * other invertible matrix (non-uniform scale, shear, reflection) moves the points, and
  * the layout is rebuilt when it changes.
@@ -49,8 +51,8 @@
  * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), and zero-volume ones are
  * reported with one vtkWarningMacro per layout build. Nor are tets that repeat a point
  * id (collapsed cells, which merging coincident points makes, as ParaView's parallel
- * redistribution does): with point scalars they are left out, with one warning per
- * layout build (GetNumberOfCollapsedTets).
+ * redistribution does): they are left out, with one warning per layout build
+ * (GetNumberOfCollapsedTets).
  *
  * @sa
  * vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeMapper
@@ -173,13 +175,22 @@ public:
 
   ///@{
   /**
-   * Counters. NumberOfLayoutBuilds: layouts built (once per input or scalar change).
-   * BytesUploaded: bytes of layout handed to the backend, summed over the builds; the
-   * OpenMP backend reads the host layout in place, so this is the layout's size at each
-   * build (a camera or transfer-function change adds nothing).
+   * Counters. NumberOfLayoutBuilds: layouts built (once per input change, or a switch
+   * between point and cell scalars). NumberOfScalarUpdates: scalars replaced in the
+   * layout without a rebuild (another array of the same kind). BytesUploaded: bytes of
+   * layout handed to the backend, summed: the layout's size at each build and the
+   * scalars' (4 bytes a point or tet) at each scalar update, whatever the backend (a
+   * camera or transfer-function change adds nothing). DeviceBytesUploaded: the bytes the
+   * backend really moved to the device, summed over the renders (layout, scalars,
+   * transfer-function table, opaque depth, Psi table, each only when it changed); 0 on
+   * the OpenMP backend, which reads the host layout in place. LastFrameUploadedBytes:
+   * the same for the last render alone.
    */
   vtkGetMacro(NumberOfLayoutBuilds, vtkIdType);
+  vtkGetMacro(NumberOfScalarUpdates, vtkIdType);
   vtkGetMacro(BytesUploaded, vtkTypeUInt64);
+  vtkGetMacro(DeviceBytesUploaded, vtkTypeUInt64);
+  vtkGetMacro(LastFrameUploadedBytes, vtkTypeUInt64);
   ///@}
 
   ///@{
@@ -245,7 +256,10 @@ protected:
   int NumberOfThreads = 0;
 
   vtkIdType NumberOfLayoutBuilds = 0;
+  vtkIdType NumberOfScalarUpdates = 0;
   vtkTypeUInt64 BytesUploaded = 0;
+  vtkTypeUInt64 DeviceBytesUploaded = 0;
+  vtkTypeUInt64 LastFrameUploadedBytes = 0;
   double LastRenderTimeMs = 0.0;
   double LastRayCastTimeMs = 0.0;
   double LastLayoutBuildTimeMs = 0.0;
@@ -253,9 +267,10 @@ protected:
 
   /// The scalars to render; throws vfray::Error naming what is missing.
   vtkDataArray* ChooseScalars(vtkDataSet* input, int& cellFlag);
-  /// Builds the layout unless the cached one fits; returns the build time in ms (0 when
-  /// cached) and the scale of the volume matrix left to the camera (1 when the points
-  /// were moved by it). Throws vfray::Error for bad input.
+  /// Builds the layout unless the cached one fits, or replaces only its scalars when
+  /// only they changed; returns the build time in ms (0 when cached or updated) and the
+  /// scale of the volume matrix left to the camera (1 when the points were moved by it).
+  /// Throws vfray::Error for bad input.
   double UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag,
     vtkVolume* vol, double& volumeScale);
   /// The transfer-function table for this property, unless the cached one fits.

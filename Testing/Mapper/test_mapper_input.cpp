@@ -396,3 +396,45 @@ TEST(MapperInput, CellScalarsAreConstantPerCell)
     EXPECT_GT(alpha, 0.3f);
   }
 }
+
+TEST(MapperInput, CellArraySwitchOnSplitCellsUpdatesTheScalars)
+{
+  // Hexahedra split into tets: each tet's value comes from its input cell, on a switch
+  // of cell array as on a build, so the updated image is a fresh mapper's, bit for bit.
+  const int n = 3;
+  auto g = cubeGrid(n, VTK_HEXAHEDRON);
+  for (int k = 0; k < 2; ++k)
+  {
+    vtkNew<vtkDoubleArray> c;
+    c->SetName(k ? "b" : "a");
+    for (vtkIdType t = 0; t < g->GetNumberOfCells(); ++t)
+      c->InsertNextValue(k ? double((t * 7) % 4) : double(t % 4));
+    g->GetCellData()->AddArray(c);
+  }
+  auto property = propertyOf(unitTF());
+  auto stage = [&](Stage& st, const char* array) {
+    st.mapper->SetBackendToOpenMP();
+    st.mapper->SetScalarModeToUseCellFieldData();
+    st.mapper->SelectScalarArray(array);
+    st.orbit(30, 20);
+  };
+  std::vector<float> fresh;
+  {
+    Stage f(g, property, 48, 48);
+    stage(f, "b");
+    f.window->Render();
+    fresh = lastImage(f.mapper);
+  }
+  Stage st(g, property, 48, 48);
+  stage(st, "a");
+  EventLog errors(st.mapper);
+  st.window->Render();
+  const std::vector<float> first = lastImage(st.mapper);
+  st.mapper->SelectScalarArray("b");
+  st.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(st.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(st.mapper->GetNumberOfScalarUpdates(), 1);
+  EXPECT_GT(rgbError(first, fresh).max, 1e-3) << "the arrays should draw differently";
+  EXPECT_EQ(lastImage(st.mapper), fresh);
+}

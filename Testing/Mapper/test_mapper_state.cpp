@@ -3,7 +3,9 @@
 #include "vfray/backend.h"
 #include "mapper_test_util.h"
 
+#include <vtkCellData.h>
 #include <vtkFloatArray.h>
+#include <vtkPointData.h>
 #include <vtkPlane.h>
 
 #include <gtest/gtest.h>
@@ -79,7 +81,7 @@ TEST(MapperCache, CameraTransferFunctionAndSampleDistanceReuseTheLayout)
   expectReused("image sample distance");
   EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
 
-  // The data changing rebuilds it, and so does choosing another array.
+  // The data changing rebuilds it; choosing another array replaces only the scalars.
   grid->GetPointData()->GetScalars()->Modified();
   s.window->Render();
   EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 2);
@@ -94,12 +96,164 @@ TEST(MapperCache, CameraTransferFunctionAndSampleDistanceReuseTheLayout)
   s.window->Render();
   // Adding an array modifies the grid: a rebuild is the cache working, not a miss.
   EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 0);
+  const vtkTypeUInt64 before = s.mapper->GetBytesUploaded();
   s.mapper->SetScalarModeToUsePointFieldData();
   s.mapper->SelectScalarArray("other");
   s.window->Render();
-  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 1);
+  EXPECT_EQ(s.mapper->GetBytesUploaded(), before + 4 * vtkTypeUInt64(grid->GetNumberOfPoints()));
   s.window->Render();
-  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 4);
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 1);
+}
+
+namespace
+{
+/// The wavelet with a second point array and two cell arrays, all present before the
+/// first render (adding an array modifies the grid, which rebuilds).
+vtkSmartPointer<vtkUnstructuredGrid> waveletWithArrays()
+{
+  auto grid = wavelet(5);
+  vtkNew<vtkFloatArray> other;
+  other->SetName("other");
+  other->SetNumberOfTuples(grid->GetNumberOfPoints());
+  vtkDataArray* rt = grid->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+    other->SetValue(i, float(314.0 - rt->GetTuple1(i)));
+  grid->GetPointData()->AddArray(other);
+  for (int k = 0; k < 2; ++k)
+  {
+    vtkNew<vtkFloatArray> c;
+    c->SetName(k ? "cellB" : "cellA");
+    c->SetNumberOfTuples(grid->GetNumberOfCells());
+    for (vtkIdType t = 0; t < grid->GetNumberOfCells(); ++t)
+      c->SetValue(t, float(k ? 60 + (t * 37) % 200 : 80 + (t % 9) * 20));
+    grid->GetCellData()->AddArray(c);
+  }
+  return grid;
+}
+
+/// The image of a mapper of its own on `array` (point or cell field data).
+std::vector<float> freshImage(vtkUnstructuredGrid* grid, vtkVolumeProperty* property, bool cells,
+  const char* array)
+{
+  Stage fresh(grid, property, 48, 48);
+  fresh.mapper->SetBackendToOpenMP();
+  if (cells)
+    fresh.mapper->SetScalarModeToUseCellFieldData();
+  else
+    fresh.mapper->SetScalarModeToUsePointFieldData();
+  fresh.mapper->SelectScalarArray(array);
+  fresh.orbit(30.0, 20.0);
+  fresh.window->Render();
+  EXPECT_EQ(fresh.mapper->GetNumberOfLayoutBuilds(), 1);
+  return lastImage(fresh.mapper);
+}
+} // namespace
+
+// Camera and transfer-function changes neither rebuild the layout nor touch its
+// scalars; on OpenMP nothing is uploaded to a device.
+TEST(MapperScalars, CameraAndTransferFunctionLeaveTheScalars)
+{
+  auto grid = waveletWithArrays();
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 48, 48);
+  s.mapper->SetBackendToOpenMP();
+  s.orbit(30.0, 20.0);
+  s.window->Render();
+  s.renderer->GetActiveCamera()->Azimuth(20.0);
+  s.window->Render();
+  property->GetScalarOpacity()->AddPoint(150.0, 0.05);
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 0);
+  EXPECT_EQ(s.mapper->GetLastFrameUploadedBytes(), 0u);
+  EXPECT_EQ(s.mapper->GetDeviceBytesUploaded(), 0u) << "OpenMP reads the host layout in place";
+  EXPECT_EQ(s.mapper->GetBytesUploaded(), s.mapper->GetLayoutBytes());
+}
+
+// Another point array, then another cell array: the scalars are replaced without a
+// rebuild and the image is, bit for bit, that of a mapper of its own on that array.
+// Between point and cell scalars the layout is rebuilt.
+TEST(MapperScalars, ArraySwitchUpdatesTheScalars)
+{
+  auto grid = waveletWithArrays();
+  auto property = propertyOf(waveletTF());
+  const std::vector<float> onOther = freshImage(grid, property, false, "other");
+  const std::vector<float> onRT = freshImage(grid, property, false, "RTData");
+  const std::vector<float> onA = freshImage(grid, property, true, "cellA");
+  const std::vector<float> onB = freshImage(grid, property, true, "cellB");
+  ASSERT_TRUE(anyDifference(onOther, onRT));
+  ASSERT_TRUE(anyDifference(onA, onB));
+
+  Stage s(grid, property, 48, 48);
+  s.mapper->SetBackendToOpenMP();
+  s.mapper->SetScalarModeToUsePointFieldData();
+  s.mapper->SelectScalarArray("RTData");
+  s.orbit(30.0, 20.0);
+  s.window->Render();
+  EXPECT_EQ(lastImage(s.mapper), onRT);
+  s.mapper->SelectScalarArray("other");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 1);
+  EXPECT_EQ(lastImage(s.mapper), onOther);
+  s.mapper->SelectScalarArray("RTData");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 2);
+  EXPECT_EQ(lastImage(s.mapper), onRT);
+
+  // Point to cell: another layout.
+  s.mapper->SetScalarModeToUseCellFieldData();
+  s.mapper->SelectScalarArray("cellA");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 2);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 2);
+  EXPECT_EQ(lastImage(s.mapper), onA);
+  s.mapper->SelectScalarArray("cellB");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 2);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 3);
+  EXPECT_EQ(lastImage(s.mapper), onB);
+  // And back to points: rebuilt again.
+  s.mapper->SetScalarModeToUsePointFieldData();
+  s.mapper->SelectScalarArray("other");
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 3);
+  EXPECT_EQ(lastImage(s.mapper), onOther);
+}
+
+// A bad array (a NaN) is reported and not drawn with the scalars the layout had; a good
+// one afterwards draws again, still without a rebuild.
+TEST(MapperScalars, BadArrayIsReportedAndRecovered)
+{
+  auto grid = waveletWithArrays();
+  vtkNew<vtkFloatArray> bad;
+  bad->SetName("bad");
+  bad->SetNumberOfTuples(grid->GetNumberOfPoints());
+  bad->Fill(100.0f);
+  bad->SetValue(3, std::nanf(""));
+  grid->GetPointData()->AddArray(bad);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 48, 48);
+  s.mapper->SetBackendToOpenMP();
+  s.mapper->SetScalarModeToUsePointFieldData();
+  s.mapper->SelectScalarArray("other");
+  s.orbit(30.0, 20.0);
+  s.window->Render();
+  EXPECT_TRUE(drew(s.mapper));
+  EventLog errors(s.mapper);
+  s.mapper->SelectScalarArray("bad");
+  s.window->Render();
+  EXPECT_FALSE(drew(s.mapper));
+  EXPECT_TRUE(errors.contains("the scalar 'bad' of point 3 is NaN or infinite")) << errors.all();
+  s.mapper->SelectScalarArray("RTData");
+  s.window->Render();
+  EXPECT_TRUE(drew(s.mapper));
+  EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(s.mapper->GetNumberOfScalarUpdates(), 1);
 }
 
 TEST(MapperCache, LayoutBuildReportsProgress)
@@ -246,7 +400,7 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
          "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10",
          "AutoAdjustSampleDistances: On", "IntermixIntersectingGeometry: On",
          "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0", "NumberOfLayoutBuilds: 0",
-         "BytesUploaded: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0",
+         "NumberOfScalarUpdates: 0", "BytesUploaded: 0", "DeviceBytesUploaded: 0", "LastFrameUploadedBytes: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0",
          "NumberOfBoundaryFaces: 0", "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0",
          "LastRenderTimeMs: 0", "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0",
          "LastImageSize: 0 x 0" })
