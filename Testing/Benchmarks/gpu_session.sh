@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache occupancy profile)
+#          sanitize modes transparent cache occupancy uploads profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -32,7 +32,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|bytes|ms/frame|skip|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|image|bytes|ms/frame|skip|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 for step in "$@"; do
@@ -137,6 +137,16 @@ for step in "$@"; do
           bench delaunay6m-$s --mesh /tmp/delaunay6m.vfs --size 1024x1024 --schedule $s
         done
       fi
+      ;;
+    uploads)
+      # What moves to the device per frame, reused against the naive way (reuseDeviceData
+      # off), for camera, transfer-function, scalar and whole-mesh changes.
+      phase uploads
+      bench bf512-uploads --snapshot "$D/bf512.vfs" --uploads --frames 20 --warmup 3
+      bench bf1024-uploads --snapshot "$D/bf512.vfs" --size 1024x1024 --uploads --frames 20 --warmup 3
+      wait
+      [ -f /tmp/delaunay6m.vfs ] &&
+        bench delaunay6m-uploads --mesh /tmp/delaunay6m.vfs --size 1024x1024 --uploads --frames 20 --warmup 3
       ;;
     profile)
       phase profile

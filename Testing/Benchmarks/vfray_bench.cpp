@@ -1,6 +1,7 @@
 // vfray-bench: renders a scene (a snapshot, or a generated mesh) on a backend, prints
-// ms/frame (median after warm-up), bytes/tet, bytes/pixel, rays and tets per ray, and
-// optionally the error against the independent reference renderer; writes the image.
+// ms/frame (median after warm-up), bytes/tet (in all and per array), bytes/pixel, rays
+// and tets per ray, and optionally the error against the independent reference
+// renderer; writes the image. --uploads times what moves to the device instead.
 #include "image_io.h"
 #include "reference_renderer.h"
 
@@ -47,6 +48,12 @@ const char* kUsage = R"(usage: vfray-bench [options]
                         order) and print both medians and the per-frame ratio
   --reference           measure the error against the independent reference renderer
   --compare-openmp      measure the difference from the OpenMP backend's image
+  --uploads             time frames that change only the camera, only the transfer
+                        function, only the scalars (two arrays in turn, through
+                        updateScalars) or the whole mesh (another of the same size),
+                        each with device data reused and without (reuseDeviceData),
+                        interleaved; one line per case: ms/frame (the whole call,
+                        uploads included), bytes uploaded and allocations per frame
   --image FILE          write the first frame (.ppm or .pfm)
   --save-snapshot FILE  write the scene as a snapshot
 )";
@@ -57,7 +64,7 @@ struct Args
     integration = "exact", tf;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999;
-  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false;
+  bool reference = false, compareOpenMP = false, skipTransparent = true, interleaveSkip = false, uploads = false;
 };
 
 Args parse(int argc, char** argv)
@@ -111,6 +118,8 @@ Args parse(int argc, char** argv)
       a.skipTransparent = false;
     else if (k == "--interleave-skip")
       a.interleaveSkip = true;
+    else if (k == "--uploads")
+      a.uploads = true;
     else if (k == "--reference")
       a.reference = true;
     else if (k == "--image")
@@ -183,6 +192,105 @@ double median(std::vector<double> v)
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
+
+/// The arrays a backend holds for the mesh: the device's own account on CUDA, the host
+/// layout's (read in place) on OpenMP.
+std::vector<vfray::HeldArray> meshArrays(const vfray::Renderer& r, const vfray::RenderStats& stats,
+  const vfray::Layout& L, const vfray::TFTable& tf, bool psi)
+{
+  if (stats.backend == vfray::Backend::CUDA)
+    return r.heldArrays();
+  std::vector<vfray::HeldArray> all = { { "vertList", L.vertList.size() * sizeof(glm::vec4) },
+    { "tetList", L.tetList.size() * sizeof(glm::ivec4) }, { "conTet", L.conTet.size() * sizeof(glm::ivec4) },
+    { "extFaces", L.extFaces.size() * sizeof(uint32_t) }, { "zero-volume bits", L.zeroVolume.size() * sizeof(uint32_t) },
+    { "cell scalars", L.cellScalars.size() * sizeof(float) },
+    { "transfer function", tf.storage().size() * sizeof(vfray::TFNode) },
+    { "Psi table", psi ? vfray::psiTable().size() * sizeof(float) : 0 } };
+  all.erase(std::remove_if(all.begin(), all.end(), [](const vfray::HeldArray& a) { return a.bytes == 0; }), all.end());
+  return all;
+}
+
+/// --uploads: per case, frames that change one thing, with device data reused and not
+/// (two renderers, so that neither disturbs what the other holds), in alternating order.
+void timeUploads(const Args& a, const vfray::Scene& scene, const vfray::RenderOptions& base, vfray::Backend backend)
+{
+  vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(scene.mesh));
+  const vfray::Layout twin = vfray::buildLayout(vfray::arraysOf(scene.mesh)); // same size, its own id
+  const vfray::TFTable tf(scene.tf);
+  vfray::TransferFunction other = scene.tf;
+  other.unitDistance *= 2.0f;
+  const vfray::TFTable tf2(other);
+  // The scalars and a transformed copy (the range reversed), as two arrays of one mesh.
+  const std::vector<float> first = layout.stats.cellScalars ? scene.mesh.cellScalars : scene.mesh.scalars;
+  std::vector<float> second(first);
+  for (float& v : second)
+    v = layout.stats.scalarMin + layout.stats.scalarMax - v;
+
+  {
+    // What runs the cases, and the scene's bytes per tet where it runs.
+    vfray::Renderer probe(backend);
+    vfray::Image image;
+    vfray::RenderStats stats;
+    probe.render(layout, tf, vfray::Camera::fromDesc(scene.camera), base, image, &stats);
+    std::printf("uploads: backend %s, image %dx%d, bytes/tet %.2f (%zu mesh bytes held)\n",
+      vfray::backendName(stats.backend), scene.camera.width, scene.camera.height,
+      double(stats.meshBytes) / double(layout.stats.numTets), stats.meshBytes);
+  }
+  const vfray::Camera cams[2] = { vfray::Camera::fromDesc(scene.camera),
+    vfray::Camera::fromDesc(vfray::azimuth(scene.camera, a.rotate != 0.0 ? a.rotate : 0.5)) };
+  for (const char* name : { "camera", "tf", "scalars", "mesh" })
+  {
+    const std::string c = name;
+    vfray::Renderer reuse(backend), naive(backend);
+    vfray::RenderOptions on = base, off = base;
+    on.reuseDeviceData = true;
+    off.reuseDeviceData = false;
+    struct Tally
+    {
+      std::vector<double> ms, deviceMs;
+      std::size_t bytes = 0, mesh = 0, scalars = 0, tfBytes = 0, otherBytes = 0, allocations = 0;
+    } tally[2];
+    vfray::Image image;
+    vfray::RenderStats stats;
+    for (int f = 0; f < a.warmup + a.frames; ++f)
+    {
+      const int k = f % 2;
+      if (c == "scalars")
+        vfray::updateScalars(layout, k ? second.data() : first.data(), first.size());
+      const vfray::Layout& L = c == "mesh" && k ? twin : layout;
+      const vfray::TFTable& T = c == "tf" && k ? tf2 : tf;
+      const vfray::Camera& cam = cams[c == "camera" ? k : 0];
+      for (int i = 0; i < 2; ++i)
+      {
+        const bool useReuse = (i == 0) == ((f / 2) % 2 == 0); // which goes first alternates
+        (useReuse ? reuse : naive).render(L, T, cam, useReuse ? on : off, image, &stats);
+        Tally& t = tally[useReuse ? 0 : 1];
+        if (f < a.warmup)
+          continue;
+        t.ms.push_back(stats.milliseconds);
+        t.deviceMs.push_back(stats.deviceMilliseconds);
+        t.bytes += stats.uploadedBytes;
+        t.mesh += stats.uploadedMeshBytes;
+        t.scalars += stats.uploadedScalarBytes;
+        t.tfBytes += stats.uploadedTFBytes;
+        t.otherBytes += stats.uploadedOtherBytes;
+        t.allocations += stats.deviceAllocations;
+      }
+    }
+    if (c == "scalars")
+      vfray::updateScalars(layout, first.data(), first.size()); // the mesh case compares like with like
+    const double n = double(a.frames);
+    for (int i = 0; i < 2; ++i)
+    {
+      const Tally& t = tally[i];
+      std::printf("uploads %-7s reuse %-3s: %.3f ms/frame (median of %d after %d warm-up; min %.3f; device %.3f), "
+                  "%.0f bytes/frame uploaded (mesh %.0f, scalars %.0f, tf %.0f, other %.0f), %.1f allocations/frame\n",
+        name, i ? "off" : "on", median(t.ms), a.frames, a.warmup, *std::min_element(t.ms.begin(), t.ms.end()),
+        median(t.deviceMs), double(t.bytes) / n, double(t.mesh) / n, double(t.scalars) / n, double(t.tfBytes) / n,
+        double(t.otherBytes) / n, double(t.allocations) / n);
+    }
+  }
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -213,6 +321,11 @@ int main(int argc, char** argv)
     opt.schedule = vfray::parseSchedule(a.schedule);
     opt.integration = integration;
     opt.skipTransparent = a.skipTransparent;
+    if (a.uploads)
+    {
+      timeUploads(a, scene, opt, backend);
+      return 0;
+    }
     vfray::Renderer renderer(backend);
     vfray::Image image, first;
     vfray::RenderStats stats, firstStats;
@@ -276,6 +389,9 @@ int main(int argc, char** argv)
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
+    for (const vfray::HeldArray& arr :
+      meshArrays(renderer, firstStats, layout, tf, opt.integration == vfray::IntegrationMode::PsiTable))
+      std::printf("bytes/tet of %s: %.2f (%zu bytes)\n", arr.name, double(arr.bytes) / double(st.numTets), arr.bytes);
     std::printf("bytes/pixel: %.2f (%s %zu bytes)\n", double(firstStats.frameBytes) / pixels,
       onDevice ? "device frame buffers" : "frame buffers", firstStats.frameBytes);
     const double ms = median(times);
