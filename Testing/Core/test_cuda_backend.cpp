@@ -54,7 +54,7 @@ TEST(CudaBackend, UploadsOnlyWhatChanged)
 }
 
 // PsiTable's table goes up on the first frame in that mode only, and stays across new
-// transfer functions and layouts; other modes never upload it.
+// transfer functions and layouts while frames use it; other modes never upload it.
 TEST(CudaBackend, PsiTableUploadedOnce)
 {
   Fixture f;
@@ -79,9 +79,10 @@ TEST(CudaBackend, PsiTableUploadedOnce)
   const vfray::TFTable tf2(other);
   r.render(f.layout, tf2, cam, psi, img, &stats);
   EXPECT_EQ(stats.uploadedBytes, tf2.storage().size() * sizeof(vfray::TFNode));
+  // A new layout moves the layout alone: the table and the transfer function held stay.
   const vfray::Layout again = vfray::buildLayout(vfray::arraysOf(f.s.mesh));
   r.render(again, tf2, cam, psi, img, &stats);
-  EXPECT_EQ(stats.uploadedBytes, again.bytes() + tf2.storage().size() * sizeof(vfray::TFNode));
+  EXPECT_EQ(stats.uploadedBytes, again.bytes());
 }
 
 // A cap below the mesh's size: CUDA says so, Auto falls back to OpenMP with the reason
