@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache occupancy uploads profile)
+#          sanitize modes transparent cache savings uploads profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -32,7 +32,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|bytes|ms/frame|skip|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 for step in "$@"; do
@@ -118,12 +118,6 @@ for step in "$@"; do
         bench bf$size-pixel --snapshot "$D/bf512.vfs" --size $size
       done
       ;;
-    occupancy)
-      phase occupancy
-      for mb in 4 6 8; do
-        VFRAY_CUDA_MIN_BLOCKS=$mb bench bf1024-pixel-minblocks$mb --snapshot "$D/bf512.vfs" --size 1024x1024
-      done
-      ;;
     large)
       phase large
       for s in pixel face; do
@@ -137,6 +131,13 @@ for step in "$@"; do
           bench delaunay6m-$s --mesh /tmp/delaunay6m.vfs --size 1024x1024 --schedule $s
         done
       fi
+      ;;
+    savings)
+      # Each saving of issue 7 with and without it, side by side (savings.sh), and the table.
+      phase savings
+      BENCH=$BENCH SNAP=$D/bf512.vfs SIZE=1024x1024 Testing/Benchmarks/savings.sh cuda "$OUT/savings" | tee -a "$SUMMARY"
+      python3 Testing/Benchmarks/savings_report.py "$OUT/savings" > "$OUT/savings.md" 2>&1
+      cat "$OUT/savings.md" >> "$SUMMARY"
       ;;
     uploads)
       # What moves to the device per frame, reused against the naive way (reuseDeviceData
