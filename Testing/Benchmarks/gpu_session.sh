@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache savings profile)
+#          sanitize modes transparent cache savings uploads profile)
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -32,7 +32,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 for step in "$@"; do
@@ -138,6 +138,16 @@ for step in "$@"; do
       BENCH=$BENCH SNAP=$D/bf512.vfs SIZE=1024x1024 Testing/Benchmarks/savings.sh cuda "$OUT/savings" | tee -a "$SUMMARY"
       python3 Testing/Benchmarks/savings_report.py "$OUT/savings" > "$OUT/savings.md" 2>&1
       cat "$OUT/savings.md" >> "$SUMMARY"
+      ;;
+    uploads)
+      # What moves to the device per frame, reused against the naive way (reuseDeviceData
+      # off), for camera, transfer-function, scalar and whole-mesh changes.
+      phase uploads
+      bench bf512-uploads --snapshot "$D/bf512.vfs" --uploads --frames 20 --warmup 3
+      bench bf1024-uploads --snapshot "$D/bf512.vfs" --size 1024x1024 --uploads --frames 20 --warmup 3
+      wait
+      [ -f /tmp/delaunay6m.vfs ] &&
+        bench delaunay6m-uploads --mesh /tmp/delaunay6m.vfs --size 1024x1024 --uploads --frames 20 --warmup 3
       ;;
     profile)
       phase profile
