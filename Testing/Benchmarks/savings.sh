@@ -50,6 +50,9 @@ bf cull-orbit --interleave cull-footprint
 bf cull-zoom8 --interleave cull-footprint --zoom 8
 bf cull-eye-inside --interleave cull-footprint --eye-inside
 run cull-default-eye-inside --scene default --size "$SIZE" --interleave cull-footprint --eye-inside
+# Uploads: camera-only, transfer-function-only, scalar-switching and new-mesh frames
+# with the device data reused and not (zero bytes on OpenMP, which uploads nothing).
+bf uploads --uploads
 # Bytes per tet of scenes that hold different arrays: no zero-volume tet (no bitset).
 run memory-default-scene --scene default --n 32 --size "$SIZE"
 run memory-default-scene-psitable --scene default --n 32 --size "$SIZE" --integration psitable

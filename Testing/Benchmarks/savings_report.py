@@ -52,6 +52,29 @@ def table(rows):
     return "\n".join(out)
 
 
+UPLOAD = re.compile(r"^uploads (\w+)\s+reuse (on|off)\s*: ([0-9.]+) ms/frame .*?, ([0-9.]+) bytes/frame uploaded "
+                    r"\(mesh ([0-9.]+), scalars ([0-9.]+), tf ([0-9.]+), other ([0-9.]+)\), ([0-9.]+) allocations/frame", re.M)
+
+
+def uploads_table(path):
+    """The --uploads case's frames, reuse on against off."""
+    found = {}
+    for m in UPLOAD.finditer(path.read_text(errors="replace")):
+        found[(m.group(1), m.group(2))] = m
+    if not found:
+        return ""
+    out = ["| frames | reuse on: ms/frame | bytes/frame (mesh, scalars, tf) | allocations/frame | "
+           "reuse off: ms/frame | bytes/frame | allocations/frame |", "|---|---|---|---|---|---|---|"]
+    for case in dict.fromkeys(k[0] for k in found):
+        on, off = found.get((case, "on")), found.get((case, "off"))
+        if not on or not off:
+            continue
+        out.append(f"| {case} | {float(on.group(3)):.3f} | {float(on.group(4)):.0f} ({float(on.group(5)):.0f}, "
+                   f"{float(on.group(6)):.0f}, {float(on.group(7)):.0f}) | {float(on.group(9)):.1f} | "
+                   f"{float(off.group(3)):.3f} | {float(off.group(4)):.0f} | {float(off.group(9)):.1f} |")
+    return "\n".join(out)
+
+
 def main():
     for d in sys.argv[1:]:
         rows = [parse(p) for p in sorted(pathlib.Path(d).glob("*.log"))]
@@ -60,8 +83,12 @@ def main():
         for i in images:
             print(f"- {i}")
         print()
-        print(table(rows))
+        print(table([r for r in rows if r["case"] != "uploads"]))
         print()
+        up = pathlib.Path(d) / "uploads.log"
+        if up.exists():
+            print(uploads_table(up))
+            print()
 
 
 if __name__ == "__main__":
