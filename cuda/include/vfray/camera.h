@@ -6,6 +6,7 @@
 #pragma once
 
 #include "vfray/config.h"
+#include "vfray/math.h"
 
 #include <glm/glm.hpp>
 
@@ -65,12 +66,23 @@ struct Camera
   VFRAY_HD Ray ray(int i, int j) const { return ray(i, j, parallel); }
 
   /// The ray with the projection given (a specialised launcher knows it at compile time).
+  /// Every product and sum rounded on its own (math::mulRn): stage 3a and stage 3c
+  /// build each pixel's ray apart, and must build the same one.
   VFRAY_HD Ray ray(int i, int j, bool parallelRays) const
   {
-    const glm::vec2 c = centreOffset(i, j) * pixelSize;
+    using math::addRn;
+    using math::mulRn;
+    const float cx = mulRn(addRn(addRn(float(i), 0.5f), -mulRn(0.5f, float(width))), pixelSize);
+    const float cy = mulRn(addRn(addRn(float(j), 0.5f), -mulRn(0.5f, float(height))), pixelSize);
+    auto along = [&](const glm::vec3& o) -> glm::vec3 {
+      return { addRn(addRn(o.x, mulRn(cx, right.x)), mulRn(cy, up.x)),
+        addRn(addRn(o.y, mulRn(cx, right.y)), mulRn(cy, up.y)), addRn(addRn(o.z, mulRn(cx, right.z)), mulRn(cy, up.z)) };
+    };
     if (parallelRays)
-      return { eye + c.x * right + c.y * up, forward };
-    return { eye, glm::normalize(forward + c.x * right + c.y * up) };
+      return { along(eye), forward };
+    const glm::vec3 v = along(forward);
+    const float inv = 1.0f / math::sqrt(addRn(addRn(mulRn(v.x, v.x), mulRn(v.y, v.y)), mulRn(v.z, v.z)));
+    return { eye, { mulRn(v.x, inv), mulRn(v.y, inv), mulRn(v.z, inv) } };
   }
 
   /// Continuous pixel coordinates of a world point (pixel centres at k + 0.5).

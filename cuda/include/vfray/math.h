@@ -24,6 +24,33 @@ VFRAY_HD inline float abs(float x) { return ::fabsf(x); }
 VFRAY_HD inline double abs(double x) { return ::fabs(x); }
 VFRAY_HD inline bool signbit(float x) { return ::signbit(x); }
 VFRAY_HD inline float copysign(float x, float y) { return ::copysignf(x, y); }
+
+/// A product and a sum rounded on their own, never fused into a multiply-add. The
+/// watertight predicates (plucker.h) and the pixel rays (camera.h) are evaluated at many
+/// inlined sites and in several kernels; a compiler free to contract (nvcc always, a host
+/// compiler targeting FMA) may fuse each site differently, so two evaluations of one
+/// edge or one pixel's ray would differ in their last bit and a ray through a vertex or
+/// an edge be lost or counted twice.
+VFRAY_HD_INLINE float mulRn(float a, float b)
+{
+#if defined(__CUDA_ARCH__)
+  return __fmul_rn(a, b);
+#elif defined(__FMA__) && defined(__GNUC__)
+  float p = a * b;
+  asm("" : "+x"(p)); // an opaque value: the product cannot take part in a fused add
+  return p;
+#else
+  return a * b;
+#endif
+}
+VFRAY_HD_INLINE float addRn(float a, float b)
+{
+#if defined(__CUDA_ARCH__)
+  return __fadd_rn(a, b);
+#else
+  return a + b;
+#endif
+}
 template <typename T>
 VFRAY_HD inline T min(T a, T b) { return b < a ? b : a; }
 template <typename T>

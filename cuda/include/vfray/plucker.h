@@ -27,6 +27,22 @@ VFRAY_HD_INLINE bool positive(float side)
   return !math::signbit(side);
 }
 
+/// glm::cross and glm::dot in their order of operations, with no fused multiply-add
+/// (math::mulRn): the same value wherever they are evaluated.
+VFRAY_HD_INLINE glm::vec3 crossRn(const glm::vec3& x, const glm::vec3& y)
+{
+  using math::addRn;
+  using math::mulRn;
+  return { addRn(mulRn(x.y, y.z), -mulRn(y.y, x.z)), addRn(mulRn(x.z, y.x), -mulRn(y.z, x.x)),
+    addRn(mulRn(x.x, y.y), -mulRn(y.x, x.y)) };
+}
+VFRAY_HD_INLINE float dotRn(const glm::vec3& a, const glm::vec3& b)
+{
+  using math::addRn;
+  using math::mulRn;
+  return addRn(addRn(mulRn(a.x, b.x), mulRn(a.y, b.y)), mulRn(a.z, b.z));
+}
+
 /// Side of the ray relative to the directed edge ia -> ib, with pa, pb the edge's end
 /// points relative to the ray origin. Positive when the ray passes the edge
 /// counter-clockwise seen along the ray. Evaluated as dot(dir, p x (q - p)) from the
@@ -37,13 +53,13 @@ VFRAY_HD_INLINE float edgeSide(const RayFrame& r, int ia, const glm::vec3& pa, i
   const bool flip = ib < ia;
   const glm::vec3& p = flip ? pb : pa;
   const glm::vec3& q = flip ? pa : pb;
-  const glm::vec3 m = glm::cross(p, q - p);
-  float s = glm::dot(r.dir, m);
+  const glm::vec3 m = crossRn(p, q - p);
+  float s = dotRn(r.dir, m);
   if (s == 0.0f)
   {
-    float tie = glm::dot(r.tie1, m);
+    float tie = dotRn(r.tie1, m);
     if (tie == 0.0f)
-      tie = glm::dot(r.tie2, m);
+      tie = dotRn(r.tie2, m);
     s = math::copysign(0.0f, tie);
   }
   return flip ? -s : s;
