@@ -304,18 +304,7 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     }
     if (a.splitCells)
     {
-      vfray::HostMesh split;
-      split.points.resize(12 * s.mesh.numTets());
-      split.scalars.resize(4 * s.mesh.numTets());
-      split.tets.resize(4 * s.mesh.numTets());
-      for (std::size_t v = 0; v < split.tets.size(); ++v)
-      {
-        const std::size_t from = std::size_t(s.mesh.tets[v]);
-        std::copy_n(s.mesh.points.begin() + std::ptrdiff_t(3 * from), 3, split.points.begin() + std::ptrdiff_t(3 * v));
-        split.scalars[v] = cells[v / 4];
-        split.tets[v] = int64_t(v);
-      }
-      s.mesh = std::move(split);
+      s.mesh = vfray::splitCells(s.mesh, cells);
       description += ", cell scalars on split cells";
     }
     else

@@ -47,21 +47,6 @@ vfray::HostMesh withCellScalars(const vfray::HostMesh& m, std::vector<float> cel
   return c;
 }
 
-/// The same cells on vertices of their own, each carrying its cell's value.
-vfray::HostMesh splitCells(const vfray::HostMesh& m, const std::vector<float>& cells)
-{
-  vfray::HostMesh s;
-  for (std::size_t t = 0; t < m.numTets(); ++t)
-    for (int k = 0; k < 4; ++k)
-    {
-      const std::size_t v = std::size_t(m.tets[4 * t + k]);
-      s.points.insert(s.points.end(), m.points.begin() + std::ptrdiff_t(3 * v), m.points.begin() + std::ptrdiff_t(3 * v + 3));
-      s.scalars.push_back(cells[t]);
-      s.tets.push_back(int64_t(4 * t + std::size_t(k)));
-    }
-  return s;
-}
-
 struct CellScene
 {
   vfray::HostMesh point, cell, split;
@@ -74,7 +59,7 @@ CellScene cellScene()
   s.point = vfray::defaultSceneMesh(5);
   const std::vector<float> cells = cellValues(s.point);
   s.cell = withCellScalars(s.point, cells);
-  s.split = splitCells(s.point, cells);
+  s.split = vfray::splitCells(s.point, cells);
   const auto range = std::minmax_element(cells.begin(), cells.end());
   s.tf = vfray::rainbowTF(*range.first, *range.second, 1.0f, 0.6f);
   return s;

@@ -165,4 +165,20 @@ HostMesh refine8(const HostMesh& in)
   return out;
 }
 
+HostMesh splitCells(const HostMesh& m, const std::vector<float>& cells)
+{
+  HostMesh s;
+  s.points.resize(12 * m.numTets());
+  s.scalars.resize(4 * m.numTets());
+  s.tets.resize(4 * m.numTets());
+  for (std::size_t v = 0; v < s.tets.size(); ++v)
+  {
+    const std::size_t from = std::size_t(m.tets[v]);
+    std::copy_n(m.points.begin() + std::ptrdiff_t(3 * from), 3, s.points.begin() + std::ptrdiff_t(3 * v));
+    s.scalars[v] = cells[v / 4];
+    s.tets[v] = int64_t(v);
+  }
+  return s;
+}
+
 } // namespace vfray

@@ -39,4 +39,10 @@ HostMesh defaultSceneMesh(int n);
 /// unchanged. Faces stay conforming.
 HostMesh refine8(const HostMesh& mesh);
 
+/// The mesh's cells on vertices of their own, each vertex carrying its cell's value of
+/// `cells` (one per tet) as a point scalar: no face is shared, and any point-scalar
+/// renderer draws the cells at exactly their values (what cell scalars are tested and
+/// timed against).
+HostMesh splitCells(const HostMesh& mesh, const std::vector<float>& cells);
+
 } // namespace vfray
