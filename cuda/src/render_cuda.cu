@@ -282,7 +282,8 @@ void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera&
     need.scalarBytes = (layout.cellScalars.empty() ? layout.vertList.size() : layout.cellScalars.size()) * sizeof(float);
     need.tfBytes = tf.storage().size() * sizeof(TFNode);
     need.psi = opt.integration == IntegrationMode::PsiTable;
-    need.psiBytes = psiTable().size() * sizeof(float);
+    // Only a PsiTable frame asks for the table: the host builds it on first use.
+    need.psiBytes = need.psi ? psiTable().size() * sizeof(float) : 0;
     need.farDepth = opt.farDepth != nullptr;
     need.farDepthBytes = numPixels * sizeof(float);
     need.reuse = opt.reuseDeviceData;

@@ -57,10 +57,13 @@ struct Camera
   /// view up parallel to the view direction, non-positive size, angle or scale).
   static Camera fromDesc(const CameraDesc& d);
 
-  /// Offsets of pixel (i, j)'s centre from the image centre, in pixels.
+  /// Offsets of pixel (i, j)'s centre from the image centre, in pixels (unfused, as ray()).
   VFRAY_HD glm::vec2 centreOffset(int i, int j) const
   {
-    return { float(i) + 0.5f - 0.5f * float(width), float(j) + 0.5f - 0.5f * float(height) };
+    using math::addRn;
+    using math::mulRn;
+    return { addRn(addRn(float(i), 0.5f), -mulRn(0.5f, float(width))),
+      addRn(addRn(float(j), 0.5f), -mulRn(0.5f, float(height))) };
   }
 
   VFRAY_HD Ray ray(int i, int j) const { return ray(i, j, parallel); }
@@ -72,8 +75,8 @@ struct Camera
   {
     using math::addRn;
     using math::mulRn;
-    const float cx = mulRn(addRn(addRn(float(i), 0.5f), -mulRn(0.5f, float(width))), pixelSize);
-    const float cy = mulRn(addRn(addRn(float(j), 0.5f), -mulRn(0.5f, float(height))), pixelSize);
+    const glm::vec2 offset = centreOffset(i, j);
+    const float cx = mulRn(offset.x, pixelSize), cy = mulRn(offset.y, pixelSize);
     auto along = [&](const glm::vec3& o) -> glm::vec3 {
       return { addRn(addRn(o.x, mulRn(cx, right.x)), mulRn(cy, up.x)),
         addRn(addRn(o.y, mulRn(cx, right.y)), mulRn(cy, up.y)), addRn(addRn(o.z, mulRn(cx, right.z)), mulRn(cy, up.z)) };
