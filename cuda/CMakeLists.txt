@@ -6,6 +6,12 @@ target_include_directories(vfray_core_headers INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(vfray_core_headers INTERFACE glm::glm)
 target_compile_definitions(vfray_core_headers INTERFACE GLM_FORCE_XYZW_ONLY)
+# No fused multiply-adds in host code that includes the per-ray headers: a compiler free
+# to contract (Clang by default, GCC with -ffp-contract=fast, either with -march=native)
+# fuses each inlined site its own way, and images then depend on which schedule or
+# specialisation traced a ray. Device code keeps them apart with math::mulRn.
+target_compile_options(vfray_core_headers INTERFACE
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU,Clang>>:-ffp-contract=off>)
 
 add_library(vfray_core STATIC
   src/camera.cpp

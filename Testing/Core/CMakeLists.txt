@@ -38,6 +38,14 @@ foreach(name test_render test_stiff test_transparent test_cell_scalars test_spec
   endif()
 endforeach()
 
+# The host image tests again from a build that lets the compiler fuse multiply-adds
+# (contracted_build.sh); skipped where the compiler or the CPU has no FMA.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
+  add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contracted_build.sh
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER})
+  set_tests_properties(ContractedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 1200)
+endif()
+
 if(VFRAY_HAVE_CUDA)
   vfray_image_test_executable(test_cuda_backend)
   gtest_discover_tests(test_cuda_backend DISCOVERY_TIMEOUT 30 PROPERTIES LABELS gpu SKIP_RETURN_CODE 77

@@ -27,18 +27,14 @@ VFRAY_HD inline float copysign(float x, float y) { return ::copysignf(x, y); }
 
 /// A product and a sum rounded on their own, never fused into a multiply-add. The
 /// watertight predicates (plucker.h) and the pixel rays (camera.h) are evaluated at many
-/// inlined sites and in several kernels; a compiler free to contract (nvcc always, a host
-/// compiler targeting FMA) may fuse each site differently, so two evaluations of one
-/// edge or one pixel's ray would differ in their last bit and a ray through a vertex or
-/// an edge be lost or counted twice.
+/// inlined sites and in several kernels; nvcc contracts each site its own way, so two
+/// evaluations of one edge or one pixel's ray would differ in their last bit and a ray
+/// through a vertex or an edge be lost or counted twice. Host code is compiled with
+/// -ffp-contract=off (cuda/CMakeLists.txt), where the plain operators are enough.
 VFRAY_HD_INLINE float mulRn(float a, float b)
 {
 #if defined(__CUDA_ARCH__)
   return __fmul_rn(a, b);
-#elif defined(__FMA__) && defined(__GNUC__)
-  float p = a * b;
-  asm("" : "+x"(p)); // an opaque value: the product cannot take part in a fused add
-  return p;
 #else
   return a * b;
 #endif
