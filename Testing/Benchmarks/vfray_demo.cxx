@@ -6,6 +6,7 @@
 //   vfray-demo [--size N] [--frames N] [--vtk-frames N] [--threads N] [--out PREFIX]
 // Writes PREFIX.vtu (the scene, for README.md's script) and PREFIX.png (VF-Ray's window).
 // Run it under an X server (xvfb-run -a).
+#include "bench_args.h"
 #include "bench_window.h"
 #include "regression_scenes.h"
 
@@ -41,25 +42,10 @@ struct Args
 Args parse(int argc, char** argv)
 {
   Args a;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string k = argv[i];
-    if (i + 1 >= argc)
-      throw std::invalid_argument("missing value of " + k);
-    const std::string v = argv[++i];
-    if (k == "--size")
-      a.size = std::stoi(v);
-    else if (k == "--frames")
-      a.frames = std::stoi(v);
-    else if (k == "--vtk-frames")
-      a.vtkFrames = std::stoi(v);
-    else if (k == "--threads")
-      a.threads = std::stoi(v);
-    else if (k == "--out")
-      a.out = v;
-    else
-      throw std::invalid_argument("unknown option " + k);
-  }
+  bench::parseOptions(argc, argv,
+    { { "--size", bench::intOption(a.size) }, { "--frames", bench::intOption(a.frames) },
+      { "--vtk-frames", bench::intOption(a.vtkFrames) }, { "--threads", bench::intOption(a.threads) },
+      { "--out", bench::stringOption(a.out) } });
   if (a.size < 2 || a.frames < 1 || a.vtkFrames < 1 || a.threads < 1)
     throw std::invalid_argument("--size, --frames, --vtk-frames and --threads must be positive");
   return a;

@@ -18,6 +18,7 @@
 // Writes DIR/mappers.csv, DIR/slab.csv and DIR/conditions.txt; Testing/Benchmarks/
 // bench_report.py turns them into a table and a plot. Exit status 1 when any image holds
 // a NaN or an infinity, or a mapper fails. Run it under an X server (xvfb-run -a).
+#include "bench_args.h"
 #include "bench_window.h"
 #include "regression_scenes.h"
 
@@ -80,39 +81,20 @@ std::vector<std::string> split(const std::string& s)
 Args parse(int argc, char** argv)
 {
   Args a;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string k = argv[i];
-    if (i + 1 >= argc)
-      throw std::invalid_argument("missing value of " + k);
-    const std::string v = argv[++i];
-    if (k == "--size")
-      a.size = std::stoi(v);
-    else if (k == "--frames")
-      a.frames = std::stoi(v);
-    else if (k == "--vtk-frames")
-      a.vtkFrames = std::stoi(v);
-    else if (k == "--slow-frames")
-      a.slowFrames = std::stoi(v);
-    else if (k == "--threads")
-      a.threads = std::stoi(v);
-    else if (k == "--scenes")
-      a.scenes = split(v);
-    else if (k == "--resample")
-    {
-      a.resample.clear();
-      for (const std::string& n : split(v))
-        a.resample.push_back(std::stoi(n));
-    }
-    else if (k == "--mappers")
-      a.mappers = split(v);
-    else if (k == "--bluntfin")
-      a.bluntfin = v;
-    else if (k == "--out")
-      a.out = v;
-    else
-      throw std::invalid_argument("unknown option " + k);
-  }
+  const auto list = [](std::vector<std::string>& x) { return [&x](const std::string& v) { x = split(v); }; };
+  bench::parseOptions(argc, argv,
+    { { "--size", bench::intOption(a.size) }, { "--frames", bench::intOption(a.frames) },
+      { "--vtk-frames", bench::intOption(a.vtkFrames) }, { "--slow-frames", bench::intOption(a.slowFrames) },
+      { "--threads", bench::intOption(a.threads) }, { "--scenes", list(a.scenes) },
+      { "--resample",
+        [&a](const std::string& v)
+        {
+          a.resample.clear();
+          for (const std::string& n : split(v))
+            a.resample.push_back(std::stoi(n));
+        } },
+      { "--mappers", list(a.mappers) }, { "--bluntfin", bench::stringOption(a.bluntfin) },
+      { "--out", bench::stringOption(a.out) } });
   if (a.size < 8 || a.frames < 1 || a.vtkFrames < 1 || a.slowFrames < 1 || a.threads < 1)
     throw std::invalid_argument("--size must be at least 8; --frames, --vtk-frames, --slow-frames "
                                 "and --threads positive");
