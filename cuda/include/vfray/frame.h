@@ -194,6 +194,7 @@ namespace vfray
 struct Segment
 {
   float t;       ///< entry distance; +infinity for an entry the ray does not use
+  float tEnd;    ///< where the piece's integration ended (its exit, or where it stopped)
   uint32_t face; ///< index into extFaces, which orders equal distances as Entry does
   glm::vec4 rgba;
 
@@ -206,7 +207,7 @@ template <class S, class Fetch>
 VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, int pixel, uint32_t k,
   const CrossFace& face, float t, float s, Fetch& fetch, uint32_t& steps, bool& truncated)
 {
-  Segment seg{ t, k, glm::vec4(0.0f) };
+  Segment seg{ t, t, k, glm::vec4(0.0f) };
   steps = 0;
   truncated = false;
   if (t < 0.0f && !S::parallel(F.camera))
@@ -220,6 +221,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
     return seg; // counts for the depth, adds nothing
   traceFrom<S>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
   seg.rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  seg.tEnd = math::max(t, st.tCursor);
   steps = st.steps;
   truncated = st.truncated;
   return seg;
@@ -227,7 +229,13 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 
 /// The face schedule's last pass for one pixel: sorts its segments (in place) and
 /// composites them front to back after the eye's own segment, stopping where
-/// tracePixel would (S: the eye's own segment).
+/// tracePixel would (S: the eye's own segment). A ray through a vertex or an edge
+/// shared by boundary faces of several planes, or from an eye on a boundary face,
+/// enters through several faces at one point and so has the same piece more than once;
+/// tracePixel integrates only what lies beyond its cursor. Here a piece that lies mostly
+/// before the end of those already composited is such a copy and is left out: in exact
+/// arithmetic pieces are the same or disjoint, so the half is a margin for rounding
+/// either way (a copy a little longer, a re-entry a little before the last exit).
 template <class S>
 VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
   glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
@@ -242,6 +250,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
     depth = 0.0f;
     traceFromInside<S>(F.trace, rayFrame<S>(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
   }
+  float cursor = F.eyeTet >= 0 ? st.tCursor : -INFINITY;
   for (int k = 0; k < count && !st.done; ++k)
   {
     const Segment& seg = segs[k];
@@ -251,7 +260,10 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
       depth = math::max(seg.t, 0.0f);
     if ((S::depth(F.trace.depth) && seg.t >= st.tFar) || (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
       break;
+    if (seg.t < cursor && cursor - seg.t >= 0.5f * (seg.tEnd - seg.t))
+      continue; // a copy of a piece composited already
     st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
+    cursor = math::max(cursor, seg.tEnd);
   }
   rgba = glm::vec4(st.acc.color, st.acc.alpha);
   steps = st.steps;
