@@ -24,12 +24,12 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
     add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
       --out "${CMAKE_CURRENT_BINARY_DIR}/vfray-demo-small")
-    set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk
+    set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk RESOURCE_LOCK x_display
       PASS_REGULAR_EXPRESSION "vtkUnstructuredGridVolumeRayCastMapper \\(Bunyk\\) +[0-9]")
     # make bench's tool and report on a tiny window: every mapper's rows in the CSV.
     add_test(NAME vfray-mappers.small COMMAND ${VFRAY_PYTHON}
       ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
       ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
-    set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120 RESOURCE_LOCK x_display)
   endif()
 endif()

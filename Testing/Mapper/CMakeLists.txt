@@ -103,3 +103,10 @@ if(VFRAY_WRAP_PYTHON)
   set_tests_properties(vtkVFRayMapper.install.import PROPERTIES LABELS "vtk;python"
     FIXTURES_REQUIRED vfray_installed PASS_REGULAR_EXPRESSION "^vtkVFRayMapper")
 endif()
+
+# The tests of this folder open windows on the one X server of `xvfb-run -a`, where
+# clients that start together now and then fail to open the display ("bad X server
+# connection"); they take turns (with vfray-demo.small and vfray-mappers.small; the
+# ParaView tests run alone), beside the tests that need no display.
+get_property(_vfray_mapper_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${_vfray_mapper_tests} PROPERTIES RESOURCE_LOCK x_display)
