@@ -104,11 +104,10 @@ VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32
     {
       if (!cullFootprint)
         return { 0, 0, c.width, c.height };
-      // boundaryEntry's winding: (f, f+1, f+2) where that is outward, else reversed.
-      const bool out = faceOutwardSign(f) > 0.0f;
-      const glm::vec3 a(m.verts[component(ids, faceVertex(f, 0))]);
-      const glm::vec3 b(m.verts[component(ids, faceVertex(f, out ? 1 : 2))]);
-      const glm::vec3 cc(m.verts[component(ids, faceVertex(f, out ? 2 : 1))]);
+      // In boundaryEntry's winding (outwardFace).
+      const glm::vec3 a(m.verts[component(ids, outwardFaceVertex(f, 0))]);
+      const glm::vec3 b(m.verts[component(ids, outwardFaceVertex(f, 1))]);
+      const glm::vec3 cc(m.verts[component(ids, outwardFaceVertex(f, 2))]);
       if (!enteringPixels(c, a, b, cc, lo, hi))
         return { 0, 0, 0, 0 };
       break;

@@ -27,6 +27,12 @@ VFRAY_HD inline float faceOutwardSign(int face)
 {
   return (face & 1) ? 1.0f : -1.0f;
 }
+/// Vertex k (0 to 2) of face `face` wound outward: (f, f+1, f+2) where faceOutwardSign
+/// is +1, else (f, f+2, f+1).
+VFRAY_HD inline int outwardFaceVertex(int face, int k)
+{
+  return faceVertex(face, (face & 1) || k == 0 ? k : 3 - k);
+}
 /// v[i] by selects, which keep v in registers on the device where v[i] would not.
 VFRAY_HD_INLINE int component(const glm::ivec4& v, int i)
 {

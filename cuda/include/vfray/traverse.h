@@ -102,11 +102,9 @@ VFRAY_HD_INLINE void loadVertex(const MeshView& m, const RayFrame& r, int id, gl
 VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
 {
   const glm::ivec4 t = m.tets[tet];
-  // (f, f+1, f+2) winds outward where faceOutwardSign is +1, else (f, f+2, f+1).
-  const bool out = faceOutwardSign(f) > 0.0f;
-  F.id[0] = component(t, f);
-  F.id[1] = component(t, faceVertex(f, out ? 1 : 2));
-  F.id[2] = component(t, faceVertex(f, out ? 2 : 1));
+  F.id[0] = component(t, outwardFaceVertex(f, 0));
+  F.id[1] = component(t, outwardFaceVertex(f, 1));
+  F.id[2] = component(t, outwardFaceVertex(f, 2));
   VFRAY_UNROLL
   for (int k = 0; k < 3; ++k)
     loadVertex(m, r, F.id[k], F.p[k], F.t[k], F.s[k]);
