@@ -27,7 +27,8 @@ function(vfray_image_test_executable name)
 endfunction()
 
 # Image tests, on OpenMP and again on the device with each schedule.
-foreach(name test_render test_stiff test_transparent test_cell_scalars test_specialise test_footprint)
+set(VFRAY_IMAGE_TESTS test_render test_stiff test_transparent test_cell_scalars test_specialise test_footprint)
+foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   vfray_image_test_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
   if(VFRAY_HAVE_CUDA)
@@ -38,11 +39,13 @@ foreach(name test_render test_stiff test_transparent test_cell_scalars test_spec
   endif()
 endforeach()
 
-# The host image tests again from a build that lets the compiler fuse multiply-adds
-# (contracted_build.sh); skipped where the compiler or the CPU has no FMA.
+# The host image tests and the face schedule's again from a build that lets the
+# compiler fuse multiply-adds (contracted_build.sh); skipped where the compiler or the
+# CPU has no FMA.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
   add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contracted_build.sh
-    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER})
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER}
+    ${VFRAY_IMAGE_TESTS} test_face_schedule)
   set_tests_properties(ContractedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 1200)
 endif()
 
