@@ -7,6 +7,7 @@
 #include "ref_quadrature.h"
 #include "reference_renderer.h"
 
+#include "vfray/generate.h"
 #include "vfray/render.h"
 #include "vfray/render_cuda.h"
 #include "vfray/scene.h"
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +23,30 @@
 
 namespace vfray_test
 {
+
+/// The unit cube as a 4 x 4 x 4 grid of tets with a linear field, seen from `eye` down
+/// the z axis (onto eye.x, eye.y, 0) in 33 x 33 pixels. The angle puts the vertices of
+/// the plane at distance 1 in front of the eye on pixel centres: vertex x = k / 4 at
+/// (x - eye.x) * 32 + 16.5, centre 8k + 0.5 for the eye shifted by vertexGridShifts().
+inline vfray::Scene vertexGridScene(const glm::dvec3& eye)
+{
+  vfray::Scene s;
+  s.mesh = vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, vfray::unitCube,
+    [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
+  s.tf = vfray::rainbowTF(0.0f, 6.0f, 0.9f, 0.7f);
+  s.camera.position = eye;
+  s.camera.focalPoint = glm::dvec3(eye.x, eye.y, 0.0);
+  s.camera.width = s.camera.height = 33;
+  s.camera.viewAngle = 2.0 * std::atan(33.0 / 64.0) * 180.0 / 3.14159265358979323846;
+  return s;
+}
+
+/// Shifts of vertexGridScene's eye from above the cube's centre by whole pixels: none,
+/// onto the plane y = 0, and beside the cube.
+inline std::array<glm::dvec3, 3> vertexGridShifts()
+{
+  return { glm::dvec3(0.0), glm::dvec3(0.25, -0.5, 0.0), glm::dvec3(-0.75, 0.0, 0.0) };
+}
 
 /// The backend and schedule image tests run on: VFRAY_TEST_BACKEND (openmp, the
 /// default, or cuda) and VFRAY_TEST_SCHEDULE (pixel, the default, or face).

@@ -162,19 +162,10 @@ TEST(FaceSchedule, CameraInsideMatchesPixelSchedule)
 // boundary face (where entries lie at t = 0) and just off it.
 TEST(FaceSchedule, EyeInABoundaryPlaneMatchesPixelSchedule)
 {
-  vfray::Scene s;
-  s.mesh = vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, vfray::unitCube,
-    [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
-  s.tf = vfray::rainbowTF(0.0f, 6.0f, 0.9f, 0.7f);
-  for (const glm::dvec3 shift : { glm::dvec3(0.0), glm::dvec3(0.25, -0.5, 0.0), glm::dvec3(-0.75, 0.0, 0.0) })
+  for (const glm::dvec3& shift : vfray_test::vertexGridShifts())
     for (const double z : { 1.0, 0.999 })
     {
       SCOPED_TRACE("eye at z " + std::to_string(z) + ", shift x " + std::to_string(shift.x));
-      s.camera = vfray::CameraDesc();
-      s.camera.position = glm::dvec3(0.5, 0.5, z) + shift;
-      s.camera.focalPoint = glm::dvec3(0.5, 0.5, 0.0) + shift;
-      s.camera.width = s.camera.height = 33;
-      s.camera.viewAngle = 2.0 * std::atan(33.0 / 64.0) * 180.0 / 3.14159265358979323846;
-      expectSameAsPixelSchedule(s, 1.0f);
+      expectSameAsPixelSchedule(vfray_test::vertexGridScene(glm::dvec3(0.5, 0.5, z) + shift), 1.0f);
     }
 }

@@ -220,31 +220,22 @@ TEST(Footprint, ParallelProjectionPartlyOffScreen)
 // the view's edges through vertex columns.
 TEST(Footprint, PixelCentresOnProjectedVertices)
 {
-  vfray::HostMesh mesh = vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, vfray::unitCube,
-    [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
-  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(mesh));
-  const vfray::TFTable tf(vfray::rainbowTF(0.0f, 6.0f, 0.9f, 0.7f));
-  for (const glm::dvec3 shift : { glm::dvec3(0.0), glm::dvec3(0.25, -0.5, 0.0), glm::dvec3(-0.75, 0.0, 0.0) })
+  const vfray::Scene grid = vfray_test::vertexGridScene(glm::dvec3(0.5, 0.5, 2.0));
+  const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(grid.mesh));
+  const vfray::TFTable tf(grid.tf);
+  auto from = [](const glm::dvec3& eye) { return vfray_test::vertexGridScene(eye).camera; };
+  for (const glm::dvec3& shift : vfray_test::vertexGridShifts())
   {
-    // Vertex x = k / 4 is pixel coordinate (x - eye.x) * 32 + 16.5: centre 8k + 0.5
-    // (shifted by whole pixels with the camera).
-    vfray::CameraDesc c;
-    c.position = glm::dvec3(0.5, 0.5, 3.0) + shift;
-    c.focalPoint = glm::dvec3(0.5, 0.5, 0.0) + shift;
-    c.width = c.height = 33;
+    // The parallel view's pixels of the same size as the perspective ones at distance 1.
+    vfray::CameraDesc c = from(glm::dvec3(0.5, 0.5, 3.0) + shift);
     c.parallel = true;
     c.parallelScale = 33.0 / 64.0;
     expectSameImage(layout, tf, c, "parallel, centres on vertices");
-    // Perspective with the front face (z = 1) at distance 1 projected the same way.
-    c.parallel = false;
-    c.position = glm::dvec3(0.5, 0.5, 2.0) + shift;
-    c.viewAngle = 2.0 * std::atan(33.0 / 64.0) * 180.0 / 3.14159265358979323846;
-    expectSameImage(layout, tf, c, "perspective, centres on vertices");
+    // Perspective with the front face (z = 1) at distance 1.
+    expectSameImage(layout, tf, from(glm::dvec3(0.5, 0.5, 2.0) + shift), "perspective, centres on vertices");
     // The eye in the front face's plane, then just inside the cube.
-    c.position = glm::dvec3(0.5, 0.5, 1.0) + shift;
-    expectSameImage(layout, tf, c, "perspective, eye in a boundary plane");
-    c.position = glm::dvec3(0.5, 0.5, 0.999) + shift;
-    expectSameImage(layout, tf, c, "perspective, eye just inside");
+    expectSameImage(layout, tf, from(glm::dvec3(0.5, 0.5, 1.0) + shift), "perspective, eye in a boundary plane");
+    expectSameImage(layout, tf, from(glm::dvec3(0.5, 0.5, 0.999) + shift), "perspective, eye just inside");
   }
 }
 
