@@ -15,6 +15,7 @@ target_compile_options(vfray_core_headers INTERFACE
 
 add_library(vfray_core STATIC
   src/camera.cpp
+  src/enum_table.cpp
   src/frame_params.cpp
   src/generate.cpp
   src/layout.cpp

@@ -1,39 +1,11 @@
-// The Psi table of PsiTable mode, and the integration modes' names.
-#include "vfray/error.h"
-#include "vfray/integration_mode.h"
+// The Psi table of PsiTable mode.
 #include "vfray/psi_table.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <limits>
 
 namespace vfray
 {
-
-const char* integrationModeName(IntegrationMode m)
-{
-  switch (m)
-  {
-    case IntegrationMode::Exact:
-      return "exact";
-    case IntegrationMode::Averaged:
-      return "averaged";
-    case IntegrationMode::PsiTable:
-      return "psitable";
-  }
-  return "?";
-}
-
-IntegrationMode parseIntegrationMode(const std::string& name)
-{
-  std::string n = name;
-  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  for (IntegrationMode m : { IntegrationMode::Exact, IntegrationMode::Averaged, IntegrationMode::PsiTable })
-    if (n == integrationModeName(m))
-      return m;
-  throw Error("unknown integration mode '" + name + "' (exact, averaged, psitable)");
-}
 
 namespace
 {

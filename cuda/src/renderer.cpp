@@ -1,58 +1,8 @@
-// Backend names, and the renderer that picks a backend per frame.
+// The renderer that picks a backend per frame.
 #include "vfray/renderer.h"
-
-#include <algorithm>
-#include <cctype>
 
 namespace vfray
 {
-
-const char* backendName(Backend b)
-{
-  switch (b)
-  {
-    case Backend::Auto:
-      return "auto";
-    case Backend::CUDA:
-      return "cuda";
-    case Backend::OpenMP:
-      return "openmp";
-  }
-  return "?";
-}
-
-namespace
-{
-std::string lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-} // namespace
-
-Backend parseBackend(const std::string& name)
-{
-  const std::string n = lower(name);
-  for (Backend b : { Backend::Auto, Backend::CUDA, Backend::OpenMP })
-    if (n == backendName(b))
-      return b;
-  throw Error("unknown backend '" + name + "' (auto, cuda, openmp)");
-}
-
-const char* scheduleName(Schedule s)
-{
-  return s == Schedule::Pixel ? "pixel" : "face";
-}
-
-Schedule parseSchedule(const std::string& name)
-{
-  const std::string n = lower(name);
-  if (n == "pixel")
-    return Schedule::Pixel;
-  if (n == "face")
-    return Schedule::Face;
-  throw Error("unknown schedule '" + name + "' (pixel, face)");
-}
 
 Renderer::Renderer(Backend backend)
   : Requested(backend)

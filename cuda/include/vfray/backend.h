@@ -2,7 +2,7 @@
 // what ran, and why a CUDA device cannot be used.
 #pragma once
 
-#include "vfray/error.h"
+#include "vfray/enum_table.h"
 
 #include <string>
 
@@ -17,6 +17,14 @@ enum class Backend
   OpenMP
 };
 
+/// Every backend choice, in the order of its value.
+inline constexpr EnumTable<Backend, 3> kBackends{ {
+  { Backend::Auto, "auto", "Auto", "Auto" },
+  { Backend::CUDA, "cuda", "CUDA", "CUDA" },
+  { Backend::OpenMP, "openmp", "OpenMP", "OpenMP" },
+} };
+static_assert(indexedByValue(kBackends), "kBackends lists the backends in the order of their values");
+
 /// How the CUDA backend schedules stage 3.
 enum class Schedule
 {
@@ -27,11 +35,31 @@ enum class Schedule
   Face
 };
 
-const char* backendName(Backend b);
-/// "auto", "cuda" or "openmp" (any case); throws Error otherwise.
-Backend parseBackend(const std::string& name);
-const char* scheduleName(Schedule s);
-Schedule parseSchedule(const std::string& name);
+/// Every schedule, in the order of its value.
+inline constexpr EnumTable<Schedule, 2> kSchedules{ {
+  { Schedule::Pixel, "pixel", "Pixel", "Pixel" },
+  { Schedule::Face, "face", "Face", "Face" },
+} };
+static_assert(indexedByValue(kSchedules), "kSchedules lists the schedules in the order of their values");
+
+/// The lower-case names ("auto", "cuda", "openmp"; "pixel", "face").
+inline const char* backendName(Backend b)
+{
+  return enumEntry(kBackends, b).name;
+}
+inline const char* scheduleName(Schedule s)
+{
+  return enumEntry(kSchedules, s).name;
+}
+/// Any of a value's names (any case, spaces ignored); throws Error otherwise.
+inline Backend parseBackend(const std::string& name)
+{
+  return parseEnum(kBackends, name, "backend");
+}
+inline Schedule parseSchedule(const std::string& name)
+{
+  return parseEnum(kSchedules, name, "schedule");
+}
 
 /// A failure of the CUDA device (none, driver too old, out of memory, a failed call):
 /// callers may fall back to OpenMP.
