@@ -3,9 +3,14 @@
 vtk_module_add_module(VFRay::vtkVFRayMapper
   CLASSES
     vtkVFRayMapper
-  PRIVATE_CLASSES
-    vtkVFRayDisplay
-    vtkVFRayInput
-    vtkVFRayView)
+  SOURCES
+    mapper_display.cxx
+    mapper_input.cxx
+    mapper_view.cxx
+  PRIVATE_HEADERS
+    camera_from_vtk.h
+    mapper_display.h
+    mapper_input.h
+    mapper_view.h)
 vtk_module_link(VFRay::vtkVFRayMapper PRIVATE vfray_core)
 vtk_module_compile_options(VFRay::vtkVFRayMapper PRIVATE ${VFRAY_WARNINGS})

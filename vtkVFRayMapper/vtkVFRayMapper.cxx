@@ -1,8 +1,8 @@
 #include "vtkVFRayMapper.h"
 
-#include "vtkVFRayDisplay.h"
-#include "vtkVFRayInput.h"
-#include "vtkVFRayView.h"
+#include "mapper_display.h"
+#include "mapper_input.h"
+#include "mapper_view.h"
 
 #include "vfray/error.h"
 #include "vfray/mesh.h"

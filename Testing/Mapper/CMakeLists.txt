@@ -34,6 +34,8 @@ add_test(NAME vtkVFRayMapper.test_mapper_image.bluntfin
 set_tests_properties(vtkVFRayMapper.test_mapper_image.bluntfin PROPERTIES LABELS vtk
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
   ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
+# The one vtkCamera conversion against vtkCamera's own projection matrices.
+vfray_mapper_test(test_camera_from_vtk)
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)

@@ -3,6 +3,7 @@
 // and the reference renderer, framebuffer readback and image errors.
 #pragma once
 
+#include "camera_from_vtk.h"
 #include "vtkVFRayMapper.h"
 
 #include "reference_renderer.h"
@@ -137,20 +138,7 @@ inline vfray::HostMesh hostMesh(vtkUnstructuredGrid* g)
 /// (at ImageSampleDistance 1, the window's pixel centres).
 inline vfray::CameraDesc cameraOf(vtkRenderer* ren, int w, int h)
 {
-  vtkCamera* cam = ren->GetActiveCamera();
-  vfray::CameraDesc d;
-  const double* p = cam->GetPosition();
-  const double* f = cam->GetFocalPoint();
-  const double* u = cam->GetViewUp();
-  d.position = { p[0], p[1], p[2] };
-  d.focalPoint = { f[0], f[1], f[2] };
-  d.viewUp = { u[0], u[1], u[2] };
-  d.parallel = cam->GetParallelProjection() != 0;
-  d.width = w;
-  d.height = h;
-  d.viewAngle = cam->GetViewAngle();
-  d.parallelScale = cam->GetParallelScale();
-  return d;
+  return vtkvfray::cameraFromVTK(ren->GetActiveCamera(), w, h, double(w) / double(h));
 }
 
 /// The framebuffer as premultiplied RGBA floats (alpha 0: not read), row 0 at the bottom.

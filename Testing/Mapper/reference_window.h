@@ -82,7 +82,7 @@ inline std::vector<double> magnify(const std::vector<double>& img, int w, int h,
   return out;
 }
 
-/// The mapper's image size for a viewport (vtkVFRayView's imageSize): h rays down, w
+/// The mapper's image size for a viewport (mapper_view.h's imageSize): h rays down, w
 /// square texels across that cover the width.
 inline void rayGridSize(const int viewport[2], float sampleDistance, int& w, int& h)
 {

@@ -3,6 +3,8 @@
 # VTK::IOParallel for vtkMultiBlockPLOT3DReader).
 add_executable(vfray-convert vfray_convert.cxx)
 target_link_libraries(vfray-convert PRIVATE vfray_core ${VFRAY_VTK_LIBRARIES})
+# The camera conversion the mapper uses (header-only).
+target_include_directories(vfray-convert PRIVATE ${PROJECT_SOURCE_DIR}/vtkVFRayMapper)
 target_compile_options(vfray-convert PRIVATE ${VFRAY_WARNINGS})
 vtk_module_autoinit(TARGETS vfray-convert MODULES ${VFRAY_VTK_LIBRARIES})
 

@@ -9,6 +9,8 @@
 // given view angle, ResetCamera(bounds), Azimuth, Elevation (ResetCamera forces a view
 // angle of 30 degrees; the given one is set again after it). It is cross-checked against
 // vfray::orbitCamera, the library's re-implementation of the same steps.
+#include "camera_from_vtk.h"
+
 #include "vfray/error.h"
 #include "vfray/scene.h"
 
@@ -332,7 +334,7 @@ vtkDataArray* chooseScalars(vtkDataSet* ds, const std::string& name, const std::
 
 /// VTK's camera for these bounds: what a vtkRenderWindow of W x H shows after
 /// SetViewAngle(V), ResetCamera, SetViewAngle(V), Azimuth(A), Elevation(E).
-vfray::CameraDesc vtkOrbitCamera(const double bounds[6], const Options& o)
+vfray::CameraDesc orbitCameraOfVTK(const double bounds[6], const Options& o)
 {
   vtkNew<vtkRenderer> renderer;
   // Without a window ComputeAspect keeps the aspect set here; ResetCamera reads it.
@@ -348,19 +350,7 @@ vfray::CameraDesc vtkOrbitCamera(const double bounds[6], const Options& o)
   cam->Azimuth(o.azimuth);
   cam->Elevation(o.elevation);
 
-  vfray::CameraDesc d;
-  const double* p = cam->GetPosition();
-  const double* f = cam->GetFocalPoint();
-  const double* u = cam->GetViewUp();
-  d.position = { p[0], p[1], p[2] };
-  d.focalPoint = { f[0], f[1], f[2] };
-  d.viewUp = { u[0], u[1], u[2] };
-  d.viewAngle = cam->GetViewAngle();
-  d.parallelScale = cam->GetParallelScale();
-  d.parallel = cam->GetParallelProjection() != 0;
-  d.width = o.width;
-  d.height = o.height;
-  return d;
+  return vtkvfray::cameraFromVTK(cam, o.width, o.height, double(o.width) / double(o.height));
 }
 
 /// Largest relative difference between two cameras: points against the viewing
@@ -481,7 +471,7 @@ int run(int argc, char* argv[])
   // for Blunt Fin; ResetCamera without arguments would use the same).
   double bounds[6];
   vfray::meshBounds(mesh, bounds);
-  scene.camera = vtkOrbitCamera(bounds, o);
+  scene.camera = orbitCameraOfVTK(bounds, o);
 
   vfray::CameraDesc ours =
     vfray::orbitCamera(mesh, o.azimuth, o.elevation, o.viewAngle, o.width, o.height);

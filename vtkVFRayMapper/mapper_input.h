@@ -2,8 +2,7 @@
 // to the kernel library's HostMesh (tetrahedra, float points, one float scalar per
 // point or per tet), and the scalars alone for a grid already converted. Not part of
 // the public API.
-#ifndef vtkVFRayInput_h
-#define vtkVFRayInput_h
+#pragma once
 
 #include "vfray/mesh.h"
 
@@ -48,5 +47,3 @@ std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* s
   int component, const std::vector<vtkIdType>& tetCells);
 
 } // namespace vtkvfray
-
-#endif

@@ -2,8 +2,7 @@
 // render pass such as ParaView's compositing): the depth it reads, and its premultiplied
 // float image, drawn as a quad over the renderer's viewport with texel centres where
 // their rays were cast (vtkVFRayView.h). Not part of the public API.
-#ifndef vtkVFRayDisplay_h
-#define vtkVFRayDisplay_h
+#pragma once
 
 #include <vtkSmartPointer.h>
 #include <vtkTextureObject.h>
@@ -51,5 +50,3 @@ private:
 };
 
 } // namespace vtkvfray
-
-#endif

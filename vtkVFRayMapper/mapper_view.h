@@ -1,8 +1,7 @@
 // What vtkVFRayMapper reads from the scene each frame: the camera of the renderer in
 // the volume's data coordinates, the Z-buffer as ray distances, and the volume
 // property as a transfer function. Not part of the public API.
-#ifndef vtkVFRayView_h
-#define vtkVFRayView_h
+#pragma once
 
 #include "vfray/camera.h"
 #include "vfray/transfer_function.h"
@@ -60,5 +59,3 @@ vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double sca
   std::vector<std::string>& warnings);
 
 } // namespace vtkvfray
-
-#endif

@@ -1,4 +1,4 @@
-#include "vtkVFRayInput.h"
+#include "mapper_input.h"
 
 #include "vfray/error.h"
 

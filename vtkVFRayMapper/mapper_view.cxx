@@ -1,4 +1,6 @@
-#include "vtkVFRayView.h"
+#include "mapper_view.h"
+
+#include "camera_from_vtk.h"
 
 #include "vfray/error.h"
 
@@ -19,7 +21,6 @@ namespace vtkvfray
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kSamples = 1024; // pieces of a sampled (non-linear) function
 } // namespace
 
@@ -74,28 +75,10 @@ View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
     s = 1.0;
   v.scale = s;
 
-  auto toData = [&](const double p[3], double w4) {
-    const double in[4] = { p[0], p[1], p[2], w4 };
-    double out[4];
-    inv->MultiplyPoint(in, out);
-    return glm::dvec3(out[0], out[1], out[2]);
-  };
-  vfray::CameraDesc& d = v.camera;
-  d.position = toData(cam->GetPosition(), 1.0);
-  d.focalPoint = toData(cam->GetFocalPoint(), 1.0);
-  d.viewUp = glm::normalize(toData(cam->GetViewUp(), 0.0));
-  d.parallel = cam->GetParallelProjection() != 0;
-  d.width = w;
-  d.height = h;
-
+  v.camera = cameraFromVTK(cam, w, h, aspect, inv, s);
   // h texels span the view height, as the library's camera has it (pitch = view height
   // / h), centred on the view as the viewport is.
   v.pitch = double(v.viewport[1]) / double(h);
-  double halfTan = std::tan(0.5 * cam->GetViewAngle() * kPi / 180.0);
-  if (cam->GetUseHorizontalViewAngle())
-    halfTan /= aspect;
-  d.viewAngle = 2.0 * std::atan(halfTan) * 180.0 / kPi;
-  d.parallelScale = cam->GetParallelScale() / s;
 
   const double* wc = cam->GetWindowCenter();
   if (wc[0] != 0.0 || wc[1] != 0.0)

@@ -1,6 +1,6 @@
-#include "vtkVFRayDisplay.h"
+#include "mapper_display.h"
 
-#include "vtkVFRayView.h"
+#include "mapper_view.h"
 
 #include "vfray/error.h"
 
