@@ -13,3 +13,9 @@ endif()
 if(BUILD_TESTING AND VFRAY_HAVE_PARAVIEW)
   add_subdirectory(ParaView)
 endif()
+
+# The sources as .clang-format has them (clang-format 14; skipped where it is missing).
+if(BUILD_TESTING)
+  add_test(NAME FormatCheck COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(FormatCheck PROPERTIES LABELS core SKIP_RETURN_CODE 77)
+endif()
