@@ -14,13 +14,14 @@ target_compile_options(vfray_core_headers INTERFACE
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU,Clang>>:-ffp-contract=off>)
 
 add_library(vfray_core STATIC
+  src/backend_openmp.cpp
   src/camera.cpp
   src/enum_table.cpp
   src/frame_params.cpp
+  src/frame_pipeline.cpp
   src/generate.cpp
   src/layout.cpp
   src/psi_table.cpp
-  src/render_openmp.cpp
   src/renderer.cpp
   src/scene.cpp
   src/transfer_function.cpp)
@@ -28,7 +29,7 @@ target_link_libraries(vfray_core PUBLIC vfray_core_headers PRIVATE OpenMP::OpenM
 target_compile_options(vfray_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VFRAY_WARNINGS}>)
 
 if(VFRAY_HAVE_CUDA)
-  target_sources(vfray_core PRIVATE src/frame_kernels.cu src/render_cuda.cu src/trace_pixels_exact.cu
+  target_sources(vfray_core PRIVATE src/backend_cuda.cu src/frame_kernels.cu src/trace_pixels_exact.cu
     src/trace_pixels_averaged.cu src/trace_pixels_psitable.cu)
   # The runtime linked statically: a machine without the toolkit runs the library, and
   # one without a driver gets a clear message from cudaUsable().
@@ -39,5 +40,5 @@ if(VFRAY_HAVE_CUDA)
       -Xcompiler=-Wall,-Wextra>)
   set_target_properties(vfray_core PROPERTIES CUDA_RUNTIME_LIBRARY Static)
 else()
-  target_sources(vfray_core PRIVATE src/render_cuda_unavailable.cpp)
+  target_sources(vfray_core PRIVATE src/backend_cuda_unavailable.cpp)
 endif()

@@ -5,7 +5,7 @@
 #ifndef vtkVFRayInput_h
 #define vtkVFRayInput_h
 
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <vtkType.h>
 

@@ -5,8 +5,8 @@
 #include "vtkVFRayView.h"
 
 #include "vfray/error.h"
-#include "vfray/mesh.h"
-#include "vfray/render.h"
+#include "vfray/layout.h"
+#include "vfray/render_options.h"
 #include "vfray/renderer.h"
 #include "vfray/transfer_function.h"
 

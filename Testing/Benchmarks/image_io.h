@@ -2,7 +2,7 @@
 // float PFM for later error measurement.
 #pragma once
 
-#include "vfray/render.h"
+#include "vfray/render_options.h"
 
 #include <string>
 

@@ -5,6 +5,7 @@
 #include "image_io.h"
 #include "reference_renderer.h"
 
+#include "vfray/backend_openmp.h"
 #include "vfray/error.h"
 #include "vfray/generate.h"
 #include "vfray/renderer.h"

@@ -8,8 +8,8 @@
 #include "reference_renderer.h"
 
 #include "vfray/generate.h"
-#include "vfray/render.h"
-#include "vfray/render_cuda.h"
+#include "vfray/backend_cuda.h"
+#include "vfray/backend_openmp.h"
 #include "vfray/scene.h"
 
 #include <gtest/gtest.h>

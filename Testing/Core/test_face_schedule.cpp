@@ -1,6 +1,6 @@
 // The face schedule's per-ray pieces (traceSegment with the computedFaces cache, then
-// compositeSegments) run here on the host, so any machine checks that they give the
-// pixel schedule's image, in every integration mode; the cuda-face tests check the
+// compositeSegments) run here on the OpenMP backend, so any machine checks that they give
+// the pixel schedule's image, in every integration mode; the cuda-face tests check the
 // kernels on the device.
 #include "render_test_util.h"
 
@@ -12,64 +12,18 @@
 namespace
 {
 
-template <vfray::IntegrationMode M, class Fetch>
-vfray::Image faceScheduleOnHost(const vfray::FrameParams& F, const vfray::Layout& L, const vfray::Camera& c,
-  Fetch fetch)
-{
-  const vfray::MeshView& m = F.trace.mesh;
-  const glm::vec3 centre = 0.5f * (L.stats.boundsMin + L.stats.boundsMax);
-  const float radius = 0.5f * glm::length(L.stats.boundsMax - L.stats.boundsMin);
-  std::vector<std::vector<vfray::Segment>> segs(std::size_t(c.width) * c.height);
-  for (uint32_t k = 0; k < m.numExtFaces; ++k)
-  {
-    if (!vfray::faceMayBeVisible(m, c, m.extFaces[k]))
-      continue;
-    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[k]);
-    fetch.clear();
-    for (int j = box.y; j < box.w; ++j)
-      for (int i = box.x; i < box.z; ++i)
-      {
-        const vfray::RayFrame r = vfray::rayFrame(c, i, j);
-        vfray::CrossFace face;
-        float t, s;
-        if (!vfray::boundaryEntry(m, r, m.extFaces[k], face, t, s))
-          continue;
-        fetch.setRange(r, centre, radius);
-        const int p = j * c.width + i;
-        uint32_t steps;
-        bool cut;
-        segs[p].push_back(vfray::traceSegment<vfray::Unspecialised<M>>(F, r, p, k, face, t, s, fetch, steps, cut));
-      }
-  }
-  vfray::Image img;
-  img.width = c.width;
-  img.height = c.height;
-  img.rgba.assign(segs.size(), glm::vec4(0.0f));
-  img.depth.assign(segs.size(), INFINITY);
-  for (int j = 0; j < c.height; ++j)
-    for (int i = 0; i < c.width; ++i)
-    {
-      const std::size_t p = std::size_t(j) * c.width + i;
-      if (segs[p].empty() && F.eyeTet < 0)
-        continue;
-      uint32_t steps;
-      bool cut;
-      vfray::compositeSegments<vfray::Unspecialised<M>>(F, i, j, segs[p].data(), int(segs[p].size()), img.rgba[p], img.depth[p], steps, cut);
-    }
-  return img;
-}
-
-/// The face schedule on the host, in the options' integration mode.
-template <class Fetch>
-vfray::Image faceScheduleOnHost(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c,
-  float stopAlpha, Fetch fetch, vfray::IntegrationMode mode)
+/// The OpenMP backend's face schedule, its cache of `cacheSlots` slots per thread, in
+/// the given integration mode.
+vfray::Image faceSchedule(const vfray::Layout& L, const vfray::TFTable& tf, const vfray::Camera& c, float stopAlpha,
+  int cacheSlots, vfray::IntegrationMode mode)
 {
   vfray::RenderOptions opt;
   opt.earlyTermination = stopAlpha;
   opt.integration = mode;
-  const vfray::FrameParams F = vfray::frameParams(L, tf, c, opt);
-  return vfray::withIntegrationMode(
-    mode, [&](auto tag) { return faceScheduleOnHost<decltype(tag)::value>(F, L, c, fetch); });
+  opt.schedule = vfray::Schedule::Face;
+  vfray::Image img;
+  vfray::OpenMPRenderer(cacheSlots).render(L, tf, c, opt, img);
+  return img;
 }
 
 vfray::Scene shellScene(double azimuth, int size)
@@ -103,7 +57,7 @@ void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
       exactPixel = pixel;
     else
       EXPECT_NE(vfray_test::flat(pixel), vfray_test::flat(exactPixel));
-    const vfray::Image direct = faceScheduleOnHost(L, tf, c, stopAlpha, vfray::NoFaceCache{}, mode);
+    const vfray::Image direct = faceSchedule(L, tf, c, stopAlpha, 0, mode);
     // Pieces composited after the fact against one accumulation: float rounding only.
     // With early termination each piece stops on its own opacity, so a ray that crosses
     // the threshold in a later piece keeps that whole piece: at most 1 - stopAlpha more,
@@ -119,9 +73,9 @@ void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
     EXPECT_EQ(depthMismatch, 0u);
     // The cache returns what the layout holds, so it changes nothing, at any size: one
     // slot collides all the time, 32 is the device's.
-    EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<32>{}, mode)),
+    EXPECT_EQ(vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, vfray::kFaceCacheSlots, mode)),
       vfray_test::flat(direct));
-    EXPECT_EQ(vfray_test::flat(faceScheduleOnHost(L, tf, c, stopAlpha, vfray::FaceCache<1>{}, mode)),
+    EXPECT_EQ(vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, 1, mode)),
       vfray_test::flat(direct));
   }
 }

@@ -2,7 +2,7 @@
 // and a clear error for each kind of bad input.
 #include "vfray/error.h"
 #include "vfray/generate.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 
 #include "reference_renderer.h"
 
-#include "vfray/render.h"
+#include "vfray/backend_openmp.h"
 #include "vfray/scene.h"
 
 #include <vtkActor.h>

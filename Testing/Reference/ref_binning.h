@@ -7,7 +7,7 @@
 #include "ref_camera.h"
 #include "ref_tet.h"
 
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <cstdint>
 #include <vector>

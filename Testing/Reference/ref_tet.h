@@ -5,7 +5,7 @@
 
 #include "ref_vec.h"
 
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -23,7 +23,6 @@ namespace
 /// to fill any current GPU several times over.
 constexpr int kEntryBlock = 256, kEntryGrid = 2048;
 constexpr int kFaceScheduleBlock = 64;
-constexpr int kFaceCacheSlots = 32;
 
 struct VisibleFace
 {

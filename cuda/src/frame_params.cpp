@@ -1,7 +1,8 @@
 // Host set-up of a frame, the same for every backend: the options checked, the
 // per-ray parameters on the host layout, and the tet holding a perspective eye.
 #include "vfray/error.h"
-#include "vfray/render.h"
+#include "vfray/frame_params.h"
+#include "vfray/render_options.h"
 
 #include <algorithm>
 #include <limits>

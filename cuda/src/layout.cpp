@@ -1,7 +1,7 @@
 // Validates an input mesh and builds the compact layout: vertList, positively oriented
 // tetList, conTet through a parallel sort of face keys, extFaces, zero-volume bits.
 #include "vfray/error.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <algorithm>
 #include <atomic>

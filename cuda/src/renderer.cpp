@@ -1,12 +1,48 @@
-// The renderer that picks a backend per frame.
+// The renderer that picks a backend per frame, and the one list of the backends that
+// run frames.
 #include "vfray/renderer.h"
+
+#include "vfray/backend_cuda.h"
+#include "vfray/backend_openmp.h"
 
 namespace vfray
 {
 
+namespace
+{
+struct BackendMaker
+{
+  Backend backend;
+  std::unique_ptr<FrameBackend> (*make)(const RenderOptions& options);
+};
+
+/// Every backend that runs frames, in the order Auto tries them. The last is Auto's
+/// fallback: it must not fail with a DeviceError.
+const BackendMaker kMakers[] = {
+  { Backend::CUDA,
+    [](const RenderOptions& o) -> std::unique_ptr<FrameBackend> {
+      return std::make_unique<CudaRenderer>(o.cudaDevice);
+    } },
+  { Backend::OpenMP,
+    [](const RenderOptions&) -> std::unique_ptr<FrameBackend> { return std::make_unique<OpenMPRenderer>(); } },
+};
+constexpr std::size_t kNumMakers = sizeof(kMakers) / sizeof(kMakers[0]);
+
+std::size_t slot(Backend b)
+{
+  return static_cast<std::size_t>(b);
+}
+
+/// What a request runs first.
+Backend firstTried(Backend requested)
+{
+  return requested == Backend::Auto ? kMakers[0].backend : requested;
+}
+} // namespace
+
 Renderer::Renderer(Backend backend)
   : Requested(backend)
-  , Active(backend == Backend::OpenMP ? Backend::OpenMP : Backend::CUDA)
+  , Active(firstTried(backend))
 {
 }
 Renderer::~Renderer() = default;
@@ -18,65 +54,97 @@ void Renderer::setBackend(Backend backend)
   if (backend == Requested)
     return;
   Requested = backend;
-  Active = backend == Backend::OpenMP ? Backend::OpenMP : Backend::CUDA;
+  Active = firstTried(backend);
   Reason.clear();
-  FailedLayout = 0;
-  if (backend == Backend::OpenMP)
-    Cuda.reset(); // gives the device memory back
+  FailedLayout.fill(0);
+  if (backend != Backend::Auto)
+    for (std::size_t k = 0; k < Backends.size(); ++k)
+      if (k != slot(backend))
+        Backends[k].reset(); // gives a device's memory back
 }
 
 void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
   Image& image, RenderStats* stats)
 {
-  if (Requested != Backend::OpenMP && !(Requested == Backend::Auto && FailedLayout == layout.id.value()))
+  for (std::size_t k = 0; k < kNumMakers; ++k)
   {
+    const BackendMaker& maker = kMakers[k];
+    const std::size_t i = slot(maker.backend);
+    const bool fallback = k + 1 == kNumMakers;
+    if (Requested != Backend::Auto && maker.backend != Requested)
+      continue;
+    if (Requested == Backend::Auto && !fallback && FailedLayout[i] == layout.id.value())
+      continue;
     try
     {
-      if (!Cuda)
-        Cuda = std::make_unique<CudaRenderer>(options.cudaDevice);
-      Cuda->render(layout, tf, camera, options, image, stats);
-      Active = Backend::CUDA;
-      Reason.clear();
+      if (!Backends[i])
+        Backends[i] = maker.make(options);
+      if (fallback)
+        Active = maker.backend;
+      Backends[i]->render(layout, tf, camera, options, image, stats);
+      if (!fallback)
+      {
+        Active = maker.backend;
+        Reason.clear();
+      }
       return;
     }
     catch (const DeviceError& e)
     {
-      if (Requested == Backend::CUDA)
+      if (Requested != Backend::Auto || fallback)
         throw;
       Reason = e.what();
-      // The CUDA backend gives back all device memory of a failed frame itself; the next
+      // The backend gives back all device memory of a failed frame itself; the next
       // layout tries the device again (and a device that could not be opened, again to
       // open it).
-      FailedLayout = layout.id.value();
+      FailedLayout[i] = layout.id.value();
     }
   }
-  Active = Backend::OpenMP;
-  OpenMP.render(layout, tf, camera, options, image, stats);
+  throw Error("render: no backend for " + std::string(backendName(Requested)));
 }
 
 std::size_t Renderer::layoutUploads() const
 {
-  return Cuda ? Cuda->layoutUploads() : 0;
+  std::size_t n = 0;
+  for (const auto& b : Backends)
+    n += b ? b->layoutUploads() : 0;
+  return n;
 }
 
 std::size_t Renderer::scalarUploads() const
 {
-  return Cuda ? Cuda->scalarUploads() : 0;
+  std::size_t n = 0;
+  for (const auto& b : Backends)
+    n += b ? b->scalarUploads() : 0;
+  return n;
 }
 
 std::size_t Renderer::bytesUploaded() const
 {
-  return Cuda ? Cuda->bytesUploaded() : 0;
+  std::size_t n = 0;
+  for (const auto& b : Backends)
+    n += b ? b->bytesUploaded() : 0;
+  return n;
 }
 
 std::size_t Renderer::deviceAllocations() const
 {
-  return Cuda ? Cuda->deviceAllocations() : 0;
+  std::size_t n = 0;
+  for (const auto& b : Backends)
+    n += b ? b->deviceAllocations() : 0;
+  return n;
 }
 
 std::vector<HeldArray> Renderer::heldArrays() const
 {
-  return Cuda ? Cuda->heldArrays() : std::vector<HeldArray>{};
+  std::vector<HeldArray> all;
+  for (const auto& b : Backends)
+    if (b)
+    {
+      const std::vector<HeldArray> held = b->heldArrays();
+      all.insert(all.end(), held.begin(), held.end());
+    }
+  return all;
 }
 
 } // namespace vfray

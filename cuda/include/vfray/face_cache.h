@@ -12,6 +12,9 @@
 namespace vfray
 {
 
+/// Slots per thread of the face schedule's cache, on every backend.
+constexpr int kFaceCacheSlots = 32;
+
 template <int N>
 struct FaceCache
 {

@@ -12,38 +12,11 @@
 
 #include "vfray/camera.h"
 #include "vfray/footprint.h"
+#include "vfray/frame_params.h"
 #include "vfray/traverse.h"
 
 namespace vfray
 {
-
-/// Everything the per-pixel stage reads.
-struct FrameParams
-{
-  TraceParams trace;
-  Camera camera;
-  const float* farDepth = nullptr; ///< per pixel t of opaque geometry, or null
-  int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
-  float eyeScalar = 0.0f;
-  bool specialise = true; ///< launchers: the frame's FrameSpec, or else the Unspecialised one
-};
-static_assert(std::is_trivially_copyable_v<FrameParams>);
-
-/// What the launchers specialise a frame on.
-inline FrameFeatures frameFeatures(const FrameParams& F)
-{
-  return { F.camera.parallel, F.trace.depth, F.trace.stopAlpha <= 1.0f, F.trace.mesh.cellScalars != nullptr };
-}
-
-/// Calls f(S{}) with the FrameSpec the frame runs: its mode and features (or the
-/// Unspecialised one of its mode).
-template <class F>
-void withFrameSpec(const FrameParams& P, F&& f)
-{
-  withIntegrationMode(P.trace.integration, [&](auto mode) {
-    withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f);
-  });
-}
 
 /// An entry of a ray into the mesh through a boundary face.
 struct Entry

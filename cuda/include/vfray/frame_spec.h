@@ -8,7 +8,7 @@
 
 #include "vfray/camera.h"
 #include "vfray/integration_mode.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <type_traits>
 

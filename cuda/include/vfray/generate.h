@@ -2,7 +2,7 @@
 // refinement of any mesh by splitting every tet into 8.
 #pragma once
 
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <functional>
 

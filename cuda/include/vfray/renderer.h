@@ -3,9 +3,10 @@
 // kept, when there is none or a frame fails on the device (out of memory, say).
 #pragma once
 
-#include "vfray/render.h"
-#include "vfray/render_cuda.h"
+#include "vfray/frame_pipeline.h"
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -27,14 +28,14 @@ public:
   /// Why Auto ran OpenMP (empty when it did not need to).
   const std::string& fallbackReason() const { return Reason; }
 
-  /// As OpenMPRenderer::render. With Backend::CUDA a device failure throws DeviceError;
+  /// As FrameBackend::render. With Backend::CUDA a device failure throws DeviceError;
   /// with Auto it falls back to OpenMP for this frame and the next ones on this layout.
   void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
     Image& image, RenderStats* stats = nullptr);
 
   /// Since construction (0 on OpenMP): layout uploads, scalars-only uploads, bytes moved
-  /// to the device and device allocations. A switch to OpenMP drops the CUDA backend and
-  /// with it these counts.
+  /// to the device and device allocations. A switch to one backend drops the others (the
+  /// CUDA backend on a switch to OpenMP) and with them these counts.
   std::size_t layoutUploads() const;
   std::size_t scalarUploads() const;
   std::size_t bytesUploaded() const;
@@ -46,9 +47,10 @@ private:
   Backend Requested;
   Backend Active;
   std::string Reason;
-  uint64_t FailedLayout = 0; ///< Auto: the layout the device could not take
-  OpenMPRenderer OpenMP;
-  std::unique_ptr<CudaRenderer> Cuda;
+  /// Indexed by Backend (kBackends; Auto's row unused), each made on first use.
+  std::array<std::unique_ptr<FrameBackend>, kBackends.size()> Backends;
+  /// Auto: per backend, the layout it could not take.
+  std::array<uint64_t, kBackends.size()> FailedLayout{};
 };
 
 } // namespace vfray

@@ -16,7 +16,7 @@
 #pragma once
 
 #include "vfray/camera.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 #include "vfray/transfer_function.h"
 
 #include <string>

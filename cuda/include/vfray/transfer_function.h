@@ -6,7 +6,7 @@
 #pragma once
 
 #include "vfray/config.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <glm/glm.hpp>
 

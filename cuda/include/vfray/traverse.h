@@ -5,7 +5,7 @@
 
 #include "vfray/frame_spec.h"
 #include "vfray/integrate.h"
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 #include "vfray/plucker.h"
 
 #include <type_traits>

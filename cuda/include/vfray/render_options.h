@@ -1,14 +1,14 @@
-// Host API of a frame: options, output image, counters, and the OpenMP backend.
+// What a frame is asked for and gives back, the same for every backend: its options,
+// the output image and the counters of what it did.
 #pragma once
 
 #include "vfray/backend.h"
-#include "vfray/camera.h"
-#include "vfray/frame.h"
-#include "vfray/mesh.h"
-#include "vfray/transfer_function.h"
+#include "vfray/integration_mode.h"
+
+#include <glm/glm.hpp>
 
 #include <cstddef>
-#include <memory>
+#include <cstdint>
 #include <vector>
 
 namespace vfray
@@ -86,33 +86,6 @@ struct RenderStats
   Backend backend = Backend::OpenMP; ///< what ran
   double milliseconds = 0.0;         ///< the whole call, image on the host
   double deviceMilliseconds = 0.0;   ///< CUDA: stages 1 to 3 on the device (events)
-};
-
-/// Locates the tet holding a point (the smallest id if several share it), or -1;
-/// gives the interpolated scalar there.
-int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar);
-
-/// What every backend's frame starts from: the options checked (Error for a bad early
-/// termination threshold), the per-ray parameters over the host layout and table, and
-/// the tet holding a perspective eye inside the mesh. A device backend swaps in its own
-/// views of the mesh, table and far depth.
-FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options);
-
-/// The OpenMP backend. Keeps its per-frame buffers between frames.
-class OpenMPRenderer
-{
-public:
-  OpenMPRenderer();
-  ~OpenMPRenderer();
-  OpenMPRenderer(OpenMPRenderer&&) noexcept;
-  OpenMPRenderer& operator=(OpenMPRenderer&&) noexcept;
-
-  void render(const Layout& layout, const TFTable& tf, const Camera& camera,
-    const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
-
-private:
-  struct Buffers;
-  std::unique_ptr<Buffers> B;
 };
 
 } // namespace vfray

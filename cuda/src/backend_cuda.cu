@@ -1,12 +1,14 @@
 // The CUDA backend's host side: device ownership of the layout and transfer function,
-// per-frame buffers kept between frames, and the order of the kernels.
+// per-frame buffers kept between frames, and each stage's kernels (runFrame orders the
+// stages).
 #include "device_buffer.h"
 #include "frame_kernels.h"
 
-#include "vfray/render_cuda.h"
+#include "vfray/backend_cuda.h"
+#include "vfray/psi_table.h"
+#include "vfray/residency.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -197,6 +199,14 @@ struct CudaRenderer::Impl
     Psi.upload(table.data(), table.size(), Budget, "Psi table", Stream.get());
   }
 
+  // This frame's.
+  UploadPlan Plan;
+  std::size_t AllocationsBefore = 0;
+  std::size_t NumPixels = 0;
+  std::size_t Tiled = 0;
+  uint32_t NumVisible = 0;
+  uint32_t NumEntries = 0;
+
   uint32_t readCount(const uint32_t* d)
   {
     uint32_t v = 0;
@@ -255,174 +265,202 @@ std::vector<HeldArray> CudaRenderer::heldArrays() const
   return all;
 }
 
-void CudaRenderer::render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& opt,
-  Image& image, RenderStats* stats)
+void CudaRenderer::checkFrame(const Layout& layout, const Camera& camera) const
 {
-  const auto start = std::chrono::steady_clock::now();
   const int W = camera.width, H = camera.height;
   const std::size_t numPixels = std::size_t(W) * std::size_t(H);
   if (W <= 0 || H <= 0 || numPixels >= std::numeric_limits<uint32_t>::max() / 2)
     throw Error("render: image size out of range");
   if (layout.tetList.empty())
     throw Error("render: empty layout");
-  FrameParams F = frameParams(layout, tf, camera, opt);
+}
 
+void CudaRenderer::beginFrame(const Layout& layout, const TFTable& tf, const RenderOptions& opt, FrameParams& F)
+{
   Impl& d = *P;
   Impl::FrameBuffers& b = d.Frame;
   VFRAY_CUDA_CHECK(cudaSetDevice(d.Device));
   d.Budget.limit = opt.deviceMemoryLimit;
   cudaStream_t s = d.Stream.get();
-  try
-  {
-    FrameNeeds need;
-    need.layout = layout.id.value();
-    need.scalars = layout.scalarsId.value();
-    need.tf = tf.id();
-    need.layoutBytes = layout.bytes();
-    need.scalarBytes = (layout.cellScalars.empty() ? layout.vertList.size() : layout.cellScalars.size()) * sizeof(float);
-    need.tfBytes = tf.storage().size() * sizeof(TFNode);
-    need.psi = opt.integration == IntegrationMode::PsiTable;
-    // Only a PsiTable frame asks for the table: the host builds it on first use.
-    need.psiBytes = need.psi ? psiTable().size() * sizeof(float) : 0;
-    need.farDepth = opt.farDepth != nullptr;
-    need.farDepthBytes = numPixels * sizeof(float);
-    need.reuse = opt.reuseDeviceData;
-    const UploadPlan plan = planUploads(d.Held, need);
-    const std::size_t allocationsBefore = d.Budget.allocations;
-    if (plan.releaseAll)
-      d.releaseAll();
-    if (plan.layout)
-      d.uploadLayout(layout);
-    else if (plan.scalars)
-      d.uploadScalars(layout);
-    if (plan.tf)
-      d.uploadTF(tf);
-    if (plan.psi)
-      d.uploadPsiTable();
-    if (plan.releasePsi)
-      d.Psi.release();
-    if (plan.releaseFar)
-      b.Far.release();
-    d.Held = Resident{ layout.id.value(), layout.scalarsId.value(), tf.id(), need.psi };
-    const std::size_t uploaded = plan.totalBytes();
-
-    F.trace.mesh = d.Mesh;
-    F.trace.tf = d.TF;
-    if (need.psi)
-      F.trace.psi = PsiTableView{ d.Psi.data(), kPsiTableCells };
-
-    const std::size_t numExt = layout.extFaces.size();
-    const std::size_t tiled = kernels::tiledPixels(W, H);
-    b.Visible.reserve(numExt, d.Budget, "visible faces");
-    b.Bounds.reserve(numExt, d.Budget, "face bounds");
-    b.Areas.reserve(numExt + 1, d.Budget, "face box areas");
-    b.Starts.reserve(numExt + 1, d.Budget, "face box starts");
-    b.Counts.reserve(numPixels + 1, d.Budget, "entry counts");
-    b.Offsets.reserve(numPixels + 1, d.Budget, "entry offsets");
-    b.Cursor.reserve(numPixels, d.Budget, "entry cursors");
-    b.Rgba.reserve(numPixels, d.Budget, "image");
-    b.Depth.reserve(numPixels, d.Budget, "depth image");
-    b.Numbers.reserve(2, d.Budget, "counts");
-    b.Counters.reserve(1, d.Budget, "counters");
-    b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, tiled), d.Budget, "CUB scratch");
-    if (plan.farDepth)
-      b.Far.upload(opt.farDepth, numPixels, d.Budget, "opaque depth", s);
-    F.farDepth = opt.farDepth ? b.Far.data() : nullptr;
-    const MeshView& m = F.trace.mesh;
-
-    VFRAY_CUDA_CHECK(cudaEventRecord(d.Start.get(), s));
-    // Stage 1 and 2.
-    kernels::selectVisible(m, camera, opt.cullFootprint, b.Visible.data(), b.Numbers.data(), b.Scratch.data(),
-      b.Scratch.bytes(), s);
-    const uint32_t numVisible = d.readCount(b.Numbers.data());
-    kernels::faceBounds(m, camera, opt.cullFootprint, b.Visible.data(), numVisible, b.Bounds.data(), b.Areas.data(),
-      b.Starts.data(), b.Scratch.data(), b.Scratch.bytes(), s);
-    // Stage 3a: entries per pixel, their offsets.
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
-    VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counters.data(), 0, sizeof(kernels::Counters), s));
-    kernels::countEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible, b.Counts.data(),
-      s);
-    kernels::scanOffsets(b.Counts.data(), b.Offsets.data(), numPixels, b.Scratch.data(), b.Scratch.bytes(), s);
-    // The scan's last element is the boxes' total; read with the entry count's sync.
-    unsigned long long boxPixels = 0;
-    if (stats)
-      VFRAY_CUDA_CHECK(cudaMemcpyAsync(&boxPixels, b.Starts.data() + numVisible, sizeof boxPixels,
-        cudaMemcpyDeviceToHost, s));
-    const uint32_t numEntries = d.readCount(b.Offsets.data() + numPixels);
-
-    if (opt.schedule == Schedule::Pixel)
-    {
-      // Stage 3b and 3c: entries grouped by pixel, then one thread per pixel with work.
-      b.Segments.release();
-      b.Entries.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "entries");
-      b.Active.reserve(tiled, d.Budget, "active pixels");
-      kernels::fillEntries(m, camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), numVisible,
-        b.Offsets.data(), b.Cursor.data(), b.Entries.data(), s);
-      kernels::clearImage(b.Rgba.data(), b.Depth.data(), numPixels, s);
-      kernels::selectActivePixels(b.Counts.data(), W, H, F.eyeTet >= 0, b.Active.data(), b.Numbers.data() + 1,
-        b.Scratch.data(), b.Scratch.bytes(), s);
-      const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
-      kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(),
-        b.Depth.data(), b.Counters.data(), s);
-    }
-    else
-    {
-      b.Entries.release();
-      b.Active.release();
-      b.Segments.reserve(std::max<std::size_t>(numEntries, 1), d.Budget, "segments");
-      kernels::traceFaces(F, b.Visible.data(), b.Bounds.data(), numVisible, d.Centre, d.Radius, b.Offsets.data(),
-        b.Cursor.data(), b.Segments.data(), b.Counters.data(), s);
-      kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(),
-        b.Counters.data(), s);
-    }
-    VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), s));
-
-    image.width = W;
-    image.height = H;
-    image.rgba.resize(numPixels);
-    image.depth.resize(numPixels);
-    kernels::Counters counters{};
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4),
-      cudaMemcpyDeviceToHost, s));
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float),
-      cudaMemcpyDeviceToHost, s));
-    VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
-    VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
-    d.BytesUploaded += uploaded;
-
-    if (stats)
-    {
-      float ms = 0.0f;
-      VFRAY_CUDA_CHECK(cudaEventElapsedTime(&ms, d.Start.get(), d.Stop.get()));
-      stats->visibleFaces = numVisible;
-      stats->boxPixels = boxPixels;
-      stats->entries = numEntries;
-      stats->raysHit = counters.raysHit;
-      stats->tetSteps = counters.tetSteps;
-      stats->truncatedRays = counters.truncated;
-      stats->eyeInside = F.eyeTet >= 0;
-      stats->backend = Backend::CUDA;
-      stats->meshBytes = d.meshBytes();
-      stats->frameBytes = d.Frame.bytes();
-      stats->uploadedBytes = uploaded;
-      stats->uploadedMeshBytes = plan.meshBytes;
-      stats->uploadedScalarBytes = plan.scalarBytes;
-      stats->uploadedTFBytes = plan.tfBytes;
-      stats->uploadedOtherBytes = plan.otherBytes;
-      stats->deviceAllocations = d.Budget.allocations - allocationsBefore;
-      stats->deviceMilliseconds = ms;
-      stats->milliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    }
-  }
-  catch (const DeviceError&)
-  {
-    // Whatever failed (memory, say), the device keeps nothing half-made: the next frame
-    // starts afresh, and a caller falling back to OpenMP gets the memory back.
+  const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
+  d.NumPixels = numPixels;
+  FrameNeeds need;
+  need.layout = layout.id.value();
+  need.scalars = layout.scalarsId.value();
+  need.tf = tf.id();
+  need.layoutBytes = layout.bytes();
+  need.scalarBytes = (layout.cellScalars.empty() ? layout.vertList.size() : layout.cellScalars.size()) * sizeof(float);
+  need.tfBytes = tf.storage().size() * sizeof(TFNode);
+  need.psi = opt.integration == IntegrationMode::PsiTable;
+  // Only a PsiTable frame asks for the table: the host builds it on first use.
+  need.psiBytes = need.psi ? psiTable().size() * sizeof(float) : 0;
+  need.farDepth = opt.farDepth != nullptr;
+  need.farDepthBytes = numPixels * sizeof(float);
+  need.reuse = opt.reuseDeviceData;
+  const UploadPlan plan = planUploads(d.Held, need);
+  d.Plan = plan;
+  d.AllocationsBefore = d.Budget.allocations;
+  if (plan.releaseAll)
     d.releaseAll();
-    throw;
-  }
+  if (plan.layout)
+    d.uploadLayout(layout);
+  else if (plan.scalars)
+    d.uploadScalars(layout);
+  if (plan.tf)
+    d.uploadTF(tf);
+  if (plan.psi)
+    d.uploadPsiTable();
+  if (plan.releasePsi)
+    d.Psi.release();
+  if (plan.releaseFar)
+    b.Far.release();
+  d.Held = Resident{ layout.id.value(), layout.scalarsId.value(), tf.id(), need.psi };
+
+  F.trace.mesh = d.Mesh;
+  F.trace.tf = d.TF;
+  if (need.psi)
+    F.trace.psi = PsiTableView{ d.Psi.data(), kPsiTableCells };
+
+  const std::size_t numExt = layout.extFaces.size();
+  d.Tiled = kernels::tiledPixels(F.camera.width, F.camera.height);
+  b.Visible.reserve(numExt, d.Budget, "visible faces");
+  b.Bounds.reserve(numExt, d.Budget, "face bounds");
+  b.Areas.reserve(numExt + 1, d.Budget, "face box areas");
+  b.Starts.reserve(numExt + 1, d.Budget, "face box starts");
+  b.Counts.reserve(numPixels + 1, d.Budget, "entry counts");
+  b.Offsets.reserve(numPixels + 1, d.Budget, "entry offsets");
+  b.Cursor.reserve(numPixels, d.Budget, "entry cursors");
+  b.Rgba.reserve(numPixels, d.Budget, "image");
+  b.Depth.reserve(numPixels, d.Budget, "depth image");
+  b.Numbers.reserve(2, d.Budget, "counts");
+  b.Counters.reserve(1, d.Budget, "counters");
+  b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, d.Tiled), d.Budget, "CUB scratch");
+  if (plan.farDepth)
+    b.Far.upload(opt.farDepth, numPixels, d.Budget, "opaque depth", s);
+  F.farDepth = opt.farDepth ? b.Far.data() : nullptr;
+  VFRAY_CUDA_CHECK(cudaEventRecord(d.Start.get(), s));
+}
+
+std::size_t CudaRenderer::selectVisible(const FrameParams& F, bool cullFootprint)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  kernels::selectVisible(F.trace.mesh, F.camera, cullFootprint, b.Visible.data(), b.Numbers.data(),
+    b.Scratch.data(), b.Scratch.bytes(), d.Stream.get());
+  d.NumVisible = d.readCount(b.Numbers.data());
+  return d.NumVisible;
+}
+
+void CudaRenderer::boundFaces(const FrameParams& F, bool cullFootprint)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  kernels::faceBounds(F.trace.mesh, F.camera, cullFootprint, b.Visible.data(), d.NumVisible, b.Bounds.data(),
+    b.Areas.data(), b.Starts.data(), b.Scratch.data(), b.Scratch.bytes(), d.Stream.get());
+}
+
+EntryCounts CudaRenderer::countEntries(const FrameParams& F)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  cudaStream_t s = d.Stream.get();
+  const std::size_t numPixels = d.NumPixels;
+  VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
+  VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
+  VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counters.data(), 0, sizeof(kernels::Counters), s));
+  kernels::countEntries(F.trace.mesh, F.camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), d.NumVisible,
+    b.Counts.data(), s);
+  kernels::scanOffsets(b.Counts.data(), b.Offsets.data(), numPixels, b.Scratch.data(), b.Scratch.bytes(), s);
+  // The scan's last element is the boxes' total; read with the entry count's sync.
+  unsigned long long boxPixels = 0;
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(&boxPixels, b.Starts.data() + d.NumVisible, sizeof boxPixels,
+    cudaMemcpyDeviceToHost, s));
+  d.NumEntries = d.readCount(b.Offsets.data() + numPixels);
+  return { d.NumEntries, std::size_t(boxPixels) };
+}
+
+void CudaRenderer::groupEntries(const FrameParams& F)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  b.Segments.release();
+  b.Entries.reserve(std::max<std::size_t>(d.NumEntries, 1), d.Budget, "entries");
+  b.Active.reserve(d.Tiled, d.Budget, "active pixels");
+  kernels::fillEntries(F.trace.mesh, F.camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), d.NumVisible,
+    b.Offsets.data(), b.Cursor.data(), b.Entries.data(), d.Stream.get());
+}
+
+void CudaRenderer::tracePixels(const FrameParams& F, Image&)
+{
+  // One thread per pixel with work.
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  cudaStream_t s = d.Stream.get();
+  kernels::clearImage(b.Rgba.data(), b.Depth.data(), d.NumPixels, s);
+  kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet >= 0, b.Active.data(),
+    b.Numbers.data() + 1, b.Scratch.data(), b.Scratch.bytes(), s);
+  const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
+  kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(),
+    b.Depth.data(), b.Counters.data(), s);
+}
+
+void CudaRenderer::traceSegments(const FrameParams& F)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  b.Entries.release();
+  b.Active.release();
+  b.Segments.reserve(std::max<std::size_t>(d.NumEntries, 1), d.Budget, "segments");
+  kernels::traceFaces(F, b.Visible.data(), b.Bounds.data(), d.NumVisible, d.Centre, d.Radius, b.Offsets.data(),
+    b.Cursor.data(), b.Segments.data(), b.Counters.data(), d.Stream.get());
+}
+
+void CudaRenderer::compositeSegments(const FrameParams& F, Image&)
+{
+  Impl::FrameBuffers& b = P->Frame;
+  kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(),
+    b.Counters.data(), P->Stream.get());
+}
+
+TraceCounts CudaRenderer::finishFrame(Image& image)
+{
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  cudaStream_t s = d.Stream.get();
+  VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), s));
+  const std::size_t numPixels = d.NumPixels;
+  kernels::Counters counters{};
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4),
+    cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float),
+    cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
+  d.BytesUploaded += d.Plan.totalBytes();
+  return { std::size_t(counters.raysHit), std::size_t(counters.tetSteps), std::size_t(counters.truncated) };
+}
+
+FrameCosts CudaRenderer::frameCosts(const FrameParams&) const
+{
+  const Impl& d = *P;
+  float ms = 0.0f;
+  VFRAY_CUDA_CHECK(cudaEventElapsedTime(&ms, d.Start.get(), d.Stop.get()));
+  FrameCosts c;
+  c.meshBytes = d.meshBytes();
+  c.frameBytes = d.Frame.bytes();
+  c.uploadedBytes = d.Plan.totalBytes();
+  c.uploadedMeshBytes = d.Plan.meshBytes;
+  c.uploadedScalarBytes = d.Plan.scalarBytes;
+  c.uploadedTFBytes = d.Plan.tfBytes;
+  c.uploadedOtherBytes = d.Plan.otherBytes;
+  c.deviceAllocations = d.Budget.allocations - d.AllocationsBefore;
+  c.deviceMilliseconds = ms;
+  return c;
+}
+
+void CudaRenderer::abandonFrame() noexcept
+{
+  P->releaseAll();
 }
 
 } // namespace vfray

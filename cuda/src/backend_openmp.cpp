@@ -1,0 +1,302 @@
+// The OpenMP backend: a thin launcher of the shared per-face and per-pixel stages on
+// CPU threads; the frame's order is runFrame's (frame_pipeline.cpp).
+#include "vfray/backend_openmp.h"
+#include "vfray/error.h"
+#include "vfray/frame.h"
+#include "vfray/psi_table.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace vfray
+{
+
+struct OpenMPRenderer::Buffers
+{
+  int FaceCacheSlots = kFaceCacheSlots;
+  // This frame's.
+  int threads = 1;
+  std::size_t numPixels = 0;
+  std::size_t boxPixels = 0;
+  std::size_t total = 0; ///< entries
+  std::size_t meshBytes = 0;
+  bool faceSchedule = false;
+  TraceCounts traced;
+  glm::vec3 centre{ 0.0f }; ///< face schedule: the sphere holding the volume (FaceCache)
+  float radius = 0.0f;
+
+  std::vector<uint8_t> visibleFlag;
+  std::vector<uint32_t> visible;
+  std::vector<glm::ivec4> bounds;
+  std::vector<std::vector<std::pair<uint32_t, Entry>>> perThread;
+  std::vector<uint32_t> offsets; ///< per pixel, into entries or segments (CSR)
+  std::vector<uint32_t> cursor;
+  std::vector<Entry> entries;
+  std::vector<Segment> segments;
+};
+
+namespace
+{
+/// Calls f(Cache{}) with the face schedule's cache of `slots` slots.
+template <class F>
+void withFaceCache(int slots, F&& f)
+{
+  if (slots == 0)
+    f(NoFaceCache{});
+  else if (slots == 1)
+    f(FaceCache<1>{});
+  else
+    f(FaceCache<kFaceCacheSlots>{});
+}
+} // namespace
+
+OpenMPRenderer::OpenMPRenderer(int faceCacheSlots)
+  : B(std::make_unique<Buffers>())
+{
+  if (faceCacheSlots != 0 && faceCacheSlots != 1 && faceCacheSlots != kFaceCacheSlots)
+    throw Error("OpenMP backend: the face cache has 0, 1 or " + std::to_string(kFaceCacheSlots) + " slots");
+  B->FaceCacheSlots = faceCacheSlots;
+}
+OpenMPRenderer::~OpenMPRenderer() = default;
+OpenMPRenderer::OpenMPRenderer(OpenMPRenderer&&) noexcept = default;
+OpenMPRenderer& OpenMPRenderer::operator=(OpenMPRenderer&&) noexcept = default;
+
+void OpenMPRenderer::checkFrame(const Layout&, const Camera& camera) const
+{
+  const std::size_t numPixels = std::size_t(camera.width) * std::size_t(camera.height);
+  if (numPixels == 0 || numPixels > std::numeric_limits<uint32_t>::max())
+    throw Error("render: image size out of range");
+}
+
+void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const RenderOptions& opt, FrameParams& F)
+{
+  Buffers& b = *B;
+  b.threads = opt.numThreads > 0 ? opt.numThreads : omp_get_max_threads();
+  b.traced = TraceCounts{};
+  b.faceSchedule = opt.schedule == Schedule::Face;
+  const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
+  b.centre = 0.5f * (lo + hi);
+  b.radius = 0.5f * glm::length(hi - lo);
+  b.meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode) +
+    (F.trace.integration == IntegrationMode::PsiTable ? psiTable().size() * sizeof(float) : 0);
+}
+
+std::size_t OpenMPRenderer::selectVisible(const FrameParams& F, bool cullFootprint)
+{
+  Buffers& b = *B;
+  const MeshView& m = F.trace.mesh;
+  const std::ptrdiff_t numExt = std::ptrdiff_t(m.numExtFaces);
+  b.visibleFlag.resize(std::size_t(numExt));
+#pragma omp parallel for num_threads(b.threads) schedule(static)
+  for (std::ptrdiff_t k = 0; k < numExt; ++k)
+    b.visibleFlag[k] = faceMayBeVisible(m, F.camera, m.extFaces[k], cullFootprint) ? 1 : 0;
+  b.visible.clear();
+  for (std::ptrdiff_t k = 0; k < numExt; ++k)
+    if (b.visibleFlag[k])
+      b.visible.push_back(uint32_t(k));
+  return b.visible.size();
+}
+
+void OpenMPRenderer::boundFaces(const FrameParams& F, bool cullFootprint)
+{
+  Buffers& b = *B;
+  const MeshView& m = F.trace.mesh;
+  const std::ptrdiff_t numVisible = std::ptrdiff_t(b.visible.size());
+  b.bounds.resize(b.visible.size());
+  std::size_t boxPixels = 0;
+#pragma omp parallel for num_threads(b.threads) schedule(static) reduction(+ : boxPixels)
+  for (std::ptrdiff_t k = 0; k < numVisible; ++k)
+  {
+    const glm::ivec4 box = faceBounds(m, F.camera, m.extFaces[b.visible[k]], cullFootprint);
+    b.bounds[k] = box;
+    boxPixels += box.z > box.x && box.w > box.y ? std::size_t(box.z - box.x) * std::size_t(box.w - box.y) : 0;
+  }
+  b.boxPixels = boxPixels;
+}
+
+EntryCounts OpenMPRenderer::countEntries(const FrameParams& F)
+{
+  Buffers& b = *B;
+  const MeshView& m = F.trace.mesh;
+  const int W = F.camera.width;
+  b.numPixels = std::size_t(W) * std::size_t(F.camera.height);
+  // Pixels inside each visible face become entries, in per-thread lists.
+  const std::ptrdiff_t numVisible = std::ptrdiff_t(b.visible.size());
+  b.perThread.resize(std::size_t(b.threads));
+  for (auto& list : b.perThread)
+    list.clear();
+#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 64)
+  for (std::ptrdiff_t k = 0; k < numVisible; ++k)
+  {
+    auto& out = b.perThread[std::size_t(omp_get_thread_num())];
+    const uint32_t ext = m.extFaces[b.visible[k]];
+    const glm::ivec4 box = b.bounds[k];
+    for (int j = box.y; j < box.w; ++j)
+      for (int i = box.x; i < box.z; ++i)
+      {
+        CrossFace face;
+        float t, s;
+        if (boundaryEntry(m, rayFrame(F.camera, i, j), ext, face, t, s))
+          out.push_back({ uint32_t(j) * uint32_t(W) + uint32_t(i), Entry{ t, b.visible[k] } });
+      }
+  }
+  // Their offsets per pixel (a counting sort's first half).
+  b.offsets.assign(b.numPixels + 1, 0u);
+  std::size_t total = 0;
+  for (const auto& list : b.perThread)
+  {
+    total += list.size();
+    for (const auto& e : list)
+      ++b.offsets[e.first + 1];
+  }
+  for (std::size_t p = 0; p < b.numPixels; ++p)
+    b.offsets[p + 1] += b.offsets[p];
+  b.total = total;
+  b.cursor.assign(b.offsets.begin(), b.offsets.end() - 1);
+  return { total, b.boxPixels };
+}
+
+void OpenMPRenderer::groupEntries(const FrameParams&)
+{
+  // The counting sort's second half; order inside a pixel is fixed by tracePixel's sort,
+  // so the image does not depend on the thread count.
+  Buffers& b = *B;
+  std::vector<Segment>().swap(b.segments);
+  b.entries.resize(b.total);
+  for (const auto& list : b.perThread)
+    for (const auto& e : list)
+      b.entries[b.cursor[e.first]++] = e.second;
+}
+
+void OpenMPRenderer::tracePixels(const FrameParams& F, Image& image)
+{
+  Buffers& b = *B;
+  const int W = F.camera.width, H = F.camera.height;
+  std::size_t hit = 0, steps = 0, truncated = 0;
+  // Each mode and set of features runs its own compiled loop (frame_spec.h).
+  withFrameSpec(F, [&](auto spec) {
+    using S = decltype(spec);
+#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i)
+      {
+        const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
+        const int count = int(b.offsets[p + 1] - b.offsets[p]);
+        if (count == 0 && F.eyeTet < 0)
+        {
+          image.rgba[p] = glm::vec4(0.0f);
+          image.depth[p] = INFINITY;
+          continue;
+        }
+        uint32_t n = 0;
+        bool cut = false;
+        tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
+        hit += image.depth[p] < INFINITY ? 1 : 0;
+        steps += n;
+        truncated += cut ? 1 : 0;
+      }
+  });
+  b.traced = { hit, steps, truncated };
+}
+
+void OpenMPRenderer::traceSegments(const FrameParams& F)
+{
+  // One visible face per iteration, its pixels one after the other through the cache (as
+  // a device thread does its run of them); each segment goes to its pixel's next slot.
+  // The face schedule (a benchmark of the paper's) runs the unspecialised code of its mode.
+  Buffers& b = *B;
+  std::vector<Entry>().swap(b.entries);
+  b.segments.resize(b.total);
+  const MeshView& m = F.trace.mesh;
+  const std::ptrdiff_t numVisible = std::ptrdiff_t(b.visible.size());
+  std::size_t steps = 0, truncated = 0;
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    using S = Unspecialised<decltype(mode)::value>;
+    withFaceCache(b.FaceCacheSlots, [&](auto emptyCache) {
+#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : steps, truncated)
+      for (std::ptrdiff_t k = 0; k < numVisible; ++k)
+      {
+        const uint32_t ext = m.extFaces[b.visible[k]];
+        const glm::ivec4 box = b.bounds[k];
+        auto cache = emptyCache;
+        cache.clear();
+        for (int j = box.y; j < box.w; ++j)
+          for (int i = box.x; i < box.z; ++i)
+          {
+            const RayFrame r = rayFrame(F.camera, i, j);
+            CrossFace face;
+            float t, s;
+            if (!boundaryEntry(m, r, ext, face, t, s))
+              continue;
+            cache.setRange(r, b.centre, b.radius);
+            const int p = j * F.camera.width + i;
+            uint32_t n = 0;
+            bool cut = false;
+            const Segment seg = traceSegment<S>(F, r, p, b.visible[k], face, t, s, cache, n, cut);
+            uint32_t slot;
+#pragma omp atomic capture
+            slot = b.cursor[std::size_t(p)]++;
+            b.segments[slot] = seg;
+            steps += n;
+            truncated += cut ? 1 : 0;
+          }
+      }
+    });
+  });
+  b.traced = { 0, steps, truncated };
+}
+
+void OpenMPRenderer::compositeSegments(const FrameParams& F, Image& image)
+{
+  Buffers& b = *B;
+  const int W = F.camera.width, H = F.camera.height;
+  std::size_t hit = 0, steps = 0, truncated = 0;
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    using S = Unspecialised<decltype(mode)::value>;
+#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i)
+      {
+        const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
+        const int count = int(b.offsets[p + 1] - b.offsets[p]);
+        if (count == 0 && F.eyeTet < 0)
+        {
+          image.rgba[p] = glm::vec4(0.0f);
+          image.depth[p] = INFINITY;
+          continue;
+        }
+        uint32_t n = 0;
+        bool cut = false;
+        vfray::compositeSegments<S>(F, i, j, b.segments.data() + b.offsets[p], count, image.rgba[p],
+          image.depth[p], n, cut);
+        hit += image.depth[p] < INFINITY ? 1 : 0;
+        steps += n;
+        truncated += cut ? 1 : 0;
+      }
+  });
+  b.traced.raysHit += hit;
+  b.traced.tetSteps += steps;
+  b.traced.truncatedRays += truncated;
+}
+
+TraceCounts OpenMPRenderer::finishFrame(Image&)
+{
+  return B->traced; // the image is already on the host
+}
+
+FrameCosts OpenMPRenderer::frameCosts(const FrameParams&) const
+{
+  const Buffers& b = *B;
+  FrameCosts c;
+  const std::size_t perEntry = b.faceSchedule ? sizeof(Segment) : sizeof(Entry);
+  c.frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) +
+    b.total * (perEntry + sizeof(uint32_t)) + b.offsets.size() * sizeof(uint32_t);
+  c.meshBytes = b.meshBytes;
+  return c;
+}
+
+} // namespace vfray
