@@ -4,7 +4,7 @@
 // the public API.
 #pragma once
 
-#include "vfray/mesh.h"
+#include "vfray/layout.h"
 
 #include <vtkType.h>
 
