@@ -6,6 +6,13 @@ if(VTK_FOUND)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(Core)
+  # Every relative link of the documentation resolves, and nothing cites a file outside
+  # the repository.
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME doc_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py
+      ${PROJECT_SOURCE_DIR})
+    set_tests_properties(doc_links PROPERTIES LABELS core)
+  endif()
 endif()
 if(BUILD_TESTING AND TARGET VFRay::vtkVFRayMapper)
   add_subdirectory(Mapper)

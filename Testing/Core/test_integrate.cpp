@@ -1,7 +1,7 @@
 // The closed form of one piece against a long-double quadrature of its definition, over
-// a grid of optical depths from 0 to inf and of colours (the README's stress bounds),
+// a grid of optical depths from 0 to inf and of colours (the stress bounds of cuda/README.md),
 // each integration mode against its documented bound, and the integrator's stiff cases
-// (DESIGN.md cases 1-5, 7, 8) at segment level.
+// (cuda/README.md, stiff cases 1-5, 7, 8) at segment level.
 #include "exact_weights.h"
 #include "ref_quadrature.h"
 
@@ -42,7 +42,7 @@ double worstError(double& atA, double& atB)
   for (double a : depths())
     for (double b : depths())
       pairs.push_back({ a, b });
-  for (double a : depths()) // a close to b (DESIGN.md case 2)
+  for (double a : depths()) // a close to b (cuda/README.md, stiff case 2)
     for (double d : { 1e-3, 1e-5, 1e-8 })
       if (a > 0.0)
         pairs.push_back({ a, a * (1.0 + d) });

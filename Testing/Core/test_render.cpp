@@ -1,5 +1,5 @@
 // Image tests of the OpenMP backend against the independent reference renderer and
-// against analytic integrals (DESIGN.md stiff cases 5, 6, 9-12 at scene level; 5, 6 and
+// against analytic integrals (cuda/README.md, stiff cases 5, 6, 9-12 at scene level; 5, 6 and
 // 9-11 also in the other integration modes, within their bounds).
 #include "render_test_util.h"
 #include "ref_camera.h"
@@ -63,7 +63,7 @@ TEST(Render, LinearCubeEveryTessellationIsAnalytic)
   }
 }
 
-// DESIGN.md case 9: a parallel view down the z axis with pixel centres exactly on the
+// cuda/README.md, stiff case 9: a parallel view down the z axis with pixel centres exactly on the
 // projected vertices, edges and (edge-on) faces of the grid.
 TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
 {
@@ -106,7 +106,7 @@ TEST(Render, PixelCentresOnProjectedVerticesAndEdges)
   }
 }
 
-// DESIGN.md case 11: a perspective eye inside the mesh, once generic and once exactly on
+// cuda/README.md, stiff case 11: a perspective eye inside the mesh, once generic and once exactly on
 // a vertex.
 TEST(Render, CameraInsideTheMesh)
 {
@@ -136,7 +136,7 @@ TEST(Render, CameraInsideTheMesh)
   }
 }
 
-// DESIGN.md case 12: a non-convex mesh, rays leaving and re-entering.
+// cuda/README.md, stiff case 12: a non-convex mesh, rays leaving and re-entering.
 TEST(Render, NonConvexMeshAgainstReference)
 {
   vfray::Scene s;
@@ -214,7 +214,7 @@ double constantField(const glm::dvec3&)
 }
 } // namespace
 
-// DESIGN.md case 6: cell sizes 1e3 apart along the ray.
+// cuda/README.md, stiff case 6: cell sizes 1e3 apart along the ray.
 TEST(Render, GradedMeshClosedForm)
 {
   const vfray::Scene s = constantColumn(vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
@@ -230,7 +230,7 @@ TEST(Render, GradedMeshClosedForm)
   }
 }
 
-// DESIGN.md case 5 at scene level: 10,000 thin layers (not 1e6: 6e4 tets keep the test
+// cuda/README.md, stiff case 5 at scene level: 10,000 thin layers (not 1e6: 6e4 tets keep the test
 // under a second), tau d = 1e-4 each, total opacity 1 - e^-1, in every integration
 // mode (constant colour: each mode's colour error, a multiple of |c_b - c_f|, is 0).
 TEST(Render, ManyThinCells)
@@ -252,7 +252,7 @@ TEST(Render, ManyThinCells)
   }
 }
 
-// DESIGN.md case 10: a zero-volume tet and inverted tets change nothing, seen from the
+// cuda/README.md, stiff case 10: a zero-volume tet and inverted tets change nothing, seen from the
 // side where rays enter through the zero-volume tet and from the side where they leave,
 // in every integration mode.
 TEST(Render, ZeroVolumeAndInvertedTetsChangeNothing)

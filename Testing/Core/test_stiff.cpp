@@ -1,4 +1,4 @@
-// DESIGN.md's stiff and extreme cases 1-4, 7 and 8 as scenes: a column of tets seen
+// The stiff and extreme cases 1-4, 7 and 8 of cuda/README.md as scenes: a column of tets seen
 // down its axis by a parallel camera, every ray crossing the same scalar ramp, rendered
 // through the renderer (OpenMP; the cuda. and cuda-face. variants on the device) in
 // every integration mode. Each pixel is checked against the long-double closed form of

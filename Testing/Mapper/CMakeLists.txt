@@ -80,11 +80,11 @@ set_tests_properties(vtkVFRayMapper.test_baselines.bluntfin PROPERTIES LABELS vt
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
   ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
 
-# The Python script of README.md, run as it stands.
+# The Python script of vtkVFRayMapper/README.md, run as it stands.
 if(VFRAY_WRAP_PYTHON)
   vfray_mapper_test(test_readme)
   target_link_libraries(test_readme PRIVATE VTK::IOXML VTK::IOImage)
-  target_compile_definitions(test_readme PRIVATE VFRAY_README="${PROJECT_SOURCE_DIR}/README.md"
+  target_compile_definitions(test_readme PRIVATE VFRAY_README="${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md"
     VFRAY_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" VFRAY_PYTHON="${VFRAY_PYTHON}"
     VFRAY_PYTHONPATH="${VFRAY_PYTHONPATH}")
   set_tests_properties(vtkVFRayMapper.test_readme PROPERTIES LABELS "vtk;python")

@@ -1,4 +1,4 @@
-// The VTK Python script of README.md ("The VTK mapper", between the render.py markers),
+// The VTK Python script of vtkVFRayMapper/README.md (between the render.py markers),
 // run verbatim on the embedded default scene written as a .vtu: its PNG against the
 // reference renderer's image of the same scene (the regression scene "Default" at
 // 512 x 512: the script's camera and transfer function are that scene's).
@@ -18,7 +18,7 @@ using namespace mapper_test;
 namespace
 {
 
-/// The ```python block between the render.py markers of README.md ("" if none).
+/// The ```python block between the render.py markers of VFRAY_README ("" if none).
 std::string readmeScript()
 {
   std::ifstream in(VFRAY_README);
@@ -56,7 +56,7 @@ TEST(Readme, ScriptRendersTheDefaultScene)
   ASSERT_EQ(writer->Write(), 1);
   std::remove(png.c_str());
 
-  // As README.md says to run it: the build tree's package on PYTHONPATH, /usr/bin/python3
+  // As the README says to run it: the build tree's package on PYTHONPATH, /usr/bin/python3
   // (ctest runs under xvfb-run, whose display the child inherits).
   const std::string cmd = "env PYTHONPATH='" + std::string(VFRAY_PYTHONPATH) + "' '" + VFRAY_PYTHON +
     "' '" + py + "' '" + vtu + "' '" + png + "'";

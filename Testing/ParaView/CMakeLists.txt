@@ -88,7 +88,7 @@ if(VFRAY_PARAVIEW)
 endif()
 
 if(VFRAY_PVBATCH)
-  # The README's Python example, as written there.
+  # The Python example of plugin/README.md, as written there.
   vfray_paraview_test(readme
-    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_readme.py ${PROJECT_SOURCE_DIR}/README.md ${_pv_out})
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_readme.py ${PROJECT_SOURCE_DIR}/plugin/README.md ${_pv_out})
 endif()

@@ -1,6 +1,6 @@
-"""pvbatch: runs the README's Python example (between its paraview.py markers) with the
+"""pvbatch: runs the Python example of plugin/README.md (between its paraview.py markers) with the
 build tree's plugin path, then checks that VF-Ray rendered something.
-Usage: pvbatch test_readme.py README.md OUTDIR"""
+Usage: pvbatch test_readme.py plugin/README.md OUTDIR"""
 import os
 import re
 import sys
@@ -15,7 +15,7 @@ script = block.group(1)
 path = 'build/lib/paraview-5.11/plugins/VFRay/VFRay.so'
 if path not in script:
     sys.exit('the README example does not load %s' % path)
-exec(compile(script.replace(path, os.environ['VFRAY_PLUGIN']), 'README.md', 'exec'))
+exec(compile(script.replace(path, os.environ['VFRAY_PLUGIN']), readme, 'exec'))
 
 from paraview import simple as pvs  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
