@@ -7,6 +7,7 @@
 // entries. The work saved is measured as stage 3a's entry tests (boxPixels).
 #include "render_test_util.h"
 
+#include "vfray/frame.h"
 #include "vfray/generate.h"
 
 #include <cstdio>
