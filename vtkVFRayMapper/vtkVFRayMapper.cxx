@@ -4,7 +4,9 @@
 #include "vtkVFRayInput.h"
 #include "vtkVFRayView.h"
 
+#include "vfray/backend.h"
 #include "vfray/error.h"
+#include "vfray/integration_mode.h"
 #include "vfray/mesh.h"
 #include "vfray/render.h"
 #include "vfray/renderer.h"
@@ -31,6 +33,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstddef>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -42,24 +45,48 @@
 namespace
 {
 
-/// The one place that names the kernel library's backend. vfray::Renderer (Auto, CUDA,
-/// OpenMP) replaces vfray::OpenMPRenderer here when the library has it: its render()
-/// has the same signature.
+// The VTK int properties are the rows' indices in the kernel library's tables.
+template <class E, std::size_t N>
+constexpr bool rowIs(const vfray::EnumTable<E, N>& table, int index, E value)
+{
+  return index >= 0 && std::size_t(index) < N && table[std::size_t(index)].value == value;
+}
+static_assert(rowIs(vfray::kBackends, vtkVFRayMapper::Auto, vfray::Backend::Auto) &&
+    rowIs(vfray::kBackends, vtkVFRayMapper::CUDA, vfray::Backend::CUDA) &&
+    rowIs(vfray::kBackends, vtkVFRayMapper::OpenMP, vfray::Backend::OpenMP),
+  "vtkVFRayMapper's backends are the rows of vfray::kBackends");
+static_assert(rowIs(vfray::kIntegrationModes, vtkVFRayMapper::IntegrationExact, vfray::IntegrationMode::Exact) &&
+    rowIs(vfray::kIntegrationModes, vtkVFRayMapper::IntegrationAveraged, vfray::IntegrationMode::Averaged) &&
+    rowIs(vfray::kIntegrationModes, vtkVFRayMapper::IntegrationPsiTable, vfray::IntegrationMode::PsiTable),
+  "vtkVFRayMapper's integration modes are the rows of vfray::kIntegrationModes");
+
+/// The row of a VTK int property, or null outside the table.
+template <class E, std::size_t N>
+const vfray::EnumEntry<E>* rowOf(const vfray::EnumTable<E, N>& table, int index)
+{
+  return index >= 0 && std::size_t(index) < N ? &table[std::size_t(index)] : nullptr;
+}
+
+/// The row's value; the first row's outside the table (the property is clamped to it).
+template <class E, std::size_t N>
+E valueOf(const vfray::EnumTable<E, N>& table, int index)
+{
+  const vfray::EnumEntry<E>* row = rowOf(table, index);
+  return row ? row->value : table[0].value;
+}
+
+/// The one place that holds the kernel library's renderer.
 class BackendRenderer
 {
 public:
   void render(int backend, const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
     const vfray::RenderOptions& options, vfray::Image& image, vfray::RenderStats* stats)
   {
-    this->Impl.setBackend(backend == vtkVFRayMapper::CUDA ? vfray::Backend::CUDA
-        : backend == vtkVFRayMapper::OpenMP            ? vfray::Backend::OpenMP
-                                                       : vfray::Backend::Auto);
+    this->Impl.setBackend(valueOf(vfray::kBackends, backend));
     this->Impl.render(layout, tf, camera, options, image, stats);
   }
-  int activeBackend() const
-  {
-    return this->Impl.activeBackend() == vfray::Backend::CUDA ? vtkVFRayMapper::CUDA : vtkVFRayMapper::OpenMP;
-  }
+  /// A row of vfray::kBackends (the table is indexed by value).
+  int activeBackend() const { return static_cast<int>(this->Impl.activeBackend()); }
   /// Why Auto rendered on OpenMP ("" when it did not need to).
   const std::string& fallbackReason() const { return this->Impl.fallbackReason(); }
 
@@ -150,32 +177,24 @@ vtkVFRayMapper::~vtkVFRayMapper()
 
 const char* vtkVFRayMapper::GetBackendAsString(int backend)
 {
-  switch (backend)
-  {
-    case Auto:
-      return "Auto";
-    case CUDA:
-      return "CUDA";
-    case OpenMP:
-      return "OpenMP";
-    default:
-      return "none";
-  }
+  const auto* row = rowOf(vfray::kBackends, backend);
+  return row ? row->vtkName : "none";
+}
+
+int vtkVFRayMapper::GetNumberOfBackends()
+{
+  return static_cast<int>(vfray::kBackends.size());
 }
 
 const char* vtkVFRayMapper::GetIntegrationModeAsString(int mode)
 {
-  switch (mode)
-  {
-    case IntegrationExact:
-      return "Exact";
-    case IntegrationAveraged:
-      return "Averaged";
-    case IntegrationPsiTable:
-      return "PsiTable";
-    default:
-      return "none";
-  }
+  const auto* row = rowOf(vfray::kIntegrationModes, mode);
+  return row ? row->vtkName : "none";
+}
+
+int vtkVFRayMapper::GetNumberOfIntegrationModes()
+{
+  return static_cast<int>(vfray::kIntegrationModes.size());
 }
 
 double vtkVFRayMapper::GetBytesPerTet()
@@ -293,9 +312,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vfray::RenderOptions options;
     options.earlyTermination = this->EarlyTerminationThreshold;
     options.numThreads = this->NumberOfThreads;
-    options.integration = this->IntegrationMode == IntegrationAveraged ? vfray::IntegrationMode::Averaged
-      : this->IntegrationMode == IntegrationPsiTable                   ? vfray::IntegrationMode::PsiTable
-                                                                       : vfray::IntegrationMode::Exact;
+    options.integration = valueOf(vfray::kIntegrationModes, this->IntegrationMode);
     // Not only when ren->GetNumberOfPropsRendered(): under a render pass (ParaView's
     // compositing passes, vtkRenderStepsPass) that count is made after the frame.
     // Where nothing was drawn the depth is 1 and the rays go through.

@@ -81,7 +81,8 @@ public:
   vtkTypeMacro(vtkVFRayMapper, vtkUnstructuredGridVolumeMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Backends of the kernel library.
+  /// Backends of the kernel library: the rows of its table (vfray::kBackends), whose
+  /// index is the value here.
   enum BackendType
   {
     Auto = 0,  ///< CUDA where a device is present, else OpenMP
@@ -94,7 +95,7 @@ public:
    * The backend asked for (default Auto). A backend this build does not have is an
    * error at render time and nothing is drawn.
    */
-  vtkSetClampMacro(Backend, int, Auto, OpenMP);
+  vtkSetClampMacro(Backend, int, 0, GetNumberOfBackends() - 1);
   vtkGetMacro(Backend, int);
   void SetBackendToAuto() { this->SetBackend(Auto); }
   void SetBackendToCUDA() { this->SetBackend(CUDA); }
@@ -106,9 +107,13 @@ public:
    * render that failed.
    */
   int GetActiveBackend() const { return this->ActiveBackend; }
+  /// The backend's VTK name ("Auto", "CUDA", "OpenMP"), "none" for no backend.
   static const char* GetBackendAsString(int backend);
+  /// Backends there are: the values 0 to GetNumberOfBackends() - 1.
+  static int GetNumberOfBackends();
 
-  /// Integration modes of the kernel library (error bounds in the README).
+  /// Integration modes of the kernel library (error bounds in the README): the rows of
+  /// its table (vfray::kIntegrationModes), whose index is the value here.
   enum IntegrationModeType
   {
     IntegrationExact = 0,    ///< the closed form, exact for piecewise-linear functions
@@ -122,12 +127,15 @@ public:
    * and PsiTable trade colour accuracy for speed; opacity is exact in every mode.
    * Changing it re-renders without rebuilding the layout.
    */
-  vtkSetClampMacro(IntegrationMode, int, IntegrationExact, IntegrationPsiTable);
+  vtkSetClampMacro(IntegrationMode, int, 0, GetNumberOfIntegrationModes() - 1);
   vtkGetMacro(IntegrationMode, int);
   void SetIntegrationModeToExact() { this->SetIntegrationMode(IntegrationExact); }
   void SetIntegrationModeToAveraged() { this->SetIntegrationMode(IntegrationAveraged); }
   void SetIntegrationModeToPsiTable() { this->SetIntegrationMode(IntegrationPsiTable); }
+  /// The mode's VTK name ("Exact", "Averaged", "PsiTable"), "none" for no mode.
   static const char* GetIntegrationModeAsString(int mode);
+  /// Integration modes there are: the values 0 to GetNumberOfIntegrationModes() - 1.
+  static int GetNumberOfIntegrationModes();
   ///@}
 
   ///@{

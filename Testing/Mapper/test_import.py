@@ -21,6 +21,11 @@ def main():
     assert m.GetIntegrationMode() == vtkVFRayMapper.IntegrationExact
     m.SetIntegrationModeToPsiTable()
     assert m.GetIntegrationModeAsString(m.GetIntegrationMode()) == "PsiTable"
+    # Every mode and backend the library has, by number, as ParaView sets them.
+    modes = [m.GetIntegrationModeAsString(i) for i in range(m.GetNumberOfIntegrationModes())]
+    assert modes[m.IntegrationPsiTable] == "PsiTable" and m.GetIntegrationModeMaxValue() == len(modes) - 1, modes
+    backends = [m.GetBackendAsString(i) for i in range(m.GetNumberOfBackends())]
+    assert backends[m.OpenMP] == "OpenMP" and m.GetBackendMaxValue() == len(backends) - 1, backends
     m.SetIntegrationMode(vtkVFRayMapper.IntegrationExact)
 
     src = vtkRTAnalyticSource()

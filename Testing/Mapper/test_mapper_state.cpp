@@ -1,6 +1,7 @@
 // vtkVFRayMapper's state across frames: the layout cache and its counters, progress
 // events, the backend and integration-mode properties, the sample distance, PrintSelf.
 #include "vfray/backend.h"
+#include "vfray/integration_mode.h"
 #include "mapper_test_util.h"
 
 #include <vtkCellData.h>
@@ -364,6 +365,38 @@ TEST(MapperIntegration, ModeChangesTheImageNotTheLayout)
   EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationPsiTable);
   s.mapper->SetIntegrationMode(-3);
   EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationExact);
+}
+
+// The int properties are the rows of the kernel library's tables: every row can be set,
+// names itself with its VTK name, and the clamp bounds are the first and last rows.
+TEST(MapperEnums, PropertiesAreTheRowsOfTheTables)
+{
+  vtkNew<vtkVFRayMapper> m;
+  ASSERT_EQ(vtkVFRayMapper::GetNumberOfBackends(), int(vfray::kBackends.size()));
+  EXPECT_EQ(m->GetBackendMinValue(), 0);
+  EXPECT_EQ(m->GetBackendMaxValue(), int(vfray::kBackends.size()) - 1);
+  for (const auto& row : vfray::kBackends)
+  {
+    const int i = int(row.value);
+    EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(i), row.vtkName);
+    m->SetBackend(i);
+    EXPECT_EQ(m->GetBackend(), i);
+  }
+  EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(-1), "none");
+  EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(int(vfray::kBackends.size())), "none");
+
+  ASSERT_EQ(vtkVFRayMapper::GetNumberOfIntegrationModes(), int(vfray::kIntegrationModes.size()));
+  EXPECT_EQ(m->GetIntegrationModeMinValue(), 0);
+  EXPECT_EQ(m->GetIntegrationModeMaxValue(), int(vfray::kIntegrationModes.size()) - 1);
+  for (const auto& row : vfray::kIntegrationModes)
+  {
+    const int i = int(row.value);
+    EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(i), row.vtkName);
+    m->SetIntegrationMode(i);
+    EXPECT_EQ(m->GetIntegrationMode(), i);
+  }
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(-1), "none");
+  EXPECT_STREQ(vtkVFRayMapper::GetIntegrationModeAsString(int(vfray::kIntegrationModes.size())), "none");
 }
 
 TEST(MapperSampleDistance, AutoAdjustFollowsTheAllocatedTime)

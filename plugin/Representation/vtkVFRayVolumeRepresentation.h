@@ -38,8 +38,8 @@ public:
 
   ///@{
   /**
-   * Forwarded to vtkVFRayMapper: backend (0 Auto, 1 CUDA, 2 OpenMP), integration mode
-   * (0 Exact, 1 Averaged, 2 PsiTable), early ray termination opacity (1 disables it),
+   * Forwarded to vtkVFRayMapper: backend and integration mode (its BackendType and
+   * IntegrationModeType), early ray termination opacity (1 disables it),
    * image sample distance (pixels per ray, 1 casts one ray per pixel) and OpenMP threads
    * (0: all). They change the mapper only, not this representation's data, so the next
    * render uses them without re-running the pipeline or rebuilding the layout.
