@@ -28,8 +28,13 @@ target_link_libraries(vfray_core PUBLIC vfray_core_headers PRIVATE OpenMP::OpenM
 target_compile_options(vfray_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VFRAY_WARNINGS}>)
 
 if(VFRAY_HAVE_CUDA)
-  target_sources(vfray_core PRIVATE src/frame_kernels.cu src/render_cuda.cu src/trace_pixels_exact.cu
-    src/trace_pixels_averaged.cu src/trace_pixels_psitable.cu)
+  target_sources(vfray_core PRIVATE
+    src/frame_kernels.cu
+    src/render_cuda.cu
+    # Stage 3c's pixel kernels, one file per row of kIntegrationModes.
+    src/trace_pixels_averaged.cu
+    src/trace_pixels_exact.cu
+    src/trace_pixels_psitable.cu)
   # The runtime linked statically: a machine without the toolkit runs the library, and
   # one without a driver gets a clear message from cudaUsable().
   target_link_libraries(vfray_core PRIVATE CUDA::cudart_static)

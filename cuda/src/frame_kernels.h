@@ -54,16 +54,11 @@ void selectActivePixels(const uint32_t* counts, int width, int height, bool all,
   void* scratch, std::size_t scratchBytes, cudaStream_t stream);
 /// Zero colour and infinite depth everywhere.
 void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream);
-/// Stage 3c, pixel schedule, in mode M (compiled in trace_pixels_<mode>.cu).
+/// Stage 3c, pixel schedule, in mode M: declared only, each row of kIntegrationModes
+/// instantiated in its trace_pixels_<mode>.cu (a missing one fails at link time).
 template <IntegrationMode M>
 void launchTracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
   Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream);
-extern template void launchTracePixels<IntegrationMode::Exact>(const FrameParams&, const uint32_t*, uint32_t,
-  const uint32_t*, Entry*, glm::vec4*, float*, Counters*, cudaStream_t);
-extern template void launchTracePixels<IntegrationMode::Averaged>(const FrameParams&, const uint32_t*, uint32_t,
-  const uint32_t*, Entry*, glm::vec4*, float*, Counters*, cudaStream_t);
-extern template void launchTracePixels<IntegrationMode::PsiTable>(const FrameParams&, const uint32_t*, uint32_t,
-  const uint32_t*, Entry*, glm::vec4*, float*, Counters*, cudaStream_t);
 
 /// Stage 3c, pixel schedule: tracePixel for each active pixel, in the frame's FrameSpec.
 void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
