@@ -199,9 +199,19 @@ inline double maxSegmentColourChange(const vfray::Scene& s)
 
 /// K of a mode's scene bound: a pixel's colour is within K dc alpha of Exact's, dc the
 /// largest colour change of one segment (maxSegmentColourChange), alpha its opacity.
+/// No default: a new mode must state its bound here (-Wswitch).
 inline double modeFactor(vfray::IntegrationMode m)
 {
-  return m == vfray::IntegrationMode::Averaged ? 0.5 : m == vfray::IntegrationMode::PsiTable ? vfray::kPsiTableMaxError : 0.0;
+  switch (m)
+  {
+    case vfray::IntegrationMode::Exact:
+      return 0.0;
+    case vfray::IntegrationMode::Averaged:
+      return 0.5;
+    case vfray::IntegrationMode::PsiTable:
+      return vfray::kPsiTableMaxError;
+  }
+  return 0.0;
 }
 
 /// Every pixel's colour within tol + K dc alpha of the exact image (and its opacity

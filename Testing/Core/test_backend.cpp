@@ -22,7 +22,7 @@ vfray::Scene smallScene()
 
 TEST(Backend, NamesRoundTrip)
 {
-  for (vfray::Backend b : { vfray::Backend::Auto, vfray::Backend::CUDA, vfray::Backend::OpenMP })
+  for (vfray::Backend b : vfray::enumValues(vfray::kBackends))
     EXPECT_EQ(vfray::parseBackend(vfray::backendName(b)), b);
   EXPECT_EQ(vfray::parseBackend("CUDA"), vfray::Backend::CUDA);
   EXPECT_THROW(vfray::parseBackend("vulkan"), vfray::Error);

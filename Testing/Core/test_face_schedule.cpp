@@ -89,8 +89,7 @@ void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
   const vfray::TFTable tf(s.tf);
   const vfray::Camera c = vfray::Camera::fromDesc(s.camera);
   vfray::Image exactPixel;
-  for (vfray::IntegrationMode mode :
-    { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+  for (vfray::IntegrationMode mode : vfray::enumValues(vfray::kIntegrationModes))
   {
     SCOPED_TRACE(vfray::integrationModeName(mode));
     vfray::RenderOptions opt;

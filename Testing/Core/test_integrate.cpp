@@ -689,8 +689,10 @@ TEST(TFTable, ClearRangeMatchesIntegration)
             EXPECT_EQ(plain.alpha, skipped.alpha);
             EXPECT_EQ(plain.color, skipped.color);
             EXPECT_EQ(p0, p1); // the same search hint for the next segment
-            for (vfray::IntegrationMode m : { vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+            for (vfray::IntegrationMode m : vfray::enumValues(vfray::kIntegrationModes))
             {
+              if (m == vfray::IntegrationMode::Exact)
+                continue; // above
               vfray::RayAccum a, b;
               int q0 = -1, q1 = -1;
               vfray::withIntegrationMode(m, [&](auto mode) {

@@ -14,8 +14,7 @@ namespace
 using vfray_test::compareWithReference;
 using vfray_test::renderLibrary;
 
-constexpr vfray::IntegrationMode kModes[] = { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged,
-  vfray::IntegrationMode::PsiTable };
+constexpr auto kModes = vfray::enumValues(vfray::kIntegrationModes);
 
 vfray::RenderOptions inMode(vfray::IntegrationMode m)
 {

@@ -47,8 +47,7 @@ TEST(Specialise, EveryFeatureSetGivesTheUnspecialisedImage)
   const bool onCuda = vfray_test::testBackend() == vfray::Backend::CUDA;
 
   for (int bits = 0; bits < 16; ++bits)
-    for (vfray::IntegrationMode mode :
-      { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged, vfray::IntegrationMode::PsiTable })
+    for (vfray::IntegrationMode mode : vfray::enumValues(vfray::kIntegrationModes))
     {
       const Case c{ (bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0, mode };
       SCOPED_TRACE(c.name());

@@ -11,13 +11,14 @@
 #include "vfray/generate.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 namespace
 {
 using vfray::IntegrationMode;
 
-constexpr IntegrationMode kModes[] = { IntegrationMode::Exact, IntegrationMode::Averaged, IntegrationMode::PsiTable };
+constexpr auto kModes = vfray::enumValues(vfray::kIntegrationModes);
 constexpr int kSize = 8;
 
 /// A column [0, 1]^2 x [0, length] of `layers` hexahedra (6 tets each) whose scalar runs
@@ -107,8 +108,8 @@ constexpr double kFloatRelative = 1e-5;
 
 struct SlabResult
 {
-  double worstExcess[3] = { 0.0, 0.0, 0.0 }; ///< per mode: max (error - Exact's tolerance) / mode bound
-  double worstError[3] = { 0.0, 0.0, 0.0 };  ///< per mode: max RGBA error
+  std::array<double, kModes.size()> worstExcess{}; ///< per mode: max (error - Exact's tolerance) / mode bound
+  std::array<double, kModes.size()> worstError{};  ///< per mode: max RGBA error
 };
 
 /// Renders the slab in every mode and checks every pixel; returns the worst errors.
@@ -119,7 +120,7 @@ SlabResult expectSlab(const vfray::Scene& s, double sFront, double sBack, double
   const RayBudget budget = budgetOf(table, sFront, sBack, length);
   const double alpha = double(ex.alpha);
   SlabResult out;
-  for (std::size_t m = 0; m < 3; ++m)
+  for (std::size_t m = 0; m < kModes.size(); ++m)
   {
     const IntegrationMode mode = kModes[m];
     SCOPED_TRACE(vfray::integrationModeName(mode));
@@ -156,8 +157,11 @@ SlabResult expectSlab(const vfray::Scene& s, double sFront, double sBack, double
 
 void print(const char* what, const SlabResult& r)
 {
-  std::printf("%s: max error exact %.3g, averaged %.3g (%.2f of its bound), psitable %.3g (%.2f of its bound)\n", what,
-    r.worstError[0], r.worstError[1], r.worstExcess[1], r.worstError[2], r.worstExcess[2]);
+  std::printf("%s: max error", what);
+  for (std::size_t m = 0; m < kModes.size(); ++m)
+    std::printf("%s %s %.3g (%.2f of its bound)", m ? "," : "", vfray::integrationModeName(kModes[m]), r.worstError[m],
+      r.worstExcess[m]);
+  std::printf("\n");
 }
 
 const vfray::ColorPoint kRed{ 0.0f, 1.0f, 0.1f, 0.0f };
@@ -198,8 +202,8 @@ TEST(StiffScene, Opaque)
     const vfray::Scene s = slab(1, 4.0, 0.0, 1.0, ramp(kRed, kBlue, { { 0.0f, 0.7f }, { 1.0f, 1.0f } }, unit));
     const SlabResult r = expectSlab(s, 0.0, 1.0, 4.0);
     print("opaque", r);
-    EXPECT_LE(r.worstError[0], 1e-6) << "Exact gives the entry colour";
-    EXPECT_LE(r.worstError[2], 1e-6) << "the table's edge g = 1 holds the limit";
+    EXPECT_LE(r.worstError[std::size_t(IntegrationMode::Exact)], 1e-6) << "Exact gives the entry colour";
+    EXPECT_LE(r.worstError[std::size_t(IntegrationMode::PsiTable)], 1e-6) << "the table's edge g = 1 holds the limit";
   }
 }
 
@@ -262,8 +266,10 @@ TEST(StiffScene, ModesAgainstReference)
   const vfref::ImageError e0 = vfref::compare(ref.rgba, vfray_test::flat(exact));
   std::printf("exact vs reference: RMSE %.3g max %.3g; largest colour change of a segment %.3g\n", e0.rmseRGBA,
     e0.maxRGBA, dc);
-  for (IntegrationMode mode : { IntegrationMode::Averaged, IntegrationMode::PsiTable })
+  for (IntegrationMode mode : kModes)
   {
+    if (mode == IntegrationMode::Exact)
+      continue; // the tolerance's own term
     SCOPED_TRACE(vfray::integrationModeName(mode));
     opt.integration = mode;
     const vfray::Image img = vfray_test::renderLibrary(s, opt);

@@ -19,8 +19,7 @@ using vfray_test::renderLibrary;
 
 constexpr double kTolerance = 1e-6;
 
-constexpr vfray::IntegrationMode kModes[] = { vfray::IntegrationMode::Exact, vfray::IntegrationMode::Averaged,
-  vfray::IntegrationMode::PsiTable };
+constexpr auto kModes = vfray::enumValues(vfray::kIntegrationModes);
 
 struct Band
 {

@@ -50,6 +50,16 @@ constexpr const EnumEntry<E>& enumEntry(const EnumTable<E, N>& t, E v)
   return t[static_cast<std::size_t>(v)];
 }
 
+/// The rows' values in order, for loops over every value: `for (E v : enumValues(t))`.
+template <class E, std::size_t N>
+constexpr std::array<E, N> enumValues(const EnumTable<E, N>& t)
+{
+  std::array<E, N> values{};
+  for (std::size_t i = 0; i < N; ++i)
+    values[i] = t[i].value;
+  return values;
+}
+
 /// The value whose name, VTK name or label is `text`; false if none is.
 template <class E, std::size_t N>
 bool findEnum(const EnumTable<E, N>& t, const std::string& text, E& value)
