@@ -1,6 +1,14 @@
 add_executable(vfray-bench vfray_bench.cpp image_io.cpp)
 target_link_libraries(vfray-bench PRIVATE vfray_core vfray_reference OpenMP::OpenMP_CXX)
 target_compile_options(vfray-bench PRIVATE ${VFRAY_WARNINGS})
+# Its choices take any of a table row's names (--list exits after the options before it
+# parsed), and an unknown one is refused with the names it could have been.
+add_test(NAME vfray-bench.names COMMAND vfray-bench --integration psitable --integration "Psi Table"
+  --backend OpenMP --schedule Face --list integration)
+set_tests_properties(vfray-bench.names PROPERTIES LABELS core FAIL_REGULAR_EXPRESSION "unknown")
+add_test(NAME vfray-bench.unknown-name COMMAND vfray-bench --integration nope)
+set_tests_properties(vfray-bench.unknown-name PROPERTIES LABELS core
+  PASS_REGULAR_EXPRESSION "unknown integration mode 'nope' \\(exact, ")
 
 # vfray-demo (make demo): the default scene through vtkVFRayMapper and VTK's own
 # unstructured-grid mappers, each against the reference renderer.

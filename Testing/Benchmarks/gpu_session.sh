@@ -93,7 +93,7 @@ for step in "$@"; do
     modes)
       # Each integration mode, early termination on (the default 0.999) and off, side by side.
       phase modes
-      for m in exact averaged psitable; do
+      for m in $("$BENCH" --list integration); do
         bench bf512-$m --snapshot "$D/bf512.vfs" --integration $m --compare-openmp
         bench bf1024-$m --snapshot "$D/bf512.vfs" --size 1024x1024 --integration $m
         bench bf1024-$m-noet --snapshot "$D/bf512.vfs" --size 1024x1024 --integration $m --early 1

@@ -37,8 +37,10 @@ bf spec-parallel --interleave specialise --parallel
 bf spec-depth --interleave specialise --depth
 bf spec-no-early-termination --interleave specialise --early 1
 bf spec-cell-scalars --interleave specialise --cell-scalars
-bf spec-averaged --interleave specialise --integration averaged
-bf spec-psitable --interleave specialise --integration psitable
+# The other integration modes (spec-perspective is exact), each as vfray-bench names it.
+for mode in $("$BENCH" --list integration); do
+  [ "$mode" = exact ] || bf "spec-$mode" --interleave specialise --integration "$mode"
+done
 # What each feature costs: the specialised frame with it against the one without
 # (spec-perspective), from the lines above; and cell scalars against split cells.
 bf cells-split --split-cells

@@ -5,8 +5,11 @@
 #include "image_io.h"
 #include "reference_renderer.h"
 
+#include "vfray/backend.h"
+#include "vfray/enum_table.h"
 #include "vfray/error.h"
 #include "vfray/generate.h"
+#include "vfray/integration_mode.h"
 #include "vfray/renderer.h"
 #include "vfray/scene.h"
 
@@ -24,7 +27,8 @@
 
 namespace
 {
-const char* kUsage = R"(usage: vfray-bench [options]
+// The names of the choices come from the library's tables (see usage()).
+const char* kUsageHead = R"(usage: vfray-bench [options]
   --snapshot FILE       scene from a snapshot (vfray-convert writes them)
   --mesh FILE           the mesh of a snapshot, with a generated scene's camera and
                         transfer function
@@ -32,10 +36,8 @@ const char* kUsage = R"(usage: vfray-bench [options]
   --n N                 cells per axis of a generated scene (default 16)
   --refine K            split every tet into 8, K times
   --size WxH            image size (default: the scene's, 512x512 for generated)
-  --backend NAME        auto (default: CUDA where usable, else OpenMP), cuda, openmp
-  --schedule NAME       CUDA stage 3: pixel (default) or face (the paper's)
-  --integration NAME    exact (default), averaged or psitable (see the README)
-  --threads T           OpenMP threads (default: all)
+)";
+const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all)
   --frames N            timed frames (default 10)
   --warmup N            untimed frames first (default 2)
   --rotate DEG          azimuth step between frames (default 0.5; 0 keeps the camera)
@@ -75,12 +77,47 @@ const char* kUsage = R"(usage: vfray-bench [options]
                         uploads included), bytes uploaded and allocations per frame
   --image FILE          write the first frame (.ppm or .pfm)
   --save-snapshot FILE  write the scene as a snapshot
+  --list WHAT           print the names of WHAT (backend, schedule, integration), one a
+                        line, and exit
 )";
+
+std::string usage()
+{
+  return std::string(kUsageHead) + "  --backend NAME        " + vfray::enumNames(vfray::kBackends) +
+    " (default auto: CUDA where usable, else OpenMP)\n"
+    "  --schedule NAME       CUDA stage 3: " + vfray::enumNames(vfray::kSchedules) +
+    " (default pixel; face: the paper's)\n"
+    "  --integration NAME    " + vfray::enumNames(vfray::kIntegrationModes) +
+    " (default exact; see the README)\n" + kUsageTail;
+}
+
+/// --list: the table's lower-case names, one a line, for scripts that loop over them.
+template <class E, std::size_t N>
+void printNames(const vfray::EnumTable<E, N>& table)
+{
+  for (const vfray::EnumEntry<E>& row : table)
+    std::printf("%s\n", row.name);
+}
+
+[[noreturn]] void list(const std::string& what)
+{
+  if (what == "backend")
+    printNames(vfray::kBackends);
+  else if (what == "schedule")
+    printNames(vfray::kSchedules);
+  else if (what == "integration")
+    printNames(vfray::kIntegrationModes);
+  else
+    throw vfray::Error("--list takes backend, schedule or integration, not '" + what + "'");
+  std::exit(0);
+}
 
 struct Args
 {
-  std::string snapshot, mesh, scene = "default", image, saveSnapshot, backend = "auto", schedule = "pixel",
-    integration = "exact", tf;
+  std::string snapshot, mesh, scene = "default", image, saveSnapshot, tf;
+  vfray::Backend backend = vfray::Backend::Auto;
+  vfray::Schedule schedule = vfray::Schedule::Pixel;
+  vfray::IntegrationMode integration = vfray::IntegrationMode::Exact;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999, zoom = 1.0;
   std::string interleave; ///< a saving timed on and off, frame by frame
@@ -119,9 +156,9 @@ Args parse(int argc, char** argv)
     else if (k == "--mesh")
       a.mesh = value();
     else if (k == "--schedule")
-      a.schedule = value();
+      a.schedule = vfray::parseSchedule(value());
     else if (k == "--integration")
-      a.integration = value();
+      a.integration = vfray::parseIntegrationMode(value());
     else if (k == "--compare-openmp")
       a.compareOpenMP = true;
     else if (k == "--scene")
@@ -137,7 +174,7 @@ Args parse(int argc, char** argv)
         throw vfray::Error("--size takes WxH, got '" + v + "'");
     }
     else if (k == "--backend")
-      a.backend = value();
+      a.backend = vfray::parseBackend(value());
     else if (k == "--threads")
       a.threads = std::stoi(value());
     else if (k == "--frames")
@@ -186,13 +223,15 @@ Args parse(int argc, char** argv)
       a.image = value();
     else if (k == "--save-snapshot")
       a.saveSnapshot = value();
+    else if (k == "--list")
+      list(value());
     else if (k == "--help" || k == "-h")
     {
-      std::cout << kUsage;
+      std::cout << usage();
       std::exit(0);
     }
     else
-      throw vfray::Error("unknown option '" + k + "'\n" + kUsage);
+      throw vfray::Error("unknown option '" + k + "'\n" + usage());
   }
   return a;
 }
@@ -447,8 +486,7 @@ int main(int argc, char** argv)
     const Args a = parse(argc, argv);
     if ((a.cellScalars || a.splitCells) && a.reference)
       throw vfray::Error("--reference takes point scalars; --cell-scalars has none");
-    const vfray::Backend backend = vfray::parseBackend(a.backend);
-    const vfray::IntegrationMode integration = vfray::parseIntegrationMode(a.integration);
+    const vfray::Backend backend = a.backend;
     std::string description;
     vfray::Scene scene = makeScene(a, description);
     if (!a.saveSnapshot.empty())
@@ -467,8 +505,8 @@ int main(int argc, char** argv)
     vfray::RenderOptions opt;
     opt.numThreads = a.threads > 0 ? a.threads : omp_get_max_threads();
     opt.earlyTermination = float(a.early);
-    opt.schedule = vfray::parseSchedule(a.schedule);
-    opt.integration = integration;
+    opt.schedule = a.schedule;
+    opt.integration = a.integration;
     opt.skipTransparent = a.skipTransparent;
     opt.specialise = a.specialise;
     opt.cullFootprint = a.cullFootprint;
