@@ -22,6 +22,8 @@
 #include "bench_window.h"
 #include "regression_scenes.h"
 
+#include "vfray/backend.h"
+
 #include "ref_analytic.h"
 #include "ref_transfer.h"
 
@@ -45,8 +47,6 @@
 #include <map>
 #include <sstream>
 #include <thread>
-#include <tuple>
-#include <type_traits>
 #include <utility>
 
 using namespace mapper_test;
@@ -104,64 +104,13 @@ Args parse(int argc, char** argv)
   return a;
 }
 
-// The integration modes of vtkVFRayMapper where it has them (SetIntegrationMode), else
-// the one it has (exact): the tool builds against either.
-template <class M, class = void>
-struct HasModes : std::false_type
-{
-};
-template <class M>
-struct HasModes<M, std::void_t<decltype(std::declval<M&>().SetIntegrationMode(0))>> : std::true_type
-{
-};
-
-template <class M = vtkVFRayMapper>
+/// vtkVFRayMapper's integration modes: (value, VTK name) of each row of the library's table.
 std::vector<std::pair<int, std::string>> integrationModes()
 {
-  if constexpr (HasModes<M>::value)
-  {
-    std::vector<std::pair<int, std::string>> v;
-    for (int m : { int(M::IntegrationExact), int(M::IntegrationAveraged), int(M::IntegrationPsiTable) })
-    {
-      const char* name = M::GetIntegrationModeAsString(m);
-      v.emplace_back(m, name ? name : std::to_string(m));
-    }
-    return v;
-  }
-  else
-    return { { 0, "Exact" } };
-}
-
-template <class M>
-void setIntegrationMode(M* m, int mode)
-{
-  if constexpr (HasModes<M>::value)
-    m->SetIntegrationMode(mode);
-  else
-    (void)m, (void)mode;
-}
-
-// The reference camera at the window's pixel centres, or at vtkVFRayMapper's rays for
-// its w x h image. cameraOf's `texels` flag puts the mapper's rays where
-// vtkRayCastImageDisplayHelper draws the corner texels (on the viewport's edges); a
-// cameraOf without the flag is that of a display whose pixels are the rays, at the
-// pixel centres of a w x h viewport.
-template <class R, class = void>
-struct TexelCamera : std::false_type
-{
-};
-template <class R>
-struct TexelCamera<R, std::void_t<decltype(cameraOf(std::declval<R*>(), 0, 0, true))>> : std::true_type
-{
-};
-
-template <class R>
-vfray::CameraDesc referenceCamera(R* ren, int w, int h, bool mapperRays)
-{
-  if constexpr (TexelCamera<R>::value)
-    return cameraOf(ren, w, h, mapperRays);
-  else
-    return (void)mapperRays, cameraOf(ren, w, h);
+  std::vector<std::pair<int, std::string>> v;
+  for (int m = 0; m < vtkVFRayMapper::GetNumberOfIntegrationModes(); ++m)
+    v.emplace_back(m, vtkVFRayMapper::GetIntegrationModeAsString(m));
+  return v;
 }
 
 double cubeField(const glm::dvec3& p)
@@ -377,15 +326,15 @@ public:
   vtkVolume* volume() { return Volume; }
   void useImageProperty(vtkVolumeProperty* p) { Volume->SetProperty(p ? p : Property.Get()); }
 
-  /// The reference image through the renderer's camera at w x h rays: at the window's
-  /// pixel centres, or (texels) at vtkVFRayMapper's rays.
-  const std::vector<double>& reference(int w, int h, bool texels)
+  /// The reference image through the renderer's camera at the pixel centres of a w x h
+  /// viewport: the window's, or vtkVFRayMapper's rays (a display whose pixels are its rays).
+  const std::vector<double>& reference(int w, int h)
   {
-    const auto key = std::make_tuple(w, h, texels);
+    const auto key = std::make_pair(w, h);
     auto it = Refs.find(key);
     if (it != Refs.end())
       return it->second;
-    Ref.camera = referenceCamera(Ren, w, h, texels);
+    Ref.camera = cameraOf(Ren, w, h);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<double> img = S.analytic ? vfref::analyticCube(Ref, S.analytic) : vfref::render(Ref).rgba;
     RefMs += bench::msSince(t0);
@@ -425,7 +374,7 @@ public:
     cam->DeepCopy(View);
     r.t = bench::timing(first, ms);
     r.nonfinite = nonFinite(img);
-    r.e = vfref::compare(reference(Size, Size, false), img);
+    r.e = vfref::compare(reference(Size, Size), img);
     return r;
   }
 
@@ -439,7 +388,7 @@ private:
   vtkNew<vtkCamera> View; ///< the scene's view
   vtkSmartPointer<vtkVolumeProperty> Property;
   vfray::Scene Ref;
-  std::map<std::tuple<int, int, bool>, std::vector<double>> Refs;
+  std::map<std::pair<int, int>, std::vector<double>> Refs;
   double RefMs = 0.0;
 };
 
@@ -510,7 +459,7 @@ void report(Csv& csv, Totals& tot, const Row& r)
 
 /// Every mapper on one scene.
 void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& resampled, Csv& csv, Totals& tot,
-  std::string& cudaStatus)
+  std::map<int, std::string>& deviceStatus)
 {
   auto wanted = [&](const char* m) { return std::find(a.mappers.begin(), a.mappers.end(), m) != a.mappers.end(); };
   // vtkVFRayMapper: each backend that renders here, mode, sample distance, threshold.
@@ -519,34 +468,37 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& r
   vf->AutoAdjustSampleDistancesOff();
   vf->SetNumberOfThreads(a.threads);
   EventLog errors(vf);
-  for (int backend : { int(vtkVFRayMapper::OpenMP), int(vtkVFRayMapper::CUDA) })
+  for (int backend = 0; backend < vtkVFRayMapper::GetNumberOfBackends(); ++backend)
   {
     if (!wanted("vfray"))
       break;
+    if (backend == vtkVFRayMapper::Auto)
+      continue; // the others are each measured
     vf->SetBackend(backend);
-    if (backend == vtkVFRayMapper::CUDA)
+    if (backend != vtkVFRayMapper::OpenMP)
     {
-      // Only where a device is usable: one frame tells.
+      // A device backend only where it is usable: one frame tells.
+      const char* name = vtkVFRayMapper::GetBackendAsString(backend);
       errors.messages.clear();
       b.volume()->SetMapper(vf);
       b.run(vf, 1);
-      if (!errors.messages.empty() || vf->GetActiveBackend() != vtkVFRayMapper::CUDA)
+      if (!errors.messages.empty() || vf->GetActiveBackend() != backend)
       {
         std::string why = errors.messages.empty() ? std::string("fell back") : errors.messages[0];
         why = why.substr(why.find("): ") == std::string::npos ? 0 : why.find("): ") + 3);
         why.erase(std::remove(why.begin(), why.end(), '\n'), why.end());
-        cudaStatus = "not usable here (" + why + ")";
-        std::printf("  %-12s vtkVFRayMapper CUDA skipped: %s\n", s.name.c_str(), cudaStatus.c_str());
+        deviceStatus[backend] = "not usable here (" + why + ")";
+        std::printf("  %-12s vtkVFRayMapper %s skipped: %s\n", s.name.c_str(), name, deviceStatus[backend].c_str());
         errors.messages.clear();
         continue;
       }
-      cudaStatus = "used";
+      deviceStatus[backend] = "used";
     }
     for (const auto& [mode, modeName] : integrationModes())
       for (double isd : { 1.0, 2.0 })
         for (double et : { 1.0, 0.999, 0.99, 0.95 })
         {
-          setIntegrationMode(vf.Get(), mode);
+          vf->SetIntegrationMode(mode);
           vf->SetImageSampleDistance(float(isd));
           vf->SetEarlyTerminationThreshold(float(et));
           std::vector<float> rays;
@@ -565,7 +517,7 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& r
           r.width = w;
           r.height = h;
           r.nonfinite = nonFinite(rays);
-          r.e = vfref::compare(b.reference(w, h, true), rays);
+          r.e = vfref::compare(b.reference(w, h), rays);
           report(csv, tot, r);
         }
   }
@@ -767,7 +719,7 @@ int main(int argc, char** argv)
     const std::string gl = bench::glRenderer(win);
 
     Csv csv(a.out + "/mappers.csv");
-    std::string cudaStatus = "not tried";
+    std::map<int, std::string> deviceStatus; ///< by backend: used, or why not; none: not tried
     ResampledImages resampled;
     std::vector<std::string> sceneLines;
     win->SetSize(a.size, a.size);
@@ -789,7 +741,7 @@ int main(int argc, char** argv)
         s.what.c_str());
       std::fflush(stdout);
       Bench b(win, ren, target, s, a.size);
-      benchScene(a, b, s, resampled, csv, tot, cudaStatus);
+      benchScene(a, b, s, resampled, csv, tot, deviceStatus);
       char line[512];
       std::snprintf(line, sizeof line, "%s: %s; %lld points, %lld tets; reference %.1f s", name.c_str(),
         s.what.c_str(), static_cast<long long>(s.grid->GetNumberOfPoints()),
@@ -806,9 +758,15 @@ int main(int argc, char** argv)
          << "cpu: " << cpuModel() << " (" << std::thread::hardware_concurrency() << " hardware threads)\n"
          << "threads: " << a.threads << " (OpenMP of vtkVFRayMapper, VTK's SMP and multithreader, llvmpipe)\n"
          << "vtk: " << vtkVersion::GetVTKVersion() << "\n"
-         << "opengl: " << gl << "\n"
-         << "cuda backend: " << cudaStatus << "\n"
-         << "integration modes: ";
+         << "opengl: " << gl << "\n";
+    for (int backend = 0; backend < vtkVFRayMapper::GetNumberOfBackends(); ++backend)
+      if (backend != vtkVFRayMapper::Auto && backend != vtkVFRayMapper::OpenMP)
+      {
+        const auto it = deviceStatus.find(backend);
+        cond << vfray::kBackends[std::size_t(backend)].name << " backend: "
+             << (it == deviceStatus.end() ? "not tried" : it->second) << "\n";
+      }
+    cond << "integration modes: ";
     const auto modes = integrationModes();
     for (std::size_t i = 0; i < modes.size(); ++i)
       cond << (i ? ", " : "") << modes[i].second;
