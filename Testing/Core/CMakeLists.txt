@@ -15,6 +15,9 @@ vfray_core_test(test_layout)
 vfray_core_test(test_face_schedule)
 vfray_core_test(test_backend)
 vfray_core_test(test_residency)
+# The plugin XML's enumerations against the library's tables (no ParaView needed).
+vfray_core_test(test_plugin_xml)
+target_compile_definitions(test_plugin_xml PRIVATE VFRAY_PLUGIN_XML="${PROJECT_SOURCE_DIR}/xml/VFRay.xml")
 
 set(VFRAY_GPU_VARIANTS "cuda" "cuda-face")
 set(VFRAY_GPU_ENV_cuda "VFRAY_TEST_BACKEND=cuda")
