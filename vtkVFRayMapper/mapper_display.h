@@ -1,7 +1,7 @@
 // What vtkVFRayMapper exchanges with the current framebuffer (the window's, or that of a
 // render pass such as ParaView's compositing): the depth it reads, and its premultiplied
 // float image, drawn as a quad over the renderer's viewport with texel centres where
-// their rays were cast (vtkVFRayView.h). Not part of the public API.
+// their rays were cast (mapper_view.h). Not part of the public API.
 #pragma once
 
 #include <vtkSmartPointer.h>
