@@ -40,7 +40,7 @@
  * linearly.
  *
  * IntegrationMode picks how each segment is integrated: exactly (the default), with
- * mean values (Bunyk's segment) or with Moreland and Angel's Psi table; the README gives
+ * mean values (Bunyk's segment) or with Moreland and Angel's Psi table; cuda/README.md gives
  * each mode's error bound.
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
@@ -112,7 +112,7 @@ public:
   /// Backends there are: the values 0 to GetNumberOfBackends() - 1.
   static int GetNumberOfBackends();
 
-  /// Integration modes of the kernel library (error bounds in the README): the rows of
+  /// Integration modes of the kernel library (error bounds in cuda/README.md): the rows of
   /// its table (vfray::kIntegrationModes), whose index is the value here.
   enum IntegrationModeType
   {

@@ -47,7 +47,7 @@
           opacity; colour off by up to half the colour change across the stretch, times
           its opacity).
           Psi Table: Moreland and Angel's partial pre-integration (colour within 2.5e-4
-          of the colour change, times the opacity). See the README for the bounds and what each costs.
+          of the colour change, times the opacity). See cuda/README.md for the bounds and what each costs.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="VFRayEarlyTermination"

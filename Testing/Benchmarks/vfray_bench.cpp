@@ -89,7 +89,7 @@ std::string usage()
     "  --schedule NAME       CUDA stage 3: " + vfray::enumNames(vfray::kSchedules) +
     " (default pixel; face: the paper's)\n"
     "  --integration NAME    " + vfray::enumNames(vfray::kIntegrationModes) +
-    " (default exact; see the README)\n" + kUsageTail;
+    " (default exact; see cuda/README.md)\n" + kUsageTail;
 }
 
 /// --list: the table's lower-case names, one a line, for scripts that loop over them.

@@ -4,7 +4,7 @@
 // vtkProjectedTetrahedraMapper and vtkUnstructuredGridVolumeRayCastMapper (Bunyk), each
 // window against the independent reference renderer.
 //   vfray-demo [--size N] [--frames N] [--vtk-frames N] [--threads N] [--out PREFIX]
-// Writes PREFIX.vtu (the scene, for README.md's script) and PREFIX.png (VF-Ray's window).
+// Writes PREFIX.vtu (the scene, for the render.py script of vtkVFRayMapper/README.md) and PREFIX.png (VF-Ray's window).
 // Run it under an X server (xvfb-run -a).
 #include "bench_args.h"
 #include "bench_window.h"

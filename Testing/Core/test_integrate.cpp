@@ -206,7 +206,7 @@ PieceError stressGrid(double& colourDouble)
 }
 } // namespace
 
-// The README's stress bounds for Exact in float, on the grid {0, 1e-9, ..., 1e9, inf}^2
+// cuda/README.md's stress bounds for Exact in float, on the grid {0, 1e-9, ..., 1e9, inf}^2
 // and five colour pairs (equal, different, one zero): colour within 5e-7 of the most
 // the piece can add, opacity within 2e-7 of itself, transmittance within 5e-8
 // (measured 4.2e-7, 1.2e-7, 4.2e-8).

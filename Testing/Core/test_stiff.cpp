@@ -3,7 +3,7 @@
 // through the renderer (OpenMP; the cuda. and cuda-face. variants on the device) in
 // every integration mode. Each pixel is checked against the long-double closed form of
 // its ray: Exact within float rounding, the other modes within their documented bounds
-// on top of that (integration_mode.h, the README), and nothing non-finite anywhere.
+// on top of that (integration_mode.h, cuda/README.md), and nothing non-finite anywhere.
 // Then every mode on the non-convex shell against the reference renderer.
 #include "exact_weights.h"
 #include "render_test_util.h"

@@ -1,7 +1,7 @@
 // The reference renderer's image of a regression scene as the window should show it: at
 // the window's pixel centres (magnified as the mapper draws a smaller image), with the
 // pixels where that comparison is not meaningful marked. Used by the check of the
-// baselines and by the README's script test.
+// baselines and by the test of vtkVFRayMapper/README.md's script.
 #pragma once
 
 #include "regression_scenes.h"

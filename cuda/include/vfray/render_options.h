@@ -21,7 +21,7 @@ struct RenderOptions
   /// Tet visits per ray; 0: twice the tet count plus 64 (a line crosses a convex cell
   /// once, so only a broken mesh reaches the bound).
   uint32_t maxStepsPerRay = 0;
-  /// How each segment is integrated (integration_mode.h; bounds in the README).
+  /// How each segment is integrated (integration_mode.h; bounds in cuda/README.md).
   IntegrationMode integration = IntegrationMode::Exact;
   /// Segments whose scalars meet only zero opacity are traversed but not integrated
   /// (the image is the same up to float rounding); off: every segment is integrated.
