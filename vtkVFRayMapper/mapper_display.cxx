@@ -113,8 +113,7 @@ void ImageDisplay::draw(vtkRenderer* ren, const View& view, const float* rgba, d
   this->Texture->SetMinificationFilter(filter);
   this->Texture->SetMagnificationFilter(filter);
   // A float texture: the framebuffer's rounding is the only one.
-  if (!this->Texture->Create2DFromRaw(
-        unsigned(w), unsigned(h), 4, VTK_FLOAT, const_cast<float*>(rgba)))
+  if (!this->Texture->Create2DFromRaw(unsigned(w), unsigned(h), 4, VTK_FLOAT, const_cast<float*>(rgba)))
     throw vfray::Error("the image could not be made a float texture");
 
   vtkOpenGLState* state = win->GetState();

@@ -62,11 +62,10 @@ bool checkCells(vtkUnstructuredGridBase* grid)
         expected = 5;
         break;
       case VTK_POLYHEDRON:
-        throw vfray::Error("cell " + std::to_string(c) +
-          " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported");
+        throw vfray::Error(
+          "cell " + std::to_string(c) + " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported");
       default:
-        throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " +
-          cellTypeName(type) +
+        throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
           "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids");
     }
     split = split || type != VTK_TETRA;
@@ -74,12 +73,12 @@ bool checkCells(vtkUnstructuredGridBase* grid)
     const vtkIdType* ids = nullptr;
     grid->GetCellPoints(c, n, ids, scratch);
     if (n != expected)
-      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
-        std::to_string(n) + " points, not " + std::to_string(expected));
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
+        " points, not " + std::to_string(expected));
     for (vtkIdType k = 0; k < n; ++k)
       if (ids[k] < 0 || ids[k] >= numPoints)
-        throw vfray::Error("cell " + std::to_string(c) + " refers to point id " +
-          std::to_string(ids[k]) + ", outside [0, " + std::to_string(numPoints) + ")");
+        throw vfray::Error("cell " + std::to_string(c) + " refers to point id " + std::to_string(ids[k]) +
+          ", outside [0, " + std::to_string(numPoints) + ")");
   }
   return split;
 }
@@ -109,15 +108,14 @@ void checkScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cel
   const vtkIdType expectedTuples = cellScalars ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
   if (scalars->GetNumberOfTuples() != expectedTuples)
     throw vfray::Error(std::string(cellScalars ? "cell" : "point") + " scalars '" +
-      (scalars->GetName() ? scalars->GetName() : "") + "' have " +
-      std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
-      std::to_string(expectedTuples) + (cellScalars ? " cells" : " points"));
+      (scalars->GetName() ? scalars->GetName() : "") + "' have " + std::to_string(scalars->GetNumberOfTuples()) +
+      " tuples for " + std::to_string(expectedTuples) + (cellScalars ? " cells" : " points"));
 }
 
 /// One float per point, or per kept tet from its input cell; non-finite values named
 /// by input point or cell (the library would name its own vertex or tet).
-std::vector<float> scalarValues(vtkDataArray* scalars, bool cellScalars, int component, vtkIdType numPoints,
-  const std::vector<vtkIdType>& tetCells)
+std::vector<float> scalarValues(
+  vtkDataArray* scalars, bool cellScalars, int component, vtkIdType numPoints, const std::vector<vtkIdType>& tetCells)
 {
   const vtkIdType numValues = scalars->GetNumberOfTuples();
   for (vtkIdType i = 0; i < numValues; ++i)
@@ -142,9 +140,9 @@ std::vector<float> scalarValues(vtkDataArray* scalars, bool cellScalars, int com
 
 } // namespace
 
-vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
-  bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed, std::vector<vtkIdType>* tetCellsOut)
+vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
+  const std::function<void(double)>& progress, vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed,
+  std::vector<vtkIdType>* tetCellsOut)
 {
   if (collapsed)
     *collapsed = 0;
@@ -273,16 +271,15 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   mesh.points = std::move(xyz);
   // Cell scalars stay one value per tet: the layout keeps the shared faces and
   // integrates each cell at its own constant value.
-  (cellScalars ? mesh.cellScalars : mesh.scalars) =
-    scalarValues(scalars, cellScalars, component, numPoints, tetCells);
+  (cellScalars ? mesh.cellScalars : mesh.scalars) = scalarValues(scalars, cellScalars, component, numPoints, tetCells);
   if (tetCellsOut)
     *tetCellsOut = std::move(tetCells);
   report(0.8);
   return mesh;
 }
 
-std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars,
-  int component, const std::vector<vtkIdType>& tetCells)
+std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
+  const std::vector<vtkIdType>& tetCells)
 {
   checkScalars(grid, scalars, cellScalars, component);
   return scalarValues(scalars, cellScalars, component, grid->GetNumberOfPoints(), tetCells);

@@ -34,16 +34,15 @@ namespace vtkvfray
 /// two cells; they are left out, and `collapsed` receives how many. Cell scalars are one
 /// value per kept tet (HostMesh::cellScalars), that of its input cell; `tetCells`
 /// receives each kept tet's input cell, which convertScalars needs.
-vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars,
-  bool cellScalars, int component, const std::function<void(double)>& progress,
-  vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr, std::size_t* collapsed = nullptr,
-  std::vector<vtkIdType>* tetCells = nullptr);
+vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
+  const std::function<void(double)>& progress, vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr,
+  std::size_t* collapsed = nullptr, std::vector<vtkIdType>* tetCells = nullptr);
 
 /// The scalars of a grid convertInput converted (its geometry unchanged), for
 /// vfray::updateScalars: one value per point, or with `cellScalars` one per kept tet,
 /// `tetCells` as convertInput gave them. Throws vfray::Error as convertInput does for
 /// missing scalars, a bad component, a wrong length or non-finite values.
-std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars,
-  int component, const std::vector<vtkIdType>& tetCells);
+std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
+  const std::vector<vtkIdType>& tetCells);
 
 } // namespace vtkvfray

@@ -40,8 +40,8 @@ bool isSimilarity(vtkMatrix4x4* m, double& scale)
       a[r][c] = m->GetElement(r, c);
   const double det = vtkMath::Determinant3x3(a);
   const double s = std::cbrt(det);
-  bool similarity = det > 0.0 && std::isfinite(det) && m->GetElement(3, 0) == 0.0 &&
-    m->GetElement(3, 1) == 0.0 && m->GetElement(3, 2) == 0.0 && m->GetElement(3, 3) == 1.0;
+  bool similarity = det > 0.0 && std::isfinite(det) && m->GetElement(3, 0) == 0.0 && m->GetElement(3, 1) == 0.0 &&
+    m->GetElement(3, 2) == 0.0 && m->GetElement(3, 3) == 1.0;
   for (int i = 0; similarity && i < 3; ++i)
     for (int j = 0; j < 3; ++j)
     {
@@ -135,8 +135,7 @@ namespace
 
 /// Piecewise-linear colour nodes of a colour transfer function: its nodes where it is
 /// linear between them (RGB space, midpoint 0.5, sharpness 0), else samples.
-void colorNodes(vtkColorTransferFunction* f, std::vector<vfray::ColorPoint>& out,
-  std::vector<std::string>& warnings)
+void colorNodes(vtkColorTransferFunction* f, std::vector<vfray::ColorPoint>& out, std::vector<std::string>& warnings)
 {
   const int n = f->GetSize();
   // Midpoints, sharpness and log scale reshape the function between its nodes, possibly
@@ -184,8 +183,8 @@ void colorNodes(vtkColorTransferFunction* f, std::vector<vfray::ColorPoint>& out
 }
 
 /// The same for a piecewise function (opacity, or gray colour).
-void scalarNodes(vtkPiecewiseFunction* f, std::vector<vfray::OpacityPoint>& out,
-  const char* what, std::vector<std::string>& warnings)
+void scalarNodes(
+  vtkPiecewiseFunction* f, std::vector<vfray::OpacityPoint>& out, const char* what, std::vector<std::string>& warnings)
 {
   const int n = f->GetSize();
   bool linear = !f->GetUseLogScale();
@@ -226,8 +225,7 @@ void scalarNodes(vtkPiecewiseFunction* f, std::vector<vfray::OpacityPoint>& out,
 
 } // namespace
 
-vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double scale,
-  std::vector<std::string>& warnings)
+vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double scale, std::vector<std::string>& warnings)
 {
   vfray::TransferFunction tf;
   if (property->GetColorChannels(0) == 1)

@@ -26,8 +26,8 @@ struct View
 {
   vfray::CameraDesc camera; ///< in the volume's data coordinates
   int viewport[2] = { 0, 0 };
-  double pitch = 1.0;       ///< viewport pixels per texel (H / h)
-  double scale = 1.0;       ///< world length per data length (the volume matrix's scale)
+  double pitch = 1.0; ///< viewport pixels per texel (H / h)
+  double scale = 1.0; ///< world length per data length (the volume matrix's scale)
   /// Projection matrix entries (2,2), (2,3), (3,2), (3,3): normalized depth of a point
   /// at view depth d is (-p22 d + p23) / (-p32 d + p33).
   double p22 = 0, p23 = 0, p32 = 0, p33 = 0;
@@ -55,7 +55,6 @@ void zbufferToDepth(const View& view, const float* zbuf, std::vector<float>& dep
 
 /// The transfer function of component 0 of the property. `warnings` receives what is
 /// approximated or ignored.
-vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double scale,
-  std::vector<std::string>& warnings);
+vfray::TransferFunction transferFunction(vtkVolumeProperty* property, double scale, std::vector<std::string>& warnings);
 
 } // namespace vtkvfray

@@ -141,9 +141,9 @@ public:
   LayoutKey Key;
   ScalarsKey Scalars;
   bool HaveKey = false;
-  std::string LayoutError; ///< why the layout for Key could not be built ("" if it was)
-  std::string ScalarsError; ///< why the scalars for Scalars could not be converted
-  std::size_t CollapsedTets = 0; ///< tets of the input left out for repeating a point
+  std::string LayoutError;         ///< why the layout for Key could not be built ("" if it was)
+  std::string ScalarsError;        ///< why the scalars for Scalars could not be converted
+  std::size_t CollapsedTets = 0;   ///< tets of the input left out for repeating a point
   std::vector<vtkIdType> TetCells; ///< per layout tet, its input cell (for cell scalars)
 
   std::unique_ptr<vfray::TFTable> TF;
@@ -361,8 +361,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 }
 
-double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars,
-  int cellFlag, vtkVolume* vol, double& volumeScale)
+double vtkVFRayMapper::UpdateLayout(
+  vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol, double& volumeScale)
 {
   // The layout, rebuilt only when the input, the scalars or (for a volume matrix that is
   // not a similarity) the matrix change.
@@ -429,9 +429,9 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       this->UpdateProgress(0.0);
       bool split = false;
       std::size_t collapsed = 0;
-      vfray::HostMesh mesh = vtkvfray::convertInput(input, scalars, cellFlag != 0, scalarsKey.component,
-        [this](double p) { this->UpdateProgress(0.8 * p); }, key.worldPoints ? matrix : nullptr, &split,
-        &collapsed, &in.TetCells);
+      vfray::HostMesh mesh = vtkvfray::convertInput(
+        input, scalars, cellFlag != 0, scalarsKey.component, [this](double p) { this->UpdateProgress(0.8 * p); },
+        key.worldPoints ? matrix : nullptr, &split, &collapsed, &in.TetCells);
       in.CollapsedTets = collapsed;
       if (collapsed)
         vtkWarningMacro(<< "the input has " << collapsed
@@ -446,8 +446,7 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       {
         // The library numbers the tets it was given.
         if (collapsed)
-          throw vfray::Error("in the input without its " + std::to_string(collapsed) +
-            " collapsed tets: " + e.what());
+          throw vfray::Error("in the input without its " + std::to_string(collapsed) + " collapsed tets: " + e.what());
         if (split)
           throw vfray::Error(std::string("in the tetrahedralization of the input: ") + e.what());
         throw;
@@ -508,8 +507,8 @@ void vtkVFRayMapper::UpdateTransferFunction(vtkVolumeProperty* property, double 
 vtkDataArray* vtkVFRayMapper::ChooseScalars(vtkDataSet* input, int& cellFlag)
 {
   // As every VTK volume mapper chooses them.
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (scalars)
     return scalars;
   if (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
@@ -519,8 +518,7 @@ vtkDataArray* vtkVFRayMapper::ChooseScalars(vtkDataSet* input, int& cellFlag)
       ? std::string("named '") + (this->ArrayName ? this->ArrayName : "") + "'"
       : "number " + std::to_string(this->ArrayId);
     throw vfray::Error(std::string("the input has no ") +
-      (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ? "point" : "cell") + " array " +
-      which);
+      (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ? "point" : "cell") + " array " + which);
   }
   throw vfray::Error("the input has no scalars (set point or cell scalars, or select an array)");
 }
@@ -594,10 +592,8 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
-  os << indent << "AutoAdjustSampleDistances: " << (this->AutoAdjustSampleDistances ? "On" : "Off")
-     << "\n";
-  os << indent << "IntermixIntersectingGeometry: "
-     << (this->IntermixIntersectingGeometry ? "On" : "Off") << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << (this->AutoAdjustSampleDistances ? "On" : "Off") << "\n";
+  os << indent << "IntermixIntersectingGeometry: " << (this->IntermixIntersectingGeometry ? "On" : "Off") << "\n";
   os << indent << "EarlyTerminationThreshold: " << this->EarlyTerminationThreshold << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
@@ -615,6 +611,5 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
   os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";
   os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";
-  os << indent << "LastImageSize: " << this->LastImageSize[0] << " x " << this->LastImageSize[1]
-     << "\n";
+  os << indent << "LastImageSize: " << this->LastImageSize[0] << " x " << this->LastImageSize[1] << "\n";
 }

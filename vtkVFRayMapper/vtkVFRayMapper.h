@@ -279,8 +279,8 @@ protected:
   /// only they changed; returns the build time in ms (0 when cached or updated) and the
   /// scale of the volume matrix left to the camera (1 when the points were moved by it).
   /// Throws vfray::Error for bad input.
-  double UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag,
-    vtkVolume* vol, double& volumeScale);
+  double UpdateLayout(
+    vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol, double& volumeScale);
   /// The transfer-function table for this property, unless the cached one fits.
   void UpdateTransferFunction(vtkVolumeProperty* property, double volumeScale);
   /// A vtkWarningMacro, once per message and mapper.

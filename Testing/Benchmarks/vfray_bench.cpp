@@ -86,10 +86,11 @@ std::string usage()
 {
   return std::string(kUsageHead) + "  --backend NAME        " + vfray::enumNames(vfray::kBackends) +
     " (default auto: CUDA where usable, else OpenMP)\n"
-    "  --schedule NAME       CUDA stage 3: " + vfray::enumNames(vfray::kSchedules) +
+    "  --schedule NAME       CUDA stage 3: " +
+    vfray::enumNames(vfray::kSchedules) +
     " (default pixel; face: the paper's)\n"
-    "  --integration NAME    " + vfray::enumNames(vfray::kIntegrationModes) +
-    " (default exact; see cuda/README.md)\n" + kUsageTail;
+    "  --integration NAME    " +
+    vfray::enumNames(vfray::kIntegrationModes) + " (default exact; see cuda/README.md)\n" + kUsageTail;
 }
 
 /// --list: the table's lower-case names, one a line, for scripts that loop over them.
@@ -123,8 +124,7 @@ struct Args
   double rotate = 0.5, early = 0.999, zoom = 1.0;
   std::string interleave; ///< a saving timed on and off, frame by frame
   bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
-       depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false,
-       uploads = false;
+       depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false, uploads = false;
 };
 
 /// opt with the saving `name` turned off.
@@ -382,14 +382,15 @@ double median(std::vector<double> v)
 
 /// The arrays a backend holds for the mesh: the device's own account on CUDA, the host
 /// layout's (read in place) on OpenMP.
-std::vector<vfray::HeldArray> meshArrays(const vfray::Renderer& r, const vfray::RenderStats& stats,
-  const vfray::Layout& L, const vfray::TFTable& tf, bool psi)
+std::vector<vfray::HeldArray> meshArrays(
+  const vfray::Renderer& r, const vfray::RenderStats& stats, const vfray::Layout& L, const vfray::TFTable& tf, bool psi)
 {
   if (stats.backend == vfray::Backend::CUDA)
     return r.heldArrays();
   std::vector<vfray::HeldArray> all = { { "vertList", L.vertList.size() * sizeof(glm::vec4) },
     { "tetList", L.tetList.size() * sizeof(glm::ivec4) }, { "conTet", L.conTet.size() * sizeof(glm::ivec4) },
-    { "extFaces", L.extFaces.size() * sizeof(uint32_t) }, { "zero-volume bits", L.zeroVolume.size() * sizeof(uint32_t) },
+    { "extFaces", L.extFaces.size() * sizeof(uint32_t) },
+    { "zero-volume bits", L.zeroVolume.size() * sizeof(uint32_t) },
     { "cell scalars", L.cellScalars.size() * sizeof(float) },
     { "transfer function", tf.storage().size() * sizeof(vfray::TFNode) },
     { "Psi table", psi ? vfray::psiTable().size() * sizeof(float) : 0 } };
@@ -512,8 +513,8 @@ int main(int argc, char** argv)
     opt.specialise = a.specialise;
     opt.cullFootprint = a.cullFootprint;
     // The plane is fixed in the scene (the camera turns by at most a degree between frames).
-    const std::vector<float> far = a.depth ? centrePlaneDepth(layout, vfray::Camera::fromDesc(scene.camera))
-                                           : std::vector<float>{};
+    const std::vector<float> far =
+      a.depth ? centrePlaneDepth(layout, vfray::Camera::fromDesc(scene.camera)) : std::vector<float>{};
     if (a.depth)
       opt.farDepth = far.data();
     const bool interleave = !a.interleave.empty();
@@ -585,7 +586,10 @@ int main(int argc, char** argv)
         opt.skipTransparent ? "" : ", transparent segments integrated");
     std::printf("features: %s, %s, %s, %s scalars; code %s\n", scene.camera.parallel ? "parallel" : "perspective",
       a.depth ? "opaque depth" : "no depth", opt.earlyTermination < 1.0f ? "early termination" : "no early termination",
-      a.cellScalars ? "cell" : a.splitCells ? "split-cell" : "point", opt.specialise ? "specialised" : "unspecialised");
+      a.cellScalars    ? "cell"
+        : a.splitCells ? "split-cell"
+                       : "point",
+      opt.specialise ? "specialised" : "unspecialised");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
       onDevice ? "device mesh and transfer function" : "layout and transfer function", firstStats.meshBytes);
@@ -604,14 +608,15 @@ int main(int argc, char** argv)
         median(timesOff), *std::min_element(timesOff.begin(), timesOff.end()),
         *std::max_element(timesOff.begin(), timesOff.end()));
       std::printf("with/without %s time per frame: %.3f (median; min %.3f, max %.3f)\n", a.interleave.c_str(),
-        median(ratios), *std::min_element(ratios.begin(), ratios.end()), *std::max_element(ratios.begin(), ratios.end()));
+        median(ratios), *std::min_element(ratios.begin(), ratios.end()),
+        *std::max_element(ratios.begin(), ratios.end()));
     }
     if (onDevice)
       std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
     std::printf("rays: %zu hit, %zu entries, %.1f mean tets/ray, %zu truncated, visible faces %zu%s\n",
       firstStats.raysHit, firstStats.entries,
-      firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0,
-      firstStats.truncatedRays, firstStats.visibleFaces, firstStats.eyeInside ? ", eye inside" : "");
+      firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0, firstStats.truncatedRays,
+      firstStats.visibleFaces, firstStats.eyeInside ? ", eye inside" : "");
     std::printf("visible faces: %zu%s\n", firstStats.visibleFaces, opt.cullFootprint ? "" : " (footprint not culled)");
     std::printf("box pixels: %zu (stage 3a's entry tests, %.2f per pixel)\n", firstStats.boxPixels,
       double(firstStats.boxPixels) / pixels);
@@ -644,8 +649,8 @@ int main(int argc, char** argv)
           sum += d * d;
           worst = std::max(worst, std::abs(d));
         }
-      std::printf("difference from openmp: RMSE(RGBA) %.3g, max %.3g\n", std::sqrt(sum / (4.0 * double(cpu.rgba.size()))),
-        worst);
+      std::printf(
+        "difference from openmp: RMSE(RGBA) %.3g, max %.3g\n", std::sqrt(sum / (4.0 * double(cpu.rgba.size()))), worst);
     }
 
     if (!a.image.empty())
@@ -661,8 +666,8 @@ int main(int argc, char** argv)
       std::vector<float> ours(4 * first.rgba.size());
       std::memcpy(ours.data(), first.rgba.data(), ours.size() * sizeof(float));
       const vfref::ImageError e = vfref::compare(ref.rgba, ours);
-      std::printf("error vs reference: RMSE(RGB) %.3g, max(RGB) %.3g, RMSE(RGBA) %.3g (reference %.1f s)\n",
-        e.rmseRGB, e.maxRGB, e.rmseRGBA, refS);
+      std::printf("error vs reference: RMSE(RGB) %.3g, max(RGB) %.3g, RMSE(RGBA) %.3g (reference %.1f s)\n", e.rmseRGB,
+        e.maxRGB, e.rmseRGBA, refS);
     }
     return 0;
   }

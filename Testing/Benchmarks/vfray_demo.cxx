@@ -23,9 +23,9 @@
 #include <thread>
 
 using namespace mapper_test;
-using bench::Timing;
 using bench::msSince;
 using bench::timeFrames;
+using bench::Timing;
 
 namespace
 {
@@ -138,8 +138,8 @@ int main(int argc, char** argv)
     std::printf("scene: the embedded default scene, a non-convex C-shaped shell (%lld points, "
                 "%lld tets, %lld boundary faces), %dx%d, %d threads, VTK %s, OpenGL %s\n",
       static_cast<long long>(grid->GetNumberOfPoints()), static_cast<long long>(vfray->GetNumberOfTets()),
-      static_cast<long long>(vfray->GetNumberOfBoundaryFaces()), a.size, a.size, a.threads,
-      vtkVersion::GetVTKVersion(), renderer.c_str());
+      static_cast<long long>(vfray->GetNumberOfBoundaryFaces()), a.size, a.size, a.threads, vtkVersion::GetVTKVersion(),
+      renderer.c_str());
     std::printf("vtkVFRayMapper: backend %s, bytes/tet: %.2f (layout %llu bytes, built in %.0f ms)\n",
       vtkVFRayMapper::GetBackendAsString(vfray->GetActiveBackend()), vfray->GetBytesPerTet(),
       static_cast<unsigned long long>(vfray->GetLayoutBytes()), vfray->GetLastLayoutBuildTimeMs());
@@ -152,11 +152,11 @@ int main(int argc, char** argv)
     for (std::size_t p = 0; p < rays.size(); ++p)
       rounded[p] = float(std::round(std::min(std::max(double(rays[p]), 0.0), 1.0) * 255.0) / 255.0);
     const Error shown = rgbError(rounded, windowVF);
-    std::printf("vtkVFRayMapper's window vs its rays rounded to 8 bits: RMSE(RGB) %.2e, max %.2e\n\n",
-      shown.rmse, shown.max);
+    std::printf(
+      "vtkVFRayMapper's window vs its rays rounded to 8 bits: RMSE(RGB) %.2e, max %.2e\n\n", shown.rmse, shown.max);
 
-    std::printf("%-48s %9s %9s %10s %9s\n", "window vs reference (8-bit, pixel centres)",
-      "ms/frame", "1st (ms)", "RMSE(RGB)", "max(RGB)");
+    std::printf("%-48s %9s %9s %10s %9s\n", "window vs reference (8-bit, pixel centres)", "ms/frame", "1st (ms)",
+      "RMSE(RGB)", "max(RGB)");
     auto row = [&](const char* name, const Timing& t, const std::vector<float>& img) {
       const Error e = rgbError(toFloat(refWindow.rgba), img);
       std::printf("%-48s %9.0f %9.0f %10.2e %9.3f\n", name, t.medianMs, t.firstMs, e.rmse, e.max);

@@ -87,8 +87,7 @@ Args parse(int argc, char** argv)
       { "--vtk-frames", bench::intOption(a.vtkFrames) }, { "--slow-frames", bench::intOption(a.slowFrames) },
       { "--threads", bench::intOption(a.threads) }, { "--scenes", list(a.scenes) },
       { "--resample",
-        [&a](const std::string& v)
-        {
+        [&a](const std::string& v) {
           a.resample.clear();
           for (const std::string& n : split(v))
             a.resample.push_back(std::stoi(n));
@@ -170,8 +169,8 @@ BenchScene makeScene(const std::string& name)
   {
     // Constant scalar, colour and opacity through a slab of thickness 1, seen face on:
     // the image inside its footprint is C (1 - e^-tau), alpha 1 - e^-tau, tau = 0.5.
-    s.grid = gridOf(vfray::structuredTets(2, 2, 2, vfray::HexSplit::Six, vfray::unitCube,
-      [](const glm::dvec3&) { return 1.0; }));
+    s.grid = gridOf(
+      vfray::structuredTets(2, 2, 2, vfray::HexSplit::Six, vfray::unitCube, [](const glm::dvec3&) { return 1.0; }));
     s.tf.color = { { 0.0f, 0.9f, 0.5f, 0.2f }, { 2.0f, 0.9f, 0.5f, 0.2f } };
     s.tf.opacity = { { 0.0f, 0.5f }, { 2.0f, 0.5f } };
     s.tf.unitDistance = 1.0f;
@@ -286,10 +285,11 @@ public:
   void write(const Row& r)
   {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%s,%s,%s,%s,%g,%g,%d,%s,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.1f,%.4e,%.4e,%.4e,%.4e,%zu\n",
-      r.scene.c_str(), r.mapper.c_str(), r.backend.c_str(), r.mode.c_str(), r.isd, r.et, r.samples,
-      r.measured.c_str(), r.width, r.height, r.frames, r.t.medianMs, r.t.minMs, r.t.maxMs, r.t.firstMs,
-      r.setupMs, r.e.rmseRGBA, r.e.maxRGBA, r.e.rmseRGB, r.e.maxRGB, r.nonfinite);
+    std::snprintf(buf, sizeof buf,
+      "%s,%s,%s,%s,%g,%g,%d,%s,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.1f,%.4e,%.4e,%.4e,%.4e,%zu\n", r.scene.c_str(),
+      r.mapper.c_str(), r.backend.c_str(), r.mode.c_str(), r.isd, r.et, r.samples, r.measured.c_str(), r.width,
+      r.height, r.frames, r.t.medianMs, r.t.minMs, r.t.maxMs, r.t.firstMs, r.setupMs, r.e.rmseRGBA, r.e.maxRGBA,
+      r.e.rmseRGB, r.e.maxRGB, r.nonfinite);
     Out << buf;
     Out.flush();
   }
@@ -448,10 +448,9 @@ void report(Csv& csv, Totals& tot, const Row& r)
   csv.write(r);
   ++tot.rows;
   tot.nonfinite += r.nonfinite;
-  std::printf("  %-12s %-34s %-7s %-9s isd %g et %-5g %-6s %9.1f ms/frame  RMSE %.2e  max %.2e%s\n",
-    r.scene.c_str(), (r.mapper + (r.samples ? " " + std::to_string(r.samples) : "")).c_str(),
-    r.backend.c_str(), r.mode.c_str(), r.isd, r.et, r.measured.c_str(), r.t.medianMs, r.e.rmseRGBA,
-    r.e.maxRGBA, r.nonfinite ? "  NON-FINITE VALUES" : "");
+  std::printf("  %-12s %-34s %-7s %-9s isd %g et %-5g %-6s %9.1f ms/frame  RMSE %.2e  max %.2e%s\n", r.scene.c_str(),
+    (r.mapper + (r.samples ? " " + std::to_string(r.samples) : "")).c_str(), r.backend.c_str(), r.mode.c_str(), r.isd,
+    r.et, r.measured.c_str(), r.t.medianMs, r.e.rmseRGBA, r.e.maxRGBA, r.nonfinite ? "  NON-FINITE VALUES" : "");
   std::fflush(stdout);
   if (r.nonfinite)
     tot.failures.push_back(r.scene + " " + r.mapper + ": " + std::to_string(r.nonfinite) + " NaN/Inf values");
@@ -604,8 +603,8 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& r
 
 /// The slab: every mapper's float read-back inside the slab's footprint (away from its
 /// edges) against the closed form, and outside it against 0.
-void slabCheck(vtkRenderWindow* win, vtkRenderer* ren, bench::FloatTarget& target, int threads,
-  const std::string& path, Totals& tot)
+void slabCheck(
+  vtkRenderWindow* win, vtkRenderer* ren, bench::FloatTarget& target, int threads, const std::string& path, Totals& tot)
 {
   const BenchScene s = makeScene("slab");
   const int n = 64;
@@ -644,8 +643,8 @@ void slabCheck(vtkRenderWindow* win, vtkRenderer* ren, bench::FloatTarget& targe
       }
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e\n", name.c_str(),
-      mean[0] / inside, mean[1] / inside, mean[2] / inside, mean[3] / inside, expected[0], expected[1],
-      expected[2], expected[3], dev, outside);
+      mean[0] / inside, mean[1] / inside, mean[2] / inside, mean[3] / inside, expected[0], expected[1], expected[2],
+      expected[3], dev, outside);
     out << buf;
     std::printf("  %-46s RGBA %.6f %.6f %.6f %.6f  max |dev| inside %.2e, max outside %.2e\n", name.c_str(),
       mean[0] / inside, mean[1] / inside, mean[2] / inside, mean[3] / inside, dev, outside);
@@ -743,9 +742,9 @@ int main(int argc, char** argv)
       Bench b(win, ren, target, s, a.size);
       benchScene(a, b, s, resampled, csv, tot, deviceStatus);
       char line[512];
-      std::snprintf(line, sizeof line, "%s: %s; %lld points, %lld tets; reference %.1f s", name.c_str(),
-        s.what.c_str(), static_cast<long long>(s.grid->GetNumberOfPoints()),
-        static_cast<long long>(s.grid->GetNumberOfCells()), b.referenceMs() / 1000.0);
+      std::snprintf(line, sizeof line, "%s: %s; %lld points, %lld tets; reference %.1f s", name.c_str(), s.what.c_str(),
+        static_cast<long long>(s.grid->GetNumberOfPoints()), static_cast<long long>(s.grid->GetNumberOfCells()),
+        b.referenceMs() / 1000.0);
       sceneLines.push_back(line);
     }
     const double totalS = bench::msSince(start) / 1000.0;
@@ -763,8 +762,8 @@ int main(int argc, char** argv)
       if (backend != vtkVFRayMapper::Auto && backend != vtkVFRayMapper::OpenMP)
       {
         const auto it = deviceStatus.find(backend);
-        cond << vfray::kBackends[std::size_t(backend)].name << " backend: "
-             << (it == deviceStatus.end() ? "not tried" : it->second) << "\n";
+        cond << vfray::kBackends[std::size_t(backend)].name
+             << " backend: " << (it == deviceStatus.end() ? "not tried" : it->second) << "\n";
       }
     cond << "integration modes: ";
     const auto modes = integrationModes();
@@ -776,12 +775,12 @@ int main(int argc, char** argv)
          << " (projected tetra, Bunyk, resampled image), " << a.slowFrames
          << " (Z sweep) timed window renders after one first frame, each a new view (azimuth +-0.5 deg)\n"
          << "run time: " << int(totalS + 0.5) << " s\n"
-         << "load average (1, 5, 15 min; the 2 cores are shared): " << loadBefore << " at the start, "
-         << loadAverage() << " at the end\n";
+         << "load average (1, 5, 15 min; the 2 cores are shared): " << loadBefore << " at the start, " << loadAverage()
+         << " at the end\n";
     for (const std::string& l : sceneLines)
       cond << "scene " << l << "\n";
-    std::printf("wrote %s/mappers.csv (%zu rows), %s/slab.csv, %s/conditions.txt in %.0f s\n", a.out.c_str(),
-      tot.rows, a.out.c_str(), a.out.c_str(), totalS);
+    std::printf("wrote %s/mappers.csv (%zu rows), %s/slab.csv, %s/conditions.txt in %.0f s\n", a.out.c_str(), tot.rows,
+      a.out.c_str(), a.out.c_str(), totalS);
     if (tot.nonfinite || !tot.failures.empty())
     {
       std::fprintf(stderr, "vfray-mappers: FAILED\n");

@@ -31,8 +31,8 @@ namespace vfray_test
 inline vfray::Scene vertexGridScene(const glm::dvec3& eye)
 {
   vfray::Scene s;
-  s.mesh = vfray::structuredTets(4, 4, 4, vfray::HexSplit::Six, vfray::unitCube,
-    [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
+  s.mesh = vfray::structuredTets(
+    4, 4, 4, vfray::HexSplit::Six, vfray::unitCube, [](const glm::dvec3& p) { return p.x + 2.0 * p.y + 3.0 * p.z; });
   s.tf = vfray::rainbowTF(0.0f, 6.0f, 0.9f, 0.7f);
   s.camera.position = eye;
   s.camera.focalPoint = glm::dvec3(eye.x, eye.y, 0.0);
@@ -135,7 +135,8 @@ inline vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTab
 }
 
 /// renderLayout on the scene's own layout, transfer function and camera.
-inline vfray::Image renderLibrary(const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+inline vfray::Image renderLibrary(
+  const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
 {
   const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
   return renderLayout(layout, vfray::TFTable(s.tf), vfray::Camera::fromDesc(s.camera), opt, stats);
@@ -157,8 +158,8 @@ inline void expectSaneAgainst(const std::vector<double>& ref, const vfray::Image
 }
 
 /// Renders with both, checks sanity, returns the error.
-inline vfref::ImageError compareWithReference(const vfray::Scene& s, vfray::RenderOptions opt = {},
-  const std::vector<double>* farT = nullptr)
+inline vfref::ImageError compareWithReference(
+  const vfray::Scene& s, vfray::RenderOptions opt = {}, const std::vector<double>* farT = nullptr)
 {
   std::vector<float> far;
   if (farT)
@@ -216,8 +217,8 @@ inline double modeFactor(vfray::IntegrationMode m)
 
 /// Every pixel's colour within tol + K dc alpha of the exact image (and its opacity
 /// within tol); returns the largest colour error.
-inline double expectWithinModeBound(const std::vector<double>& exact, const vfray::Image& img,
-  vfray::IntegrationMode mode, double dc, double tol)
+inline double expectWithinModeBound(
+  const std::vector<double>& exact, const vfray::Image& img, vfray::IntegrationMode mode, double dc, double tol)
 {
   double worst = 0.0;
   std::size_t outside = 0;

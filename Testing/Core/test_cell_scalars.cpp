@@ -189,7 +189,8 @@ TEST(CellScalars, NeitherOrBothIsAnError)
   both.scalars = s.point.scalars;
   vfray::HostMesh neither = s.cell;
   neither.cellScalars.clear();
-  for (const auto& [m, needle] : { std::pair{ &both, "both point and cell" }, std::pair{ &neither, "missing scalars" } })
+  for (const auto& [m, needle] :
+    { std::pair{ &both, "both point and cell" }, std::pair{ &neither, "missing scalars" } })
   {
     try
     {

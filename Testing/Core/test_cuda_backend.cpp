@@ -146,8 +146,8 @@ std::vector<float> otherScalars(const vfray::HostMesh& m)
   return s;
 }
 
-vfray::Image freshImage(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& cam,
-  const vfray::RenderOptions& opt = {})
+vfray::Image freshImage(
+  const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& cam, const vfray::RenderOptions& opt = {})
 {
   vfray::CudaRenderer fresh;
   vfray::Image img;
@@ -307,9 +307,8 @@ TEST(CudaMemory, HoldsOnlyWhatTheSceneRenders)
   const vfray::TFTable tf(f.s.tf);
   const vfray::Camera cam = vfray::Camera::fromDesc(f.s.camera);
   const std::size_t tfBytes = tf.storage().size() * sizeof(vfray::TFNode);
-  const std::size_t need = f.layout.vertList.size() * sizeof(glm::vec4) +
-    f.layout.tetList.size() * sizeof(glm::ivec4) + f.layout.conTet.size() * sizeof(glm::ivec4) +
-    f.layout.extFaces.size() * sizeof(uint32_t) + tfBytes;
+  const std::size_t need = f.layout.vertList.size() * sizeof(glm::vec4) + f.layout.tetList.size() * sizeof(glm::ivec4) +
+    f.layout.conTet.size() * sizeof(glm::ivec4) + f.layout.extFaces.size() * sizeof(uint32_t) + tfBytes;
   vfray::CudaRenderer r;
   vfray::Image img;
   vfray::RenderStats stats;

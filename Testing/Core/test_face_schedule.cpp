@@ -72,10 +72,9 @@ void expectSameAsPixelSchedule(const vfray::Scene& s, float stopAlpha)
     EXPECT_EQ(depthMismatch, 0u);
     // The cache returns what the layout holds, so it changes nothing, at any size: one
     // slot collides all the time, 32 is the device's.
-    EXPECT_EQ(vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, vfray::kFaceCacheSlots, mode)),
-      vfray_test::flat(direct));
-    EXPECT_EQ(vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, 1, mode)),
-      vfray_test::flat(direct));
+    EXPECT_EQ(
+      vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, vfray::kFaceCacheSlots, mode)), vfray_test::flat(direct));
+    EXPECT_EQ(vfray_test::flat(faceSchedule(L, tf, c, stopAlpha, 1, mode)), vfray_test::flat(direct));
   }
 }
 

@@ -30,8 +30,8 @@ vfray::TransferFunction sceneTF(const vfray::HostMesh& mesh)
 
 /// Renders with the footprint culled and not; the images (RGBA and depth) must be
 /// identical, and so must the rays hit and the traversal's steps.
-Work expectSameImage(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::CameraDesc& desc,
-  const char* name)
+Work expectSameImage(
+  const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::CameraDesc& desc, const char* name)
 {
   SCOPED_TRACE(name);
   const vfray::Camera cam = vfray::Camera::fromDesc(desc);

@@ -141,8 +141,8 @@ struct PieceError
   double colour = 0.0, opacity = 0.0, transmittance = 0.0;
   double colourA = 0.0, colourB = 0.0, opacityA = 0.0, opacityB = 0.0;
 
-  void add(double a, double b, const PieceWeights<float>& got, double gotColour, const ExactWeights& ex, double cf,
-    double cb)
+  void add(
+    double a, double b, const PieceWeights<float>& got, double gotColour, const ExactWeights& ex, double cf, double cb)
   {
     const double op = double(ex.opacity);
     const double exColour = double(ex.front) * cf + double(ex.back) * cb;
@@ -195,8 +195,8 @@ PieceError stressGrid(double& colourDouble)
           // Doubles' own errors, kept apart from the float conversion.
           const double op = double(ex.opacity), scale = op * std::max(cf, cb);
           if (scale > 0.0)
-            colourDouble = std::max(colourDouble,
-              std::fabs(double(colour) - double(ex.front * cf + ex.back * cb)) / scale);
+            colourDouble =
+              std::max(colourDouble, std::fabs(double(colour) - double(ex.front * cf + ex.back * cb)) / scale);
           wf.opacity = float(ex.opacity); // checked apart below
         }
         e.add(a, b, wf, double(colour), ex, cf, cb);
@@ -214,8 +214,8 @@ TEST(StressGrid, FloatColourAndOpacity)
 {
   double unused = 0.0;
   const PieceError e = stressGrid<float>(unused);
-  std::printf("float: colour %.3g (a=%g b=%g), opacity %.3g (a=%g b=%g), transmittance %.3g\n", e.colour,
-    e.colourA, e.colourB, e.opacity, e.opacityA, e.opacityB, e.transmittance);
+  std::printf("float: colour %.3g (a=%g b=%g), opacity %.3g (a=%g b=%g), transmittance %.3g\n", e.colour, e.colourA,
+    e.colourB, e.opacity, e.opacityA, e.opacityB, e.transmittance);
   EXPECT_LE(e.colour, 5e-7) << "a=" << e.colourA << " b=" << e.colourB;
   EXPECT_LE(e.opacity, 2e-7) << "a=" << e.opacityA << " b=" << e.opacityB;
   EXPECT_LE(e.transmittance, 5e-8);
@@ -357,8 +357,8 @@ TEST(IntegrationModes, PsiTableWithinItsBound)
 {
   double ratio = 0.0, worst = 0.0, front = 0.0, relative = 0.0;
   expectWithinBound<IntegrationMode::PsiTable>(ratio, worst, front, relative);
-  std::printf("psitable: worst colour error %.3g, %.3f of the bound; 1 - Psi off by %.3g, %.3g of the opacity\n",
-    worst, ratio, front, relative);
+  std::printf("psitable: worst colour error %.3g, %.3f of the bound; 1 - Psi off by %.3g, %.3g of the opacity\n", worst,
+    ratio, front, relative);
   EXPECT_GT(ratio, 0.5) << "the bound should be tight";
 }
 
@@ -518,7 +518,7 @@ TEST(TFTable, MergesStepsAndClamps)
 {
   vfray::TransferFunction tf;
   tf.color = { { 1.0f, 1, 0, 0 }, { 0.0f, 0, 0, 1 } }; // unsorted on purpose
-  tf.opacity = { { 0.5f, 0.0f }, { 0.5f, 1.0f } };       // a step
+  tf.opacity = { { 0.5f, 0.0f }, { 0.5f, 1.0f } };     // a step
   tf.unitDistance = 2.0f;
   const vfray::TFTable t(tf);
   const auto& n = t.nodes();
@@ -654,8 +654,8 @@ TEST(TFTable, ClearRangeMatchesIntegration)
       { { 0.4f, 0 }, { 0.4f, 1 }, { 0.6f, 1 }, { 0.6f, 0 } }, 1.0f));
     v.push_back(table({ { 0, 1, 1, 1 }, { 0.7f, 0, 1, 1 } }, { { 0.2f, 0 }, { 0.5f, 1 }, { 0.8f, 0 } }, 0.5f));
     v.push_back(table({ { 0, 1, 1, 1 } }, { { 0, 1 }, { 0.1f, 0 }, { 0.9f, 0 }, { 1, 1 } }, 1.0f));
-    v.push_back(table({ { 0, 1, 1, 1 }, { 1, 0, 0, 0 } }, { { 0.475f, 0 }, { 0.4875f, 1 }, { 0.5125f, 1 }, { 0.525f, 0 } },
-      0.2f));
+    v.push_back(table(
+      { { 0, 1, 1, 1 }, { 1, 0, 0, 0 } }, { { 0.475f, 0 }, { 0.4875f, 1 }, { 0.5125f, 1 }, { 0.525f, 0 } }, 0.2f));
     return v;
   }();
   std::size_t clearCount = 0, opaqueCount = 0;

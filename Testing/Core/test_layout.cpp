@@ -145,8 +145,8 @@ TEST(Layout, BytesPerTetCountsEveryArray)
       (m.points[3 * std::size_t(t[1]) + d] - m.points[3 * std::size_t(t[0]) + d]) * 0.5f;
   const vfray::Layout Z = vfray::buildLayout(vfray::arraysOf(m));
   ASSERT_GT(Z.stats.numZeroVolume, 0u);
-  EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 32.0 * nt + 4.0 * Z.stats.numBoundaryFaces +
-                                      4.0 * std::ceil(nt / 32.0)) / nt);
+  EXPECT_DOUBLE_EQ(Z.bytesPerTet(),
+    (16.0 * Z.stats.numPoints + 32.0 * nt + 4.0 * Z.stats.numBoundaryFaces + 4.0 * std::ceil(nt / 32.0)) / nt);
 }
 
 TEST(LayoutErrors, EmptyMesh)

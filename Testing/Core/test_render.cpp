@@ -191,8 +191,8 @@ namespace
 {
 /// A constant field (0.5) on a column mesh, constant colour and opacity, seen down -z by
 /// a parallel camera over (x, y): the centre pixel is C (1 - exp(-tau D)).
-vfray::Scene constantColumn(vfray::HostMesh mesh, glm::vec3 color, float opacity, float unit, double x,
-  double y, int size)
+vfray::Scene constantColumn(
+  vfray::HostMesh mesh, glm::vec3 color, float opacity, float unit, double x, double y, int size)
 {
   vfray::Scene s;
   s.mesh = std::move(mesh);
@@ -216,9 +216,11 @@ double constantField(const glm::dvec3&)
 // cuda/README.md, stiff case 6: cell sizes 1e3 apart along the ray.
 TEST(Render, GradedMeshClosedForm)
 {
-  const vfray::Scene s = constantColumn(vfray::structuredTets(3, 3, 40, vfray::HexSplit::Six,
-    [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); },
-    constantField), { 0.2f, 0.4f, 0.8f }, 0.7f, 0.5f, 0.51, 0.47, 16);
+  const vfray::Scene s = constantColumn(
+    vfray::structuredTets(
+      3, 3, 40, vfray::HexSplit::Six,
+      [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, (std::pow(1000.0, p.z) - 1.0) / 999.0); }, constantField),
+    { 0.2f, 0.4f, 0.8f }, 0.7f, 0.5f, 0.51, 0.47, 16);
   const double alpha = -std::expm1(-0.7 / 0.5 * 1.0);
   for (vfray::IntegrationMode mode : kModes) // constant colour: every mode is exact
   {
@@ -234,9 +236,9 @@ TEST(Render, GradedMeshClosedForm)
 // mode (constant colour: each mode's colour error, a multiple of |c_b - c_f|, is 0).
 TEST(Render, ManyThinCells)
 {
-  const vfray::Scene s = constantColumn(
-    vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube, constantField),
-    { 1.0f, 1.0f, 1.0f }, 1.0f, 1.0f, 0.43, 0.61, 8);
+  const vfray::Scene s =
+    constantColumn(vfray::structuredTets(1, 1, 10000, vfray::HexSplit::Six, vfray::unitCube, constantField),
+      { 1.0f, 1.0f, 1.0f }, 1.0f, 1.0f, 0.43, 0.61, 8);
   for (vfray::IntegrationMode mode : kModes)
   {
     SCOPED_TRACE(vfray::integrationModeName(mode));

@@ -63,8 +63,8 @@ TEST(Specialise, EveryFeatureSetGivesTheUnspecialisedImage)
       opt.earlyTermination = c.stop ? 0.6f : 1.0f;
       // Opaque geometry across the middle of the volume on the left half of the image.
       std::vector<float> far(std::size_t(size) * size, INFINITY);
-      const float mid = glm::dot(0.5f * (pointLayout.stats.boundsMin + pointLayout.stats.boundsMax) - cam.eye,
-        cam.forward);
+      const float mid =
+        glm::dot(0.5f * (pointLayout.stats.boundsMin + pointLayout.stats.boundsMax) - cam.eye, cam.forward);
       for (int j = 0; j < size; ++j)
         for (int i = 0; i < size / 2; ++i)
           far[std::size_t(j) * size + i] = mid;

@@ -41,8 +41,8 @@ vfray::Scene slab(int layers, double length, double sFront, double sBack, vfray:
   return s;
 }
 
-vfray::TransferFunction ramp(vfray::ColorPoint c0, vfray::ColorPoint c1, std::vector<vfray::OpacityPoint> opacity,
-  float unitDistance)
+vfray::TransferFunction ramp(
+  vfray::ColorPoint c0, vfray::ColorPoint c1, std::vector<vfray::OpacityPoint> opacity, float unitDistance)
 {
   vfray::TransferFunction tf;
   tf.color = { c0, c1 };
@@ -143,8 +143,7 @@ SlabResult expectSlab(const vfray::Scene& s, double sFront, double sBack, double
       {
         const double err = std::fabs(double(c[k]) - double(ex.rgb[k]));
         const double bound = modeBound(mode, budget, k, alpha);
-        EXPECT_LE(err, tol + bound) << "pixel " << p << " channel " << k << ": " << c[k] << " vs "
-                                    << double(ex.rgb[k]);
+        EXPECT_LE(err, tol + bound) << "pixel " << p << " channel " << k << ": " << c[k] << " vs " << double(ex.rgb[k]);
         out.worstError[m] = std::max(out.worstError[m], err);
         if (bound > 0.0)
           out.worstExcess[m] = std::max(out.worstExcess[m], (err - tol) / bound);
@@ -264,8 +263,8 @@ TEST(StiffScene, ModesAgainstReference)
   const vfray::Image exact = vfray_test::renderLibrary(s, opt);
   vfray_test::expectSaneAgainst(ref.rgba, exact);
   const vfref::ImageError e0 = vfref::compare(ref.rgba, vfray_test::flat(exact));
-  std::printf("exact vs reference: RMSE %.3g max %.3g; largest colour change of a segment %.3g\n", e0.rmseRGBA,
-    e0.maxRGBA, dc);
+  std::printf(
+    "exact vs reference: RMSE %.3g max %.3g; largest colour change of a segment %.3g\n", e0.rmseRGBA, e0.maxRGBA, dc);
   for (IntegrationMode mode : kModes)
   {
     if (mode == IntegrationMode::Exact)

@@ -33,8 +33,8 @@ inline std::vector<float> readPNG(const std::string& path, int& w, int& h)
 /// Per pixel, t along the reference's (unit) ray of the first hit of the sphere, +inf
 /// where it misses; `closest`, if given, receives the ray's closest distance to the
 /// centre over the radius.
-inline std::vector<double> sphereHits(const vfray::CameraDesc& desc, const Sphere& sp,
-  std::vector<double>* closest = nullptr)
+inline std::vector<double> sphereHits(
+  const vfray::CameraDesc& desc, const Sphere& sp, std::vector<double>* closest = nullptr)
 {
   const vfref::RayCamera c = vfref::RayCamera::fromDesc(desc);
   std::vector<double> t(std::size_t(c.width) * c.height, INFINITY);
@@ -50,7 +50,8 @@ inline std::vector<double> sphereHits(const vfray::CameraDesc& desc, const Spher
       const double b = vfref::dot(oc, d), q = vfref::dot(oc, oc) - sp.radius * sp.radius;
       const double disc = b * b - q;
       if (closest && b < 0.0)
-        (*closest)[std::size_t(j) * c.width + i] = std::sqrt(std::max(q + sp.radius * sp.radius - b * b, 0.0)) / sp.radius;
+        (*closest)[std::size_t(j) * c.width + i] =
+          std::sqrt(std::max(q + sp.radius * sp.radius - b * b, 0.0)) / sp.radius;
       if (disc >= 0.0 && -b - std::sqrt(disc) > 0.0)
         t[std::size_t(j) * c.width + i] = -b - std::sqrt(disc);
     }
@@ -76,8 +77,8 @@ inline std::vector<double> magnify(const std::vector<double>& img, int w, int h,
       const double fx = x - i, fy = y - j;
       auto at = [&](int ii, int jj, int k) { return img[4 * (std::size_t(jj) * w + ii) + k]; };
       for (int k = 0; k < 4; ++k)
-        out[4 * (std::size_t(J) * W + I) + k] = (1 - fy) * ((1 - fx) * at(i, j, k) + fx * at(i1, j, k)) +
-          fy * ((1 - fx) * at(i, j1, k) + fx * at(i1, j1, k));
+        out[4 * (std::size_t(J) * W + I) + k] =
+          (1 - fy) * ((1 - fx) * at(i, j, k) + fx * at(i1, j, k)) + fy * ((1 - fx) * at(i, j1, k) + fx * at(i1, j1, k));
     }
   return out;
 }
@@ -150,8 +151,8 @@ struct WindowError
 
 /// RMSE and max over RGB of an 8-bit image (as floats) against the reference window
 /// quantised to 8 bits, over the compared pixels.
-inline WindowError compareWindow(const std::vector<double>& expected, const std::vector<char>& compared,
-  const std::vector<float>& base)
+inline WindowError compareWindow(
+  const std::vector<double>& expected, const std::vector<char>& compared, const std::vector<float>& base)
 {
   WindowError e;
   if (base.size() != expected.size() || base.size() != 4 * compared.size())

@@ -44,12 +44,12 @@ struct RegressionScene
   vfray::TransferFunction tf;
   int size = 200;
   bool parallel = false;
-  bool plane = false; ///< an opaque black plane through the focal point, facing the camera
+  bool plane = false;           ///< an opaque black plane through the focal point, facing the camera
   std::optional<Sphere> sphere; ///< an opaque, unlit sphere (IntermixIntersectingGeometry)
   /// Instead of the orbit: position, focal point, view up and view angle.
   std::optional<std::array<glm::dvec3, 3>> camera;
   double viewAngle = 30.0;
-  float sampleDistance = 1.0f;  ///< the mapper's ImageSampleDistance
+  float sampleDistance = 1.0f; ///< the mapper's ImageSampleDistance
 };
 
 /// A vfray::HostMesh as a vtkUnstructuredGrid of tets with point scalars "s".
@@ -122,8 +122,8 @@ inline vtkSmartPointer<vtkUnstructuredGrid> hexGrid(int n)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
       {
-        const vtkIdType ids[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
-          id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) };
+        const vtkIdType ids[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+          id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) };
         g->InsertNextCell(VTK_HEXAHEDRON, 8, ids);
       }
   return g;
@@ -167,8 +167,7 @@ inline RegressionScene regressionScene(const std::string& name)
       return s;
     }
   }
-  if (name == "Default" || name == "DefaultParallel" || name == "DefaultInside" ||
-    name == "DefaultSampleDistance2")
+  if (name == "Default" || name == "DefaultParallel" || name == "DefaultInside" || name == "DefaultSampleDistance2")
   {
     // As vfray-bench --scene default (make demo): rainbow, opacity 0.6, unit distance 0.2.
     const vfray::HostMesh m = vfray::defaultSceneMesh(16);
@@ -258,8 +257,7 @@ inline std::vector<double> planeDistance(vtkRenderer* ren, const vfray::CameraDe
   const double dist = cam->GetDistance();
   for (int j = 0; j < c.height; ++j)
     for (int i = 0; i < c.width; ++i)
-      t[std::size_t(j) * c.width + i] =
-        c.parallel ? dist : dist / double(glm::dot(c.ray(i, j).dir, c.forward));
+      t[std::size_t(j) * c.width + i] = c.parallel ? dist : dist / double(glm::dot(c.ray(i, j).dir, c.forward));
   return t;
 }
 

@@ -18,7 +18,7 @@ namespace
 // reference only where the rays' error (below 3e-5) or the framebuffer's 8-bit blending
 // over opaque geometry crosses a rounding boundary: by one 8-bit step at most, on a few
 // percent of the pixels (RMSE 1e-3 is one step on 6.5% of them).
-constexpr double kTolerance = 1e-3;              // RMSE over RGB, in [0, 1]
+constexpr double kTolerance = 1e-3;                // RMSE over RGB, in [0, 1]
 constexpr double kMaxTolerance = 1.0 / 255 + 1e-6; // any channel of any compared pixel
 
 /// RMSE and max over RGB of the baseline of `baselineOf` against the reference of

@@ -77,10 +77,10 @@ void check(const Case& c)
 
   vtkNew<vtkMatrix4x4> ndcToWorld;
   vtkMatrix4x4::Invert(cam->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0), ndcToWorld);
-  const glm::dvec3 eye = mul(worldToData, glm::dvec3(cam->GetPosition()[0], cam->GetPosition()[1],
-    cam->GetPosition()[2]));
-  const double size = glm::length(eye - mul(worldToData, glm::dvec3(cam->GetFocalPoint()[0],
-    cam->GetFocalPoint()[1], cam->GetFocalPoint()[2])));
+  const glm::dvec3 eye =
+    mul(worldToData, glm::dvec3(cam->GetPosition()[0], cam->GetPosition()[1], cam->GetPosition()[2]));
+  const double size = glm::length(
+    eye - mul(worldToData, glm::dvec3(cam->GetFocalPoint()[0], cam->GetFocalPoint()[1], cam->GetFocalPoint()[2])));
 
   double worstAngle = 0.0, worstOffset = 0.0;
   for (int j = 0; j < c.h; j += 7)

@@ -219,8 +219,7 @@ TEST(MapperDisplay, MagnifiedTexelCentresAreWhereTheRaysWent)
   ASSERT_EQ(w, 67);
   ASSERT_EQ(h, 53);
   const std::vector<float> rays = lastImage(st.mapper);
-  const std::vector<float> expected =
-    toFloat(magnify(std::vector<double>(rays.begin(), rays.end()), w, h, W, H));
+  const std::vector<float> expected = toFloat(magnify(std::vector<double>(rays.begin(), rays.end()), w, h, W, H));
   const Error e = rgbError(window, expected);
   // The same image with the texel centres half a texel off (the corner texels' centres
   // on the viewport's edges, as vtkRayCastImageDisplayHelper draws them).

@@ -3,7 +3,6 @@
 // and what reaches the framebuffer.
 #include "mapper_test_util.h"
 
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -32,8 +31,7 @@ struct Result
 };
 
 /// Renders `grid` with the mapper in a W x H window and compares.
-Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W, int H,
-  float sampleDistance = 1.0f)
+Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W, int H, float sampleDistance = 1.0f)
 {
   auto property = propertyOf(tf);
   Stage stage(grid, property, W, H);
@@ -64,8 +62,8 @@ Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W
   r.framebufferVsReference = rgbError(toFloat(refWindow.rgba), fb);
   std::printf("RMSE(RGB) / max: vs library %.3g / %.3g, vs reference %.3g / %.3g, framebuffer vs "
               "reference %.3g / %.3g\n",
-    r.vsLibrary.rmse, r.vsLibrary.max, r.vsReference.rmse, r.vsReference.max,
-    r.framebufferVsReference.rmse, r.framebufferVsReference.max);
+    r.vsLibrary.rmse, r.vsLibrary.max, r.vsReference.rmse, r.vsReference.max, r.framebufferVsReference.rmse,
+    r.framebufferVsReference.max);
   return r;
 }
 

@@ -57,13 +57,13 @@ vtkSmartPointer<vtkUnstructuredGrid> cubeGrid(int n, int type)
       for (int i = 0; i < n; ++i)
       {
         if (type == VTK_VOXEL)
-          cells.push_back({ type, { id(i, j, k), id(i + 1, j, k), id(i, j + 1, k), id(i + 1, j + 1, k),
-                                    id(i, j, k + 1), id(i + 1, j, k + 1), id(i, j + 1, k + 1),
-                                    id(i + 1, j + 1, k + 1) } });
+          cells.push_back({ type,
+            { id(i, j, k), id(i + 1, j, k), id(i, j + 1, k), id(i + 1, j + 1, k), id(i, j, k + 1), id(i + 1, j, k + 1),
+              id(i, j + 1, k + 1), id(i + 1, j + 1, k + 1) } });
         else
-          cells.push_back({ type, { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
-                                    id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
-                                    id(i, j + 1, k + 1) } });
+          cells.push_back({ type,
+            { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1), id(i + 1, j, k + 1),
+              id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) } });
       }
   return gridOf(xyz, cells, s);
 }
@@ -86,8 +86,7 @@ bool drew(vtkVFRayMapper* m)
 
 /// A good volume and a bad one in one renderer: the bad one's error names the problem,
 /// it draws nothing, the good one still draws.
-void expectRejected(vtkDataSet* bad, const std::string& message,
-  void (*setup)(vtkVFRayMapper*) = nullptr)
+void expectRejected(vtkDataSet* bad, const std::string& message, void (*setup)(vtkVFRayMapper*) = nullptr)
 {
   auto property = propertyOf(unitTF());
   auto good = cubeGrid(2, VTK_HEXAHEDRON);
@@ -123,14 +122,14 @@ TEST(MapperBadInput, NaNCoordinate)
 {
   std::vector<double> xyz = kTetXYZ;
   xyz[4] = std::numeric_limits<double>::quiet_NaN();
-  expectRejected(gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }),
-    "point 1 has a NaN or infinite coordinate");
+  expectRejected(
+    gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, 2, 3 }), "point 1 has a NaN or infinite coordinate");
 }
 
 TEST(MapperBadInput, NaNScalar)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } },
-                   { 0, 1, std::numeric_limits<double>::quiet_NaN(), 3 }),
+  expectRejected(
+    gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } } }, { 0, 1, std::numeric_limits<double>::quiet_NaN(), 3 }),
     "the scalar 's' of point 2 is NaN or infinite");
 }
 
@@ -146,17 +145,16 @@ TEST(MapperBadInput, NaNCellScalar)
 
 TEST(MapperBadInput, OutOfRangeId)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 7 } } }, { 0, 1, 2, 3 }),
-    "cell 0 refers to point id 7, outside [0, 4)");
+  expectRejected(
+    gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 7 } } }, { 0, 1, 2, 3 }), "cell 0 refers to point id 7, outside [0, 4)");
 }
 
 TEST(MapperBadInput, FaceOfThreeTets)
 {
   const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1, 0.2, 0.2, -1, 0.3, 0.3, 2 };
-  expectRejected(gridOf(xyz,
-                   { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TETRA, { 0, 1, 2, 4 } },
-                     { VTK_TETRA, { 0, 1, 2, 5 } } },
-                   { 0, 1, 2, 3, 1, 2 }),
+  expectRejected(
+    gridOf(xyz, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TETRA, { 0, 1, 2, 4 } }, { VTK_TETRA, { 0, 1, 2, 5 } } },
+      { 0, 1, 2, 3, 1, 2 }),
     "is shared by 3 tets");
 }
 
@@ -164,8 +162,8 @@ TEST(MapperBadInput, FaceOfThreeWedges)
 {
   // Three wedges on one triangle (two of them overlapping): after the split, a face of
   // three tets, reported as found in the tetrahedralization.
-  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 0, 0, -1,
-    1, 0, -1, 0, 1, -1, 0, 0, 2, 1, 0, 2, 0, 1, 2 };
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 0, 0, -1, 1, 0, -1, 0, 1, -1,
+    0, 0, 2, 1, 0, 2, 0, 1, 2 };
   expectRejected(gridOf(xyz,
                    { { VTK_WEDGE, { 0, 1, 2, 3, 4, 5 } }, { VTK_WEDGE, { 0, 1, 2, 6, 7, 8 } },
                      { VTK_WEDGE, { 0, 1, 2, 9, 10, 11 } } },
@@ -198,8 +196,7 @@ TEST(MapperBadInput, Polyhedron)
 
 TEST(MapperBadInput, UnsupportedCellType)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TRIANGLE, { 0, 1, 2 } } },
-                   { 0, 1, 2, 3 }),
+  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TRIANGLE, { 0, 1, 2 } } }, { 0, 1, 2, 3 }),
     "cell 1 has the unsupported type vtkTriangle");
 }
 
@@ -246,8 +243,8 @@ TEST(MapperInput, CollapsedTetsAreLeftOut)
   // face (it would make the face look shared by four cells), one between points 1, 3, 4.
   const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3, 0.3, -1 };
   const std::vector<double> s = { 0, 1, 2, 3, 1 };
-  const std::vector<std::pair<int, std::vector<vtkIdType>>> proper = {
-    { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TETRA, { 0, 2, 1, 4 } } };
+  const std::vector<std::pair<int, std::vector<vtkIdType>>> proper = { { VTK_TETRA, { 0, 1, 2, 3 } },
+    { VTK_TETRA, { 0, 2, 1, 4 } } };
   auto withCollapsed = proper;
   withCollapsed.insert(withCollapsed.begin() + 1, { VTK_TETRA, { 0, 1, 2, 2 } });
   withCollapsed.push_back({ VTK_TETRA, { 1, 1, 3, 4 } });
@@ -263,8 +260,7 @@ TEST(MapperInput, CollapsedTetsAreLeftOut)
     EXPECT_TRUE(errors.messages.empty()) << errors.all();
     EXPECT_EQ(st.mapper->GetNumberOfTets(), 2);
     EXPECT_EQ(st.mapper->GetNumberOfCollapsedTets(), k ? 2 : 0);
-    EXPECT_EQ(warnings.contains("the input has 2 tetrahedra that repeat a point"), k == 1)
-      << warnings.all();
+    EXPECT_EQ(warnings.contains("the input has 2 tetrahedra that repeat a point"), k == 1) << warnings.all();
     EXPECT_TRUE(drew(st.mapper));
     images[k] = lastImage(st.mapper);
   }
@@ -312,9 +308,8 @@ TEST(MapperInput, WedgesAndPyramidsSplitConformingly)
   std::vector<double> s2 = s;
   s2.push_back(1.5);
   auto pyramids = gridOf(withCentre,
-    { { VTK_PYRAMID, { 0, 3, 2, 1, 8 } }, { VTK_PYRAMID, { 4, 5, 6, 7, 8 } },
-      { VTK_PYRAMID, { 0, 1, 5, 4, 8 } }, { VTK_PYRAMID, { 1, 2, 6, 5, 8 } },
-      { VTK_PYRAMID, { 2, 3, 7, 6, 8 } }, { VTK_PYRAMID, { 3, 0, 4, 7, 8 } } },
+    { { VTK_PYRAMID, { 0, 3, 2, 1, 8 } }, { VTK_PYRAMID, { 4, 5, 6, 7, 8 } }, { VTK_PYRAMID, { 0, 1, 5, 4, 8 } },
+      { VTK_PYRAMID, { 1, 2, 6, 5, 8 } }, { VTK_PYRAMID, { 2, 3, 7, 6, 8 } }, { VTK_PYRAMID, { 3, 0, 4, 7, 8 } } },
     s2);
   auto property = propertyOf(unitTF());
   std::vector<float> first;

@@ -126,8 +126,7 @@ void checkIntermix(bool parallel)
   std::vector<double> farT(std::size_t(w) * h);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)
-      farT[std::size_t(j) * w + i] =
-        parallel ? dist : dist / double(glm::dot(c.ray(i, j).dir, c.forward));
+      farT[std::size_t(j) * w + i] = parallel ? dist : dist / double(glm::dot(c.ray(i, j).dir, c.forward));
   const vfref::Image ref = vfref::render(scene, {}, &farT);
   const std::vector<float> mine = lastImage(s.mapper);
   const Error e = rgbError(toFloat(ref.rgba), mine);
@@ -192,8 +191,7 @@ TEST(MapperScene, TwoViewportsShareOneMapper)
   {
     std::vector<float> part;
     for (int j = 0; j < 64; ++j)
-      part.insert(part.end(), both.begin() + 4 * (j * 128 + 64 * half),
-        both.begin() + 4 * (j * 128 + 64 * half + 64));
+      part.insert(part.end(), both.begin() + 4 * (j * 128 + 64 * half), both.begin() + 4 * (j * 128 + 64 * half + 64));
     const Error e = rgbError(alone, part);
     EXPECT_LE(e.max, 1.5 / 255.0) << "half " << half;
   }

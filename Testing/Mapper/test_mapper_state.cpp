@@ -137,8 +137,7 @@ vtkSmartPointer<vtkUnstructuredGrid> waveletWithArrays()
 }
 
 /// The image of a mapper of its own on `array` (point or cell field data).
-std::vector<float> freshImage(vtkUnstructuredGrid* grid, vtkVolumeProperty* property, bool cells,
-  const char* array)
+std::vector<float> freshImage(vtkUnstructuredGrid* grid, vtkVolumeProperty* property, bool cells, const char* array)
 {
   Stage fresh(grid, property, 48, 48);
   fresh.mapper->SetBackendToOpenMP();
@@ -428,15 +427,13 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
   vtkNew<vtkVFRayMapper> m;
   std::ostringstream os;
   m->Print(os);
-  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "IntegrationMode: Exact",
-         "ImageSampleDistance: 1",
-         "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10",
-         "AutoAdjustSampleDistances: On", "IntermixIntersectingGeometry: On",
-         "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0", "NumberOfLayoutBuilds: 0",
-         "NumberOfScalarUpdates: 0", "BytesUploaded: 0", "DeviceBytesUploaded: 0", "LastFrameUploadedBytes: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0",
-         "NumberOfBoundaryFaces: 0", "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0",
-         "LastRenderTimeMs: 0", "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0",
-         "LastImageSize: 0 x 0" })
+  for (const char* name : { "Backend: Auto", "ActiveBackend: none", "IntegrationMode: Exact", "ImageSampleDistance: 1",
+         "MinimumImageSampleDistance: 1", "MaximumImageSampleDistance: 10", "AutoAdjustSampleDistances: On",
+         "IntermixIntersectingGeometry: On", "EarlyTerminationThreshold: 0.999", "NumberOfThreads: 0",
+         "NumberOfLayoutBuilds: 0", "NumberOfScalarUpdates: 0", "BytesUploaded: 0", "DeviceBytesUploaded: 0",
+         "LastFrameUploadedBytes: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0", "NumberOfBoundaryFaces: 0",
+         "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0", "LastRenderTimeMs: 0", "LastRayCastTimeMs: 0",
+         "LastLayoutBuildTimeMs: 0", "LastImageSize: 0 x 0" })
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   m->SetEarlyTerminationThreshold(2.0f);
   EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);

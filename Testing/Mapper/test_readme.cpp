@@ -44,8 +44,7 @@ TEST(Readme, ScriptRendersTheDefaultScene)
   const std::string script = readmeScript();
   ASSERT_FALSE(script.empty()) << "no render.py block in " << VFRAY_README;
   const std::string dir = VFRAY_TEST_DIR;
-  const std::string py = dir + "/render.py", vtu = dir + "/readme-default.vtu",
-                    png = dir + "/readme-default.png";
+  const std::string py = dir + "/render.py", vtu = dir + "/readme-default.vtu", png = dir + "/readme-default.png";
   std::ofstream(py) << script;
 
   RegressionScene s = regressionScene("Default");
@@ -58,8 +57,8 @@ TEST(Readme, ScriptRendersTheDefaultScene)
 
   // As the README says to run it: the build tree's package on PYTHONPATH, /usr/bin/python3
   // (ctest runs under xvfb-run, whose display the child inherits).
-  const std::string cmd = "env PYTHONPATH='" + std::string(VFRAY_PYTHONPATH) + "' '" + VFRAY_PYTHON +
-    "' '" + py + "' '" + vtu + "' '" + png + "'";
+  const std::string cmd = "env PYTHONPATH='" + std::string(VFRAY_PYTHONPATH) + "' '" + VFRAY_PYTHON + "' '" + py +
+    "' '" + vtu + "' '" + png + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   ASSERT_TRUE(std::ifstream(png).good()) << "no " << png;
 

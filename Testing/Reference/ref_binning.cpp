@@ -21,8 +21,7 @@ enum class Reach
 
 /// Bounding box, in continuous pixel coordinates, of the projection of the tet's part
 /// that rays meet at t > 0 (a superset of it).
-Reach projectedBox(const Vec3 P[4], const RayCamera& cam, double& xmin, double& xmax,
-  double& ymin, double& ymax)
+Reach projectedBox(const Vec3 P[4], const RayCamera& cam, double& xmin, double& xmax, double& ymin, double& ymax)
 {
   double z[4];
   double maxEdge = 0.0;
@@ -98,8 +97,7 @@ Reach projectedBox(const Vec3 P[4], const RayCamera& cam, double& xmin, double& 
 }
 } // namespace
 
-TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamera& cam,
-  int tileSize)
+TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamera& cam, int tileSize)
 {
   if (cam.width > 65535 || cam.height > 65535)
     throw std::invalid_argument("reference render: image larger than 65535 pixels");
@@ -153,8 +151,7 @@ TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamer
   for (std::size_t t = 0; t < nt; ++t)
   {
     if (reach[t] == Reach::Everywhere)
-      bins.everywhere.push_back(
-        { uint32_t(t), 0, uint16_t(cam.width - 1), 0, uint16_t(cam.height - 1) });
+      bins.everywhere.push_back({ uint32_t(t), 0, uint16_t(cam.width - 1), 0, uint16_t(cam.height - 1) });
     if (reach[t] != Reach::Box)
       continue;
     for (int ty = box[4 * t + 2] / tileSize; ty <= box[4 * t + 3] / tileSize; ++ty)
@@ -169,8 +166,8 @@ TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamer
   {
     if (reach[t] != Reach::Box)
       continue;
-    const Candidate c{ uint32_t(t), uint16_t(box[4 * t + 0]), uint16_t(box[4 * t + 1]),
-      uint16_t(box[4 * t + 2]), uint16_t(box[4 * t + 3]) };
+    const Candidate c{ uint32_t(t), uint16_t(box[4 * t + 0]), uint16_t(box[4 * t + 1]), uint16_t(box[4 * t + 2]),
+      uint16_t(box[4 * t + 3]) };
     for (int ty = c.j0 / tileSize; ty <= c.j1 / tileSize; ++ty)
       for (int tx = c.i0 / tileSize; tx <= c.i1 / tileSize; ++tx)
         bins.items[count[std::size_t(ty) * std::size_t(bins.tilesX) + std::size_t(tx)]++] = c;

@@ -28,15 +28,14 @@ struct TileBins
 {
   int tileSize = 8;
   int tilesX = 0, tilesY = 0;
-  std::vector<std::size_t> offsets; ///< tilesX * tilesY + 1, into items
-  std::vector<Candidate> items;     ///< ascending tet index per tile
+  std::vector<std::size_t> offsets;  ///< tilesX * tilesY + 1, into items
+  std::vector<Candidate> items;      ///< ascending tet index per tile
   std::vector<Candidate> everywhere; ///< candidates for every pixel (whole-image range)
 
   int tileOf(int i, int j) const { return (j / tileSize) * tilesX + i / tileSize; }
 };
 
 /// Throws std::invalid_argument for images wider or taller than 65535 pixels.
-TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamera& cam,
-  int tileSize = 8);
+TileBins binTets(const TetSet& tets, const vfray::HostMesh& mesh, const RayCamera& cam, int tileSize = 8);
 
 } // namespace vfref

@@ -11,10 +11,10 @@ namespace vfref
 
 struct RayCamera
 {
-  Vec3 eye;     ///< position (perspective rays start here; parallel rays start on the plane through it)
-  Vec3 forward; ///< unit, towards the focal point
-  Vec3 right;   ///< unit
-  Vec3 up;      ///< unit
+  Vec3 eye;               ///< position (perspective rays start here; parallel rays start on the plane through it)
+  Vec3 forward;           ///< unit, towards the focal point
+  Vec3 right;             ///< unit
+  Vec3 up;                ///< unit
   double pixelSize = 1.0; ///< at unit distance (perspective) or in world units (parallel)
   int width = 0;
   int height = 0;

@@ -42,8 +42,7 @@ const GaussRule& gaussLegendre()
 namespace
 {
 /// One piece: the transfer function is linear (per channel) on the scalar range.
-void integratePiece(const TransferEval& tf, double sA, double sB, double length,
-  double tolerance, RayAccum& acc)
+void integratePiece(const TransferEval& tf, double sA, double sB, double length, double tolerance, RayAccum& acc)
 {
   const double sMid = 0.5 * (sA + sB);
   const auto color = tf.color().pieceAt(sMid);
@@ -89,8 +88,8 @@ void integratePiece(const TransferEval& tf, double sA, double sB, double length,
   for (int n = 2;; n *= 2)
   {
     estimate(n, cur);
-    const double change = std::max({ std::fabs(cur[0] - prev[0]), std::fabs(cur[1] - prev[1]),
-      std::fabs(cur[2] - prev[2]) });
+    const double change =
+      std::max({ std::fabs(cur[0] - prev[0]), std::fabs(cur[1] - prev[1]), std::fabs(cur[2] - prev[2]) });
     if (change <= tolerance || n >= kMaxSubintervals)
       break;
     std::copy(cur, cur + 3, prev);
@@ -103,8 +102,7 @@ void integratePiece(const TransferEval& tf, double sA, double sB, double length,
 }
 } // namespace
 
-void integrateStretch(const TransferEval& tf, double sA, double sB, double length,
-  double tolerance, RayAccum& acc)
+void integrateStretch(const TransferEval& tf, double sA, double sB, double length, double tolerance, RayAccum& acc)
 {
   if (!(length > 0.0))
     return;

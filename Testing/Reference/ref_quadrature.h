@@ -30,7 +30,6 @@ const GaussRule& gaussLegendre();
 
 /// Composites a stretch of the given length, scalar linear from sA to sB, onto acc.
 /// tolerance: absolute, on each piece's colour.
-void integrateStretch(const TransferEval& tf, double sA, double sB, double length,
-  double tolerance, RayAccum& acc);
+void integrateStretch(const TransferEval& tf, double sA, double sB, double length, double tolerance, RayAccum& acc);
 
 } // namespace vfref

@@ -92,8 +92,7 @@ TetSet prepareTets(const vfray::HostMesh& mesh)
   return set;
 }
 
-bool clipRay(const TetGeom& g, const Vec3& origin, const Vec3& dir, double tMin, double tMax,
-  Segment& seg)
+bool clipRay(const TetGeom& g, const Vec3& origin, const Vec3& dir, double tMin, double tMax, Segment& seg)
 {
   double num[4], den[4];
   double tIn = tMin, tOut = tMax;

@@ -51,7 +51,6 @@ struct Segment
 
 /// Clips origin + t dir, t in [tMin, tMax], against the closed tet. Returns true and
 /// fills seg (not seg.tet) when the part inside has positive length.
-bool clipRay(const TetGeom& g, const Vec3& origin, const Vec3& dir, double tMin, double tMax,
-  Segment& seg);
+bool clipRay(const TetGeom& g, const Vec3& origin, const Vec3& dir, double tMin, double tMax, Segment& seg);
 
 } // namespace vfref

@@ -54,8 +54,7 @@ PiecewiseLinear<K> build(const std::vector<P>& pts, const char* name, Get get)
       throw std::invalid_argument(
         std::string("reference transfer function: NaN or infinite value in the ") + name + " points");
   }
-  std::stable_sort(order.begin(), order.end(),
-    [&](std::size_t a, std::size_t b) { return pts[a].s < pts[b].s; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pts[a].s < pts[b].s; });
   PiecewiseLinear<K> f;
   for (std::size_t i : order)
   {
@@ -73,8 +72,8 @@ TransferEval::TransferEval(const vfray::TransferFunction& tf)
   Color = build<3>(tf.color, "colour", [](const vfray::ColorPoint& p) {
     return std::array<double, 3>{ double(p.r), double(p.g), double(p.b) };
   });
-  Opacity = build<1>(tf.opacity, "opacity",
-    [](const vfray::OpacityPoint& p) { return std::array<double, 1>{ double(p.a) }; });
+  Opacity =
+    build<1>(tf.opacity, "opacity", [](const vfray::OpacityPoint& p) { return std::array<double, 1>{ double(p.a) }; });
   InvUnit = 1.0 / double(tf.unitDistance);
   Breaks = Color.s;
   Breaks.insert(Breaks.end(), Opacity.s.begin(), Opacity.s.end());

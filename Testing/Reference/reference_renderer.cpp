@@ -30,8 +30,8 @@ struct PixelResult
   int segments;
 };
 
-PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets,
-  const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs)
+PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const TileBins& bins, int i,
+  int j, double tMax, double tolerance, std::vector<Segment>& segs)
 {
   Vec3 origin, dir;
   cam.ray(i, j, origin, dir);
@@ -49,9 +49,8 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
     test(bins.items[k]);
   for (const Candidate& c : bins.everywhere)
     test(c);
-  std::sort(segs.begin(), segs.end(), [](const Segment& a, const Segment& b) {
-    return std::tie(a.tIn, a.tOut, a.tet) < std::tie(b.tIn, b.tOut, b.tet);
-  });
+  std::sort(segs.begin(), segs.end(),
+    [](const Segment& a, const Segment& b) { return std::tie(a.tIn, a.tOut, a.tet) < std::tie(b.tIn, b.tOut, b.tet); });
 
   PixelResult r{ { 0.0, 0.0, 0.0, 0.0 }, std::numeric_limits<double>::infinity(), int(segs.size()) };
   if (!segs.empty())

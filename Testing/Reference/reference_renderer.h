@@ -33,8 +33,7 @@ struct Image
 
 /// farT (W * H values, or nullptr): per-pixel t where integration stops (opaque
 /// geometry). Throws std::invalid_argument for invalid input.
-Image render(const vfray::Scene& scene, const Options& opt = {},
-  const std::vector<double>* farT = nullptr);
+Image render(const vfray::Scene& scene, const Options& opt = {}, const std::vector<double>* farT = nullptr);
 
 /// Errors between two premultiplied RGBA images of the same size (4 values per pixel):
 /// over RGB only and over RGBA.

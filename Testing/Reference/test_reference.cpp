@@ -46,8 +46,16 @@ void addGrid(vfray::HostMesh& m, int n, const V3& lo, double size, const Field& 
         }
 }
 
-vfray::HostMesh cube(int n, const Field& f) { vfray::HostMesh m; addGrid(m, n, { 0, 0, 0 }, 1.0, f); return m; }
-Field constant(double s) { return [s](const V3&) { return s; }; }
+vfray::HostMesh cube(int n, const Field& f)
+{
+  vfray::HostMesh m;
+  addGrid(m, n, { 0, 0, 0 }, 1.0, f);
+  return m;
+}
+Field constant(double s)
+{
+  return [s](const V3&) { return s; };
+}
 
 vfray::TransferFunction constantTF(V3 c, double opacity, double unitDistance)
 {
@@ -149,8 +157,8 @@ void expectConstant(const vfref::Image& img, int i, int j, V3 c, double tau, dou
 
 /// Independent 1D integral: RK4 on dC/dt = c tau T, dT/dt = -tau T along one ray where
 /// the scalar is s(t), split at the given t values (kinks of the transfer function).
-std::array<double, 4> integrateODE(const std::function<double(double)>& tau,
-  const std::function<V3(double)>& color, std::vector<double> cuts, int steps)
+std::array<double, 4> integrateODE(
+  const std::function<double(double)>& tau, const std::function<V3(double)>& color, std::vector<double> cuts, int steps)
 {
   std::sort(cuts.begin(), cuts.end());
   std::array<double, 4> y{ 0, 0, 0, 1 }; // C, T
@@ -186,7 +194,10 @@ std::array<double, 4> integrateODE(const std::function<double(double)>& tau,
 }
 
 /// Values as the float transfer function stores them.
-double fl(double x) { return double(float(x)); }
+double fl(double x)
+{
+  return double(float(x));
+}
 const V3 kColor{ fl(0.2), fl(0.5), fl(0.8) };
 
 // 1. Constant field and transfer function: C (1 - exp(-tau D)).
@@ -291,7 +302,7 @@ TEST(Reference, LinearFieldAlongZ)
   vfray::Scene sc;
   sc.mesh = cube(2, [](const V3& p) { return p[0]; });
   sc.tf.color = { { 0.0f, 0.0f, 1.0f, 0.5f }, { 1.0f, 1.0f, 0.0f, 0.5f } }; // (s, 1 - s, 0.5)
-  sc.tf.opacity = { { 0.0f, 0.0f }, { 1.0f, 1.0f } };                      // tau = s
+  sc.tf.opacity = { { 0.0f, 0.0f }, { 1.0f, 1.0f } };                       // tau = s
   sc.tf.unitDistance = 1.0f;
   sc.camera = parallelCam({ 0.5, 0.5, 5 }, { 0.5, 0.5, 0 }, { 0, 1, 0 }, 0.5, 8, 8);
   const vfref::Image img = vfref::render(sc);
@@ -370,14 +381,14 @@ TEST(Reference, LinearFieldObliqueAgainstODE)
       return pts.front().second[c];
     for (std::size_t k = 0; k + 1 < pts.size(); ++k)
       if (s <= pts[k + 1].first)
-        return pts[k].second[c] + (pts[k + 1].second[c] - pts[k].second[c]) * (s - pts[k].first) /
-          (pts[k + 1].first - pts[k].first);
+        return pts[k].second[c] +
+          (pts[k + 1].second[c] - pts[k].second[c]) * (s - pts[k].first) / (pts[k + 1].first - pts[k].first);
     return pts.back().second[c];
   };
-  const std::vector<std::pair<double, std::vector<double>>> col = { { 0.0, { 1, 0, 0 } },
-    { 0.5, { 0, 1, 0 } }, { 1.0, { 0, 0, 1 } } };
-  const std::vector<std::pair<double, std::vector<double>>> op = { { 0.0, { fl(0.1) } },
-    { 0.25, { fl(0.9) } }, { 0.625, { fl(0.2) } }, { 1.0, { fl(0.7) } } };
+  const std::vector<std::pair<double, std::vector<double>>> col = { { 0.0, { 1, 0, 0 } }, { 0.5, { 0, 1, 0 } },
+    { 1.0, { 0, 0, 1 } } };
+  const std::vector<std::pair<double, std::vector<double>>> op = { { 0.0, { fl(0.1) } }, { 0.25, { fl(0.9) } },
+    { 0.625, { fl(0.2) } }, { 1.0, { fl(0.7) } } };
   const double invUnit = 1.0 / double(0.4f);
   int hit = 0;
   for (int j = 0; j < sc.camera.height; ++j)
@@ -405,7 +416,10 @@ TEST(Reference, LinearFieldObliqueAgainstODE)
           cuts.push_back(t);
       }
       const auto ref = integrateODE([&](double t) { return lerp(op, sAt(t), 0) * invUnit; },
-        [&](double t) { const double s = sAt(t); return V3{ lerp(col, s, 0), lerp(col, s, 1), lerp(col, s, 2) }; },
+        [&](double t) {
+          const double s = sAt(t);
+          return V3{ lerp(col, s, 0), lerp(col, s, 1), lerp(col, s, 2) };
+        },
         cuts, 400);
       expectPixel(img, i, j, { ref[0], ref[1], ref[2] }, ref[3], 1e-9);
     }
@@ -494,7 +508,7 @@ TEST(Reference, TwoPiecesFrontToBack)
   addGrid(sc.mesh, 1, { 0, 0, 0 }, 1.0, constant(0.2));
   addGrid(sc.mesh, 2, { 0, 0, -3 }, 1.0, constant(0.8));
   sc.tf.color = { { 0.0f, 0.0f, 1.0f, 0.3f }, { 1.0f, 1.0f, 0.0f, 0.3f } }; // (s, 1 - s, 0.3)
-  sc.tf.opacity = { { 0.0f, 0.0f }, { 1.0f, 1.0f } };                      // tau = s
+  sc.tf.opacity = { { 0.0f, 0.0f }, { 1.0f, 1.0f } };                       // tau = s
   sc.tf.unitDistance = 1.0f;
   sc.camera = parallelCam({ 0.5, 0.5, 5 }, { 0.5, 0.5, 0 }, { 0, 1, 0 }, 0.5, 4, 4);
   const vfref::Image img = vfref::render(sc);

@@ -204,7 +204,11 @@ bool endsWith(const std::string& s, const std::string& suffix)
 class ErrorCatcher
 {
 public:
-  ErrorCatcher() { Callback->SetCallback(&ErrorCatcher::onError); Callback->SetClientData(this); }
+  ErrorCatcher()
+  {
+    Callback->SetCallback(&ErrorCatcher::onError);
+    Callback->SetClientData(this);
+  }
   void watch(vtkObject* o) { o->AddObserver(vtkCommand::ErrorEvent, Callback); }
   void check(const std::string& what) const
   {
@@ -251,8 +255,7 @@ vtkSmartPointer<vtkDataSet> readInput(const Options& o, std::string& description
     reader->Update();
     errors.check("reading PLOT3D '" + o.plot3dXYZ + "', '" + o.plot3dQ + "'");
     vtkMultiBlockDataSet* mb = reader->GetOutput();
-    vtkDataSet* block =
-      mb && mb->GetNumberOfBlocks() > 0 ? vtkDataSet::SafeDownCast(mb->GetBlock(0)) : nullptr;
+    vtkDataSet* block = mb && mb->GetNumberOfBlocks() > 0 ? vtkDataSet::SafeDownCast(mb->GetBlock(0)) : nullptr;
     if (!block)
       fail("PLOT3D '" + o.plot3dXYZ + "': the reader produced no block 0");
     description = "PLOT3D " + o.plot3dXYZ;
@@ -289,8 +292,8 @@ vtkSmartPointer<vtkDataSet> readInput(const Options& o, std::string& description
   if (!out)
     fail("'" + o.input + "': no VTK reader produced a dataset from it");
   if (vtkCompositeDataSet::SafeDownCast(out))
-    fail("'" + o.input + "' holds a composite dataset (" + out->GetClassName() +
-      "); only single datasets are supported");
+    fail(
+      "'" + o.input + "' holds a composite dataset (" + out->GetClassName() + "); only single datasets are supported");
   vtkDataSet* ds = vtkDataSet::SafeDownCast(out);
   if (!ds)
     fail("'" + o.input + "' holds a " + out->GetClassName() + ", not a VTK dataset");
@@ -402,9 +405,8 @@ int run(int argc, char* argv[])
     fail("'" + input + "': the point scalars were lost in tetrahedralization");
 
   const std::string scalarLabel = "'" + scalarName + "'" +
-    (scalars->GetNumberOfComponents() > 1
-        ? " (component 0 of " + std::to_string(scalars->GetNumberOfComponents()) + ")"
-        : std::string());
+    (scalars->GetNumberOfComponents() > 1 ? " (component 0 of " + std::to_string(scalars->GetNumberOfComponents()) + ")"
+                                          : std::string());
 
   vfray::Scene scene;
   vfray::HostMesh& mesh = scene.mesh;
@@ -473,16 +475,15 @@ int run(int argc, char* argv[])
   vfray::meshBounds(mesh, bounds);
   scene.camera = orbitCameraOfVTK(bounds, o);
 
-  vfray::CameraDesc ours =
-    vfray::orbitCamera(mesh, o.azimuth, o.elevation, o.viewAngle, o.width, o.height);
+  vfray::CameraDesc ours = vfray::orbitCamera(mesh, o.azimuth, o.elevation, o.viewAngle, o.width, o.height);
   ours.parallel = o.parallel;
   const double diff = cameraDifference(ours, scene.camera);
   if (!(diff <= 1e-6))
   {
     std::cerr << "vfray-convert: warning: vfray::orbitCamera disagrees with VTK's camera "
-              << "(max relative difference " << diff << "): ours position " << vec(ours.position)
-              << " focal point " << vec(ours.focalPoint) << " view up " << vec(ours.viewUp)
-              << " parallel scale " << ours.parallelScale << "\n";
+              << "(max relative difference " << diff << "): ours position " << vec(ours.position) << " focal point "
+              << vec(ours.focalPoint) << " view up " << vec(ours.viewUp) << " parallel scale " << ours.parallelScale
+              << "\n";
   }
 
   vfray::Camera::fromDesc(scene.camera); // throws for a degenerate camera (elevation 90)
@@ -492,10 +493,9 @@ int run(int argc, char* argv[])
   std::printf("vfray-convert: %s -> %s: %zu points, %zu tets, scalars %s [%.9g, %.9g], "
               "camera %dx%d %s position %s focal point %s view up %s view angle %.9g "
               "parallel scale %.9g (orbitCamera %s VTK, max rel diff %.3g)\n",
-    input.c_str(), o.output.c_str(), mesh.numPoints(), mesh.numTets(), scalarLabel.c_str(),
-    double(smin), double(smax), c.width, c.height, c.parallel ? "parallel" : "perspective",
-    vec(c.position).c_str(), vec(c.focalPoint).c_str(), vec(c.viewUp).c_str(), c.viewAngle,
-    c.parallelScale, diff <= 1e-6 ? "matches" : "DIFFERS FROM", diff);
+    input.c_str(), o.output.c_str(), mesh.numPoints(), mesh.numTets(), scalarLabel.c_str(), double(smin), double(smax),
+    c.width, c.height, c.parallel ? "parallel" : "perspective", vec(c.position).c_str(), vec(c.focalPoint).c_str(),
+    vec(c.viewUp).c_str(), c.viewAngle, c.parallelScale, diff <= 1e-6 ? "matches" : "DIFFERS FROM", diff);
   return 0;
 }
 

@@ -111,9 +111,9 @@ struct CudaRenderer::Impl
 
     std::size_t bytes() const
     {
-      return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() +
-        Numbers.bytes() + Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() +
-        Rgba.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
+      return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() + Numbers.bytes() +
+        Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() + Rgba.bytes() +
+        Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
     }
   } Frame;
 
@@ -178,8 +178,8 @@ struct CudaRenderer::Impl
   {
     cudaStream_t s = Stream.get();
     if (!L.cellScalars.empty())
-      VFRAY_CUDA_CHECK(cudaMemcpyAsync(M.CellScalars.data(), L.cellScalars.data(),
-        L.cellScalars.size() * sizeof(float), cudaMemcpyHostToDevice, s));
+      VFRAY_CUDA_CHECK(cudaMemcpyAsync(
+        M.CellScalars.data(), L.cellScalars.data(), L.cellScalars.size() * sizeof(float), cudaMemcpyHostToDevice, s));
     else
       VFRAY_CUDA_CHECK(cudaMemcpy2DAsync(&M.Verts.data()->w, sizeof(glm::vec4), &L.vertList.data()->w,
         sizeof(glm::vec4), sizeof(float), L.vertList.size(), cudaMemcpyHostToDevice, s));
@@ -258,9 +258,9 @@ std::vector<HeldArray> CudaRenderer::heldArrays() const
 {
   const Impl::MeshBuffers& m = P->M;
   std::vector<HeldArray> all = { { "vertList", m.Verts.bytes() }, { "tetList", m.Tets.bytes() },
-    { "conTet", m.ConTet.bytes() }, { "extFaces", m.ExtFaces.bytes() },
-    { "zero-volume bits", m.ZeroVolume.bytes() }, { "cell scalars", m.CellScalars.bytes() },
-    { "transfer function", m.Nodes.bytes() }, { "Psi table", P->Psi.bytes() } };
+    { "conTet", m.ConTet.bytes() }, { "extFaces", m.ExtFaces.bytes() }, { "zero-volume bits", m.ZeroVolume.bytes() },
+    { "cell scalars", m.CellScalars.bytes() }, { "transfer function", m.Nodes.bytes() },
+    { "Psi table", P->Psi.bytes() } };
   all.erase(std::remove_if(all.begin(), all.end(), [](const HeldArray& a) { return a.bytes == 0; }), all.end());
   return all;
 }
@@ -345,8 +345,8 @@ std::size_t CudaRenderer::selectVisible(const FrameParams& F, bool cullFootprint
 {
   Impl& d = *P;
   Impl::FrameBuffers& b = d.Frame;
-  kernels::selectVisible(F.trace.mesh, F.camera, cullFootprint, b.Visible.data(), b.Numbers.data(),
-    b.Scratch.data(), b.Scratch.bytes(), d.Stream.get());
+  kernels::selectVisible(F.trace.mesh, F.camera, cullFootprint, b.Visible.data(), b.Numbers.data(), b.Scratch.data(),
+    b.Scratch.bytes(), d.Stream.get());
   d.NumVisible = d.readCount(b.Numbers.data());
   return d.NumVisible;
 }
@@ -368,13 +368,13 @@ EntryCounts CudaRenderer::countEntries(const FrameParams& F)
   VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counts.data(), 0, (numPixels + 1) * sizeof(uint32_t), s));
   VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Cursor.data(), 0, numPixels * sizeof(uint32_t), s));
   VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Counters.data(), 0, sizeof(kernels::Counters), s));
-  kernels::countEntries(F.trace.mesh, F.camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), d.NumVisible,
-    b.Counts.data(), s);
+  kernels::countEntries(
+    F.trace.mesh, F.camera, b.Visible.data(), b.Bounds.data(), b.Starts.data(), d.NumVisible, b.Counts.data(), s);
   kernels::scanOffsets(b.Counts.data(), b.Offsets.data(), numPixels, b.Scratch.data(), b.Scratch.bytes(), s);
   // The scan's last element is the boxes' total; read with the entry count's sync.
   unsigned long long boxPixels = 0;
-  VFRAY_CUDA_CHECK(cudaMemcpyAsync(&boxPixels, b.Starts.data() + d.NumVisible, sizeof boxPixels,
-    cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(
+    cudaMemcpyAsync(&boxPixels, b.Starts.data() + d.NumVisible, sizeof boxPixels, cudaMemcpyDeviceToHost, s));
   d.NumEntries = d.readCount(b.Offsets.data() + numPixels);
   return { d.NumEntries, std::size_t(boxPixels) };
 }
@@ -400,8 +400,8 @@ void CudaRenderer::tracePixels(const FrameParams& F, Image&)
   kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet >= 0, b.Active.data(),
     b.Numbers.data() + 1, b.Scratch.data(), b.Scratch.bytes(), s);
   const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
-  kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(),
-    b.Depth.data(), b.Counters.data(), s);
+  kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(), b.Depth.data(),
+    b.Counters.data(), s);
 }
 
 void CudaRenderer::traceSegments(const FrameParams& F)
@@ -418,8 +418,8 @@ void CudaRenderer::traceSegments(const FrameParams& F)
 void CudaRenderer::compositeSegments(const FrameParams& F, Image&)
 {
   Impl::FrameBuffers& b = P->Frame;
-  kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(),
-    b.Counters.data(), P->Stream.get());
+  kernels::compositePixels(
+    F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(), b.Counters.data(), P->Stream.get());
 }
 
 TraceCounts CudaRenderer::finishFrame(Image& image)
@@ -430,10 +430,10 @@ TraceCounts CudaRenderer::finishFrame(Image& image)
   VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), s));
   const std::size_t numPixels = d.NumPixels;
   kernels::Counters counters{};
-  VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4),
-    cudaMemcpyDeviceToHost, s));
-  VFRAY_CUDA_CHECK(cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float),
-    cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(
+    cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4), cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(
+    cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float), cudaMemcpyDeviceToHost, s));
   VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
   VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
   d.BytesUploaded += d.Plan.totalBytes();

@@ -271,8 +271,8 @@ void OpenMPRenderer::compositeSegments(const FrameParams& F, Image& image)
         }
         uint32_t n = 0;
         bool cut = false;
-        vfray::compositeSegments<S>(F, i, j, b.segments.data() + b.offsets[p], count, image.rgba[p],
-          image.depth[p], n, cut);
+        vfray::compositeSegments<S>(
+          F, i, j, b.segments.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
         hit += image.depth[p] < INFINITY ? 1 : 0;
         steps += n;
         truncated += cut ? 1 : 0;
@@ -293,8 +293,8 @@ FrameCosts OpenMPRenderer::frameCosts(const FrameParams&) const
   const Buffers& b = *B;
   FrameCosts c;
   const std::size_t perEntry = b.faceSchedule ? sizeof(Segment) : sizeof(Entry);
-  c.frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) +
-    b.total * (perEntry + sizeof(uint32_t)) + b.offsets.size() * sizeof(uint32_t);
+  c.frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) + b.total * (perEntry + sizeof(uint32_t)) +
+    b.offsets.size() * sizeof(uint32_t);
   c.meshBytes = b.meshBytes;
   return c;
 }

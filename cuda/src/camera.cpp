@@ -13,8 +13,7 @@ namespace
 {
 constexpr double kPi = 3.14159265358979323846;
 
-glm::dvec3 rotateAbout(const glm::dvec3& p, const glm::dvec3& centre, double degrees,
-  const glm::dvec3& axis)
+glm::dvec3 rotateAbout(const glm::dvec3& p, const glm::dvec3& centre, double degrees, const glm::dvec3& axis)
 {
   const glm::dmat4 r = glm::rotate(glm::dmat4(1.0), degrees * kPi / 180.0, glm::normalize(axis));
   return centre + glm::dvec3(r * glm::dvec4(p - centre, 0.0));
@@ -71,8 +70,7 @@ CameraDesc elevation(const CameraDesc& cam, double degrees)
 Camera Camera::fromDesc(const CameraDesc& d)
 {
   if (d.width <= 0 || d.height <= 0)
-    throw Error("camera: image size must be positive, got " + std::to_string(d.width) + "x" +
-      std::to_string(d.height));
+    throw Error("camera: image size must be positive, got " + std::to_string(d.width) + "x" + std::to_string(d.height));
   const glm::dvec3 view = d.focalPoint - d.position;
   const double dist = glm::length(view);
   if (!(dist > 0.0) || !std::isfinite(dist))

@@ -24,8 +24,8 @@ inline void cudaCheck(cudaError_t e, const char* expr, const char* file, int lin
   if (e == cudaSuccess)
     return;
   cudaGetLastError(); // clears the error unless it is sticky
-  throw DeviceError(std::string("CUDA error: ") + expr + ": " + cudaGetErrorString(e) + " (" + file + ":" +
-    std::to_string(line) + ")");
+  throw DeviceError(
+    std::string("CUDA error: ") + expr + ": " + cudaGetErrorString(e) + " (" + file + ":" + std::to_string(line) + ")");
 }
 
 inline std::string mebibytes(std::size_t bytes)

@@ -128,9 +128,9 @@ __global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
 
 // The face schedule (a benchmark of the paper's) runs the unspecialised code of its mode.
 template <class Cache, IntegrationMode M>
-__global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FrameParams F, const uint32_t* visible,
-  const glm::ivec4* bounds, glm::vec3 centre, float radius, const uint32_t* offsets, uint32_t* cursor,
-  Segment* segments, Counters* counters)
+__global__ void __launch_bounds__(kFaceScheduleBlock)
+  traceFacesKernel(FrameParams F, const uint32_t* visible, const glm::ivec4* bounds, glm::vec3 centre, float radius,
+    const uint32_t* offsets, uint32_t* cursor, Segment* segments, Counters* counters)
 {
   const uint32_t k = blockIdx.x;
   const glm::ivec4 box = bounds[k];
@@ -165,8 +165,8 @@ __global__ void __launch_bounds__(kFaceScheduleBlock) traceFacesKernel(FramePara
 }
 
 template <IntegrationMode M>
-__global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, const uint32_t* offsets,
-  Segment* segments, glm::vec4* rgba, float* depth, Counters* counters)
+__global__ void __launch_bounds__(kPixelBlock) compositeKernel(
+  FrameParams F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth, Counters* counters)
 {
   const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
   const std::size_t p = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -196,13 +196,14 @@ std::size_t scratchBytes(std::size_t numExtFaces, std::size_t numPixels, std::si
   std::size_t a = 0, b = 0, c = 0;
   VFRAY_CUDA_CHECK(cub::DeviceSelect::If(nullptr, a, thrust::counting_iterator<uint32_t>(0), (uint32_t*)nullptr,
     (uint32_t*)nullptr, numExtFaces, VisibleFace{}));
-  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, b, (const uint32_t*)nullptr, (uint32_t*)nullptr,
-    numPixels + 1));
-  VFRAY_CUDA_CHECK(cub::DeviceSelect::If(nullptr, c, TiledPixels(thrust::counting_iterator<uint32_t>(0), TileToPixel{ 1, 1 }),
-    (uint32_t*)nullptr, (uint32_t*)nullptr, numTiledPixels, HasWork{}));
+  VFRAY_CUDA_CHECK(
+    cub::DeviceScan::ExclusiveSum(nullptr, b, (const uint32_t*)nullptr, (uint32_t*)nullptr, numPixels + 1));
+  VFRAY_CUDA_CHECK(
+    cub::DeviceSelect::If(nullptr, c, TiledPixels(thrust::counting_iterator<uint32_t>(0), TileToPixel{ 1, 1 }),
+      (uint32_t*)nullptr, (uint32_t*)nullptr, numTiledPixels, HasWork{}));
   std::size_t d = 0;
-  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, d, (const unsigned long long*)nullptr,
-    (unsigned long long*)nullptr, numExtFaces + 1));
+  VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(
+    nullptr, d, (const unsigned long long*)nullptr, (unsigned long long*)nullptr, numExtFaces + 1));
   return std::max(std::max(a, b), std::max(c, d));
 }
 
@@ -217,8 +218,7 @@ void faceBounds(const MeshView& m, const Camera& c, bool cullFootprint, const ui
   glm::ivec4* bounds, unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t bytes,
   cudaStream_t stream)
 {
-  boundsKernel<<<blocksFor(std::size_t(n) + 1, 128), 128, 0, stream>>>(m, c, cullFootprint, visible, n, bounds,
-    areas);
+  boundsKernel<<<blocksFor(std::size_t(n) + 1, 128), 128, 0, stream>>>(m, c, cullFootprint, visible, n, bounds, areas);
   VFRAY_CUDA_CHECK_LAUNCH();
   VFRAY_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(scratch, bytes, areas, starts, std::size_t(n) + 1, stream));
 }
@@ -285,23 +285,23 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
   }();
   // The uncached variant exists for Exact only (benchmarks of the cache).
   if (!cached && F.trace.integration == IntegrationMode::Exact)
-    traceFacesKernel<NoFaceCache, IntegrationMode::Exact><<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds,
-      centre, radius, offsets, cursor, segments, counters);
+    traceFacesKernel<NoFaceCache, IntegrationMode::Exact>
+      <<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius, offsets, cursor, segments, counters);
   else
     withIntegrationMode(F.trace.integration, [&](auto mode) {
-      traceFacesKernel<FaceCache<kFaceCacheSlots>, decltype(mode)::value><<<n, kFaceScheduleBlock, 0, stream>>>(F,
-        visible, bounds, centre, radius, offsets, cursor, segments, counters);
+      traceFacesKernel<FaceCache<kFaceCacheSlots>, decltype(mode)::value>
+        <<<n, kFaceScheduleBlock, 0, stream>>>(F, visible, bounds, centre, radius, offsets, cursor, segments, counters);
     });
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 
-void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba,
-  float* depth, Counters* counters, cudaStream_t stream)
+void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
+  Counters* counters, cudaStream_t stream)
 {
   const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
   withIntegrationMode(F.trace.integration, [&](auto mode) {
-    compositeKernel<decltype(mode)::value><<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets,
-      segments, rgba, depth, counters);
+    compositeKernel<decltype(mode)::value>
+      <<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets, segments, rgba, depth, counters);
   });
   VFRAY_CUDA_CHECK_LAUNCH();
 }

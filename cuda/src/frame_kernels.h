@@ -37,8 +37,8 @@ void selectVisible(const MeshView& m, const Camera& c, bool cullFootprint, uint3
 /// the numbering of all boxes' pixels (starts: n + 1, the last one the total; areas:
 /// n + 1 of room).
 void faceBounds(const MeshView& m, const Camera& c, bool cullFootprint, const uint32_t* visible, uint32_t n,
-  glm::ivec4* bounds, unsigned long long* areas, unsigned long long* starts, void* scratch,
-  std::size_t scratchBytes, cudaStream_t stream);
+  glm::ivec4* bounds, unsigned long long* areas, unsigned long long* starts, void* scratch, std::size_t scratchBytes,
+  cudaStream_t stream);
 /// Stage 3a: entries per pixel (counts, numPixels + 1 of them, zeroed by the caller).
 void countEntries(const MeshView& m, const Camera& c, const uint32_t* visible, const glm::ivec4* bounds,
   const unsigned long long* starts, uint32_t n, uint32_t* counts, cudaStream_t stream);
@@ -68,7 +68,7 @@ void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActiv
 void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
   const glm::vec3& centre, float radius, const uint32_t* offsets, uint32_t* cursor, Segment* segments,
   Counters* counters, cudaStream_t stream);
-void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba,
-  float* depth, Counters* counters, cudaStream_t stream);
+void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
+  Counters* counters, cudaStream_t stream);
 
 } // namespace vfray::kernels

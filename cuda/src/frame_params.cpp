@@ -53,8 +53,9 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
     return found;
   }
   const glm::ivec4 ids = layout.tetList[found];
-  scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w +
-                   d[2] * layout.vertList[ids.z].w + d[3] * layout.vertList[ids.w].w) / sum);
+  scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w + d[2] * layout.vertList[ids.z].w +
+                   d[3] * layout.vertList[ids.w].w) /
+    sum);
   return found;
 }
 
@@ -74,8 +75,9 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   // The table is built on the first PsiTable frame; the other modes never touch it.
   if (opt.integration == IntegrationMode::PsiTable)
     F.trace.psi = psiTableView();
-  F.trace.maxSteps = opt.maxStepsPerRay ? opt.maxStepsPerRay : uint32_t(std::min<std::size_t>(
-    2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
+  F.trace.maxSteps = opt.maxStepsPerRay
+    ? opt.maxStepsPerRay
+    : uint32_t(std::min<std::size_t>(2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
   F.camera = camera;
   F.farDepth = opt.farDepth;
   F.specialise = opt.specialise;

@@ -6,8 +6,8 @@
 namespace vfray
 {
 
-void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Camera& camera,
-  const RenderOptions& opt, Image& image, RenderStats* stats)
+void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& opt,
+  Image& image, RenderStats* stats)
 {
   const auto start = std::chrono::steady_clock::now();
   b.checkFrame(layout, camera);
@@ -54,8 +54,7 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     stats->uploadedOtherBytes = costs.uploadedOtherBytes;
     stats->deviceAllocations = costs.deviceAllocations;
     stats->deviceMilliseconds = costs.deviceMilliseconds;
-    stats->milliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats->milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   catch (const DeviceError&)
   {

@@ -14,8 +14,7 @@
 namespace vfray
 {
 
-HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& map,
-  const ScalarField& field)
+HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& map, const ScalarField& field)
 {
   if (nx < 1 || ny < 1 || nz < 1)
     throw Error("structured grid: every dimension needs at least one cell");
@@ -38,12 +37,10 @@ HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& m
       }
 
   // Corner c of a cell has offsets (c & 1, c >> 1 & 1, c >> 2 & 1).
-  static const int kSix[6][4] = { { 0, 1, 3, 7 }, { 0, 1, 5, 7 }, { 0, 2, 3, 7 },
-    { 0, 2, 6, 7 }, { 0, 4, 5, 7 }, { 0, 4, 6, 7 } };
-  static const int kFiveEven[5][4] = { { 0, 3, 5, 6 }, { 1, 0, 3, 5 }, { 2, 0, 3, 6 },
-    { 4, 0, 5, 6 }, { 7, 3, 5, 6 } };
-  static const int kFiveOdd[5][4] = { { 1, 2, 4, 7 }, { 0, 1, 2, 4 }, { 3, 1, 2, 7 },
-    { 5, 1, 4, 7 }, { 6, 2, 4, 7 } };
+  static const int kSix[6][4] = { { 0, 1, 3, 7 }, { 0, 1, 5, 7 }, { 0, 2, 3, 7 }, { 0, 2, 6, 7 }, { 0, 4, 5, 7 },
+    { 0, 4, 6, 7 } };
+  static const int kFiveEven[5][4] = { { 0, 3, 5, 6 }, { 1, 0, 3, 5 }, { 2, 0, 3, 6 }, { 4, 0, 5, 6 }, { 7, 3, 5, 6 } };
+  static const int kFiveOdd[5][4] = { { 1, 2, 4, 7 }, { 0, 1, 2, 4 }, { 3, 1, 2, 7 }, { 5, 1, 4, 7 }, { 6, 2, 4, 7 } };
   const int per = split == HexSplit::Six ? 6 : 5;
   const std::size_t cells = std::size_t(nx) * ny * nz;
   m.tets.resize(4 * per * cells);
@@ -128,15 +125,22 @@ HostMesh refine8(const HostMesh& in)
     for (int e = 0; e < 6; ++e)
       mid[e] = int64_t(np) +
         (std::lower_bound(edges.begin(), edges.end(), key(v[kEdge[e][0]], v[kEdge[e][1]])) - edges.begin());
-    enum { m01, m02, m03, m12, m13, m23 };
+    enum
+    {
+      m01,
+      m02,
+      m03,
+      m12,
+      m13,
+      m23
+    };
     const std::array<std::array<int64_t, 4>, 4> corners = { { { v[0], mid[m01], mid[m02], mid[m03] },
       { v[1], mid[m01], mid[m12], mid[m13] }, { v[2], mid[m02], mid[m12], mid[m23] },
       { v[3], mid[m03], mid[m13], mid[m23] } } };
     // The inner octahedron, split along its shortest diagonal; each diagonal's equator
     // is listed in cyclic order.
     static const int kAxis[3][2] = { { m01, m23 }, { m02, m13 }, { m03, m12 } };
-    static const int kRing[3][4] = { { m02, m03, m13, m12 }, { m01, m03, m23, m12 },
-      { m01, m02, m23, m13 } };
+    static const int kRing[3][4] = { { m02, m03, m13, m12 }, { m01, m03, m23, m12 }, { m01, m02, m23, m13 } };
     auto length2 = [&](int64_t a, int64_t b) {
       double s = 0.0;
       for (int k = 0; k < 3; ++k)

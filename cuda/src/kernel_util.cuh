@@ -18,8 +18,8 @@ inline unsigned blocksFor(std::size_t n, int block)
 }
 
 /// Warp sum of the counters, one atomic per warp. Every lane of the warp must call it.
-__device__ inline void addCounters(Counters* c, unsigned long long steps, unsigned long long hit,
-  unsigned long long truncated)
+__device__ inline void addCounters(
+  Counters* c, unsigned long long steps, unsigned long long hit, unsigned long long truncated)
 {
   for (int o = kWarp / 2; o > 0; o >>= 1)
   {

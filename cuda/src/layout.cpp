@@ -61,8 +61,8 @@ std::size_t firstBad(std::size_t n, Pred bad)
 std::string tetString(const MeshArrays& m, std::size_t t)
 {
   std::ostringstream s;
-  s << "tet " << t << " (points " << m.tets[4 * t] << ", " << m.tets[4 * t + 1] << ", "
-    << m.tets[4 * t + 2] << ", " << m.tets[4 * t + 3] << ")";
+  s << "tet " << t << " (points " << m.tets[4 * t] << ", " << m.tets[4 * t + 1] << ", " << m.tets[4 * t + 2] << ", "
+    << m.tets[4 * t + 3] << ")";
   return s.str();
 }
 
@@ -122,10 +122,9 @@ std::size_t connectFaces(Layout& L)
     else
     {
       std::ostringstream s;
-      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", "
-        << keys[i].v[2] << " is shared by " << (j - i) << " tets (first: tets "
-        << (keys[i].tetFace >> 2) << " and " << (keys[i + 1].tetFace >> 2)
-        << "); a valid mesh shares a face between at most two";
+      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", " << keys[i].v[2]
+        << " is shared by " << (j - i) << " tets (first: tets " << (keys[i].tetFace >> 2) << " and "
+        << (keys[i + 1].tetFace >> 2) << "); a valid mesh shares a face between at most two";
       throw Error(s.str());
     }
     i = j;
@@ -174,8 +173,8 @@ void checkScalars(const float* values, std::size_t n, bool perTet)
 {
   const std::size_t bad = firstBad(n, [&](std::size_t i) { return !std::isfinite(values[i]); });
   if (bad < n)
-    throw Error(std::string("mesh: the scalar of ") + (perTet ? "tet " : "point ") + std::to_string(bad) +
-      " is NaN or infinite");
+    throw Error(
+      std::string("mesh: the scalar of ") + (perTet ? "tet " : "point ") + std::to_string(bad) + " is NaN or infinite");
 }
 
 void setScalarRange(Layout& L)
@@ -227,8 +226,8 @@ Identity::Identity()
 std::size_t Layout::bytes() const
 {
   return vertList.size() * sizeof(glm::vec4) + tetList.size() * sizeof(glm::ivec4) +
-    conTet.size() * sizeof(glm::ivec4) + extFaces.size() * sizeof(uint32_t) +
-    zeroVolume.size() * sizeof(uint32_t) + cellScalars.size() * sizeof(float);
+    conTet.size() * sizeof(glm::ivec4) + extFaces.size() * sizeof(uint32_t) + zeroVolume.size() * sizeof(uint32_t) +
+    cellScalars.size() * sizeof(float);
 }
 
 MeshView Layout::view() const
@@ -248,16 +247,15 @@ MeshView Layout::view() const
 Layout buildLayout(const MeshArrays& m)
 {
   if (m.numPoints == 0 || m.numTets == 0)
-    throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " +
-      std::to_string(m.numTets) + " tets)");
+    throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " + std::to_string(m.numTets) + " tets)");
   if (!m.points || !m.tets)
     throw Error("mesh: missing points or cells");
   if (!m.scalars == !m.cellScalars)
     throw Error(m.scalars ? "mesh: both point and cell scalars given; a layout takes one"
                           : "mesh: missing scalars (neither point nor cell scalars given)");
   if (m.numTets > kMaxTets)
-    throw Error("mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " +
-      std::to_string(kMaxTets));
+    throw Error(
+      "mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " + std::to_string(kMaxTets));
   if (m.numPoints > std::size_t(std::numeric_limits<int32_t>::max()))
     throw Error("mesh: too many points for 32-bit vertex ids");
 
@@ -276,12 +274,10 @@ Layout buildLayout(const MeshArrays& m)
     return false;
   });
   if (bad < nt)
-    throw Error("mesh: " + tetString(m, bad) + " has a point id outside [0, " +
-      std::to_string(np) + ")");
+    throw Error("mesh: " + tetString(m, bad) + " has a point id outside [0, " + std::to_string(np) + ")");
   bad = firstBad(nt, [&](std::size_t t) {
     const int64_t* v = m.tets + 4 * t;
-    return v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] ||
-      v[2] == v[3];
+    return v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
   });
   if (bad < nt)
     throw Error("mesh: " + tetString(m, bad) + " repeats a point");

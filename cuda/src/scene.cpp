@@ -26,9 +26,15 @@ public:
       throw Error("snapshot: cannot open '" + path + "' for writing");
   }
   template <typename T>
-  void put(const T& v) { bytes(&v, sizeof(T)); }
+  void put(const T& v)
+  {
+    bytes(&v, sizeof(T));
+  }
   template <typename T>
-  void array(const std::vector<T>& v) { bytes(v.data(), v.size() * sizeof(T)); }
+  void array(const std::vector<T>& v)
+  {
+    bytes(v.data(), v.size() * sizeof(T));
+  }
   void bytes(const void* p, std::size_t n)
   {
     Out.write(static_cast<const char*>(p), std::streamsize(n));
@@ -143,8 +149,8 @@ Scene readSnapshot(const std::string& path)
     throw Error("snapshot: '" + path + "' is not a VF-Ray snapshot");
   const uint32_t version = r.get<uint32_t>();
   if (version != kVersion)
-    throw Error("snapshot: '" + path + "' has version " + std::to_string(version) +
-      ", this build reads version " + std::to_string(kVersion));
+    throw Error("snapshot: '" + path + "' has version " + std::to_string(version) + ", this build reads version " +
+      std::to_string(kVersion));
   Scene s;
   const uint64_t np = r.get<uint64_t>();
   const uint64_t nt = r.get<uint64_t>();
@@ -182,8 +188,8 @@ void meshBounds(const HostMesh& m, double b[6])
     }
 }
 
-CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevationDeg,
-  double viewAngle, int width, int height)
+CameraDesc orbitCamera(
+  const HostMesh& mesh, double azimuthDeg, double elevationDeg, double viewAngle, int width, int height)
 {
   double b[6];
   meshBounds(mesh, b);

@@ -33,8 +33,8 @@ void launchTracePixels(const FrameParams& F, const uint32_t* active, uint32_t nu
 {
   const unsigned grid = blocksFor(numActive, kPixelBlock);
   withFrameSpec<M>(frameFeatures(F), F.specialise, [&](auto spec) {
-    tracePixelsKernel<decltype(spec)><<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba,
-      depth, counters);
+    tracePixelsKernel<decltype(spec)>
+      <<<grid, kPixelBlock, 0, stream>>>(F, active, numActive, offsets, entries, rgba, depth, counters);
   });
   VFRAY_CUDA_CHECK_LAUNCH();
 }

@@ -22,8 +22,7 @@ std::vector<P> sortedPoints(std::vector<P> pts, const char* name)
     const float* f = reinterpret_cast<const float*>(&p);
     for (std::size_t k = 0; k < sizeof(P) / sizeof(float); ++k)
       if (!std::isfinite(f[k]))
-        throw Error(std::string("transfer function: the ") + name +
-          " function has a NaN or infinite value");
+        throw Error(std::string("transfer function: the ") + name + " function has a NaN or infinite value");
   }
   std::stable_sort(pts.begin(), pts.end(), [](const P& a, const P& b) { return a.s < b.s; });
   return pts;
@@ -38,9 +37,8 @@ float limitAt(const std::vector<P>& pts, float s, int side, Get get)
   if (s > pts.back().s || (s == pts.back().s && side > 0))
     return get(pts.back());
   // First point with p.s >= s (left limit) or p.s > s (right limit).
-  auto it = side < 0
-    ? std::lower_bound(pts.begin(), pts.end(), s, [](const P& p, float x) { return p.s < x; })
-    : std::upper_bound(pts.begin(), pts.end(), s, [](float x, const P& p) { return x < p.s; });
+  auto it = side < 0 ? std::lower_bound(pts.begin(), pts.end(), s, [](const P& p, float x) { return p.s < x; })
+                     : std::upper_bound(pts.begin(), pts.end(), s, [](float x, const P& p) { return x < p.s; });
   if (side < 0 && it->s == s)
     return get(*it);
   if (side > 0 && it != pts.begin() && (it - 1)->s == s)
@@ -77,8 +75,8 @@ TFTable::TFTable(const TransferFunction& tf)
     // Attenuations past the float range (unit distances below about 3e-39) are kept at
     // FLT_MAX: a depth over any length above 1 is then infinite, and a lerp between two
     // such nodes stays finite (inf - inf would be NaN, a transparent piece).
-    n.tau = float(std::min(double(std::max(a, 0.0f)) / double(tf.unitDistance),
-      double(std::numeric_limits<float>::max())));
+    n.tau =
+      float(std::min(double(std::max(a, 0.0f)) / double(tf.unitDistance), double(std::numeric_limits<float>::max())));
     n.invWidth = 0.0f;
     n.clearTo = 0.0f; // set once the table is complete
     return n;

@@ -13,7 +13,7 @@ namespace
 {
 // The name this representation registers its mapper under with its superclass.
 constexpr const char* MapperName = "VF-Ray";
-}
+} // namespace
 
 vtkStandardNewMacro(vtkVFRayVolumeRepresentation);
 

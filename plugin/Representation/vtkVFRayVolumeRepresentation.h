@@ -28,8 +28,7 @@
 
 class vtkVFRayMapper;
 
-class VTKVFRAYREPRESENTATION_EXPORT vtkVFRayVolumeRepresentation
-  : public vtkUnstructuredGridVolumeRepresentation
+class VTKVFRAYREPRESENTATION_EXPORT vtkVFRayVolumeRepresentation : public vtkUnstructuredGridVolumeRepresentation
 {
 public:
   static vtkVFRayVolumeRepresentation* New();
@@ -76,8 +75,8 @@ public:
    */
   void SetActiveVolumeMapper(const char* name) override;
 
-  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
-    vtkInformation* outInfo) override;
+  int ProcessViewRequest(
+    vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo) override;
 
 protected:
   vtkVFRayVolumeRepresentation();

@@ -48,7 +48,7 @@ struct Camera
   glm::vec3 forward{ 0.0f, 0.0f, -1.0f }; ///< unit
   glm::vec3 right{ 1.0f, 0.0f, 0.0f };    ///< unit
   glm::vec3 up{ 0.0f, 1.0f, 0.0f };       ///< unit
-  float pixelSize = 1.0f; ///< at unit distance (perspective) or in world units (parallel)
+  float pixelSize = 1.0f;                 ///< at unit distance (perspective) or in world units (parallel)
   int width = 0;
   int height = 0;
   bool parallel = false;
@@ -79,7 +79,8 @@ struct Camera
     const float cx = mulRn(offset.x, pixelSize), cy = mulRn(offset.y, pixelSize);
     auto along = [&](const glm::vec3& o) -> glm::vec3 {
       return { addRn(addRn(o.x, mulRn(cx, right.x)), mulRn(cy, up.x)),
-        addRn(addRn(o.y, mulRn(cx, right.y)), mulRn(cy, up.y)), addRn(addRn(o.z, mulRn(cx, right.z)), mulRn(cy, up.z)) };
+        addRn(addRn(o.y, mulRn(cx, right.y)), mulRn(cy, up.y)),
+        addRn(addRn(o.z, mulRn(cx, right.z)), mulRn(cy, up.z)) };
     };
     if (parallelRays)
       return { along(eye), forward };

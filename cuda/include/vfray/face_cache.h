@@ -40,8 +40,8 @@ struct FaceCache
     scale = radius > 0.0f ? float(N) / (2.0f * radius) : 0.0f;
   }
 
-  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tvOut,
-    glm::ivec4& nbOut, int& d, glm::vec4& vdOut)
+  VFRAY_HD_INLINE void operator()(
+    const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tvOut, glm::ivec4& nbOut, int& d, glm::vec4& vdOut)
   {
     const float centroid = (F.t[0] + F.t[1] + F.t[2]) * (1.0f / 3.0f);
     const float u = (centroid - tLo) * scale;

@@ -57,8 +57,8 @@ VFRAY_HD inline bool outsideView(const Camera& c, const glm::vec3& a, const glm:
 /// dot(D, p x q): linear in (X, Y). So the pixels a face may be entered from are the
 /// image rectangle clipped by three half-planes, whatever lies behind the eye; each is
 /// widened by a bound on the per-pixel test's rounding. False when none is left.
-VFRAY_HD inline bool enteringPixels(const Camera& c, const glm::vec3& a, const glm::vec3& b, const glm::vec3& cc,
-  glm::vec2& lo, glm::vec2& hi)
+VFRAY_HD inline bool enteringPixels(
+  const Camera& c, const glm::vec3& a, const glm::vec3& b, const glm::vec3& cc, glm::vec2& lo, glm::vec2& hi)
 {
   const glm::vec2 half(0.5f * float(c.width), 0.5f * float(c.height));
   // The longest ray direction D (at the image's corners) scales the rounding bound.

@@ -121,8 +121,8 @@ VFRAY_HD inline void sortByDepth(T* items, int count)
 /// Stage 3 for one pixel: sorts its entries (in place) and traces them as the frame's
 /// FrameSpec S says (see withFrameSpec).
 template <class S>
-VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count,
-  glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
+VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count, glm::vec4& rgba,
+  float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(entries, count);
   const int pixel = j * F.camera.width + i;
@@ -209,8 +209,8 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 /// arithmetic pieces are the same or disjoint, so the half is a margin for rounding
 /// either way (a copy a little longer, a re-entry a little before the last exit).
 template <class S>
-VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count,
-  glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
+VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count, glm::vec4& rgba,
+  float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(segs, count);
   const int pixel = j * F.camera.width + i;
@@ -230,7 +230,8 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
       break; // only unused entries follow
     if (depth == INFINITY)
       depth = math::max(seg.t, 0.0f);
-    if ((S::depth(F.trace.depth) && seg.t >= st.tFar) || (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
+    if ((S::depth(F.trace.depth) && seg.t >= st.tFar) ||
+      (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
       break;
     if (seg.t < cursor && cursor - seg.t >= 0.5f * (seg.tEnd - seg.t))
       continue; // a copy of a piece composited already

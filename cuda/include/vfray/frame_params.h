@@ -35,9 +35,8 @@ inline FrameFeatures frameFeatures(const FrameParams& F)
 template <class F>
 void withFrameSpec(const FrameParams& P, F&& f)
 {
-  withIntegrationMode(P.trace.integration, [&](auto mode) {
-    withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f);
-  });
+  withIntegrationMode(
+    P.trace.integration, [&](auto mode) { withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f); });
 }
 
 /// Locates the tet holding a point (the smallest id if several share it), or -1;

@@ -66,8 +66,8 @@ class FrameBackend
 public:
   virtual ~FrameBackend() = default;
 
-  void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
-    Image& image, RenderStats* stats = nullptr)
+  void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options, Image& image,
+    RenderStats* stats = nullptr)
   {
     runFrame(*this, layout, tf, camera, options, image, stats);
   }
@@ -84,8 +84,8 @@ public:
   virtual std::vector<HeldArray> heldArrays() const { return {}; }
 
 protected:
-  friend void runFrame(FrameBackend&, const Layout&, const TFTable&, const Camera&, const RenderOptions&, Image&,
-    RenderStats*);
+  friend void runFrame(
+    FrameBackend&, const Layout&, const TFTable&, const Camera&, const RenderOptions&, Image&, RenderStats*);
 
   /// What ran (RenderStats::backend).
   virtual Backend kind() const = 0;

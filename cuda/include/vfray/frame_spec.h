@@ -34,7 +34,10 @@ struct FrameSpec
   /// Early ray termination (stopAlpha <= 1; frameParams makes a disabled one +infinity).
   VFRAY_HD static bool stop(float stopAlpha) { return Stop == Use::Runtime ? stopAlpha <= 1.0f : Stop == Use::On; }
   /// One scalar per tet (else per vertex).
-  VFRAY_HD static bool cell(const MeshView& m) { return Cell == Use::Runtime ? m.cellScalars != nullptr : Cell == Use::On; }
+  VFRAY_HD static bool cell(const MeshView& m)
+  {
+    return Cell == Use::Runtime ? m.cellScalars != nullptr : Cell == Use::On;
+  }
 };
 
 /// Every feature tested at run time, in mode M.

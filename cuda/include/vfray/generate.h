@@ -22,8 +22,7 @@ using ScalarField = std::function<double(const glm::dvec3&)>;
 
 /// An nx * ny * nz cell structured grid over the unit cube, mapped through `map`,
 /// each hexahedron split into tets, with `field` sampled at the points.
-HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& map,
-  const ScalarField& field);
+HostMesh structuredTets(int nx, int ny, int nz, HexSplit split, const GridMap& map, const ScalarField& field);
 
 /// Identity map (the unit cube).
 glm::dvec3 unitCube(const glm::dvec3& p);

@@ -68,8 +68,8 @@ struct MeshArrays
 
 inline MeshArrays arraysOf(const HostMesh& m)
 {
-  return { m.points.data(), m.scalars.empty() ? nullptr : m.scalars.data(), m.tets.data(), m.numPoints(),
-    m.numTets(), m.cellScalars.empty() ? nullptr : m.cellScalars.data() };
+  return { m.points.data(), m.scalars.empty() ? nullptr : m.scalars.data(), m.tets.data(), m.numPoints(), m.numTets(),
+    m.cellScalars.empty() ? nullptr : m.cellScalars.data() };
 }
 
 /// What the layout build found, for reports and tests.
@@ -91,19 +91,16 @@ struct LayoutStats
 /// Trivially copyable view that per-ray code reads (host or device pointers).
 struct MeshView
 {
-  const glm::vec4* verts = nullptr;    ///< x, y, z, scalar
-  const glm::ivec4* tets = nullptr;    ///< 4 vertex ids, positively oriented
-  const glm::ivec4* conTet = nullptr;  ///< per face: (neighbour << 2 | its face), -1 at the boundary
-  const uint32_t* extFaces = nullptr;  ///< (tet << 2 | face) of each boundary face
+  const glm::vec4* verts = nullptr;     ///< x, y, z, scalar
+  const glm::ivec4* tets = nullptr;     ///< 4 vertex ids, positively oriented
+  const glm::ivec4* conTet = nullptr;   ///< per face: (neighbour << 2 | its face), -1 at the boundary
+  const uint32_t* extFaces = nullptr;   ///< (tet << 2 | face) of each boundary face
   const uint32_t* zeroVolume = nullptr; ///< bit t set when tet t has zero volume; null: none has
   const float* cellScalars = nullptr;   ///< per tet, or null: the scalars are vertex w
   uint32_t numTets = 0;
   uint32_t numExtFaces = 0;
 
-  VFRAY_HD bool isZeroVolume(uint32_t t) const
-  {
-    return zeroVolume && ((zeroVolume[t >> 5] >> (t & 31)) & 1u);
-  }
+  VFRAY_HD bool isZeroVolume(uint32_t t) const { return zeroVolume && ((zeroVolume[t >> 5] >> (t & 31)) & 1u); }
 };
 static_assert(std::is_trivially_copyable_v<MeshView>);
 
@@ -114,7 +111,11 @@ class Identity
 {
 public:
   Identity();
-  Identity(Identity&& o) noexcept : Value(o.Value) { o.Value = 0; }
+  Identity(Identity&& o) noexcept
+    : Value(o.Value)
+  {
+    o.Value = 0;
+  }
   Identity& operator=(Identity&& o) noexcept
   {
     Value = o.Value;

@@ -10,20 +10,62 @@ namespace vfray
 {
 namespace math
 {
-VFRAY_HD inline float exp(float x) { return ::expf(x); }
-VFRAY_HD inline double exp(double x) { return ::exp(x); }
-VFRAY_HD inline float expm1(float x) { return ::expm1f(x); }
-VFRAY_HD inline double expm1(double x) { return ::expm1(x); }
-VFRAY_HD inline float erfc(float x) { return ::erfcf(x); }
-VFRAY_HD inline double erfc(double x) { return ::erfc(x); }
-VFRAY_HD inline float sqrt(float x) { return ::sqrtf(x); }
-VFRAY_HD inline double sqrt(double x) { return ::sqrt(x); }
-VFRAY_HD inline float fma(float a, float b, float c) { return ::fmaf(a, b, c); }
-VFRAY_HD inline double fma(double a, double b, double c) { return ::fma(a, b, c); }
-VFRAY_HD inline float abs(float x) { return ::fabsf(x); }
-VFRAY_HD inline double abs(double x) { return ::fabs(x); }
-VFRAY_HD inline bool signbit(float x) { return ::signbit(x); }
-VFRAY_HD inline float copysign(float x, float y) { return ::copysignf(x, y); }
+VFRAY_HD inline float exp(float x)
+{
+  return ::expf(x);
+}
+VFRAY_HD inline double exp(double x)
+{
+  return ::exp(x);
+}
+VFRAY_HD inline float expm1(float x)
+{
+  return ::expm1f(x);
+}
+VFRAY_HD inline double expm1(double x)
+{
+  return ::expm1(x);
+}
+VFRAY_HD inline float erfc(float x)
+{
+  return ::erfcf(x);
+}
+VFRAY_HD inline double erfc(double x)
+{
+  return ::erfc(x);
+}
+VFRAY_HD inline float sqrt(float x)
+{
+  return ::sqrtf(x);
+}
+VFRAY_HD inline double sqrt(double x)
+{
+  return ::sqrt(x);
+}
+VFRAY_HD inline float fma(float a, float b, float c)
+{
+  return ::fmaf(a, b, c);
+}
+VFRAY_HD inline double fma(double a, double b, double c)
+{
+  return ::fma(a, b, c);
+}
+VFRAY_HD inline float abs(float x)
+{
+  return ::fabsf(x);
+}
+VFRAY_HD inline double abs(double x)
+{
+  return ::fabs(x);
+}
+VFRAY_HD inline bool signbit(float x)
+{
+  return ::signbit(x);
+}
+VFRAY_HD inline float copysign(float x, float y)
+{
+  return ::copysignf(x, y);
+}
 
 /// A product and a sum rounded on their own, never fused into a multiply-add. The
 /// watertight predicates (plucker.h) and the pixel rays (camera.h) are evaluated at many
@@ -48,13 +90,25 @@ VFRAY_HD_INLINE float addRn(float a, float b)
 #endif
 }
 template <typename T>
-VFRAY_HD inline T min(T a, T b) { return b < a ? b : a; }
+VFRAY_HD inline T min(T a, T b)
+{
+  return b < a ? b : a;
+}
 template <typename T>
-VFRAY_HD inline T max(T a, T b) { return a < b ? b : a; }
+VFRAY_HD inline T max(T a, T b)
+{
+  return a < b ? b : a;
+}
 template <typename T>
-VFRAY_HD inline T clamp(T x, T lo, T hi) { return min(max(x, lo), hi); }
+VFRAY_HD inline T clamp(T x, T lo, T hi)
+{
+  return min(max(x, lo), hi);
+}
 template <typename T>
-VFRAY_HD inline bool isFinite(T x) { return x - x == T(0); }
+VFRAY_HD inline bool isFinite(T x)
+{
+  return x - x == T(0);
+}
 
 /// Largest finite value below which exp(x * x) * erfc(x) is evaluated directly.
 template <typename Real>

@@ -51,8 +51,7 @@ VFRAY_HD inline Real dawson(Real x)
   {
     // Asymptotic series 1/(2x) sum (2n-1)!! / (2x^2)^n.
     const Real z = Real(1) / (Real(2) * x * x);
-    return (Real(1) + z * (Real(1) + Real(3) * z * (Real(1) + Real(5) * z * (Real(1) + Real(7) * z)))) /
-      (Real(2) * x);
+    return (Real(1) + z * (Real(1) + Real(3) * z * (Real(1) + Real(5) * z * (Real(1) + Real(7) * z)))) / (Real(2) * x);
   }
   if (x < Real(0.2))
   {
@@ -70,14 +69,13 @@ VFRAY_HD inline Real dawson(Real x)
   constexpr Real h = single ? Real(0.4) : Real(0.2);
   constexpr int terms = single ? 6 : 16;
   const Real c[16] = { Real(0.8521437889662113), Real(0.23692775868212165), Real(0.01831563888873418),
-    Real(0.0003936690406550776), Real(2.352575200009771e-06), Real(3.90893843426485e-09), Real(0),
-    Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0) };
+    Real(0.0003936690406550776), Real(2.352575200009771e-06), Real(3.90893843426485e-09), Real(0), Real(0), Real(0),
+    Real(0), Real(0), Real(0), Real(0), Real(0), Real(0), Real(0) };
   const Real cd[16] = { Real(0.9607894391523232), Real(0.697676326071031), Real(0.36787944117144233),
-    Real(0.14085842092104495), Real(0.039163895098987066), Real(0.007907054051593435),
-    Real(0.0011592291739045903), Real(0.00012340980408667956), Real(9.540162873079214e-06),
-    Real(5.355347802793099e-07), Real(2.182957795125478e-08), Real(6.461431773106085e-10),
-    Real(1.3887943864964021e-11), Real(2.167568882618954e-13), Real(2.4565953687921255e-15),
-    Real(2.0217158486953322e-17) };
+    Real(0.14085842092104495), Real(0.039163895098987066), Real(0.007907054051593435), Real(0.0011592291739045903),
+    Real(0.00012340980408667956), Real(9.540162873079214e-06), Real(5.355347802793099e-07), Real(2.182957795125478e-08),
+    Real(6.461431773106085e-10), Real(1.3887943864964021e-11), Real(2.167568882618954e-13),
+    Real(2.4565953687921255e-15), Real(2.0217158486953322e-17) };
   const int n0 = 2 * int(Real(0.5) * x / h + Real(0.5));
   const Real xp = x - Real(n0) * h;
   Real e1 = math::exp(Real(2) * xp * h);
@@ -95,8 +93,13 @@ VFRAY_HD_INLINE Real smallDepthOpacity(Real h)
 {
   if (h < math::Limits<Real>::lowDegreeDepth)
     return h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))));
-  return h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) -
-    h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
+  return h *
+    (Real(1) -
+      h *
+        (Real(0.5) -
+          h *
+            (Real(1.0 / 6) -
+              h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
 }
 
 /// Weights of a piece with h = (a + b) / 2 < Limits::smallDepth, k = (b - a) / 2:
@@ -108,12 +111,15 @@ VFRAY_HD_INLINE PieceWeights<Real> smallDepthWeights(Real h, Real k)
   Real front;
   if (h < math::Limits<Real>::lowDegreeDepth)
     front = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))) +
-      k * ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
-            k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
+      k *
+        ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
+          k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
   else
   {
-    const Real f0 = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
-    const Real f1 = Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
+    const Real f0 =
+      h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
+    const Real f1 =
+      Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
     const Real f2 = Real(-1.0 / 60) + h * (Real(1.0 / 120) - h * (Real(1.0 / 420) - h * Real(1.0 / 2016)));
     const Real f3 = Real(-1.0 / 840) + h * (Real(1.0 / 1680) - h * Real(1.0 / 6048));
     const Real f4 = Real(-1.0 / 15120) + h * Real(1.0 / 30240);

@@ -30,8 +30,8 @@ public:
 
   /// As FrameBackend::render. With Backend::CUDA a device failure throws DeviceError;
   /// with Auto it falls back to OpenMP for this frame and the next ones on this layout.
-  void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
-    Image& image, RenderStats* stats = nullptr);
+  void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options, Image& image,
+    RenderStats* stats = nullptr);
 
   /// Since construction (0 on OpenMP): layout uploads, scalars-only uploads, bytes moved
   /// to the device and device allocations. A switch to one backend drops the others (the

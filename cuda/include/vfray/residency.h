@@ -43,10 +43,10 @@ struct UploadPlan
   bool layout = false;     ///< every layout array
   bool scalars = false;    ///< the scalars only (the layout is current)
   bool tf = false;
-  bool psi = false;         ///< upload the table
-  bool releasePsi = false;  ///< held and not used by this frame
-  bool farDepth = false;    ///< upload this frame's depth
-  bool releaseFar = false;  ///< no depth this frame: its buffer goes
+  bool psi = false;            ///< upload the table
+  bool releasePsi = false;     ///< held and not used by this frame
+  bool farDepth = false;       ///< upload this frame's depth
+  bool releaseFar = false;     ///< no depth this frame: its buffer goes
   std::size_t meshBytes = 0;   ///< a layout upload
   std::size_t scalarBytes = 0; ///< a scalars-only upload
   std::size_t tfBytes = 0;

@@ -40,8 +40,8 @@ void meshBounds(const HostMesh& mesh, double bounds[6]);
 
 /// The camera of the acceptance scenes, as a VTK script sets it: reset to the bounds,
 /// then the view angle set, then azimuth and elevation about the focal point.
-CameraDesc orbitCamera(const HostMesh& mesh, double azimuthDeg, double elevationDeg,
-  double viewAngle, int width, int height);
+CameraDesc orbitCamera(
+  const HostMesh& mesh, double azimuthDeg, double elevationDeg, double viewAngle, int width, int height);
 
 /// Blue (0.2, 0.2, 1) -> green (0.2, 1, 0.2) -> red (1, 0.2, 0.2) at min, mid, max of
 /// [smin, smax]; opacity linear 0 -> maxOpacity.

@@ -19,8 +19,8 @@ struct TraceParams
   TFView tf;
   IntegrationMode integration = IntegrationMode::Exact; ///< what the launcher specialises on
   PsiTableView psi;                                     ///< read in PsiTable mode only
-  float stopAlpha = INFINITY; ///< early termination once the opacity reaches this (infinity: none)
-  uint32_t maxSteps = 0;      ///< tet visits per ray
+  float stopAlpha = INFINITY;  ///< early termination once the opacity reaches this (infinity: none)
+  uint32_t maxSteps = 0;       ///< tet visits per ray
   bool skipTransparent = true; ///< segments meeting only zero attenuation skip integration
   bool depth = false;          ///< rays stop at a per-pixel far depth (FrameParams::farDepth)
 };
@@ -145,8 +145,7 @@ VFRAY_HD_INLINE bool allNegative(const float w[3])
 
 /// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face)? On entry
 /// gives the face, the distance and the scalar there.
-VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, CrossFace& F, float& t,
-  float& s)
+VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, CrossFace& F, float& t, float& s)
 {
   outwardFace(m, r, ext >> 2, int(ext & 3), F);
   return allNegative(F.w) && F.hit(t, s);
@@ -155,8 +154,8 @@ VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_
 /// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
 /// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
 template <class S>
-VFRAY_HD_INLINE bool crossTet(const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1,
-  float& s1, RayState& st)
+VFRAY_HD_INLINE bool crossTet(
+  const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1, float& s1, RayState& st)
 {
   if (!F.hit(t1, s1))
   {
@@ -201,8 +200,8 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
 /// neighbours, and its vertex d not on F (id and x, y, z, scalar).
 struct DirectFetch
 {
-  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tv,
-    glm::ivec4& nb, int& d, glm::vec4& vd) const
+  VFRAY_HD_INLINE void operator()(
+    const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tv, glm::ivec4& nb, int& d, glm::vec4& vd) const
   {
     tv = m.tets[tet];
     // The neighbours are loaded early: the next step waits on them, and so they are
@@ -222,8 +221,8 @@ struct DirectFetch
 /// F.w[k] (known), -x_(k+1) and x_k: all negative again.
 /// `fetch` reads what a step needs of the tet it enters (DirectFetch: the layout).
 template <class S, class Fetch>
-VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0,
-  float s0, RayState& st, Fetch& fetch)
+VFRAY_HD inline void traceFrom(
+  const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0, float s0, RayState& st, Fetch& fetch)
 {
   const MeshView& m = P.mesh;
   for (;;)
@@ -290,8 +289,8 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
 }
 
 template <class S>
-VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t tet, const CrossFace& F,
-  float t0, float s0, RayState& st)
+VFRAY_HD inline void traceFrom(
+  const TraceParams& P, const RayFrame& r, uint32_t tet, const CrossFace& F, float t0, float s0, RayState& st)
 {
   DirectFetch fetch;
   traceFrom<S>(P, r, tet, F, t0, s0, st, fetch);
@@ -300,8 +299,8 @@ VFRAY_HD inline void traceFrom(const TraceParams& P, const RayFrame& r, uint32_t
 /// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
 /// all outward sides positive (or, after rounding, the closest to it).
 template <class S>
-VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0,
-  RayState& st)
+VFRAY_HD inline void traceFromInside(
+  const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0, RayState& st)
 {
   const MeshView& m = P.mesh;
   CrossFace best;
