@@ -10,62 +10,23 @@ namespace vfray
 {
 namespace math
 {
-VFRAY_HD inline float exp(float x)
-{
-  return ::expf(x);
-}
-VFRAY_HD inline double exp(double x)
-{
-  return ::exp(x);
-}
-VFRAY_HD inline float expm1(float x)
-{
-  return ::expm1f(x);
-}
-VFRAY_HD inline double expm1(double x)
-{
-  return ::expm1(x);
-}
-VFRAY_HD inline float erfc(float x)
-{
-  return ::erfcf(x);
-}
-VFRAY_HD inline double erfc(double x)
-{
-  return ::erfc(x);
-}
-VFRAY_HD inline float sqrt(float x)
-{
-  return ::sqrtf(x);
-}
-VFRAY_HD inline double sqrt(double x)
-{
-  return ::sqrt(x);
-}
-VFRAY_HD inline float fma(float a, float b, float c)
-{
-  return ::fmaf(a, b, c);
-}
-VFRAY_HD inline double fma(double a, double b, double c)
-{
-  return ::fma(a, b, c);
-}
-VFRAY_HD inline float abs(float x)
-{
-  return ::fabsf(x);
-}
-VFRAY_HD inline double abs(double x)
-{
-  return ::fabs(x);
-}
-VFRAY_HD inline bool signbit(float x)
-{
-  return ::signbit(x);
-}
-VFRAY_HD inline float copysign(float x, float y)
-{
-  return ::copysignf(x, y);
-}
+// A table of one-line wrappers, kept as one:
+// clang-format off
+VFRAY_HD inline float exp(float x) { return ::expf(x); }
+VFRAY_HD inline double exp(double x) { return ::exp(x); }
+VFRAY_HD inline float expm1(float x) { return ::expm1f(x); }
+VFRAY_HD inline double expm1(double x) { return ::expm1(x); }
+VFRAY_HD inline float erfc(float x) { return ::erfcf(x); }
+VFRAY_HD inline double erfc(double x) { return ::erfc(x); }
+VFRAY_HD inline float sqrt(float x) { return ::sqrtf(x); }
+VFRAY_HD inline double sqrt(double x) { return ::sqrt(x); }
+VFRAY_HD inline float fma(float a, float b, float c) { return ::fmaf(a, b, c); }
+VFRAY_HD inline double fma(double a, double b, double c) { return ::fma(a, b, c); }
+VFRAY_HD inline float abs(float x) { return ::fabsf(x); }
+VFRAY_HD inline double abs(double x) { return ::fabs(x); }
+VFRAY_HD inline bool signbit(float x) { return ::signbit(x); }
+VFRAY_HD inline float copysign(float x, float y) { return ::copysignf(x, y); }
+// clang-format on
 
 /// A product and a sum rounded on their own, never fused into a multiply-add. The
 /// watertight predicates (plucker.h) and the pixel rays (camera.h) are evaluated at many
