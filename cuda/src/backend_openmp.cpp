@@ -52,6 +52,37 @@ void withFaceCache(int slots, F&& f)
   else
     f(FaceCache<kFaceCacheSlots>{});
 }
+
+/// trace(i, j, p, count, steps, truncated) for every pixel with work (an entry, or every
+/// pixel with the eye inside the mesh) on `threads` threads, a row at a time; the other
+/// pixels are cleared. Gives the totals.
+template <class Trace>
+TraceCounts eachPixel(
+  const FrameParams& F, const std::vector<uint32_t>& offsets, int threads, Image& image, Trace&& trace)
+{
+  const int W = F.camera.width, H = F.camera.height;
+  std::size_t hit = 0, steps = 0, truncated = 0;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i)
+    {
+      const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
+      const int count = int(offsets[p + 1] - offsets[p]);
+      if (count == 0 && F.eyeTet < 0)
+      {
+        image.rgba[p] = glm::vec4(0.0f);
+        image.depth[p] = INFINITY;
+        continue;
+      }
+      uint32_t n = 0;
+      bool cut = false;
+      trace(i, j, p, count, n, cut);
+      hit += image.depth[p] < INFINITY ? 1 : 0;
+      steps += n;
+      truncated += cut ? 1 : 0;
+    }
+  return { hit, steps, truncated };
+}
 } // namespace
 
 OpenMPRenderer::OpenMPRenderer(int faceCacheSlots)
@@ -175,32 +206,14 @@ void OpenMPRenderer::groupEntries(const FrameParams&)
 void OpenMPRenderer::tracePixels(const FrameParams& F, Image& image)
 {
   Buffers& b = *B;
-  const int W = F.camera.width, H = F.camera.height;
-  std::size_t hit = 0, steps = 0, truncated = 0;
   // Each mode and set of features runs its own compiled loop (frame_spec.h).
   withFrameSpec(F, [&](auto spec) {
     using S = decltype(spec);
-#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
-    for (int j = 0; j < H; ++j)
-      for (int i = 0; i < W; ++i)
-      {
-        const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
-        const int count = int(b.offsets[p + 1] - b.offsets[p]);
-        if (count == 0 && F.eyeTet < 0)
-        {
-          image.rgba[p] = glm::vec4(0.0f);
-          image.depth[p] = INFINITY;
-          continue;
-        }
-        uint32_t n = 0;
-        bool cut = false;
+    b.traced =
+      eachPixel(F, b.offsets, b.threads, image, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
         tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
-        hit += image.depth[p] < INFINITY ? 1 : 0;
-        steps += n;
-        truncated += cut ? 1 : 0;
-      }
+      });
   });
-  b.traced = { hit, steps, truncated };
 }
 
 void OpenMPRenderer::traceSegments(const FrameParams& F)
@@ -253,34 +266,17 @@ void OpenMPRenderer::traceSegments(const FrameParams& F)
 void OpenMPRenderer::compositeSegments(const FrameParams& F, Image& image)
 {
   Buffers& b = *B;
-  const int W = F.camera.width, H = F.camera.height;
-  std::size_t hit = 0, steps = 0, truncated = 0;
   withIntegrationMode(F.trace.integration, [&](auto mode) {
     using S = Unspecialised<decltype(mode)::value>;
-#pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : hit, steps, truncated)
-    for (int j = 0; j < H; ++j)
-      for (int i = 0; i < W; ++i)
-      {
-        const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
-        const int count = int(b.offsets[p + 1] - b.offsets[p]);
-        if (count == 0 && F.eyeTet < 0)
-        {
-          image.rgba[p] = glm::vec4(0.0f);
-          image.depth[p] = INFINITY;
-          continue;
-        }
-        uint32_t n = 0;
-        bool cut = false;
+    const TraceCounts c =
+      eachPixel(F, b.offsets, b.threads, image, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
         vfray::compositeSegments<S>(
           F, i, j, b.segments.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
-        hit += image.depth[p] < INFINITY ? 1 : 0;
-        steps += n;
-        truncated += cut ? 1 : 0;
-      }
+      });
+    b.traced.raysHit += c.raysHit;
+    b.traced.tetSteps += c.tetSteps;
+    b.traced.truncatedRays += c.truncatedRays;
   });
-  b.traced.raysHit += hit;
-  b.traced.tetSteps += steps;
-  b.traced.truncatedRays += truncated;
 }
 
 TraceCounts OpenMPRenderer::finishFrame(Image&)
