@@ -6,6 +6,7 @@
 #include "reference_renderer.h"
 
 #include "vfray/backend.h"
+#include "vfray/backend_cuda.h"
 #include "vfray/backend_openmp.h"
 #include "vfray/enum_table.h"
 #include "vfray/error.h"

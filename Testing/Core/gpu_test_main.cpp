@@ -2,6 +2,8 @@
 // reports why and exits with ctest's skip code, so it neither fails nor passes.
 #include "render_test_util.h"
 
+#include "vfray/backend_cuda.h"
+
 #include <cstdio>
 #include <cstring>
 

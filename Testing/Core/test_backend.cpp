@@ -2,6 +2,7 @@
 // no device can be used.
 #include "render_test_util.h"
 
+#include "vfray/backend_cuda.h"
 #include "vfray/generate.h"
 #include "vfray/renderer.h"
 

@@ -1,6 +1,7 @@
 // vtkVFRayMapper's state across frames: the layout cache and its counters, progress
 // events, the backend and integration-mode properties, the sample distance, PrintSelf.
 #include "vfray/backend.h"
+#include "vfray/backend_cuda.h"
 #include "vfray/integration_mode.h"
 #include "mapper_test_util.h"
 

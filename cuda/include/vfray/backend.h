@@ -69,8 +69,4 @@ public:
   using Error::Error;
 };
 
-/// Whether this build has the CUDA backend and a usable device `device` exists; if not,
-/// `reason` says why. Never throws.
-bool cudaUsable(int device, std::string* reason, std::string* name = nullptr);
-
 } // namespace vfray

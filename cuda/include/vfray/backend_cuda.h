@@ -8,10 +8,15 @@
 #include "vfray/frame_pipeline.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace vfray
 {
+
+/// Whether this build has the CUDA backend and a usable device `device` exists; if not,
+/// `reason` says why. Never throws.
+bool cudaUsable(int device, std::string* reason, std::string* name = nullptr);
 
 class CudaRenderer : public FrameBackend
 {
