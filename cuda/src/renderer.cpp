@@ -33,6 +33,16 @@ std::size_t slot(Backend b)
   return static_cast<std::size_t>(b);
 }
 
+/// A count summed over the backends made so far.
+template <class Backends>
+std::size_t total(const Backends& backends, std::size_t (FrameBackend::*count)() const)
+{
+  std::size_t n = 0;
+  for (const auto& b : backends)
+    n += b ? ((*b).*count)() : 0;
+  return n;
+}
+
 /// What a request runs first.
 Backend firstTried(Backend requested)
 {
@@ -105,34 +115,22 @@ void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& cam
 
 std::size_t Renderer::layoutUploads() const
 {
-  std::size_t n = 0;
-  for (const auto& b : Backends)
-    n += b ? b->layoutUploads() : 0;
-  return n;
+  return total(Backends, &FrameBackend::layoutUploads);
 }
 
 std::size_t Renderer::scalarUploads() const
 {
-  std::size_t n = 0;
-  for (const auto& b : Backends)
-    n += b ? b->scalarUploads() : 0;
-  return n;
+  return total(Backends, &FrameBackend::scalarUploads);
 }
 
 std::size_t Renderer::bytesUploaded() const
 {
-  std::size_t n = 0;
-  for (const auto& b : Backends)
-    n += b ? b->bytesUploaded() : 0;
-  return n;
+  return total(Backends, &FrameBackend::bytesUploaded);
 }
 
 std::size_t Renderer::deviceAllocations() const
 {
-  std::size_t n = 0;
-  for (const auto& b : Backends)
-    n += b ? b->deviceAllocations() : 0;
-  return n;
+  return total(Backends, &FrameBackend::deviceAllocations);
 }
 
 std::vector<HeldArray> Renderer::heldArrays() const
