@@ -4,6 +4,11 @@
 PRESET ?= default
 BUILD ?= build
 JOBS ?= $(shell nproc)
+# One Xvfb for a whole run. -noreset: by default Xvfb resets when its last client
+# disconnects and refuses connections meanwhile, so a program that opens the display,
+# closes it and opens it again (ParaView's OpenGL check, then its window) or one that
+# starts as another ends could fail with "bad X server connection".
+XVFB ?= xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
 
 .PHONY: setup configure build demo test bench clean
 
@@ -22,7 +27,7 @@ build: configure
 # error against the independent reference renderer. Writes vfray-demo.png and the scene
 # as vfray-demo.vtu.
 demo: build
-	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-demo --size 512 --out vfray-demo
+	$(XVFB) $(BUILD)/Testing/Benchmarks/vfray-demo --size 512 --out vfray-demo
 
 # Error against run time of every mapper on every scene (vfray-mappers, 256x256, about
 # 10 minutes on 2 cores), then the table and the plot (bench_report.py). Writes
@@ -32,12 +37,12 @@ BENCH_OUT ?= Testing/Benchmarks/report
 BENCH_ARGS ?= --size 256
 bench: build
 	@mkdir -p $(BENCH_OUT)
-	xvfb-run -a $(BUILD)/Testing/Benchmarks/vfray-mappers $(BENCH_ARGS) \
+	$(XVFB) $(BUILD)/Testing/Benchmarks/vfray-mappers $(BENCH_ARGS) \
 	  --bluntfin $(CURDIR)/../shared/data/bluntfin --out $(BENCH_OUT); status=$$?; \
 	  /usr/bin/python3 Testing/Benchmarks/bench_report.py $(BENCH_OUT) && exit $$status
 
 test: build
-	cd $(BUILD) && xvfb-run -a ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && $(XVFB) ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log
