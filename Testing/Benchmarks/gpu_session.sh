@@ -6,6 +6,10 @@
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
 #          sanitize modes transparent cache savings uploads profile)
+# With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
+# calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
+# `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
+# vfray-window from build-gpupack/ under the carried Xvfb.
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -161,6 +165,53 @@ for step in "$@"; do
         "$BENCH" --backend cuda --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --frames 1 --warmup 1 \
         > "$OUT/ncu-bfx64.txt" 2>&1
       say "ncu bfx64: rc $?"
+      ;;
+    gl)
+      phase gl
+      nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee -a "$SUMMARY"
+      # shellcheck source=Testing/Benchmarks/gpu_env.sh
+      . Testing/Benchmarks/gpu_env.sh
+      vfray_unpack 1 / || exit 1
+      say "part 1 unpacked: $(du -sh /opt/vfray/gl | cut -f1) in /opt/vfray/gl"
+      ;;
+    vtk)
+      phase vtk
+      . Testing/Benchmarks/gpu_env.sh
+      [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
+      vfray_unpack 2 / && vfray_env / && vfray_xvfb / || exit 1
+      say "part 2 unpacked; Xvfb on $DISPLAY"
+      VB=/work/main/build-gpupack
+      # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
+      # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
+      # modules do not travel.
+      (cd $VB && ctest -j8 -L "vtk|gpu|core" -LE python --output-on-failure --timeout 300 > "$OUT/ctest-vtk.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout|\*\*\*" "$OUT/ctest-vtk.log" | tee -a "$SUMMARY"
+      say "skipped: $(grep -c '(Skipped)' "$OUT/ctest-vtk.log")"
+      grep -hE "^drawn by:" -r $VB/Testing/Temporary/LastTest.log 2>/dev/null | sort | uniq -c | tee -a "$SUMMARY"
+      ;;
+    vtkdemo)
+      phase vtkdemo
+      /work/main/build-gpupack/Testing/Benchmarks/vfray-demo --size 512 --out "$OUT/vfray-demo" > "$OUT/demo.log" 2>&1
+      say "vfray-demo rc $?"
+      tee -a "$SUMMARY" < "$OUT/demo.log"
+      ;;
+    vtkbench)
+      phase vtkbench
+      mkdir -p "$OUT/report"
+      /work/main/build-gpupack/Testing/Benchmarks/vfray-mappers --size 256 --bluntfin /work/shared/data/bluntfin \
+        --out "$OUT/report" > "$OUT/mappers.log" 2>&1
+      say "vfray-mappers rc $?"
+      env -u LD_LIBRARY_PATH python3 Testing/Benchmarks/bench_report.py "$OUT/report" > "$OUT/report.log" 2>&1
+      say "bench_report rc $?"
+      ;;
+    vtkwindow)
+      phase vtkwindow
+      for vendor in mesa nvidia; do
+        __GLX_VENDOR_LIBRARY_NAME=$vendor /work/main/build-gpupack/Testing/Benchmarks/vfray-window \
+          --bluntfin /work/shared/data/bluntfin > "$OUT/window-$vendor.log" 2>&1
+        say "vfray-window ($vendor GLX) rc $?"
+        tee -a "$SUMMARY" < "$OUT/window-$vendor.log"
+      done
       ;;
     *)
       echo "unknown step $step"
