@@ -38,6 +38,6 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     add_test(NAME vfray-mappers.small COMMAND ${VFRAY_PYTHON}
       ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
       ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
-    set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120 RESOURCE_LOCK x_display)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS "vtk;python" TIMEOUT 120 RESOURCE_LOCK x_display)
   endif()
 endif()

@@ -71,6 +71,8 @@ pack_vtk() {
   mapfile -t elves < <(build_elves)
   closure "$s/vtk" /tmp/vfray-pack-gl/gl "${elves[@]}"
   cp -r ../shared/data/bluntfin "$s/vtk/bluntfin"
+  # The Delaunay cube's mesh, which needs SciPy and VTK's Python modules to make.
+  /usr/bin/python3 Testing/Tools/delaunay_cube.py "$B/Testing/Tools/delaunay_cube.vtu" > /dev/null
   # The build tree without what only building needs; its programs stripped.
   tar -C . -cf - --exclude='*.o' --exclude='*.a' --exclude=.ninja_deps --exclude=.ninja_log \
     --exclude=build.ninja --exclude='*/CMakeFiles/*' --exclude="$B/CMakeFiles" --exclude='*.png' "$B" | tar -C "$s" -xf -

@@ -183,8 +183,9 @@ for step in "$@"; do
       VB=/work/main/build-gpupack
       # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
       # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
-      # modules do not travel.
-      (cd $VB && ctest -j8 -L "vtk|gpu|core" -LE python --output-on-failure --timeout 300 > "$OUT/ctest-vtk.log" 2>&1)
+      # modules do not travel; the Delaunay cube's mesh, which they make, is in part 2.
+      (cd $VB && ctest -j8 -L "vtk|gpu|core" -LE python -FS delaunay_vtu --output-on-failure --timeout 300 \
+        > "$OUT/ctest-vtk.log" 2>&1)
       grep -E "tests passed|\(Failed\)|Not Run|Timeout|\*\*\*" "$OUT/ctest-vtk.log" | tee -a "$SUMMARY"
       say "skipped: $(grep -c '(Skipped)' "$OUT/ctest-vtk.log")"
       grep -hE "^drawn by:" -r $VB/Testing/Temporary/LastTest.log 2>/dev/null | sort | uniq -c | tee -a "$SUMMARY"
