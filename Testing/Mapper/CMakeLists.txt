@@ -11,31 +11,71 @@ if(VFRAY_WRAP_PYTHON)
     LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
 endif()
 
-include(GoogleTest)
 set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
   VTK::ImagingCore VTK::IOParallel VTK::RenderingCore VTK::RenderingOpenGL2
   VTK::RenderingVolume VTK::FiltersSources VTK::CommonTransforms VTK::IOImage)
 
-function(vfray_mapper_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
-    GTest::gtest_main ${_vfray_mapper_test_vtk})
+# vfray_mapper_add_test(SUFFIX SKIP_RETURN_CODE code [LABELS ...] [ENVIRONMENT ...]
+#   COMMAND ...): the test vtkVFRayMapper.SUFFIX (label vtk) on the backend under test
+# (VFRAY_TEST_BACKEND, Auto where unset: CUDA where a device is usable, else OpenMP)
+# and, where the build has CUDA, its variant vtkVFRayMapper.cuda.SUFFIX on the CUDA
+# backend (labels vtk and gpu), which exits with the skip code where no device is usable.
+function(vfray_mapper_add_test suffix)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "SKIP_RETURN_CODE" "LABELS;ENVIRONMENT;COMMAND")
+  set(variants "")
+  if(VFRAY_HAVE_CUDA)
+    set(variants cuda)
+  endif()
+  foreach(variant "" ${variants})
+    set(name vtkVFRayMapper.${suffix})
+    set(labels vtk ${arg_LABELS})
+    set(environment ${arg_ENVIRONMENT})
+    if(variant STREQUAL "cuda")
+      set(name vtkVFRayMapper.cuda.${suffix})
+      list(APPEND labels gpu)
+      list(PREPEND environment "VFRAY_TEST_BACKEND=CUDA")
+    endif()
+    add_test(NAME ${name} COMMAND ${arg_COMMAND})
+    set_tests_properties(${name} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE ${arg_SKIP_RETURN_CODE})
+    if(environment)
+      set_tests_properties(${name} PROPERTIES ENVIRONMENT "${environment}")
+    endif()
+  endforeach()
+endfunction()
+
+# A GoogleTest program of this folder, with GoogleTest's main.
+function(vfray_mapper_executable name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_mapper_test_vtk})
+  if(NOT ARGN)
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  endif()
   target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS ${name} MODULES ${_vfray_mapper_test_vtk})
-  add_test(NAME vtkVFRayMapper.${name} COMMAND ${name} ${ARGN})
-  set_tests_properties(vtkVFRayMapper.${name} PROPERTIES LABELS vtk)
 endfunction()
+
+# vfray_mapper_test(name [gtest arguments]): a program that renders through the mapper,
+# its test and CUDA variant. Its main is mapper_test_main.cpp, which exits with 77 where
+# every test skipped (the CUDA backend asked for without a device, no Blunt Fin) and with
+# 1 where any test failed.
+function(vfray_mapper_test name)
+  vfray_mapper_executable(${name} mapper_test_main.cpp)
+  target_link_libraries(${name} PRIVATE GTest::gtest)
+  vfray_mapper_add_test(${name} SKIP_RETURN_CODE 77 COMMAND ${name} ${ARGN})
+endfunction()
+
+set(_vfray_bluntfin_env "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
 
 vfray_mapper_test(test_mapper_image --gtest_filter=-*BluntFin*)
 # Blunt Fin on its own: ctest reports it skipped where the data is missing (a skip
 # would otherwise hide the other image tests' results).
-add_test(NAME vtkVFRayMapper.test_mapper_image.bluntfin
+vfray_mapper_add_test(test_mapper_image.bluntfin SKIP_RETURN_CODE 77 ENVIRONMENT "${_vfray_bluntfin_env}"
   COMMAND test_mapper_image --gtest_filter=*BluntFin*)
-set_tests_properties(vtkVFRayMapper.test_mapper_image.bluntfin PROPERTIES LABELS vtk
-  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-  ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
-# The one vtkCamera conversion against vtkCamera's own projection matrices.
-vfray_mapper_test(test_camera_from_vtk)
+# The one vtkCamera conversion against vtkCamera's own projection matrices. It renders
+# nothing, so it has no CUDA variant.
+vfray_mapper_executable(test_camera_from_vtk)
+add_test(NAME vtkVFRayMapper.test_camera_from_vtk COMMAND test_camera_from_vtk)
+set_tests_properties(vtkVFRayMapper.test_camera_from_vtk PROPERTIES LABELS vtk)
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)
@@ -55,13 +95,12 @@ if(TARGET VTK::TestingRendering)
   target_compile_options(TestVFRayMapperRegression PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS TestVFRayMapperRegression MODULES ${_vfray_mapper_test_vtk})
   foreach(scene IN LISTS VFRAY_REGRESSION_SCENES)
-    add_test(NAME vtkVFRayMapper.TestVFRayMapper${scene}
+    # Exit 125: Blunt Fin's data is not there, or the CUDA backend cannot draw here.
+    vfray_mapper_add_test(TestVFRayMapper${scene} SKIP_RETURN_CODE 125 LABELS regression
+      ENVIRONMENT "${_vfray_bluntfin_env}"
       COMMAND TestVFRayMapperRegression ${scene}
         -V "${VFRAY_BASELINE_DIR}/TestVFRayMapper${scene}.png"
         -T "${CMAKE_CURRENT_BINARY_DIR}")
-    # Exit 125: Blunt Fin's data is not there.
-    set_tests_properties(vtkVFRayMapper.TestVFRayMapper${scene} PROPERTIES LABELS "vtk;regression"
-      SKIP_RETURN_CODE 125 ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
   endforeach()
 endif()
 # Some of the same scenes from Python (vtkmodules.test.Testing), against the same baselines.
@@ -74,18 +113,22 @@ if(VFRAY_WRAP_PYTHON)
       LABELS "vtk;python;regression" ENVIRONMENT "${_vfray_py_env}")
   endforeach()
 endif()
-vfray_mapper_test(test_baselines --gtest_filter=-*BluntFin*)
-target_link_libraries(test_baselines PRIVATE VTK::IOImage)
+# Every baseline against the reference renderer: nothing is rendered through the mapper,
+# so it has no CUDA variant.
+vfray_mapper_executable(test_baselines)
 target_compile_definitions(test_baselines PRIVATE VFRAY_BASELINE_DIR="${VFRAY_BASELINE_DIR}")
+add_test(NAME vtkVFRayMapper.test_baselines COMMAND test_baselines --gtest_filter=-*BluntFin*)
+set_tests_properties(vtkVFRayMapper.test_baselines PROPERTIES LABELS vtk)
+# Its one Blunt Fin test: skipped where the data is missing.
 add_test(NAME vtkVFRayMapper.test_baselines.bluntfin COMMAND test_baselines --gtest_filter=*BluntFin*)
 set_tests_properties(vtkVFRayMapper.test_baselines.bluntfin PROPERTIES LABELS vtk
-  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-  ENVIRONMENT "VFRAY_BLUNTFIN_DIR=${VFRAY_BLUNTFIN_DIR}")
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ENVIRONMENT "${_vfray_bluntfin_env}")
 
 # The Python script of vtkVFRayMapper/README.md, run as it stands.
 if(VFRAY_WRAP_PYTHON)
-  vfray_mapper_test(test_readme)
+  vfray_mapper_executable(test_readme)
   target_link_libraries(test_readme PRIVATE VTK::IOXML VTK::IOImage)
+  add_test(NAME vtkVFRayMapper.test_readme COMMAND test_readme)
   target_compile_definitions(test_readme PRIVATE VFRAY_README="${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md"
     VFRAY_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" VFRAY_PYTHON="${VFRAY_PYTHON}"
     VFRAY_PYTHONPATH="${VFRAY_PYTHONPATH}")

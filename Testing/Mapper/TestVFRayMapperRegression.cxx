@@ -1,7 +1,10 @@
-// Regression-image test of vtkVFRayMapper: renders a scene of regression_scenes.h and
-// compares the window with its baseline (vtkRegressionTestImage).
+// Regression-image test of vtkVFRayMapper: renders a scene of regression_scenes.h on
+// the backend under test (VFRAY_TEST_BACKEND, mapper_test_util.h) and compares the
+// window with its baseline (vtkRegressionTestImage).
 //   TestVFRayMapperRegression SCENE -V BASELINE.png [-T TEMPDIR]
-// Exit status 125: the scene's data is not on this machine (a skip).
+// Exit status 125 (a skip), before anything is rendered: the scene's data is not on this
+// machine, or the CUDA backend is asked for and cannot draw here. 1: a failure, also for
+// a VFRAY_TEST_BACKEND that names no backend.
 #include "regression_scenes.h"
 
 #include <vtkPNGReader.h>
@@ -9,8 +12,10 @@
 #include <vtkRegressionTestImage.h>
 
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <iostream>
+#include <string>
 
 int main(int argc, char* argv[])
 {
@@ -18,6 +23,22 @@ int main(int argc, char* argv[])
   {
     std::cerr << "usage: TestVFRayMapperRegression SCENE -V BASELINE.png [-T TEMPDIR]\n";
     return 1;
+  }
+  vfray::Backend backend = vfray::Backend::Auto;
+  try
+  {
+    backend = mapper_test::testBackend();
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+  std::string why;
+  if (backend == vfray::Backend::CUDA && !mapper_test::cudaHere(&why))
+  {
+    std::cout << "skipped: VFRAY_TEST_BACKEND asks for CUDA, which cannot draw here: " << why << "\n";
+    return 125; // ctest's SKIP_RETURN_CODE
   }
   mapper_test::RegressionScene scene;
   try
@@ -34,9 +55,10 @@ int main(int argc, char* argv[])
   mapper_test::EventLog errors(stage.mapper);
   mapper_test::setUp(stage, scene);
   stage.window->Render();
-  if (!errors.messages.empty() || stage.mapper->GetActiveBackend() != vtkVFRayMapper::OpenMP)
+  const std::string wrongBackend = mapper_test::drawnBy(stage.mapper);
+  if (!errors.messages.empty() || !wrongBackend.empty())
   {
-    std::cerr << "the mapper failed: " << errors.all();
+    std::cerr << "the mapper failed: " << errors.all() << wrongBackend << "\n";
     return 1;
   }
   const char* baseline = nullptr;

@@ -1,6 +1,7 @@
 // Shared pieces of the vtkVFRayMapper tests: a VTK scene (grid, property, volume,
 // renderer, offscreen window), the same scene as a vfray::Scene for the kernel library
-// and the reference renderer, framebuffer readback and image errors.
+// and the reference renderer, framebuffer readback and image errors; the backend under
+// test (VFRAY_TEST_BACKEND) and the check of the backend that drew a frame.
 #pragma once
 
 #include "camera_from_vtk.h"
@@ -8,6 +9,8 @@
 
 #include "reference_renderer.h"
 
+#include "vfray/backend.h"
+#include "vfray/backend_cuda.h"
 #include "vfray/backend_openmp.h"
 #include "vfray/scene.h"
 
@@ -42,6 +45,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -52,6 +56,69 @@ namespace mapper_test
 {
 
 constexpr double kPi = 3.14159265358979323846;
+
+/// The backend under test, which every Stage's mapper asks for: VFRAY_TEST_BACKEND, any
+/// name of a row of vfray::kBackends (Auto, CUDA, OpenMP, in any case), Auto where it is
+/// unset or empty. Anything else throws vfray::Error listing the names.
+inline vfray::Backend testBackend()
+{
+  const char* b = std::getenv("VFRAY_TEST_BACKEND");
+  return b && *b ? vfray::parseEnum(vfray::kBackends, b, "VFRAY_TEST_BACKEND value") : vfray::Backend::Auto;
+}
+
+/// Whether the CUDA backend can draw here: the build has it and device 0 (the mapper's)
+/// is usable; if not, `why` says why. Asked once per program.
+inline bool cudaHere(std::string* why = nullptr)
+{
+  static std::string reason;
+  static const bool usable = vfray::cudaUsable(0, &reason);
+  if (why)
+    *why = reason;
+  return usable;
+}
+
+/// The mapper asks for the backend under test.
+inline void useTestBackend(vtkVFRayMapper* m)
+{
+  // vtkVFRayMapper's backend values are the rows of vfray::kBackends (asserted there).
+  m->SetBackend(static_cast<int>(testBackend()));
+}
+
+/// The backend a mapper that asks for `requested` must draw with: that one, or for Auto
+/// CUDA where a device is usable, else OpenMP.
+inline int expectedBackend(int requested)
+{
+  if (requested != vtkVFRayMapper::Auto)
+    return requested;
+  return cudaHere() ? vtkVFRayMapper::CUDA : vtkVFRayMapper::OpenMP;
+}
+
+/// After a render: prints which backend drew it ("drawn by: CUDA (requested Auto)", as
+/// GetActiveBackend reports it) and returns "" where that is the expected backend for
+/// the request, else what is wrong. EXPECT_DRAWN_BY wraps it for GoogleTest.
+inline std::string drawnBy(vtkVFRayMapper* m)
+{
+  const int active = m->GetActiveBackend(), requested = m->GetBackend(), expected = expectedBackend(requested);
+  std::printf("drawn by: %s (requested %s)\n", vtkVFRayMapper::GetBackendAsString(active),
+    vtkVFRayMapper::GetBackendAsString(requested));
+  std::fflush(stdout);
+  if (active == expected)
+    return "";
+  std::string why;
+  const std::string device = cudaHere(&why) ? "a CUDA device is usable" : "no CUDA: " + why;
+  return std::string("drawn by ") + vtkVFRayMapper::GetBackendAsString(active) + ", expected " +
+    vtkVFRayMapper::GetBackendAsString(expected) + " (requested " + vtkVFRayMapper::GetBackendAsString(requested) +
+    "; " + device + ")";
+}
+
+/// In a GoogleTest test, after a render: the line of drawnBy, and a failure where the
+/// mapper did not draw with the backend expected for its request.
+#define EXPECT_DRAWN_BY(mapper)                                                                                        \
+  do                                                                                                                   \
+  {                                                                                                                    \
+    const std::string vfray_drawn_by_ = ::mapper_test::drawnBy(mapper);                                                \
+    EXPECT_TRUE(vfray_drawn_by_.empty()) << vfray_drawn_by_;                                                           \
+  } while (0)
 
 /// The wavelet (vtkRTAnalyticSource) on [-n, n]^3, tetrahedralized: a scene every
 /// machine can make.
@@ -288,7 +355,8 @@ inline vtkRenderWindow* freshWindow(int w, int h)
   return win;
 }
 
-/// One volume in the (shared) offscreen window, sized w x h.
+/// One volume in the (shared) offscreen window, sized w x h; its mapper asks for the
+/// backend under test.
 struct Stage
 {
   vtkNew<vtkVFRayMapper> mapper;
@@ -300,6 +368,7 @@ struct Stage
   {
     mapper->SetInputData(grid);
     mapper->AutoAdjustSampleDistancesOff();
+    useTestBackend(mapper);
     volume->SetMapper(mapper);
     volume->SetProperty(property);
     renderer->AddVolume(volume);
