@@ -3,7 +3,8 @@
 // (blend ONE, ONE_MINUS_SRC_ALPHA), no filtering, silhouettes included; a smaller image
 // is magnified bilinearly with its texel centres where its rays were cast. Read back in
 // 8 bits, and in float through a vtkFramebufferPass with a float colour texture (a
-// framebuffer of the pass's own, as ParaView's compositing passes render into).
+// framebuffer of the pass's own, as ParaView's compositing passes render into). On the
+// backend under test (VFRAY_TEST_BACKEND).
 #include "reference_window.h"
 
 #include <vtkFramebufferPass.h>
@@ -118,6 +119,7 @@ TEST(MapperDisplay, EachPixelShowsItsRay8Bit)
   st.renderer->SetViewport(0.1, 0.15, 0.85, 0.9);
   setUp(st, s);
   st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
   st.window->RemoveRenderer(under);
 
   int W = 0, H = 0, x0 = 0, y0 = 0;
@@ -180,6 +182,7 @@ TEST(MapperDisplay, EachPixelShowsItsRayOverWhatIsThereFloat)
   const std::vector<float> before = target.read(st.window, w, h);
   st.volume->VisibilityOn();
   st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
   const std::vector<float> after = target.read(st.window, w, h);
   ASSERT_EQ(w, 220);
   ASSERT_EQ(h, 170);
@@ -213,6 +216,7 @@ TEST(MapperDisplay, MagnifiedTexelCentresAreWhereTheRaysWent)
   setUp(st, s);
   st.mapper->SetImageSampleDistance(3.0f);
   st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
   int W = 0, H = 0;
   const std::vector<float> window = target.read(st.window, W, H);
   const int w = st.mapper->GetLastImageSize()[0], h = st.mapper->GetLastImageSize()[1];

@@ -1,7 +1,9 @@
-// vtkVFRayMapper's images against the kernel library's own image of the same scene and
-// against the independent reference renderer: its internal image (the rays it casts)
-// and what reaches the framebuffer.
+// vtkVFRayMapper's images against the kernel library's own image of the same scene (on
+// the backend that drew the mapper's) and against the independent reference renderer:
+// its internal image (the rays it casts) and what reaches the framebuffer.
 #include "mapper_test_util.h"
+
+#include "vfray/renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -12,11 +14,12 @@ using namespace mapper_test;
 namespace
 {
 
-vfray::Image renderLibrary(const vfray::Scene& s)
+/// The kernel library's image of `s` on `backend` (a row of vfray::kBackends).
+vfray::Image renderLibrary(const vfray::Scene& s, int backend)
 {
   const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
   const vfray::TFTable tf(s.tf);
-  vfray::OpenMPRenderer r;
+  vfray::Renderer r(vfray::kBackends.at(std::size_t(backend)).value);
   vfray::Image img;
   r.render(layout, tf, vfray::Camera::fromDesc(s.camera), {}, img);
   return img;
@@ -38,7 +41,7 @@ Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W
   stage.mapper->SetImageSampleDistance(sampleDistance);
   stage.orbit(30.0, 20.0);
   stage.window->Render();
-  EXPECT_EQ(stage.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_DRAWN_BY(stage.mapper);
   const std::vector<float> fb = grab(stage.window);
   const std::vector<float> mine = lastImage(stage.mapper);
   const int w = stage.mapper->GetLastImageSize()[0], h = stage.mapper->GetLastImageSize()[1];
@@ -52,7 +55,10 @@ Result check(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, int W
   scene.tf = tf;
   scene.camera = cameraOf(stage.renderer, w, h);
   Result r;
-  r.vsLibrary = rgbError(flat(renderLibrary(scene)), mine);
+  // The library on the mapper's backend; none after a failed render, whose empty image
+  // fails every comparison.
+  const int backend = stage.mapper->GetActiveBackend();
+  r.vsLibrary = backend < 0 ? Error{ INFINITY, INFINITY } : rgbError(flat(renderLibrary(scene, backend)), mine);
   const vfref::Image ref = vfref::render(scene);
   r.vsReference = rgbError(toFloat(ref.rgba), mine);
 

@@ -1,7 +1,7 @@
 // vtkVFRayMapper's input: bad input is an error naming the problem and draws nothing
 // for that volume while the rest of the scene renders; cells other than tets are split
 // conformingly; point and cell scalars are chosen as VTK's mappers choose them; cell
-// scalars are exact.
+// scalars are exact. On the backend under test (VFRAY_TEST_BACKEND).
 #include "mapper_test_util.h"
 
 #include <vtkCellData.h>
@@ -94,6 +94,7 @@ void expectRejected(vtkDataSet* bad, const std::string& message, void (*setup)(v
   vtkNew<vtkVFRayMapper> badMapper;
   badMapper->SetInputData(bad);
   badMapper->AutoAdjustSampleDistancesOff();
+  useTestBackend(badMapper);
   if (setup)
     setup(badMapper);
   vtkNew<vtkVolume> badVolume;
@@ -108,7 +109,7 @@ void expectRejected(vtkDataSet* bad, const std::string& message, void (*setup)(v
   EXPECT_EQ(badMapper->GetActiveBackend(), -1);
   EXPECT_EQ(badMapper->GetLastImageSize()[0], 0);
   EXPECT_TRUE(goodErrors.messages.empty()) << goodErrors.all();
-  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(drew(s.mapper));
   // Asking again does not rebuild, and reports again.
   errors.messages.clear();
@@ -225,6 +226,7 @@ TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
   EventLog errors(s.mapper);
   EventLog warnings(s.mapper, vtkCommand::WarningEvent);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(errors.messages.empty()) << errors.all();
   EXPECT_EQ(s.mapper->GetNumberOfReorientedTets(), 1);
   EXPECT_EQ(s.mapper->GetNumberOfZeroVolumeTets(), 1);
@@ -257,6 +259,7 @@ TEST(MapperInput, CollapsedTetsAreLeftOut)
     EventLog errors(st.mapper);
     EventLog warnings(st.mapper, vtkCommand::WarningEvent);
     st.window->Render();
+    EXPECT_DRAWN_BY(st.mapper);
     EXPECT_TRUE(errors.messages.empty()) << errors.all();
     EXPECT_EQ(st.mapper->GetNumberOfTets(), 2);
     EXPECT_EQ(st.mapper->GetNumberOfCollapsedTets(), k ? 2 : 0);
@@ -283,6 +286,7 @@ TEST(MapperInput, HexahedraAndVoxelsSplitConformingly)
     s.orbit(30, 20);
     EventLog errors(s.mapper);
     s.window->Render();
+    EXPECT_DRAWN_BY(s.mapper);
     EXPECT_TRUE(errors.messages.empty()) << errors.all();
     EXPECT_EQ(s.mapper->GetNumberOfBoundaryFaces(), 2 * 6 * n * n) << type;
     EXPECT_GE(s.mapper->GetNumberOfTets(), 5 * n * n * n);
@@ -319,6 +323,7 @@ TEST(MapperInput, WedgesAndPyramidsSplitConformingly)
     st.orbit(30, 20);
     EventLog errors(st.mapper);
     st.window->Render();
+    EXPECT_DRAWN_BY(st.mapper);
     EXPECT_TRUE(errors.messages.empty()) << errors.all();
     EXPECT_EQ(st.mapper->GetNumberOfBoundaryFaces(), 12);
     const std::vector<float> img = lastImage(st.mapper);
@@ -345,6 +350,7 @@ TEST(MapperInput, CellScalarsAreConstantPerCell)
     st.renderer->ResetCameraClippingRange();
     EventLog errors(st.mapper);
     st.window->Render();
+    EXPECT_DRAWN_BY(st.mapper);
     EXPECT_TRUE(errors.messages.empty()) << errors.all();
     return lastImage(st.mapper);
   };
@@ -408,7 +414,6 @@ TEST(MapperInput, CellArraySwitchOnSplitCellsUpdatesTheScalars)
   }
   auto property = propertyOf(unitTF());
   auto stage = [&](Stage& st, const char* array) {
-    st.mapper->SetBackendToOpenMP();
     st.mapper->SetScalarModeToUseCellFieldData();
     st.mapper->SelectScalarArray(array);
     st.orbit(30, 20);
@@ -418,12 +423,14 @@ TEST(MapperInput, CellArraySwitchOnSplitCellsUpdatesTheScalars)
     Stage f(g, property, 48, 48);
     stage(f, "b");
     f.window->Render();
+    EXPECT_DRAWN_BY(f.mapper);
     fresh = lastImage(f.mapper);
   }
   Stage st(g, property, 48, 48);
   stage(st, "a");
   EventLog errors(st.mapper);
   st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
   const std::vector<float> first = lastImage(st.mapper);
   st.mapper->SelectScalarArray("b");
   st.window->Render();

@@ -1,5 +1,6 @@
 // vtkVFRayMapper in a scene: the volume's matrix, opaque geometry from the Z-buffer,
-// several volumes in a renderer and several renderers (viewports) in a window.
+// several volumes in a renderer and several renderers (viewports) in a window. On the
+// backend under test (VFRAY_TEST_BACKEND).
 #include "mapper_test_util.h"
 
 #include <vtkMatrix4x4.h>
@@ -36,7 +37,8 @@ TEST(MapperScene, VolumeMatrixEqualsTransformedPoints)
   moved.volume->SetUserTransform(xf);
   moved.orbit(30, 20);
   moved.window->Render();
-  ASSERT_EQ(moved.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_DRAWN_BY(moved.mapper);
+  ASSERT_NE(moved.mapper->GetActiveBackend(), -1) << "nothing drawn";
 
   // ... and the grid with its points moved, under the identity, seen by the same camera.
   vtkNew<vtkTransformFilter> tf;
@@ -46,6 +48,7 @@ TEST(MapperScene, VolumeMatrixEqualsTransformedPoints)
   Stage plain(tf->GetOutput(), property, 64, 64);
   plain.renderer->SetActiveCamera(moved.renderer->GetActiveCamera());
   plain.window->Render();
+  EXPECT_DRAWN_BY(plain.mapper);
   const Error e = rgbError(lastImage(moved.mapper), lastImage(plain.mapper));
   std::printf("matrix vs moved points: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
   EXPECT_LT(e.max, 2e-4) << "rmse " << e.rmse;
@@ -115,6 +118,7 @@ void checkIntermix(bool parallel)
   const glm::dvec3 eye(cam->GetPosition()[0], cam->GetPosition()[1], cam->GetPosition()[2]);
   s.renderer->ResetCameraClippingRange();
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
 
   const int w = s.mapper->GetLastImageSize()[0], h = s.mapper->GetLastImageSize()[1];
   vfray::Scene scene;
@@ -162,11 +166,13 @@ TEST(MapperScene, TwoViewportsShareOneMapper)
   Stage single(grid, property, 64, 64);
   single.orbit(30, 20);
   single.window->Render();
+  EXPECT_DRAWN_BY(single.mapper);
   const std::vector<float> alone = grab(single.window);
 
   vtkNew<vtkVFRayMapper> mapper;
   mapper->SetInputData(grid);
   mapper->AutoAdjustSampleDistancesOff();
+  useTestBackend(mapper);
   vtkRenderWindow* win = freshWindow(128, 64);
   vtkNew<vtkRenderer> left, right;
   vtkNew<vtkVolume> a, b;
@@ -184,6 +190,7 @@ TEST(MapperScene, TwoViewportsShareOneMapper)
   for (vtkRenderer* r : { left.Get(), right.Get() })
     r->SetActiveCamera(single.renderer->GetActiveCamera());
   win->Render();
+  EXPECT_DRAWN_BY(mapper);
   EXPECT_EQ(mapper->GetNumberOfLayoutBuilds(), 1);
   const std::vector<float> both = grab(win);
   // Each half of the window is the single 64 x 64 image.
@@ -209,6 +216,7 @@ TEST(MapperScene, TwoVolumesInOneRenderer)
     vtkNew<vtkVFRayMapper> m2;
     m2->SetInputData(grid);
     m2->AutoAdjustSampleDistancesOff();
+    useTestBackend(m2);
     vtkNew<vtkVolume> v2;
     v2->SetMapper(m2);
     v2->SetProperty(property);
@@ -217,6 +225,10 @@ TEST(MapperScene, TwoVolumesInOneRenderer)
     s.renderer->AddVolume(v2);
     s.renderer->ResetCamera(-10.5, 10.5, -4.5, 4.5, -4.5, 4.5);
     s.window->Render();
+    if (first)
+      EXPECT_DRAWN_BY(s.mapper);
+    if (second)
+      EXPECT_DRAWN_BY(m2);
     return grab(s.window);
   };
   const std::vector<float> a = frame(true, false), b = frame(false, true), ab = frame(true, true);

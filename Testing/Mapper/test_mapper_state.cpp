@@ -1,5 +1,6 @@
 // vtkVFRayMapper's state across frames: the layout cache and its counters, progress
 // events, the backend and integration-mode properties, the sample distance, PrintSelf.
+// On the backend under test (VFRAY_TEST_BACKEND), except where a test says otherwise.
 #include "vfray/backend.h"
 #include "vfray/backend_cuda.h"
 #include "vfray/integration_mode.h"
@@ -52,6 +53,7 @@ TEST(MapperCache, CameraTransferFunctionAndSampleDistanceReuseTheLayout)
   s.orbit(30.0, 20.0);
   EXPECT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 0);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   ASSERT_EQ(s.mapper->GetNumberOfLayoutBuilds(), 1);
   const vtkTypeUInt64 bytes = s.mapper->GetBytesUploaded();
   EXPECT_GT(bytes, 0u);
@@ -141,7 +143,6 @@ vtkSmartPointer<vtkUnstructuredGrid> waveletWithArrays()
 std::vector<float> freshImage(vtkUnstructuredGrid* grid, vtkVolumeProperty* property, bool cells, const char* array)
 {
   Stage fresh(grid, property, 48, 48);
-  fresh.mapper->SetBackendToOpenMP();
   if (cells)
     fresh.mapper->SetScalarModeToUseCellFieldData();
   else
@@ -149,13 +150,18 @@ std::vector<float> freshImage(vtkUnstructuredGrid* grid, vtkVolumeProperty* prop
   fresh.mapper->SelectScalarArray(array);
   fresh.orbit(30.0, 20.0);
   fresh.window->Render();
+  EXPECT_DRAWN_BY(fresh.mapper);
   EXPECT_EQ(fresh.mapper->GetNumberOfLayoutBuilds(), 1);
   return lastImage(fresh.mapper);
 }
 } // namespace
 
 // Camera and transfer-function changes neither rebuild the layout nor touch its
-// scalars; on OpenMP nothing is uploaded to a device.
+// scalars; on OpenMP nothing is uploaded to a device. Pinned to OpenMP whatever the
+// backend under test: the device bytes are 0 there by definition, and on CUDA a
+// transfer-function change does upload its table (the device's uploads are checked
+// byte for byte by the kernel library's CudaUploads.* tests; the rebuild and scalar
+// counters on the backend under test by MapperCache.*).
 TEST(MapperScalars, CameraAndTransferFunctionLeaveTheScalars)
 {
   auto grid = waveletWithArrays();
@@ -164,6 +170,7 @@ TEST(MapperScalars, CameraAndTransferFunctionLeaveTheScalars)
   s.mapper->SetBackendToOpenMP();
   s.orbit(30.0, 20.0);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   s.renderer->GetActiveCamera()->Azimuth(20.0);
   s.window->Render();
   property->GetScalarOpacity()->AddPoint(150.0, 0.05);
@@ -190,11 +197,11 @@ TEST(MapperScalars, ArraySwitchUpdatesTheScalars)
   ASSERT_TRUE(anyDifference(onA, onB));
 
   Stage s(grid, property, 48, 48);
-  s.mapper->SetBackendToOpenMP();
   s.mapper->SetScalarModeToUsePointFieldData();
   s.mapper->SelectScalarArray("RTData");
   s.orbit(30.0, 20.0);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_EQ(lastImage(s.mapper), onRT);
   s.mapper->SelectScalarArray("other");
   s.window->Render();
@@ -239,11 +246,11 @@ TEST(MapperScalars, BadArrayIsReportedAndRecovered)
   grid->GetPointData()->AddArray(bad);
   auto property = propertyOf(waveletTF());
   Stage s(grid, property, 48, 48);
-  s.mapper->SetBackendToOpenMP();
   s.mapper->SetScalarModeToUsePointFieldData();
   s.mapper->SelectScalarArray("other");
   s.orbit(30.0, 20.0);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(drew(s.mapper));
   EventLog errors(s.mapper);
   s.mapper->SelectScalarArray("bad");
@@ -271,6 +278,7 @@ TEST(MapperCache, LayoutBuildReportsProgress)
   s.mapper->AddObserver(vtkCommand::ProgressEvent, cb);
   s.orbit(0.0, 0.0);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   std::ostringstream seq;
   for (double p : progress)
     seq << p << " ";
@@ -300,12 +308,12 @@ TEST(MapperCache, LayoutBuildReportsProgress)
 }
 
 // Where no CUDA device is usable, asking for CUDA is an error that says why, and
-// nothing is drawn; Auto falls back to OpenMP.
+// nothing is drawn; Auto falls back to OpenMP. It sets each backend itself.
 TEST(MapperBackend, CUDAWithoutADeviceIsAnErrorAndDrawsNothing)
 {
   std::string why;
-  if (vfray::cudaUsable(0, &why))
-    GTEST_SKIP() << "a CUDA device is usable here";
+  if (cudaHere(&why))
+    GTEST_SKIP() << "a CUDA device is usable here (MapperBackend.CUDAWithADeviceDrawsAndAutoTakesIt tests it)";
   auto grid = wavelet(4);
   auto property = propertyOf(waveletTF());
   Stage s(grid, property, 32, 32);
@@ -321,13 +329,47 @@ TEST(MapperBackend, CUDAWithoutADeviceIsAnErrorAndDrawsNothing)
   errors.messages.clear();
   s.mapper->SetBackendToOpenMP();
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(errors.messages.empty()) << errors.all();
   EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
   EXPECT_GT(rgbError(grab(s.window), std::vector<float>(4 * 32 * 32, 0.0f)).max, 0.1);
   s.mapper->SetBackendToAuto();
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
   EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(s.mapper->GetActiveBackend()), "OpenMP");
+}
+
+// Its counterpart: where a CUDA device is usable, asking for CUDA draws on it without
+// an error, and Auto takes it. It sets each backend itself.
+TEST(MapperBackend, CUDAWithADeviceDrawsAndAutoTakesIt)
+{
+  std::string why;
+  if (!cudaHere(&why))
+    GTEST_SKIP() << "no CUDA device is usable here (" << why
+                 << "; MapperBackend.CUDAWithoutADeviceIsAnErrorAndDrawsNothing tests that)";
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  s.orbit(0.0, 0.0);
+  EventLog errors(s.mapper);
+  const std::vector<float> black(4 * 32 * 32, 0.0f);
+  s.mapper->SetBackendToCUDA();
+  s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::CUDA);
+  EXPECT_TRUE(drew(s.mapper));
+  EXPECT_GT(rgbError(grab(s.window), black).max, 0.1);
+  EXPECT_GT(s.mapper->GetDeviceBytesUploaded(), 0u) << "the CUDA backend moved no bytes to the device";
+
+  s.mapper->SetBackendToAuto();
+  s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::CUDA);
+  EXPECT_STREQ(vtkVFRayMapper::GetBackendAsString(s.mapper->GetActiveBackend()), "CUDA");
+  EXPECT_GT(rgbError(grab(s.window), black).max, 0.1);
 }
 
 // The integration mode changes the image, not the layout; back to Exact gives the
@@ -340,6 +382,7 @@ TEST(MapperIntegration, ModeChangesTheImageNotTheLayout)
   s.orbit(30.0, 20.0);
   EXPECT_EQ(s.mapper->GetIntegrationMode(), vtkVFRayMapper::IntegrationExact);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   const std::vector<float> exact = lastImage(s.mapper);
   ASSERT_TRUE(drew(exact));
   s.mapper->SetIntegrationModeToAveraged();
@@ -412,6 +455,7 @@ TEST(MapperSampleDistance, AutoAdjustFollowsTheAllocatedTime)
   s.window->SetDesiredUpdateRate(10000.0);
   for (int k = 0; k < 6; ++k)
     s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_FLOAT_EQ(s.mapper->GetImageSampleDistance(), 4.0f);
   EXPECT_EQ(s.mapper->GetLastImageSize()[1], 32);
   // Plenty of time: back to the minimum.
@@ -455,6 +499,7 @@ TEST(MapperProperty, UnsupportedFeaturesWarnOnce)
   s.orbit(0, 0);
   EventLog warnings(s.mapper, vtkCommand::WarningEvent);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(warnings.contains("shading")) << warnings.all();
   EXPECT_TRUE(warnings.contains("gradient opacity")) << warnings.all();
   EXPECT_EQ(warnings.messages.size(), 2u) << warnings.all();
@@ -474,6 +519,7 @@ TEST(MapperProperty, GrayAndSampledFunctionsMatchTheirLinearEquivalents)
     s.orbit(30, 20);
     EventLog warnings(s.mapper, vtkCommand::WarningEvent);
     s.window->Render();
+    EXPECT_DRAWN_BY(s.mapper);
     return std::make_pair(lastImage(s.mapper), warnings.all());
   };
   auto rgb = propertyOf(waveletTF());
@@ -516,6 +562,7 @@ TEST(MapperProperty, ClippingPlanesWarnOnce)
   s.orbit(0, 0);
   EventLog warnings(s.mapper, vtkCommand::WarningEvent);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   s.window->Render();
   EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
   EXPECT_TRUE(warnings.contains("clipping planes")) << warnings.all();
@@ -530,6 +577,7 @@ TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
   Stage one(grid, property, 32, 32);
   one.orbit(30, 20);
   one.window->Render();
+  EXPECT_DRAWN_BY(one.mapper);
   const std::vector<float> expected = lastImage(one.mapper);
 
   auto three = vtkSmartPointer<vtkUnstructuredGrid>::New();
@@ -550,6 +598,7 @@ TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
   st.renderer->SetActiveCamera(one.renderer->GetActiveCamera());
   EventLog warnings(st.mapper, vtkCommand::WarningEvent);
   st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
   EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
   EXPECT_TRUE(warnings.contains("components other than 0")) << warnings.all();
   EXPECT_LT(rgbError(expected, lastImage(st.mapper)).max, 1e-6);
@@ -572,6 +621,7 @@ TEST(MapperOptions, EarlyTerminationThresholdStopsRays)
   };
   s.mapper->SetEarlyTerminationThreshold(1.0f);
   s.window->Render();
+  EXPECT_DRAWN_BY(s.mapper);
   const float full = maxAlpha();
   s.mapper->SetEarlyTerminationThreshold(0.5f);
   s.window->Render();
