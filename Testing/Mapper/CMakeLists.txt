@@ -103,6 +103,18 @@ if(TARGET VTK::TestingRendering)
         -T "${CMAKE_CURRENT_BINARY_DIR}")
   endforeach()
 endif()
+# Where the build has CUDA: the CUDA backend against OpenMP through the mapper, on each
+# of those scenes (and Blunt Fin at 512 x 512); skipped where no device is usable.
+if(VFRAY_HAVE_CUDA)
+  vfray_mapper_executable(test_mapper_backends mapper_test_main.cpp)
+  target_link_libraries(test_mapper_backends PRIVATE GTest::gtest)
+  string(JOIN "," _vfray_scene_names ${VFRAY_REGRESSION_SCENES})
+  target_compile_definitions(test_mapper_backends PRIVATE VFRAY_TEST_NEEDS_CUDA
+    VFRAY_REGRESSION_SCENES="${_vfray_scene_names}")
+  add_test(NAME vtkVFRayMapper.test_mapper_backends COMMAND test_mapper_backends)
+  set_tests_properties(vtkVFRayMapper.test_mapper_backends PROPERTIES LABELS "vtk;gpu" SKIP_RETURN_CODE 77
+    ENVIRONMENT "${_vfray_bluntfin_env}")
+endif()
 # Some of the same scenes from Python (vtkmodules.test.Testing), against the same baselines.
 if(VFRAY_WRAP_PYTHON)
   foreach(scene Wavelet WaveletSphere)
