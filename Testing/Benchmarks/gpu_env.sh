@@ -70,8 +70,8 @@ vfray_xvfb() {
   "$p/gl/bin/Xvfb" ":$n" -screen 0 1280x1024x24 -noreset -nolisten tcp -xkbdir "$p/gl/xkb" \
     > "${OUT:-/tmp}/xvfb.log" 2>&1 &
   export DISPLAY=:$n
-  local i
-  for i in $(seq 50); do
+
+  for _ in $(seq 50); do
     [ -e "/tmp/.X11-unix/X$n" ] && return 0
     sleep 0.1
   done

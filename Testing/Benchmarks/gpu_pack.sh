@@ -126,8 +126,8 @@ check() {
   # Xvfb, then programs that draw, with nothing of this machine's.
   chroot "$BARE" /usr/bin/env -i $env /opt/vfray/gl/bin/Xvfb :95 -screen 0 1280x1024x24 -noreset -nolisten tcp \
     -xkbdir /opt/vfray/gl/xkb > "$BARE/tmp/xvfb.log" 2>&1 &
-  local xvfb=$! i
-  for i in $(seq 50); do [ -e "$BARE/tmp/.X11-unix/X95" ] && break; sleep 0.1; done
+  local xvfb=$!
+  for _ in $(seq 50); do [ -e "$BARE/tmp/.X11-unix/X95" ] && break; sleep 0.1; done
   local rc=0
   local run="chroot $BARE /usr/bin/env -i $env DISPLAY=:95 VFRAY_BLUNTFIN_DIR=/opt/vfray/vtk/bluntfin"
   $run /work/main/$B/Testing/Mapper/TestVFRayMapperRegression Default -V /work/main/Testing/Data/Baseline/TestVFRayMapperDefault.png -T /tmp || rc=1
