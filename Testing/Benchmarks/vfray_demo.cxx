@@ -10,6 +10,8 @@
 #include "bench_window.h"
 #include "regression_scenes.h"
 
+#include "vfray/backend_cuda.h"
+
 #include <vtkPNGWriter.h>
 #include <vtkProjectedTetrahedraMapper.h>
 #include <vtkUnstructuredGridVolumeRayCastMapper.h>
@@ -140,8 +142,11 @@ int main(int argc, char** argv)
       static_cast<long long>(grid->GetNumberOfPoints()), static_cast<long long>(vfray->GetNumberOfTets()),
       static_cast<long long>(vfray->GetNumberOfBoundaryFaces()), a.size, a.size, a.threads, vtkVersion::GetVTKVersion(),
       renderer.c_str());
-    std::printf("vtkVFRayMapper: backend %s, bytes/tet: %.2f (layout %llu bytes, built in %.0f ms)\n",
-      vtkVFRayMapper::GetBackendAsString(vfray->GetActiveBackend()), vfray->GetBytesPerTet(),
+    std::string card, unused;
+    if (vfray->GetActiveBackend() == vtkVFRayMapper::CUDA && vfray::cudaUsable(0, &unused, &card))
+      card = " on " + card;
+    std::printf("vtkVFRayMapper: backend %s%s, bytes/tet: %.2f (layout %llu bytes, built in %.0f ms)\n",
+      vtkVFRayMapper::GetBackendAsString(vfray->GetActiveBackend()), card.c_str(), vfray->GetBytesPerTet(),
       static_cast<unsigned long long>(vfray->GetLayoutBytes()), vfray->GetLastLayoutBuildTimeMs());
     const Error own = rgbError(toFloat(refWindow.rgba), rays);
     std::printf("vtkVFRayMapper's image (%dx%d rays) vs reference at its rays: RMSE(RGB) %.2e, "

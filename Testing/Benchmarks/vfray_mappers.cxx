@@ -23,6 +23,7 @@
 #include "regression_scenes.h"
 
 #include "vfray/backend.h"
+#include "vfray/backend_cuda.h"
 
 #include "ref_analytic.h"
 #include "ref_transfer.h"
@@ -491,7 +492,11 @@ void benchScene(const Args& a, Bench& b, const BenchScene& s, ResampledImages& r
         errors.messages.clear();
         continue;
       }
-      deviceStatus[backend] = "used";
+      std::string card, unused;
+      if (backend == vtkVFRayMapper::CUDA && vfray::cudaUsable(0, &unused, &card))
+        deviceStatus[backend] = "used, on " + card;
+      else
+        deviceStatus[backend] = "used";
     }
     for (const auto& [mode, modeName] : integrationModes())
       for (double isd : { 1.0, 2.0 })
