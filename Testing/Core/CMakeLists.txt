@@ -42,6 +42,18 @@ foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   endif()
 endforeach()
 
+# The image a frame gives back (float or 8-bit), on OpenMP and on the device with each
+# schedule; its comparison of the CUDA backend's bytes with OpenMP's skips on OpenMP.
+vfray_image_test_executable(test_image_format)
+gtest_discover_tests(test_image_format DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+if(VFRAY_HAVE_CUDA)
+  foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
+    gtest_discover_tests(test_image_format DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
+      PROPERTIES LABELS gpu SKIP_RETURN_CODE 77 ENVIRONMENT "${VFRAY_GPU_ENV_${variant}}")
+  endforeach()
+endif()
+
 # The host image tests and the face schedule's again from a build that lets the
 # compiler fuse multiply-adds (contracted_build.sh); skipped where the compiler or the
 # CPU has no FMA.

@@ -105,6 +105,7 @@ struct CudaRenderer::Impl
     DeviceBuffer<Entry> Entries;
     DeviceBuffer<Segment> Segments;
     DeviceBuffer<glm::vec4> Rgba;
+    DeviceBuffer<uchar4> Rgba8; ///< only while frames ask for ImageFormat::Rgba8
     DeviceBuffer<float> Depth, Far;
     DeviceBuffer<unsigned char> Scratch;
     DeviceBuffer<kernels::Counters> Counters;
@@ -113,15 +114,19 @@ struct CudaRenderer::Impl
     {
       return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() + Numbers.bytes() +
         Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() + Rgba.bytes() +
-        Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
+        Rgba8.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
     }
   } Frame;
+  /// Where an Rgba8 frame's bytes come back to (Image::rgba8 points here until the next
+  /// frame): page-locked, so the copy runs at the link's speed.
+  PinnedBuffer<std::uint8_t> HostRgba8;
 
   void releaseAll()
   {
     M = MeshBuffers{};
     Psi = DeviceBuffer<float>{};
     Frame = FrameBuffers{};
+    HostRgba8.release();
     Held = Resident{};
   }
 
@@ -332,6 +337,16 @@ void CudaRenderer::beginFrame(const Layout& layout, const TFTable& tf, const Ren
   b.Cursor.reserve(numPixels, d.Budget, "entry cursors");
   b.Rgba.reserve(numPixels, d.Budget, "image");
   b.Depth.reserve(numPixels, d.Budget, "depth image");
+  if (opt.image == ImageFormat::Rgba8)
+  {
+    b.Rgba8.reserve(numPixels, d.Budget, "8-bit image");
+    d.HostRgba8.reserve(4 * numPixels);
+  }
+  else
+  {
+    b.Rgba8.release();
+    d.HostRgba8.release();
+  }
   b.Numbers.reserve(2, d.Budget, "counts");
   b.Counters.reserve(1, d.Budget, "counters");
   b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, d.Tiled), d.Budget, "CUB scratch");
@@ -390,7 +405,7 @@ void CudaRenderer::groupEntries(const FrameParams& F)
     b.Offsets.data(), b.Cursor.data(), b.Entries.data(), d.Stream.get());
 }
 
-void CudaRenderer::tracePixels(const FrameParams& F, Image&)
+void CudaRenderer::tracePixels(const FrameParams& F)
 {
   // One thread per pixel with work.
   Impl& d = *P;
@@ -415,29 +430,70 @@ void CudaRenderer::traceSegments(const FrameParams& F)
     b.Cursor.data(), b.Segments.data(), b.Counters.data(), d.Stream.get());
 }
 
-void CudaRenderer::compositeSegments(const FrameParams& F, Image&)
+void CudaRenderer::compositeSegments(const FrameParams& F)
 {
   Impl::FrameBuffers& b = P->Frame;
   kernels::compositePixels(
     F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(), b.Counters.data(), P->Stream.get());
 }
 
-TraceCounts CudaRenderer::finishFrame(Image& image)
+void CudaRenderer::awaitTrace()
 {
+  Impl& d = *P;
+  VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), d.Stream.get()));
+  VFRAY_CUDA_CHECK(cudaEventSynchronize(d.Stop.get()));
+}
+
+TraceCounts CudaRenderer::finishFrame(const RenderOptions& opt, Image& image)
+{
+  // Only what the caller asked for comes back; the float image stays on the device until
+  // the next frame (keptFloatImage).
   Impl& d = *P;
   Impl::FrameBuffers& b = d.Frame;
   cudaStream_t s = d.Stream.get();
-  VFRAY_CUDA_CHECK(cudaEventRecord(d.Stop.get(), s));
   const std::size_t numPixels = d.NumPixels;
   kernels::Counters counters{};
-  VFRAY_CUDA_CHECK(
-    cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4), cudaMemcpyDeviceToHost, s));
-  VFRAY_CUDA_CHECK(
-    cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float), cudaMemcpyDeviceToHost, s));
+  const bool eightBit = opt.image == ImageFormat::Rgba8;
+  if (eightBit)
+  {
+    image.rgba.clear();
+    image.depth.clear();
+    kernels::convertRgba8(b.Rgba.data(), b.Rgba8.data(), numPixels, s);
+    VFRAY_CUDA_CHECK(
+      cudaMemcpyAsync(d.HostRgba8.data(), b.Rgba8.data(), numPixels * sizeof(uchar4), cudaMemcpyDeviceToHost, s));
+  }
+  else
+  {
+    image.rgba.resize(numPixels);
+    VFRAY_CUDA_CHECK(
+      cudaMemcpyAsync(image.rgba.data(), b.Rgba.data(), numPixels * sizeof(glm::vec4), cudaMemcpyDeviceToHost, s));
+    if (opt.depthImage)
+    {
+      image.depth.resize(numPixels);
+      VFRAY_CUDA_CHECK(
+        cudaMemcpyAsync(image.depth.data(), b.Depth.data(), numPixels * sizeof(float), cudaMemcpyDeviceToHost, s));
+    }
+    else
+      image.depth.clear();
+  }
   VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
   VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
+  if (eightBit)
+    image.rgba8 = d.HostRgba8.data();
   d.BytesUploaded += d.Plan.totalBytes();
   return { std::size_t(counters.raysHit), std::size_t(counters.tetSteps), std::size_t(counters.truncated) };
+}
+
+void CudaRenderer::keptFloatImage(Image& image)
+{
+  Impl& d = *P;
+  cudaStream_t s = d.Stream.get();
+  VFRAY_CUDA_CHECK(cudaSetDevice(d.Device));
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(
+    image.rgba.data(), d.Frame.Rgba.data(), image.rgba.size() * sizeof(glm::vec4), cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(cudaMemcpyAsync(
+    image.depth.data(), d.Frame.Depth.data(), image.depth.size() * sizeof(float), cudaMemcpyDeviceToHost, s));
+  VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
 }
 
 FrameCosts CudaRenderer::frameCosts(const FrameParams&) const

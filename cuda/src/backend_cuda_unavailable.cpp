@@ -84,7 +84,7 @@ void CudaRenderer::groupEntries(const FrameParams&)
 {
   noCuda();
 }
-void CudaRenderer::tracePixels(const FrameParams&, Image&)
+void CudaRenderer::tracePixels(const FrameParams&)
 {
   noCuda();
 }
@@ -92,11 +92,15 @@ void CudaRenderer::traceSegments(const FrameParams&)
 {
   noCuda();
 }
-void CudaRenderer::compositeSegments(const FrameParams&, Image&)
+void CudaRenderer::compositeSegments(const FrameParams&)
 {
   noCuda();
 }
-TraceCounts CudaRenderer::finishFrame(Image&)
+void CudaRenderer::awaitTrace()
+{
+  noCuda();
+}
+TraceCounts CudaRenderer::finishFrame(const RenderOptions&, Image&)
 {
   noCuda();
 }
@@ -105,5 +109,9 @@ FrameCosts CudaRenderer::frameCosts(const FrameParams&) const
   noCuda();
 }
 void CudaRenderer::abandonFrame() noexcept {}
+void CudaRenderer::keptFloatImage(Image&)
+{
+  noCuda();
+}
 
 } // namespace vfray

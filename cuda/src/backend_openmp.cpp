@@ -4,6 +4,7 @@
 #include "vfray/error.h"
 #include "vfray/frame.h"
 #include "vfray/psi_table.h"
+#include "vfray/rgba8.h"
 
 #include <omp.h>
 
@@ -37,6 +38,11 @@ struct OpenMPRenderer::Buffers
   std::vector<uint32_t> cursor;
   std::vector<Entry> entries;
   std::vector<Segment> segments;
+  /// The frame's float image (and depth), traced here; a Float frame hands them to its
+  /// Image by swapping, an Rgba8 frame keeps them (keptFloatImage) beside its bytes.
+  std::vector<glm::vec4> rgba;
+  std::vector<float> depth;
+  std::vector<std::uint8_t> rgba8;
 };
 
 namespace
@@ -55,10 +61,10 @@ void withFaceCache(int slots, F&& f)
 
 /// trace(i, j, p, count, steps, truncated) for every pixel with work (an entry, or every
 /// pixel with the eye inside the mesh) on `threads` threads, a row at a time; the other
-/// pixels are cleared. Gives the totals.
+/// pixels of rgba and depth are cleared. Gives the totals.
 template <class Trace>
 TraceCounts eachPixel(
-  const FrameParams& F, const std::vector<uint32_t>& offsets, int threads, Image& image, Trace&& trace)
+  const FrameParams& F, const std::vector<uint32_t>& offsets, int threads, glm::vec4* rgba, float* depth, Trace&& trace)
 {
   const int W = F.camera.width, H = F.camera.height;
   std::size_t hit = 0, steps = 0, truncated = 0;
@@ -70,14 +76,14 @@ TraceCounts eachPixel(
       const int count = int(offsets[p + 1] - offsets[p]);
       if (count == 0 && F.eyeTet < 0)
       {
-        image.rgba[p] = glm::vec4(0.0f);
-        image.depth[p] = INFINITY;
+        rgba[p] = glm::vec4(0.0f);
+        depth[p] = INFINITY;
         continue;
       }
       uint32_t n = 0;
       bool cut = false;
       trace(i, j, p, count, n, cut);
-      hit += image.depth[p] < INFINITY ? 1 : 0;
+      hit += depth[p] < INFINITY ? 1 : 0;
       steps += n;
       truncated += cut ? 1 : 0;
     }
@@ -114,6 +120,11 @@ void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const R
   b.radius = 0.5f * glm::length(hi - lo);
   b.meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode) +
     (F.trace.integration == IntegrationMode::PsiTable ? psiTable().size() * sizeof(float) : 0);
+  const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
+  b.rgba.resize(numPixels);
+  b.depth.resize(numPixels);
+  if (opt.image != ImageFormat::Rgba8)
+    std::vector<std::uint8_t>().swap(b.rgba8);
 }
 
 std::size_t OpenMPRenderer::selectVisible(const FrameParams& F, bool cullFootprint)
@@ -203,15 +214,17 @@ void OpenMPRenderer::groupEntries(const FrameParams&)
       b.entries[b.cursor[e.first]++] = e.second;
 }
 
-void OpenMPRenderer::tracePixels(const FrameParams& F, Image& image)
+void OpenMPRenderer::tracePixels(const FrameParams& F)
 {
   Buffers& b = *B;
+  glm::vec4* rgba = b.rgba.data();
+  float* depth = b.depth.data();
   // Each mode and set of features runs its own compiled loop (frame_spec.h).
   withFrameSpec(F, [&](auto spec) {
     using S = decltype(spec);
-    b.traced =
-      eachPixel(F, b.offsets, b.threads, image, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
-        tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
+    b.traced = eachPixel(
+      F, b.offsets, b.threads, rgba, depth, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
+        tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, rgba[p], depth[p], n, cut);
       });
   });
 }
@@ -263,15 +276,16 @@ void OpenMPRenderer::traceSegments(const FrameParams& F)
   b.traced = { 0, steps, truncated };
 }
 
-void OpenMPRenderer::compositeSegments(const FrameParams& F, Image& image)
+void OpenMPRenderer::compositeSegments(const FrameParams& F)
 {
   Buffers& b = *B;
+  glm::vec4* rgba = b.rgba.data();
+  float* depth = b.depth.data();
   withIntegrationMode(F.trace.integration, [&](auto mode) {
     using S = Unspecialised<decltype(mode)::value>;
-    const TraceCounts c =
-      eachPixel(F, b.offsets, b.threads, image, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
-        vfray::compositeSegments<S>(
-          F, i, j, b.segments.data() + b.offsets[p], count, image.rgba[p], image.depth[p], n, cut);
+    const TraceCounts c = eachPixel(
+      F, b.offsets, b.threads, rgba, depth, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
+        vfray::compositeSegments<S>(F, i, j, b.segments.data() + b.offsets[p], count, rgba[p], depth[p], n, cut);
       });
     b.traced.raysHit += c.raysHit;
     b.traced.tetSteps += c.tetSteps;
@@ -279,9 +293,38 @@ void OpenMPRenderer::compositeSegments(const FrameParams& F, Image& image)
   });
 }
 
-TraceCounts OpenMPRenderer::finishFrame(Image&)
+TraceCounts OpenMPRenderer::finishFrame(const RenderOptions& opt, Image& image)
 {
-  return B->traced; // the image is already on the host
+  // The image is on the host already: a Float frame's goes to the caller by a swap (the
+  // caller's old buffers come back for the next frame), an Rgba8 frame's is converted.
+  Buffers& b = *B;
+  if (opt.image == ImageFormat::Float)
+  {
+    image.rgba.swap(b.rgba);
+    if (opt.depthImage)
+      image.depth.swap(b.depth);
+    else
+      image.depth.clear();
+    return b.traced;
+  }
+  image.rgba.clear();
+  image.depth.clear();
+  const std::ptrdiff_t numPixels = std::ptrdiff_t(b.rgba.size());
+  b.rgba8.resize(4 * b.rgba.size());
+  const glm::vec4* rgba = b.rgba.data();
+  std::uint8_t* out = b.rgba8.data();
+#pragma omp parallel for num_threads(b.threads) schedule(static)
+  for (std::ptrdiff_t p = 0; p < numPixels; ++p)
+    toRgba8(rgba[p], out + 4 * p);
+  image.rgba8 = out;
+  return b.traced;
+}
+
+void OpenMPRenderer::keptFloatImage(Image& image)
+{
+  const Buffers& b = *B;
+  std::copy(b.rgba.begin(), b.rgba.end(), image.rgba.begin());
+  std::copy(b.depth.begin(), b.depth.end(), image.depth.begin());
 }
 
 FrameCosts OpenMPRenderer::frameCosts(const FrameParams&) const
@@ -291,6 +334,9 @@ FrameCosts OpenMPRenderer::frameCosts(const FrameParams&) const
   const std::size_t perEntry = b.faceSchedule ? sizeof(Segment) : sizeof(Entry);
   c.frameBytes = b.visible.size() * (sizeof(uint32_t) + sizeof(glm::ivec4)) + b.total * (perEntry + sizeof(uint32_t)) +
     b.offsets.size() * sizeof(uint32_t);
+  // An Rgba8 frame's images stay here; a Float frame's are its caller's.
+  if (!b.rgba8.empty())
+    c.frameBytes += b.rgba.size() * sizeof(glm::vec4) + b.depth.size() * sizeof(float) + b.rgba8.size();
   c.meshBytes = b.meshBytes;
   return c;
 }

@@ -1,5 +1,5 @@
-// CUDA error checks and move-only owners of device memory and streams, for the CUDA
-// backend's sources only.
+// CUDA error checks and move-only owners of device memory, pinned host memory and
+// streams, for the CUDA backend's sources only.
 #pragma once
 
 #include "vfray/backend.h"
@@ -149,6 +149,60 @@ private:
   T* Ptr = nullptr;
   std::size_t Capacity = 0;
   MemoryBudget* Budget = nullptr;
+};
+
+/// Page-locked host memory (cudaHostAlloc), which the device copies into at full speed;
+/// move-only, given back with cudaFreeHost. Host memory: not in a MemoryBudget.
+template <class T>
+class PinnedBuffer
+{
+public:
+  PinnedBuffer() = default;
+  ~PinnedBuffer() { release(); }
+  PinnedBuffer(PinnedBuffer&& o) noexcept
+    : Ptr(std::exchange(o.Ptr, nullptr))
+    , Capacity(std::exchange(o.Capacity, 0))
+  {
+  }
+  PinnedBuffer& operator=(PinnedBuffer&& o) noexcept
+  {
+    if (this != &o)
+    {
+      release();
+      Ptr = std::exchange(o.Ptr, nullptr);
+      Capacity = std::exchange(o.Capacity, 0);
+    }
+    return *this;
+  }
+  PinnedBuffer(const PinnedBuffer&) = delete;
+  PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+
+  /// Room for at least n elements; the contents are not kept when it grows.
+  void reserve(std::size_t n)
+  {
+    if (n <= Capacity)
+      return;
+    release();
+    void* p = nullptr;
+    VFRAY_CUDA_CHECK(cudaHostAlloc(&p, n * sizeof(T), cudaHostAllocDefault));
+    Ptr = static_cast<T*>(p);
+    Capacity = n;
+  }
+
+  void release() noexcept
+  {
+    if (Ptr)
+      cudaFreeHost(Ptr);
+    Ptr = nullptr;
+    Capacity = 0;
+  }
+
+  T* data() const { return Ptr; }
+  std::size_t capacity() const { return Capacity; }
+
+private:
+  T* Ptr = nullptr;
+  std::size_t Capacity = 0;
 };
 
 class CudaStream

@@ -5,6 +5,7 @@
 #include "kernel_util.cuh"
 
 #include "vfray/face_cache.h"
+#include "vfray/rgba8.h"
 
 #include <cub/device/device_scan.cuh>
 #include <cub/device/device_select.cuh>
@@ -123,6 +124,17 @@ __global__ void clearKernel(glm::vec4* rgba, float* depth, std::size_t n)
   {
     rgba[p] = glm::vec4(0.0f);
     depth[p] = INFINITY;
+  }
+}
+
+/// One pixel a thread: a 16-byte load, a 4-byte store.
+__global__ void rgba8Kernel(const float4* rgba, uchar4* out, std::size_t n)
+{
+  const std::size_t p = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (p < n)
+  {
+    const float4 c = rgba[p];
+    out[p] = make_uchar4(toUnorm8(c.x), toUnorm8(c.y), toUnorm8(c.z), toUnorm8(c.w));
   }
 }
 
@@ -259,6 +271,16 @@ void selectActivePixels(const uint32_t* counts, int width, int height, bool all,
 void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream)
 {
   clearKernel<<<blocksFor(numPixels, 256), 256, 0, stream>>>(rgba, depth, numPixels);
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
+void convertRgba8(const glm::vec4* rgba, uchar4* out, std::size_t numPixels, cudaStream_t stream)
+{
+  static_assert(sizeof(glm::vec4) == sizeof(float4), "a pixel is 4 floats");
+  if (numPixels == 0)
+    return;
+  // The buffers come from cudaMalloc, aligned for float4.
+  rgba8Kernel<<<blocksFor(numPixels, 256), 256, 0, stream>>>(reinterpret_cast<const float4*>(rgba), out, numPixels);
   VFRAY_CUDA_CHECK_LAUNCH();
 }
 

@@ -54,6 +54,9 @@ void selectActivePixels(const uint32_t* counts, int width, int height, bool all,
   void* scratch, std::size_t scratchBytes, cudaStream_t stream);
 /// Zero colour and infinite depth everywhere.
 void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream);
+/// The float image rounded to 8 bits a channel (toUnorm8, rgba8.h), as the OpenMP
+/// backend rounds it.
+void convertRgba8(const glm::vec4* rgba, uchar4* out, std::size_t numPixels, cudaStream_t stream);
 /// Stage 3c, pixel schedule, in mode M: declared only, each row of kIntegrationModes
 /// instantiated in its trace_pixels_<mode>.cu (a missing one fails at link time).
 template <IntegrationMode M>

@@ -9,7 +9,9 @@ namespace vfray
 void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& opt,
   Image& image, RenderStats* stats)
 {
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  b.FloatKept = false;
   b.checkFrame(layout, camera);
   FrameParams F = frameParams(layout, tf, camera, opt);
   try
@@ -18,22 +20,29 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     const std::size_t visibleFaces = b.selectVisible(F, opt.cullFootprint);
     b.boundFaces(F, opt.cullFootprint);
     const EntryCounts entries = b.countEntries(F);
-    const std::size_t numPixels = std::size_t(camera.width) * std::size_t(camera.height);
-    image.width = camera.width;
-    image.height = camera.height;
-    image.rgba.resize(numPixels);
-    image.depth.resize(numPixels);
     if (opt.schedule == Schedule::Pixel)
     {
       b.groupEntries(F);
-      b.tracePixels(F, image);
+      b.tracePixels(F);
     }
     else
     {
       b.traceSegments(F);
-      b.compositeSegments(F, image);
+      b.compositeSegments(F);
     }
-    const TraceCounts traced = b.finishFrame(image);
+    b.awaitTrace();
+    const auto copyStart = Clock::now();
+    image.width = camera.width;
+    image.height = camera.height;
+    image.rgba8 = nullptr;
+    const TraceCounts traced = b.finishFrame(opt, image);
+    const auto end = Clock::now();
+    if (opt.image == ImageFormat::Rgba8)
+    {
+      b.FloatKept = true;
+      b.KeptWidth = camera.width;
+      b.KeptHeight = camera.height;
+    }
     if (!stats)
       return;
     const FrameCosts costs = b.frameCosts(F);
@@ -54,7 +63,8 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     stats->uploadedOtherBytes = costs.uploadedOtherBytes;
     stats->deviceAllocations = costs.deviceAllocations;
     stats->deviceMilliseconds = costs.deviceMilliseconds;
-    stats->milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats->copyBackMilliseconds = std::chrono::duration<double, std::milli>(end - copyStart).count();
+    stats->milliseconds = std::chrono::duration<double, std::milli>(end - start).count();
   }
   catch (const DeviceError&)
   {
@@ -63,6 +73,19 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     b.abandonFrame();
     throw;
   }
+}
+
+void FrameBackend::floatImage(Image& image)
+{
+  if (!FloatKept)
+    throw Error("no float image kept: the last frame was not an 8-bit (Rgba8) frame, or it failed");
+  const std::size_t numPixels = std::size_t(KeptWidth) * std::size_t(KeptHeight);
+  image.width = KeptWidth;
+  image.height = KeptHeight;
+  image.rgba8 = nullptr;
+  image.rgba.resize(numPixels);
+  image.depth.resize(numPixels);
+  keptFloatImage(image);
 }
 
 } // namespace vfray

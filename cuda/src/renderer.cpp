@@ -133,6 +133,14 @@ std::size_t Renderer::deviceAllocations() const
   return total(Backends, &FrameBackend::deviceAllocations);
 }
 
+void Renderer::floatImage(Image& image)
+{
+  const std::unique_ptr<FrameBackend>& b = Backends[slot(Active)];
+  if (!b)
+    throw Error("no float image kept: nothing was rendered");
+  b->floatImage(image);
+}
+
 std::vector<HeldArray> Renderer::heldArrays() const
 {
   std::vector<HeldArray> all;

@@ -50,12 +50,14 @@ private:
   void boundFaces(const FrameParams& F, bool cullFootprint) override;
   EntryCounts countEntries(const FrameParams& F) override;
   void groupEntries(const FrameParams& F) override;
-  void tracePixels(const FrameParams& F, Image& image) override;
+  void tracePixels(const FrameParams& F) override;
   void traceSegments(const FrameParams& F) override;
-  void compositeSegments(const FrameParams& F, Image& image) override;
-  TraceCounts finishFrame(Image& image) override;
+  void compositeSegments(const FrameParams& F) override;
+  void awaitTrace() override;
+  TraceCounts finishFrame(const RenderOptions& options, Image& image) override;
   FrameCosts frameCosts(const FrameParams& F) const override;
   void abandonFrame() noexcept override;
+  void keptFloatImage(Image& image) override;
 
   struct Impl;
   std::unique_ptr<Impl> P;

@@ -83,6 +83,13 @@ public:
   /// The mesh arrays a device holds now, those of 0 bytes left out.
   virtual std::vector<HeldArray> heldArrays() const { return {}; }
 
+  /// The float image of the last frame when it was an ImageFormat::Rgba8 frame, which the
+  /// backend keeps until its next frame (CUDA: on the device, copied back here): `image`
+  /// gets its size, rgba and depth, as a Float frame with depthImage would have. Throws
+  /// Error when the last frame was not an Rgba8 frame (a Float frame's image is its
+  /// caller's already) or failed, or before any frame.
+  void floatImage(Image& image);
+
 protected:
   friend void runFrame(
     FrameBackend&, const Layout&, const TFTable&, const Camera&, const RenderOptions&, Image&, RenderStats*);
@@ -100,19 +107,32 @@ protected:
   /// Stage 3a: each pixel's entries counted, and where they start.
   virtual EntryCounts countEntries(const FrameParams& F) = 0;
   /// Pixel schedule: stage 3b, the entries at their pixels; 3c, each pixel traced into
-  /// `image` (sized by the caller; a device backend fills it in finishFrame).
+  /// the backend's own float image (host or device memory).
   virtual void groupEntries(const FrameParams& F) = 0;
-  virtual void tracePixels(const FrameParams& F, Image& image) = 0;
+  virtual void tracePixels(const FrameParams& F) = 0;
   /// Face schedule, stage 3c: each visible face's entries traced into segments at their
-  /// pixels, then each pixel's segments composited.
+  /// pixels, then each pixel's segments composited into the backend's float image.
   virtual void traceSegments(const FrameParams& F) = 0;
-  virtual void compositeSegments(const FrameParams& F, Image& image) = 0;
-  /// The image on the host; stage 3c's totals.
-  virtual TraceCounts finishFrame(Image& image) = 0;
+  virtual void compositeSegments(const FrameParams& F) = 0;
+  /// Stage 3 done: a device backend waits for its kernels (so what finishFrame takes is
+  /// the image's alone).
+  virtual void awaitTrace() {}
+  /// The image on the host in the format `options` ask for (ImageFormat, depthImage),
+  /// `image` sized by runFrame; stage 3c's totals. After an Rgba8 frame the float image
+  /// stays with the backend until its next frame (keptFloatImage).
+  virtual TraceCounts finishFrame(const RenderOptions& options, Image& image) = 0;
   /// After finishFrame, for RenderStats.
   virtual FrameCosts frameCosts(const FrameParams& F) const = 0;
   /// After a DeviceError: nothing half-made kept, the device memory given back.
   virtual void abandonFrame() noexcept {}
+  /// The float image kept from the last (Rgba8) frame into image.rgba and image.depth,
+  /// sized by floatImage.
+  virtual void keptFloatImage(Image& image) = 0;
+
+private:
+  /// Set by runFrame: the last frame was an Rgba8 frame that succeeded, of this size.
+  bool FloatKept = false;
+  int KeptWidth = 0, KeptHeight = 0;
 };
 
 } // namespace vfray

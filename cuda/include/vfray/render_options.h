@@ -14,6 +14,25 @@
 namespace vfray
 {
 
+/// What a frame gives back on the host (RenderOptions::image, Image).
+enum class ImageFormat
+{
+  /// The premultiplied float image (Image::rgba) and, with RenderOptions::depthImage, the
+  /// depth of the first hit (Image::depth).
+  Float,
+  /// The same image rounded to 8 bits a channel (Image::rgba8) and nothing else: what an
+  /// 8-bit framebuffer shows, a quarter of the bytes to bring back. The float image stays
+  /// with the backend until its next frame (Renderer::floatImage).
+  Rgba8
+};
+
+/// Every image format, in the order of its value.
+inline constexpr EnumTable<ImageFormat, 2> kImageFormats{ {
+  { ImageFormat::Float, "float", "Float", "Float" },
+  { ImageFormat::Rgba8, "rgba8", "RGBA8", "RGBA8" },
+} };
+static_assert(indexedByValue(kImageFormats), "kImageFormats lists the formats in the order of their values");
+
 struct RenderOptions
 {
   /// Opacity at which a ray stops (early ray termination); 1 disables it.
@@ -49,16 +68,27 @@ struct RenderOptions
   /// frames and move only what changed (residency.h). Off: the naive way, everything
   /// released, reallocated and uploaded every frame (to time the difference).
   bool reuseDeviceData = true;
+  /// The image the frame gives back (ImageFormat); Float by default.
+  ImageFormat image = ImageFormat::Float;
+  /// Float frames: Image::depth filled too; off, it is left empty (and the CUDA backend
+  /// copies back 16 bytes a pixel instead of 20).
+  bool depthImage = true;
 };
 
-/// Premultiplied RGBA and the depth t of the first hit (+infinity where none); row 0 at
-/// the bottom.
+/// A frame's image, row 0 at the bottom, in the format RenderOptions::image asked for.
 struct Image
 {
   int width = 0;
   int height = 0;
+  /// Float frames: premultiplied RGBA, width * height pixels; empty otherwise.
   std::vector<glm::vec4> rgba;
+  /// Float frames with RenderOptions::depthImage: the depth t of the first hit
+  /// (+infinity where none); empty otherwise.
   std::vector<float> depth;
+  /// Rgba8 frames: width * height pixels of 4 bytes (R, G, B, A), each channel the float
+  /// image's rounded to 8 bits (toUnorm8, rgba8.h); null otherwise. The memory is the
+  /// backend's (pinned host memory on CUDA), valid until the backend's next frame.
+  const std::uint8_t* rgba8 = nullptr;
 };
 
 struct RenderStats
@@ -86,6 +116,10 @@ struct RenderStats
   Backend backend = Backend::OpenMP; ///< what ran
   double milliseconds = 0.0;         ///< the whole call, image on the host
   double deviceMilliseconds = 0.0;   ///< CUDA: stages 1 to 3 on the device (events)
+  /// Of milliseconds, the image brought into the format asked for and to the host once
+  /// stage 3 is done: on CUDA the copy back (and the 8-bit conversion); on OpenMP the
+  /// 8-bit conversion (0 for Float frames, already on the host).
+  double copyBackMilliseconds = 0.0;
 };
 
 } // namespace vfray

@@ -43,6 +43,11 @@ public:
   /// The mesh arrays the device holds now (empty on OpenMP).
   std::vector<HeldArray> heldArrays() const;
 
+  /// The float image of the last frame when it was an ImageFormat::Rgba8 frame, from the
+  /// backend that rendered it (FrameBackend::floatImage; the CUDA backend copies it back
+  /// from the device now). Throws Error otherwise.
+  void floatImage(Image& image);
+
 private:
   Backend Requested;
   Backend Active;
