@@ -14,6 +14,8 @@
 #include <vtkTextureObject.h>
 #include <vtk_glew.h>
 
+#include <string>
+
 namespace vtkvfray
 {
 namespace
@@ -84,11 +86,59 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
   return ok;
 }
 
+bool drawsToEightBits(vtkRenderer* ren)
+{
+  if (!vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()))
+    return false;
+  // Asked of OpenGL, not of the window: a render pass may draw into a framebuffer of its
+  // own (float, as ParaView's and the tests' vtkFramebufferPass can be).
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  GLint binding = 0, buffer = GL_NONE;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &binding);
+  glGetIntegerv(GL_DRAW_BUFFER0, &buffer);
+  GLenum attachment = GLenum(buffer);
+  // The default framebuffer's buffers by the names this query takes.
+  if (binding == 0 && (attachment == GL_BACK || attachment == GL_FRONT))
+    attachment = attachment == GL_BACK ? GL_BACK_LEFT : GL_FRONT_LEFT;
+  if (attachment == GL_NONE)
+    return false;
+  GLint type = GL_NONE, encoding = GL_NONE, bits[4] = { 0, 0, 0, 0 };
+  const GLenum sizes[4] = { GL_FRAMEBUFFER_ATTACHMENT_RED_SIZE, GL_FRAMEBUFFER_ATTACHMENT_GREEN_SIZE,
+    GL_FRAMEBUFFER_ATTACHMENT_BLUE_SIZE, GL_FRAMEBUFFER_ATTACHMENT_ALPHA_SIZE };
+  glGetFramebufferAttachmentParameteriv(
+    GL_DRAW_FRAMEBUFFER, attachment, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &type);
+  glGetFramebufferAttachmentParameteriv(
+    GL_DRAW_FRAMEBUFFER, attachment, GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
+  for (int k = 0; k < 4; ++k)
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, attachment, sizes[k], &bits[k]);
+  if (glGetError() != GL_NO_ERROR)
+    return false;
+  // Alpha may be missing (0 bits); colour must be there.
+  return type == GL_UNSIGNED_NORMALIZED && encoding == GL_LINEAR && bits[0] > 0 && bits[0] <= 8 && bits[1] > 0 &&
+    bits[1] <= 8 && bits[2] > 0 && bits[2] <= 8 && bits[3] <= 8;
+}
+
 ImageDisplay::ImageDisplay() = default;
 
 ImageDisplay::~ImageDisplay() = default;
 
 void ImageDisplay::draw(vtkRenderer* ren, const View& view, const float* rgba, double depth)
+{
+  // A float texture: the framebuffer's rounding is the only one.
+  this->drawPixels(ren, view, rgba, VTK_FLOAT, depth);
+}
+
+void ImageDisplay::draw(vtkRenderer* ren, const View& view, const std::uint8_t* rgba8, double depth)
+{
+  // Each texel is its ray rounded to 8 bits; over black an 8-bit framebuffer then holds
+  // it as it is, and over anything else colour and alpha were each rounded once before
+  // the blend.
+  this->drawPixels(ren, view, rgba8, VTK_UNSIGNED_CHAR, depth);
+}
+
+void ImageDisplay::drawPixels(vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth)
 {
   vtkOpenGLRenderWindow* win = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   if (!win)
@@ -112,11 +162,30 @@ void ImageDisplay::draw(vtkRenderer* ren, const View& view, const float* rgba, d
   const int filter = w == W && h == H ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
   this->Texture->SetMinificationFilter(filter);
   this->Texture->SetMagnificationFilter(filter);
-  // A float texture: the framebuffer's rounding is the only one.
-  if (!this->Texture->Create2DFromRaw(unsigned(w), unsigned(h), 4, VTK_FLOAT, const_cast<float*>(rgba)))
-    throw vfray::Error("the image could not be made a float texture");
-
   vtkOpenGLState* state = win->GetState();
+  vtkTextureObject* t = this->Texture;
+  if (t->GetHandle() && t->GetWidth() == unsigned(w) && t->GetHeight() == unsigned(h) && t->GetComponents() == 4 &&
+    t->GetVTKDataType() == vtkType)
+  {
+    // The texture of the last frame has the size and format: its texels replaced, the
+    // storage kept.
+    int alignment = 4;
+    state->vtkglGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+    state->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    t->Activate(); // on a texture unit of its own, as Create2DFromRaw binds it
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, vtkType == VTK_FLOAT ? GL_FLOAT : GL_UNSIGNED_BYTE, pixels);
+    state->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  }
+  else
+  {
+    // The texture keeps the formats it was first made with unless told otherwise, and
+    // the image may change between float and 8 bits (another framebuffer).
+    t->ResetFormatAndType();
+    if (!t->Create2DFromRaw(unsigned(w), unsigned(h), 4, vtkType, const_cast<void*>(pixels)))
+      throw vfray::Error(
+        std::string("the image could not be made ") + (vtkType == VTK_FLOAT ? "a float texture" : "an 8-bit texture"));
+  }
+
   vtkOpenGLState::ScopedglEnableDisable blendSaved(state, GL_BLEND);
   vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaved(state);
   vtkOpenGLState::ScopedglDepthMask depthMaskSaved(state);

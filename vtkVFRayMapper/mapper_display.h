@@ -1,12 +1,14 @@
 // What vtkVFRayMapper exchanges with the current framebuffer (the window's, or that of a
-// render pass such as ParaView's compositing): the depth it reads, and its premultiplied
-// float image, drawn as a quad over the renderer's viewport with texel centres where
-// their rays were cast (mapper_view.h). Not part of the public API.
+// render pass such as ParaView's compositing): the depth it reads, the precision of its
+// colour, and its premultiplied image (float, or 8-bit where the framebuffer holds no
+// more), drawn as a quad over the renderer's viewport with texel centres where their rays
+// were cast (mapper_view.h). Not part of the public API.
 #pragma once
 
 #include <vtkSmartPointer.h>
 #include <vtkTextureObject.h>
 
+#include <cstdint>
 #include <memory>
 
 class vtkFloatArray;
@@ -25,6 +27,13 @@ struct View;
 /// cannot be read. A multisampled one is read, resolved, from the window.
 bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtkFloatArray* depth);
 
+/// Whether the framebuffer being drawn to (its draw buffer 0) stores colour in at most 8
+/// unsigned normalized, linear bits a channel (RGBA8, RGB8, ...), where the image rounded
+/// to 8 bits shows as the float image does over black, exactly. False for float,
+/// 10-bit, 16-bit or sRGB buffers, without an OpenGL render window, or where OpenGL cannot
+/// say.
+bool drawsToEightBits(vtkRenderer* ren);
+
 class ImageDisplay
 {
 public:
@@ -40,10 +49,16 @@ public:
   /// exactly its ray; a smaller image is magnified bilinearly. The OpenGL state it
   /// changes is restored. Throws vfray::Error without an OpenGL render window.
   void draw(vtkRenderer* ren, const View& view, const float* rgba, double depth);
+  /// The same from the image in 8 bits a channel (4 bytes R, G, B, A a pixel), an RGBA8
+  /// texture.
+  void draw(vtkRenderer* ren, const View& view, const std::uint8_t* rgba8, double depth);
 
   void releaseGraphicsResources(vtkWindow* win);
 
 private:
+  /// `pixels`: 4 values of `vtkType` (VTK_FLOAT or VTK_UNSIGNED_CHAR) a texel.
+  void drawPixels(vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth);
+
   vtkOpenGLRenderWindow* Context = nullptr; ///< where Quad was made
   vtkSmartPointer<vtkTextureObject> Texture;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;

@@ -89,6 +89,8 @@ public:
   int activeBackend() const { return static_cast<int>(this->Impl.activeBackend()); }
   /// Why Auto rendered on OpenMP ("" when it did not need to).
   const std::string& fallbackReason() const { return this->Impl.fallbackReason(); }
+  /// The float image of the last frame, an 8-bit one (vfray::Renderer::floatImage).
+  void floatImage(vfray::Image& image) { this->Impl.floatImage(image); }
 
 private:
   vfray::Renderer Impl;
@@ -151,7 +153,10 @@ public:
   vtkMTimeType TFTime = 0;
   double TFScale = 0.0;
 
-  vfray::Image Image;
+  vfray::Image Image; ///< float, or 8-bit (LastDisplayEightBit)
+  /// After an 8-bit frame: its float image, fetched by GetLastImage (FloatImageFetched).
+  vfray::Image FloatImage;
+  bool FloatImageFetched = false;
   std::vector<float> Depth;
   vtkvfray::View View; ///< of the last image
   vtkvfray::ImageDisplay ImageDisplay;
@@ -236,10 +241,27 @@ void vtkVFRayMapper::GetLastImage(vtkFloatArray* rgba)
 {
   if (!rgba)
     return;
-  const vfray::Image& im = this->Internals->Image;
+  vtkInternals& in = *this->Internals;
+  if (this->LastDisplayEightBit && !in.FloatImageFetched)
+  {
+    in.FloatImageFetched = true;
+    try
+    {
+      in.Renderer.floatImage(in.FloatImage);
+    }
+    catch (const std::exception& e)
+    {
+      in.FloatImage.rgba.clear();
+      vtkErrorMacro(<< "the float image of the last render: " << e.what());
+    }
+  }
+  const vfray::Image& im = this->LastDisplayEightBit ? in.FloatImage : in.Image;
+  const std::size_t n = this->LastImageSize[0] > 0
+    ? std::min(im.rgba.size(), std::size_t(this->LastImageSize[0]) * std::size_t(this->LastImageSize[1]))
+    : 0;
   rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(vtkIdType(im.rgba.size()));
-  for (std::size_t p = 0; p < im.rgba.size(); ++p)
+  rgba->SetNumberOfTuples(vtkIdType(n));
+  for (std::size_t p = 0; p < n; ++p)
     for (int k = 0; k < 4; ++k)
       rgba->SetTypedComponent(vtkIdType(p), k, im.rgba[p][k]);
 }
@@ -255,7 +277,11 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const auto start = std::chrono::steady_clock::now();
   this->ActiveBackend = -1;
   this->LastImageSize[0] = this->LastImageSize[1] = 0;
-  in.Image.rgba.clear();
+  this->LastDisplayEightBit = 0;
+  // The image's buffers are kept for the frame to fill (LastImageSize says whether it
+  // did): clearing them would have each frame zero its image first.
+  in.Image.rgba8 = nullptr;
+  in.FloatImageFetched = false;
 
   try
   {
@@ -309,7 +335,15 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       this->WarnOnce(warning);
     const vfray::Camera camera = vfray::Camera::fromDesc(view.camera);
 
+    // The image comes back in what the framebuffer holds: 8 bits a channel where it has
+    // no more (found now, while it is bound: the display draws into it in this call) and
+    // each pixel shows one texel. A magnified image keeps float texels: filtering rounded
+    // ones would round twice.
+    const bool eightBit =
+      this->EightBitDisplay && w == viewport[0] && h == viewport[1] && vtkvfray::drawsToEightBits(ren);
     vfray::RenderOptions options;
+    options.image = eightBit ? vfray::ImageFormat::Rgba8 : vfray::ImageFormat::Float;
+    options.depthImage = false; // the display needs none
     options.earlyTermination = this->EarlyTerminationThreshold;
     options.numThreads = this->NumberOfThreads;
     options.integration = valueOf(vfray::kIntegrationModes, this->IntegrationMode);
@@ -334,7 +368,10 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
     if (!in.Renderer.fallbackReason().empty())
       vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
-    this->LastRayCastTimeMs = msSince(castStart);
+    const double castMs = msSince(castStart);
+    this->LastCopyBackTimeMs = std::min(stats.copyBackMilliseconds, castMs);
+    this->LastRayCastTimeMs = castMs - this->LastCopyBackTimeMs;
+    this->LastDisplayEightBit = eightBit;
     this->ActiveBackend = in.Renderer.activeBackend();
     this->LastImageSize[0] = w;
     this->LastImageSize[1] = h;
@@ -346,7 +383,9 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
 
+    const auto displayStart = std::chrono::steady_clock::now();
     this->Display(ren, vol);
+    this->LastDisplayTimeMs = msSince(displayStart);
 
     const double ms = msSince(start) - buildMs;
     this->LastRenderTimeMs = ms;
@@ -355,7 +394,9 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   catch (const std::exception& e)
   {
     this->ActiveBackend = -1;
+    this->LastDisplayEightBit = 0;
     in.Image.rgba.clear();
+    in.Image.rgba8 = nullptr;
     this->LastImageSize[0] = this->LastImageSize[1] = 0;
     vtkErrorMacro(<< "volume not drawn: " << e.what());
   }
@@ -557,7 +598,10 @@ void vtkVFRayMapper::Display(vtkRenderer* ren, vtkVolume* vol)
   }
   vtkInternals& in = *this->Internals;
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "the image is w x h x 4 floats");
-  in.ImageDisplay.draw(ren, in.View, &in.Image.rgba[0][0], depth);
+  if (this->LastDisplayEightBit)
+    in.ImageDisplay.draw(ren, in.View, in.Image.rgba8, depth);
+  else
+    in.ImageDisplay.draw(ren, in.View, &in.Image.rgba[0][0], depth);
 }
 
 double vtkVFRayMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)
@@ -596,6 +640,8 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntermixIntersectingGeometry: " << (this->IntermixIntersectingGeometry ? "On" : "Off") << "\n";
   os << indent << "EarlyTerminationThreshold: " << this->EarlyTerminationThreshold << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "EightBitDisplay: " << (this->EightBitDisplay ? "On" : "Off") << "\n";
+  os << indent << "LastDisplayEightBit: " << (this->LastDisplayEightBit ? "On" : "Off") << "\n";
   os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
   os << indent << "NumberOfScalarUpdates: " << this->NumberOfScalarUpdates << "\n";
   os << indent << "BytesUploaded: " << this->BytesUploaded << "\n";
@@ -610,6 +656,8 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfCollapsedTets: " << this->GetNumberOfCollapsedTets() << "\n";
   os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
   os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";
+  os << indent << "LastCopyBackTimeMs: " << this->LastCopyBackTimeMs << "\n";
+  os << indent << "LastDisplayTimeMs: " << this->LastDisplayTimeMs << "\n";
   os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";
   os << indent << "LastImageSize: " << this->LastImageSize[0] << " x " << this->LastImageSize[1] << "\n";
 }

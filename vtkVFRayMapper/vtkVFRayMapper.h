@@ -33,11 +33,12 @@
  * ImageSampleDistance, Minimum/MaximumImageSampleDistance, AutoAdjustSampleDistances
  * and IntermixIntersectingGeometry mean what they mean in
  * vtkUnstructuredGridVolumeRayCastMapper. At ImageSampleDistance 1 ray (i, j) goes through
- * the centre of viewport pixel (i, j), and the image is drawn as a float texture, one
- * texel per pixel without filtering: each pixel gets exactly its ray's premultiplied
- * colour, composited over what is there. At other sample distances the image's square
- * texels span the viewport's height, each ray at its texel's centre, and are filtered
- * linearly.
+ * the centre of viewport pixel (i, j), and the image is drawn as a texture, one texel per
+ * pixel without filtering: each pixel gets exactly its ray's premultiplied colour,
+ * composited over what is there. At other sample distances the image's square texels
+ * span the viewport's height, each ray at its texel's centre, and are filtered linearly.
+ * The texture is float, or 8 bits a channel where the framebuffer drawn into holds no
+ * more (EightBitDisplay).
  *
  * IntegrationMode picks how each segment is integrated: exactly (the default), with
  * mean values (Bunyk's segment) or with Moreland and Angel's Psi table; cuda/README.md gives
@@ -183,6 +184,25 @@ public:
 
   ///@{
   /**
+   * On (default): where the framebuffer drawn into stores colour in 8 unsigned
+   * normalized, linear bits a channel or fewer (a window's RGBA8; not a float, 10-bit,
+   * 16-bit or sRGB one, such as a render pass's float framebuffer) and the image has one
+   * texel per viewport pixel (a magnified one is filtered, which rounded texels would
+   * spoil), the backend gives the image back rounded to 8 bits a channel (a quarter of
+   * the bytes to copy back and upload) and it is drawn as an 8-bit texture. Over black the window is then exactly
+   * what the float texture gives; over other content colour and alpha were rounded to 8
+   * bits before the blend, which moves a pixel by at most one 8-bit step. Off: always the
+   * float image and texture. LastDisplayEightBit says which the last render drew.
+   * GetLastImage gives the float image either way.
+   */
+  vtkSetClampMacro(EightBitDisplay, vtkTypeBool, 0, 1);
+  vtkGetMacro(EightBitDisplay, vtkTypeBool);
+  vtkBooleanMacro(EightBitDisplay, vtkTypeBool);
+  vtkGetMacro(LastDisplayEightBit, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Counters. NumberOfLayoutBuilds: layouts built (once per input change, or a switch
    * between point and cell scalars). NumberOfScalarUpdates: scalars replaced in the
    * layout without a rebuild (another array of the same kind). BytesUploaded: bytes of
@@ -219,20 +239,29 @@ public:
   ///@{
   /**
    * Timings of the last render, in milliseconds: the whole Render call
-   * (LastRenderTimeMs, without the layout build), the ray casting alone, and the last
+   * (LastRenderTimeMs, without the layout build); of it, the ray casting
+   * (LastRayCastTimeMs: the kernel library's frame up to its image, where the backend made
+   * it), the copy back (LastCopyBackTimeMs: that image in the format drawn, on the host:
+   * on CUDA the copy from the device, and the 8-bit conversion; on OpenMP the 8-bit
+   * conversion, 0 for a float image), and the display (LastDisplayTimeMs: the texture's
+   * upload and the draw as OpenGL takes the calls, which may finish later); and the last
    * layout build.
    */
   vtkGetMacro(LastRenderTimeMs, double);
   vtkGetMacro(LastRayCastTimeMs, double);
+  vtkGetMacro(LastCopyBackTimeMs, double);
+  vtkGetMacro(LastDisplayTimeMs, double);
   vtkGetMacro(LastLayoutBuildTimeMs, double);
   ///@}
 
   ///@{
   /**
-   * The image of the last render: width x height premultiplied RGBA tuples (row 0 at the
-   * bottom), before display. Ray (i, j) goes through the centre of texel (i, j) as it is
-   * drawn: at ImageSampleDistance 1, the centre of viewport pixel (i, j). For tests and
-   * benchmarks.
+   * The image of the last render: width x height premultiplied RGBA float tuples (row 0
+   * at the bottom), before display. Ray (i, j) goes through the centre of texel (i, j) as
+   * it is drawn: at ImageSampleDistance 1, the centre of viewport pixel (i, j). After an
+   * 8-bit display (LastDisplayEightBit) the float image is fetched from the backend on
+   * the first call (on CUDA, copied from the device, where it stays until the next
+   * render). For tests and benchmarks.
    */
   vtkGetVector2Macro(LastImageSize, int);
   void GetLastImage(vtkFloatArray* rgba);
@@ -262,6 +291,8 @@ protected:
   vtkTypeBool IntermixIntersectingGeometry = 1;
   float EarlyTerminationThreshold = 0.999f;
   int NumberOfThreads = 0;
+  vtkTypeBool EightBitDisplay = 1;
+  vtkTypeBool LastDisplayEightBit = 0;
 
   vtkIdType NumberOfLayoutBuilds = 0;
   vtkIdType NumberOfScalarUpdates = 0;
@@ -270,6 +301,8 @@ protected:
   vtkTypeUInt64 LastFrameUploadedBytes = 0;
   double LastRenderTimeMs = 0.0;
   double LastRayCastTimeMs = 0.0;
+  double LastCopyBackTimeMs = 0.0;
+  double LastDisplayTimeMs = 0.0;
   double LastLayoutBuildTimeMs = 0.0;
   int LastImageSize[2] = { 0, 0 };
 

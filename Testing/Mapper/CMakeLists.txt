@@ -41,6 +41,8 @@ vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_scene)
 # The window against the mapper's own rays, in 8 bits and in a float framebuffer.
 vfray_mapper_test(test_mapper_display)
+# The 8-bit display: the window against the float rays rounded, and where it stays float.
+vfray_mapper_test(test_mapper_eight_bit)
 
 # Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
 # of every baseline against the reference renderer.

@@ -24,6 +24,11 @@ vtkVFRayVolumeRepresentation::vtkVFRayVolumeRepresentation()
   // A still render casts the rays ImageSampleDistance asks for; interaction is ParaView's
   // LOD's business, not the mapper's frame-rate heuristics.
   this->Mapper->AutoAdjustSampleDistancesOff();
+  // The float image whatever ParaView draws into: its render passes, compositing and
+  // image delivery blend the volume's image again (over other ranks' and, in client-
+  // server, over the client's background), where colour and alpha rounded before the
+  // first blend would add up.
+  this->Mapper->EightBitDisplayOff();
   this->AddVolumeMapper(MapperName, this->Mapper);
   this->Superclass::SetActiveVolumeMapper(MapperName);
 }
