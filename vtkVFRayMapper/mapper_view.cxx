@@ -99,8 +99,9 @@ View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h)
   return v;
 }
 
-void zbufferToDepth(const View& v, const float* zbuf, std::vector<float>& depth)
+bool zbufferToDepth(const View& v, const float* zbuf, std::vector<float>& depth)
 {
+  bool any = false;
   const vfray::Camera c = vfray::Camera::fromDesc(v.camera);
   const int w = c.width, h = c.height, W = v.viewport[0], H = v.viewport[1];
   depth.assign(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity());
@@ -126,8 +127,10 @@ void zbufferToDepth(const View& v, const float* zbuf, std::vector<float>& depth)
       if (!c.parallel)
         t /= double(glm::dot(c.ray(i, j).dir, c.forward));
       depth[std::size_t(j) * w + i] = float(std::max(t, 0.0));
+      any = true;
     }
   }
+  return any;
 }
 
 namespace

@@ -50,8 +50,9 @@ View makeView(vtkRenderer* ren, vtkVolume* vol, int w, int h);
 
 /// Per texel, the distance t along its ray (data coordinates) to the opaque geometry of
 /// the Z-buffer `zbuf` (viewport-sized, window depth in [0, 1]); +infinity where the
-/// depth is 1 (nothing drawn).
-void zbufferToDepth(const View& view, const float* zbuf, std::vector<float>& depth);
+/// depth is 1 (nothing drawn). False where no texel has geometry: rays then need no
+/// depth at all (none to copy to a device, none to test).
+bool zbufferToDepth(const View& view, const float* zbuf, std::vector<float>& depth);
 
 /// The transfer function of component 0 of the property. `warnings` receives what is
 /// approximated or ignored.

@@ -349,14 +349,13 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     options.integration = valueOf(vfray::kIntegrationModes, this->IntegrationMode);
     // Not only when ren->GetNumberOfPropsRendered(): under a render pass (ParaView's
     // compositing passes, vtkRenderStepsPass) that count is made after the frame.
-    // Where nothing was drawn the depth is 1 and the rays go through.
+    // Where nothing was drawn the depth is 1 and the rays go through; where nothing was
+    // drawn at all the frame has no depth to copy or test.
     if (this->IntermixIntersectingGeometry)
     {
-      if (vtkvfray::readDepth(ren, viewport, origin, in.ZBuffer))
-      {
-        vtkvfray::zbufferToDepth(view, in.ZBuffer->GetPointer(0), in.Depth);
+      if (vtkvfray::readDepth(ren, viewport, origin, in.ZBuffer) &&
+        vtkvfray::zbufferToDepth(view, in.ZBuffer->GetPointer(0), in.Depth))
         options.farDepth = in.Depth.data();
-      }
     }
 
     const auto castStart = std::chrono::steady_clock::now();
@@ -371,6 +370,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const double castMs = msSince(castStart);
     this->LastCopyBackTimeMs = std::min(stats.copyBackMilliseconds, castMs);
     this->LastRayCastTimeMs = castMs - this->LastCopyBackTimeMs;
+    this->LastDeviceTimeMs = stats.deviceMilliseconds;
     this->LastDisplayEightBit = eightBit;
     this->ActiveBackend = in.Renderer.activeBackend();
     this->LastImageSize[0] = w;
@@ -656,6 +656,7 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfCollapsedTets: " << this->GetNumberOfCollapsedTets() << "\n";
   os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
   os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";
+  os << indent << "LastDeviceTimeMs: " << this->LastDeviceTimeMs << "\n";
   os << indent << "LastCopyBackTimeMs: " << this->LastCopyBackTimeMs << "\n";
   os << indent << "LastDisplayTimeMs: " << this->LastDisplayTimeMs << "\n";
   os << indent << "LastLayoutBuildTimeMs: " << this->LastLayoutBuildTimeMs << "\n";

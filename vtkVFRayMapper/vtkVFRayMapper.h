@@ -245,10 +245,12 @@ public:
    * on CUDA the copy from the device, and the 8-bit conversion; on OpenMP the 8-bit
    * conversion, 0 for a float image), and the display (LastDisplayTimeMs: the texture's
    * upload and the draw as OpenGL takes the calls, which may finish later); and the last
-   * layout build.
+   * layout build. LastDeviceTimeMs: on CUDA the ray casting's kernels on the device, as
+   * CUDA events time them (part of LastRayCastTimeMs); 0 on OpenMP.
    */
   vtkGetMacro(LastRenderTimeMs, double);
   vtkGetMacro(LastRayCastTimeMs, double);
+  vtkGetMacro(LastDeviceTimeMs, double);
   vtkGetMacro(LastCopyBackTimeMs, double);
   vtkGetMacro(LastDisplayTimeMs, double);
   vtkGetMacro(LastLayoutBuildTimeMs, double);
@@ -301,6 +303,7 @@ protected:
   vtkTypeUInt64 LastFrameUploadedBytes = 0;
   double LastRenderTimeMs = 0.0;
   double LastRayCastTimeMs = 0.0;
+  double LastDeviceTimeMs = 0.0;
   double LastCopyBackTimeMs = 0.0;
   double LastDisplayTimeMs = 0.0;
   double LastLayoutBuildTimeMs = 0.0;

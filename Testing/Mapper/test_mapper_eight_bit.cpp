@@ -117,6 +117,15 @@ TEST(MapperEightBit, WindowIsTheFloatRaysRoundedOverBlack)
                display = st.mapper->GetLastDisplayTimeMs(), whole = st.mapper->GetLastRenderTimeMs();
   std::printf("8-bit display on %s: ray cast %.2f ms, copy back %.2f ms, display %.2f ms, Render %.2f ms\n",
     vtkVFRayMapper::GetBackendAsString(drew), rayCast, copyBack, display, whole);
+  if (drew == vtkVFRayMapper::CUDA)
+  {
+    EXPECT_GT(st.mapper->GetLastDeviceTimeMs(), 0.0);
+    EXPECT_LE(st.mapper->GetLastDeviceTimeMs(), rayCast);
+  }
+  else
+  {
+    EXPECT_EQ(st.mapper->GetLastDeviceTimeMs(), 0.0);
+  }
   EXPECT_GE(copyBack, 0.0);
   EXPECT_GT(display, 0.0);
   EXPECT_LE(rayCast + copyBack + display, whole);
@@ -196,8 +205,8 @@ TEST(MapperEightBit, PrintSelf)
   vtkNew<vtkVFRayMapper> m;
   std::ostringstream os;
   m->Print(os);
-  for (const char* name :
-    { "EightBitDisplay: On", "LastDisplayEightBit: Off", "LastCopyBackTimeMs: 0", "LastDisplayTimeMs: 0" })
+  for (const char* name : { "EightBitDisplay: On", "LastDisplayEightBit: Off", "LastDeviceTimeMs: 0",
+         "LastCopyBackTimeMs: 0", "LastDisplayTimeMs: 0" })
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   m->EightBitDisplayOff();
   EXPECT_EQ(m->GetEightBitDisplay(), 0);
