@@ -28,6 +28,13 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     ${_vfray_demo_vtk} VTK::FiltersCore)
   target_compile_options(vfray-mappers PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS vfray-mappers MODULES ${_vfray_demo_vtk} VTK::FiltersCore)
+  # vfray-window: the window frame beyond the ray casting, with the float and the 8-bit
+  # display side by side.
+  add_executable(vfray-window vfray_window.cxx)
+  target_include_directories(vfray-window PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+  target_link_libraries(vfray-window PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
+  target_compile_options(vfray-window PRIVATE ${VFRAY_WARNINGS})
+  vtk_module_autoinit(TARGETS vfray-window MODULES ${_vfray_demo_vtk})
   if(BUILD_TESTING)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
     add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
@@ -39,5 +46,10 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
       ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
       ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
     set_tests_properties(vfray-mappers.small PROPERTIES LABELS vtk TIMEOUT 120 RESOURCE_LOCK x_display)
+    # It runs and prints both displays' rows, the 8-bit one drawn in 8 bits.
+    add_test(NAME vfray-window.small COMMAND vfray-window --scene default --sizes 24,32 --frames 2 --warmup 1)
+    set_tests_properties(vfray-window.small PROPERTIES LABELS vtk RESOURCE_LOCK x_display
+      PASS_REGULAR_EXPRESSION "\nfloat( +[0-9.]+)+\n8-bit( +[0-9.]+)+\n"
+      FAIL_REGULAR_EXPRESSION "not 8-bit")
   endif()
 endif()
