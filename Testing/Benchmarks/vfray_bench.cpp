@@ -79,8 +79,8 @@ const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all
                         uploads included), bytes uploaded and allocations per frame
   --image FILE          write the first frame (.ppm or .pfm)
   --save-snapshot FILE  write the scene as a snapshot
-  --list WHAT           print the names of WHAT (backend, schedule, integration), one a
-                        line, and exit
+  --list WHAT           print the names of WHAT (backend, schedule, integration,
+                        format), one a line, and exit
 )";
 
 std::string usage()
@@ -91,7 +91,10 @@ std::string usage()
     vfray::enumNames(vfray::kSchedules) +
     " (default pixel; face: the paper's)\n"
     "  --integration NAME    " +
-    vfray::enumNames(vfray::kIntegrationModes) + " (default exact; see cuda/README.md)\n" + kUsageTail;
+    vfray::enumNames(vfray::kIntegrationModes) +
+    " (default exact; see cuda/README.md)\n"
+    "  --format NAME         the image each frame gives back: " +
+    vfray::enumNames(vfray::kImageFormats) + " (default float; rgba8: rounded to 8 bits)\n" + kUsageTail;
 }
 
 /// --list: the table's lower-case names, one a line, for scripts that loop over them.
@@ -110,8 +113,10 @@ void printNames(const vfray::EnumTable<E, N>& table)
     printNames(vfray::kSchedules);
   else if (what == "integration")
     printNames(vfray::kIntegrationModes);
+  else if (what == "format")
+    printNames(vfray::kImageFormats);
   else
-    throw vfray::Error("--list takes backend, schedule or integration, not '" + what + "'");
+    throw vfray::Error("--list takes backend, schedule, integration or format, not '" + what + "'");
   std::exit(0);
 }
 
@@ -121,6 +126,7 @@ struct Args
   vfray::Backend backend = vfray::Backend::Auto;
   vfray::Schedule schedule = vfray::Schedule::Pixel;
   vfray::IntegrationMode integration = vfray::IntegrationMode::Exact;
+  vfray::ImageFormat format = vfray::ImageFormat::Float;
   int n = 16, refine = 0, width = 0, height = 0, threads = 0, frames = 10, warmup = 2;
   double rotate = 0.5, early = 0.999, zoom = 1.0;
   std::string interleave; ///< a saving timed on and off, frame by frame
@@ -161,6 +167,8 @@ Args parse(int argc, char** argv)
       a.schedule = vfray::parseSchedule(value());
     else if (k == "--integration")
       a.integration = vfray::parseIntegrationMode(value());
+    else if (k == "--format")
+      a.format = vfray::parseEnum(vfray::kImageFormats, value(), "image format");
     else if (k == "--compare-openmp")
       a.compareOpenMP = true;
     else if (k == "--scene")
@@ -513,6 +521,10 @@ int main(int argc, char** argv)
     opt.skipTransparent = a.skipTransparent;
     opt.specialise = a.specialise;
     opt.cullFootprint = a.cullFootprint;
+    opt.image = a.format;
+    const bool eightBit = a.format == vfray::ImageFormat::Rgba8;
+    if (eightBit && !a.interleave.empty())
+      throw vfray::Error("--interleave compares float images: not with --format rgba8");
     // The plane is fixed in the scene (the camera turns by at most a degree between frames).
     const std::vector<float> far =
       a.depth ? centrePlaneDepth(layout, vfray::Camera::fromDesc(scene.camera)) : std::vector<float>{};
@@ -527,7 +539,7 @@ int main(int argc, char** argv)
     vfray::Renderer renderer(backend);
     vfray::Image image, first, firstOff;
     vfray::RenderStats stats, firstStats;
-    std::vector<double> times, hostTimes, timesOff, ratios;
+    std::vector<double> times, hostTimes, copyTimes, timesOff, ratios;
     std::size_t steps = 0;
     const vfray::RenderOptions optOff = interleave ? without(opt, a.interleave) : opt;
     vfray::Image imageOff;
@@ -551,7 +563,11 @@ int main(int argc, char** argv)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       if (f == 0)
       {
-        first = image;
+        // An 8-bit frame's float image, which the error and the image written are of.
+        if (eightBit)
+          renderer.floatImage(first);
+        else
+          first = image;
         firstStats = stats;
         firstOff = imageOff;
         firstStatsOff = statsOff;
@@ -569,6 +585,7 @@ int main(int argc, char** argv)
           ratios.push_back(frameMs(stats) / frameMs(statsOff));
         }
         hostTimes.push_back(stats.milliseconds);
+        copyTimes.push_back(stats.copyBackMilliseconds);
         steps += stats.tetSteps;
       }
     }
@@ -614,6 +631,8 @@ int main(int argc, char** argv)
     }
     if (onDevice)
       std::printf("ms/frame with the image copied to the host: %.3f (median)\n", median(hostTimes));
+    std::printf("ms/frame of it, the %s image brought to the host once traced: %.3f (median)\n",
+      eightBit ? "8-bit" : "float", median(copyTimes));
     std::printf("rays: %zu hit, %zu entries, %.1f mean tets/ray, %zu truncated, visible faces %zu%s\n",
       firstStats.raysHit, firstStats.entries,
       firstStats.raysHit ? double(firstStats.tetSteps) / double(firstStats.raysHit) : 0.0, firstStats.truncatedRays,
@@ -641,7 +660,9 @@ int main(int argc, char** argv)
     if (a.compareOpenMP)
     {
       vfray::Image cpu;
-      vfray::OpenMPRenderer().render(layout, tf, vfray::Camera::fromDesc(scene.camera), opt, cpu);
+      vfray::RenderOptions floats = opt;
+      floats.image = vfray::ImageFormat::Float;
+      vfray::OpenMPRenderer().render(layout, tf, vfray::Camera::fromDesc(scene.camera), floats, cpu);
       double sum = 0.0, worst = 0.0;
       for (std::size_t p = 0; p < cpu.rgba.size(); ++p)
         for (int k = 0; k < 4; ++k)
