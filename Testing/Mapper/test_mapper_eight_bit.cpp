@@ -133,7 +133,14 @@ TEST(MapperEightBit, WindowIsTheFloatRaysRoundedOverBlack)
   st.window->Render();
   EXPECT_FALSE(st.mapper->GetLastDisplayEightBit());
   EXPECT_EQ(lastImage(st.mapper), rays);
-  EXPECT_EQ(maxStep(windowBytes(st.window), window, 4), 0) << "the float display shows another window";
+  // The float texture is rounded by OpenGL, which may go the other way where a ray lies
+  // within float rounding of half a step (Mesa's llvmpipe: never here).
+  const std::vector<int> floatWindow = windowBytes(st.window);
+  std::size_t moved = 0;
+  for (std::size_t c = 0; c < window.size(); ++c)
+    moved += floatWindow[c] != window[c] ? 1 : 0;
+  EXPECT_LE(maxStep(floatWindow, window, 4), 1) << "the float display shows another window";
+  EXPECT_LE(moved, window.size() / 1000) << "channels one step apart between the float and the 8-bit display";
 }
 
 TEST(MapperEightBit, FloatWhereTheFramebufferOrTheImageNeedIt)
