@@ -209,7 +209,7 @@ for step in "$@"; do
       phase vtkwindow
       for vendor in mesa nvidia; do
         __GLX_VENDOR_LIBRARY_NAME=$vendor /work/main/build-gpupack/Testing/Benchmarks/vfray-window \
-          --bluntfin /work/shared/data/bluntfin > "$OUT/window-$vendor.log" 2>&1
+          --bluntfin /work/shared/data/bluntfin --frames 50 --warmup 5 > "$OUT/window-$vendor.log" 2>&1
         say "vfray-window ($vendor GLX) rc $?"
         tee -a "$SUMMARY" < "$OUT/window-$vendor.log"
       done
