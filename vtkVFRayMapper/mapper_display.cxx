@@ -76,7 +76,8 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
   state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1); // rows of W floats, unpadded
   state->PushReadFramebufferBinding();
   state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
-  while (glGetError() != GL_NO_ERROR)
+  // Earlier errors cleared (a bounded number: a lost context may report one for ever).
+  for (int i = 0; i < 32 && glGetError() != GL_NO_ERROR; ++i)
   {
   }
   glReadPixels(x, y, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth->GetPointer(0));
@@ -92,7 +93,8 @@ bool drawsToEightBits(vtkRenderer* ren)
     return false;
   // Asked of OpenGL, not of the window: a render pass may draw into a framebuffer of its
   // own (float, as ParaView's and the tests' vtkFramebufferPass can be).
-  while (glGetError() != GL_NO_ERROR)
+  // Earlier errors cleared (a bounded number: a lost context may report one for ever).
+  for (int i = 0; i < 32 && glGetError() != GL_NO_ERROR; ++i)
   {
   }
   GLint binding = 0, buffer = GL_NONE;
