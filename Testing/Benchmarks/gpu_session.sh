@@ -39,6 +39,19 @@ bench() {
   grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
+# The carried VTK build's environment and an X server, once per call (after the step vtk
+# of this call or of the one before on the same machine).
+vtk_ready() {
+  [ -n "${VFRAY_VTK_READY:-}" ] && return 0
+  # shellcheck source=Testing/Benchmarks/gpu_env.sh
+  . Testing/Benchmarks/gpu_env.sh
+  [ -d /opt/vfray/vtk ] && [ -x /opt/vfray/gl/bin/Xvfb ] ||
+    { say "the packs are not on this machine: the steps gl, then vtk, first"; exit 1; }
+  vfray_env / && vfray_xvfb / || exit 1
+  say "Xvfb on $DISPLAY"
+  VFRAY_VTK_READY=1
+}
+
 for step in "$@"; do
   case $step in
     build)
@@ -178,8 +191,8 @@ for step in "$@"; do
       phase vtk
       . Testing/Benchmarks/gpu_env.sh
       [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
-      vfray_unpack 2 / && vfray_env / && vfray_xvfb / || exit 1
-      say "part 2 unpacked; Xvfb on $DISPLAY"
+      vfray_unpack 2 / || exit 1
+      vtk_ready
       VB=/work/main/build-gpupack
       # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
       # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
@@ -192,12 +205,14 @@ for step in "$@"; do
       ;;
     vtkdemo)
       phase vtkdemo
+      vtk_ready
       /work/main/build-gpupack/Testing/Benchmarks/vfray-demo --size 512 --out "$OUT/vfray-demo" > "$OUT/demo.log" 2>&1
       say "vfray-demo rc $?"
       tee -a "$SUMMARY" < "$OUT/demo.log"
       ;;
     vtkbench)
       phase vtkbench
+      vtk_ready
       mkdir -p "$OUT/report"
       /work/main/build-gpupack/Testing/Benchmarks/vfray-mappers --size 256 --bluntfin /work/shared/data/bluntfin \
         --out "$OUT/report" > "$OUT/mappers.log" 2>&1
@@ -207,6 +222,7 @@ for step in "$@"; do
       ;;
     vtkwindow)
       phase vtkwindow
+      vtk_ready
       for vendor in mesa nvidia; do
         __GLX_VENDOR_LIBRARY_NAME=$vendor /work/main/build-gpupack/Testing/Benchmarks/vfray-window \
           --bluntfin /work/shared/data/bluntfin --frames 50 --warmup 5 > "$OUT/window-$vendor.log" 2>&1
