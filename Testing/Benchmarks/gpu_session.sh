@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache savings uploads profile)
+#          sanitize modes transparent cache savings uploads copyback profile)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
 # `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
@@ -178,6 +178,17 @@ for step in "$@"; do
         "$BENCH" --backend cuda --snapshot "$D/bf512.vfs" --refine 2 --size 1024x1024 --frames 1 --warmup 1 \
         > "$OUT/ncu-bfx64.txt" 2>&1
       say "ncu bfx64: rc $?"
+      ;;
+    copyback)
+      # The frame with its image brought to the host, float against 8-bit, in turns.
+      phase copyback
+      for size in 512x512 1024x1024; do
+        for round in 1 2; do
+          for fmt in float rgba8; do
+            bench bf$size-$fmt-$round --snapshot "$D/bf512.vfs" --size $size --format $fmt
+          done
+        done
+      done
       ;;
     gl)
       phase gl
