@@ -102,7 +102,7 @@ void checkScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cel
 {
   if (!scalars)
     throw vfray::Error("no scalars to render");
-  if (component < 0 || component >= scalars->GetNumberOfComponents())
+  if (component != kMagnitude && (component < 0 || component >= scalars->GetNumberOfComponents()))
     throw vfray::Error("component " + std::to_string(component) + " requested of scalars with " +
       std::to_string(scalars->GetNumberOfComponents()) + " components");
   const vtkIdType expectedTuples = cellScalars ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
@@ -112,29 +112,43 @@ void checkScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cel
       " tuples for " + std::to_string(expectedTuples) + (cellScalars ? " cells" : " points"));
 }
 
-/// One float per point, or per kept tet from its input cell; non-finite values named
-/// by input point or cell (the library would name its own vertex or tet).
+/// One float per point, or per kept tet from its input cell: the component, or with
+/// kMagnitude the tuple's magnitude (computed in double, then rounded); non-finite
+/// values named by input point or cell (the library would name its own vertex or tet).
 std::vector<float> scalarValues(
   vtkDataArray* scalars, bool cellScalars, int component, vtkIdType numPoints, const std::vector<vtkIdType>& tetCells)
 {
   const vtkIdType numValues = scalars->GetNumberOfTuples();
+  const int numComponents = scalars->GetNumberOfComponents();
+  // The value of each tuple, once.
+  std::vector<float> values(static_cast<std::size_t>(numValues));
   for (vtkIdType i = 0; i < numValues; ++i)
-    if (!std::isfinite(float(scalars->GetComponent(i, component))))
+  {
+    double value = 0.0;
+    if (component == kMagnitude)
+    {
+      for (int k = 0; k < numComponents; ++k)
+      {
+        const double c = scalars->GetComponent(i, k);
+        value += c * c;
+      }
+      value = std::sqrt(value);
+    }
+    else
+      value = scalars->GetComponent(i, component);
+    values[std::size_t(i)] = float(value);
+    if (!std::isfinite(values[std::size_t(i)]))
       throw vfray::Error(std::string("the scalar '") + (scalars->GetName() ? scalars->GetName() : "") + "' of " +
         (cellScalars ? "cell " : "point ") + std::to_string(i) + " is NaN or infinite");
-  std::vector<float> v;
-  if (cellScalars)
-  {
-    v.resize(tetCells.size());
-    for (std::size_t t = 0; t < tetCells.size(); ++t)
-      v[t] = float(scalars->GetComponent(tetCells[t], component));
   }
-  else
+  if (!cellScalars)
   {
-    v.resize(std::size_t(numPoints));
-    for (vtkIdType i = 0; i < numPoints; ++i)
-      v[std::size_t(i)] = float(scalars->GetComponent(i, component));
+    values.resize(std::size_t(numPoints));
+    return values;
   }
+  std::vector<float> v(tetCells.size());
+  for (std::size_t t = 0; t < tetCells.size(); ++t)
+    v[t] = values[std::size_t(tetCells[t])];
   return v;
 }
 

@@ -19,13 +19,17 @@ class vtkUnstructuredGridBase;
 namespace vtkvfray
 {
 
+/// The `component` that asks for the magnitude of each tuple (the Euclidean norm of all
+/// its components, as vtkScalarsToColors::MAGNITUDE maps vectors) instead of one
+/// component.
+constexpr int kMagnitude = -1;
+
 /// Converts the grid. `scalars` is the array chosen by the mapper's scalar mode: point
 /// data (one tuple per point) or, when `cellScalars`, cell data (one tuple per cell);
-/// `component` is the component rendered. Hexahedra, voxels, wedges and pyramids are
-/// split into conforming tetrahedra by vtkDataSetTriangleFilter; `split` tells whether
-/// any was (the library's tet numbers then refer to the tetrahedralization). `progress`
-/// receives values in [0, 1]. With `toWorld`, the points are moved by it (for volume
-/// matrices that are not a similarity, which the camera cannot absorb). Throws
+/// `component` is the component rendered, or kMagnitude for the tuples' magnitude. Hexahedra, voxels, wedges and
+/// pyramids are split into conforming tetrahedra by vtkDataSetTriangleFilter; `split` tells whether any was (the
+/// library's tet numbers then refer to the tetrahedralization). `progress` receives values in [0, 1]. With `toWorld`,
+/// the points are moved by it (for volume matrices that are not a similarity, which the camera cannot absorb). Throws
 /// vfray::Error naming the problem (and the first offending cell or point) for an empty
 /// grid, an unsupported cell type (polyhedra, 2D and non-linear cells), out-of-range
 /// point ids, non-finite coordinates or scalars, or scalars of the wrong length.

@@ -126,7 +126,7 @@ struct ScalarsKey
 {
   vtkDataArray* scalars = nullptr;
   vtkMTimeType scalarsTime = 0;
-  int component = 0;
+  int component = 0; ///< the component rendered, or vtkvfray::kMagnitude
 
   bool operator==(const ScalarsKey& o) const
   {
@@ -166,6 +166,9 @@ public:
   std::map<std::pair<vtkRenderer*, vtkVolume*>, double> RenderTimes;
   /// Warnings already given (each once per mapper).
   std::set<std::string> Warned;
+  /// What the last render drew of a multi-component array ("" for one component), so
+  /// that what is rendered is told once per change.
+  std::string RenderedComponent;
 };
 
 vtkStandardNewMacro(vtkVFRayMapper);
@@ -301,12 +304,9 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (!property)
       throw vfray::Error("the volume has no property");
 
-    // What the volume property asks for that the library does not do.
-    if (scalars->GetNumberOfComponents() > 1)
-      this->WarnOnce(property->GetIndependentComponents()
-          ? "components other than 0 (only component 0 is rendered)"
-          : "dependent components (IndependentComponents off): component 0 is rendered with "
-            "the transfer functions of component 0");
+    // What the volume property asks for that the library does not do, and which
+    // component of a multi-component array is rendered.
+    const int component = this->ChooseComponent(scalars, cellFlag, property);
     if (property->GetShade(0))
       this->WarnOnce("shading (the volume is rendered unshaded)");
     if (property->HasGradientOpacity(0))
@@ -317,7 +317,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       this->WarnOnce("clipping planes (ignored)");
 
     double volumeScale = 1.0;
-    const double buildMs = this->UpdateLayout(input, scalars, cellFlag, vol, volumeScale);
+    const double buildMs = this->UpdateLayout(input, scalars, cellFlag, component, vol, volumeScale);
     this->UpdateTransferFunction(property, volumeScale);
 
     const float oldSampleDistance = this->ImageSampleDistance;
@@ -402,8 +402,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 }
 
-double vtkVFRayMapper::UpdateLayout(
-  vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol, double& volumeScale)
+double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, int component,
+  vtkVolume* vol, double& volumeScale)
 {
   // The layout, rebuilt only when the input, the scalars or (for a volume matrix that is
   // not a similarity) the matrix change.
@@ -415,7 +415,7 @@ double vtkVFRayMapper::UpdateLayout(
   ScalarsKey scalarsKey;
   scalarsKey.scalars = scalars;
   scalarsKey.scalarsTime = scalars->GetMTime();
-  scalarsKey.component = 0;
+  scalarsKey.component = component;
   // A rotation, translation and uniform scale goes into the camera; any other matrix
   // (non-uniform scale, shear, reflection) into the points, rebuilding the layout
   // whenever it changes.
@@ -543,6 +543,46 @@ void vtkVFRayMapper::UpdateTransferFunction(vtkVolumeProperty* property, double 
   in.TFProperty = property;
   in.TFTime = time;
   in.TFScale = volumeScale;
+}
+
+int vtkVFRayMapper::ChooseComponent(vtkDataArray* scalars, int cellFlag, vtkVolumeProperty* property)
+{
+  vtkInternals& in = *this->Internals;
+  const int numComponents = scalars->GetNumberOfComponents();
+  if (numComponents <= 1)
+  {
+    in.RenderedComponent.clear();
+    return 0;
+  }
+  if (!property->GetIndependentComponents())
+  {
+    this->WarnOnce("dependent components (IndependentComponents off): component 0 is rendered with "
+                   "the transfer functions of component 0");
+    return 0;
+  }
+  if (property->GetColorChannels(0) == 1)
+  {
+    // A gray function has no vector mode (and asking for the RGB function would make one).
+    this->WarnOnce("vector modes with a gray transfer function (component 0 is rendered)");
+    return 0;
+  }
+  // As VTK's volume mappers that map vectors (vtkSmartVolumeMapper's VectorMode, the
+  // OSPRay and ANARI volume nodes): the magnitude in MAGNITUDE mode, else (COMPONENT,
+  // RGBCOLORS) the colour function's VectorComponent, through the functions of
+  // component 0.
+  vtkColorTransferFunction* color = property->GetRGBTransferFunction(0);
+  const bool magnitude = color->GetVectorMode() == vtkScalarsToColors::MAGNITUDE;
+  const int component = magnitude ? vtkvfray::kMagnitude : color->GetVectorComponent();
+  const std::string array = "the " + std::to_string(numComponents) + "-component " + (cellFlag ? "cell" : "point") +
+    " array '" + (scalars->GetName() ? scalars->GetName() : "") + "'";
+  const std::string rendered =
+    magnitude ? "the magnitude of " + array : "component " + std::to_string(component) + " of " + array;
+  if (rendered != in.RenderedComponent)
+  {
+    in.RenderedComponent = rendered;
+    vtkWarningMacro(<< "rendering " << rendered << " (the colour transfer function's vector mode)");
+  }
+  return component;
 }
 
 vtkDataArray* vtkVFRayMapper::ChooseScalars(vtkDataSet* input, int& cellFlag)

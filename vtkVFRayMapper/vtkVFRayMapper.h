@@ -14,17 +14,22 @@
  * SelectScalarArray). Cell scalars are rendered exactly, as constant in each cell.
  *
  * Volume property: RGB or gray colour and scalar opacity of component 0, and the
- * scalar opacity unit distance. Not supported, and warned about once: shading,
- * gradient opacity, dependent components (IndependentComponents off), components
- * other than 0, blend modes other than composite, clipping planes. Colour functions in
+ * scalar opacity unit distance. Of a multi-component array with independent components
+ * and an RGB colour function, the mapper renders what the colour function's vector
+ * mode asks for (vtkScalarsToColors::GetVectorMode, as ParaView sets it): the magnitude
+ * (MAGNITUDE) or component VectorComponent (COMPONENT, RGBCOLORS), through the
+ * functions of component 0, and warns what it renders once per change. Not supported,
+ * and warned about once: shading, gradient opacity, dependent components
+ * (IndependentComponents off: component 0 is rendered), vector modes with a gray
+ * function (component 0), blend modes other than composite, clipping planes. Colour functions in
  * colour spaces other than RGB (ParaView's default Diverging, Lab, HSV) are sampled
  * into a piecewise-linear table (1024 pieces); so are colour and opacity functions with
  * non-default midpoints, sharpness or log scale, with a warning, once.
  *
  * The layout is built once per change of the input or between point and cell scalars
  * (NumberOfLayoutBuilds counts the builds); choosing another array of the same kind
- * (another point array, another cell array) replaces only the scalars
- * (NumberOfScalarUpdates), and a device backend then moves only them; a change of
+ * (another point array, another cell array), or another vector mode or component,
+ * replaces only the scalars (NumberOfScalarUpdates), and a device backend then moves only them; a change of
  * camera, transfer function or sample distance reuses the layout. The volume's matrix goes into the camera when it is a
  * rotation, translation and uniform scale (moving the volume reuses the layout); any
  * other invertible matrix (non-uniform scale, shear, reflection) moves the points, and
@@ -315,8 +320,13 @@ protected:
   /// only they changed; returns the build time in ms (0 when cached or updated) and the
   /// scale of the volume matrix left to the camera (1 when the points were moved by it).
   /// Throws vfray::Error for bad input.
-  double UpdateLayout(
-    vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol, double& volumeScale);
+  double UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, int component,
+    vtkVolume* vol, double& volumeScale);
+  /// The component of `scalars` to render, or vtkvfray::kMagnitude for their magnitude:
+  /// with independent components and an RGB colour function, as its VectorMode and
+  /// VectorComponent say (MAGNITUDE: the magnitude; COMPONENT and RGBCOLORS: the
+  /// component), else 0. Warns what it renders of a multi-component array, once per change.
+  int ChooseComponent(vtkDataArray* scalars, int cellFlag, vtkVolumeProperty* property);
   /// The transfer-function table for this property, unless the cached one fits.
   void UpdateTransferFunction(vtkVolumeProperty* property, double volumeScale);
   /// A vtkWarningMacro, once per message and mapper.

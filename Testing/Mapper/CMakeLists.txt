@@ -78,6 +78,8 @@ add_test(NAME vtkVFRayMapper.test_camera_from_vtk COMMAND test_camera_from_vtk)
 set_tests_properties(vtkVFRayMapper.test_camera_from_vtk PROPERTIES LABELS vtk)
 vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
+# Multi-component arrays: the colour function's vector mode, against the reference.
+vfray_mapper_test(test_mapper_vectors)
 vfray_mapper_test(test_mapper_scene)
 # The window against the mapper's own rays, in 8 bits and in a float framebuffer.
 vfray_mapper_test(test_mapper_display)

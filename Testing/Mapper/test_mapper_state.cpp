@@ -570,8 +570,9 @@ TEST(MapperProperty, ClippingPlanesWarnOnce)
 
 TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
 {
-  // Three components, the first the wavelet's scalar: the image of the one-component
-  // grid, and one warning.
+  // Three components, the first the wavelet's scalar, and VTK's default vector mode
+  // (COMPONENT, component 0): the image of the one-component grid, and one warning that
+  // says so.
   auto grid = wavelet(4);
   auto property = propertyOf(waveletTF());
   Stage one(grid, property, 32, 32);
@@ -600,7 +601,7 @@ TEST(MapperProperty, ComponentZeroOfManyWithAWarning)
   st.window->Render();
   EXPECT_DRAWN_BY(st.mapper);
   EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
-  EXPECT_TRUE(warnings.contains("components other than 0")) << warnings.all();
+  EXPECT_TRUE(warnings.contains("rendering component 0 of the 3-component point array 'v'")) << warnings.all();
   EXPECT_LT(rgbError(expected, lastImage(st.mapper)).max, 1e-6);
 }
 
