@@ -34,14 +34,19 @@ std::string cellTypeName(int type)
   return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
 }
 
-/// Checks every cell: a supported linear 3D type with the right number of points, all
-/// point ids in range. Returns whether any cell needs splitting into tets.
-bool checkCells(vtkUnstructuredGridBase* grid)
+/// Checks every cell: a supported 3D type with the right number of points, all point ids
+/// in range. Cells that are not 3D (vertices, lines, faces) are not checked: they are left
+/// out, and `flat` receives how many and `flatTypes` the names of their types. Returns
+/// whether any cell needs splitting into tets.
+bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& flatTypes)
 {
   const vtkIdType numPoints = grid->GetNumberOfPoints();
   const vtkIdType numCells = grid->GetNumberOfCells();
   vtkNew<vtkIdList> scratch;
   bool split = false;
+  flat = 0;
+  flatTypes.clear();
+  std::vector<bool> seen(VTK_NUMBER_OF_CELL_TYPES, false);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     const int type = grid->GetCellType(c);
@@ -61,12 +66,30 @@ bool checkCells(vtkUnstructuredGridBase* grid)
       case VTK_PYRAMID:
         expected = 5;
         break;
+      case VTK_QUADRATIC_TETRA:
+        // Split by vtkQuadraticTetra::Triangulate into eight tets on its own ten points,
+        // which two cells sharing a face split alike.
+        expected = 10;
+        break;
       case VTK_POLYHEDRON:
-        throw vfray::Error(
-          "cell " + std::to_string(c) + " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported");
+        throw vfray::Error("cell " + std::to_string(c) +
+          " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported: split them into tetrahedra first "
+          "(for example with vtkDataSetTriangleFilter)");
       default:
+        if (type >= 0 && type < VTK_NUMBER_OF_CELL_TYPES && vtkCellTypes::GetDimension((unsigned char)type) < 3)
+        {
+          ++flat;
+          if (!seen[std::size_t(type)])
+          {
+            seen[std::size_t(type)] = true;
+            const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+            flatTypes += std::string(flatTypes.empty() ? "" : ", ") + (name ? name : "unknown");
+          }
+          continue;
+        }
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
-          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids");
+          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, quadratic tetrahedra (split the others into "
+          "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
     split = split || type != VTK_TETRA;
     vtkIdType n = 0;
@@ -80,6 +103,9 @@ bool checkCells(vtkUnstructuredGridBase* grid)
         throw vfray::Error("cell " + std::to_string(c) + " refers to point id " + std::to_string(ids[k]) +
           ", outside [0, " + std::to_string(numPoints) + ")");
   }
+  if (flat == std::size_t(numCells))
+    throw vfray::Error("the input has no 3D cell (its " + std::to_string(flat) + " cells are " + flatTypes +
+      "): it is empty as a volume");
   return split;
 }
 
@@ -156,10 +182,12 @@ std::vector<float> scalarValues(
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed,
-  std::vector<vtkIdType>* tetCellsOut)
+  std::vector<vtkIdType>* tetCellsOut, std::size_t* leftOut, std::string* leftOutTypes)
 {
   if (collapsed)
     *collapsed = 0;
+  if (leftOut)
+    *leftOut = 0;
   auto report = [&](double p) {
     if (progress)
       progress(p);
@@ -173,7 +201,13 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
 
   // Ids are checked before anything reads points through them (the triangle filter
   // does not check).
-  const bool split = checkCells(grid);
+  std::size_t flat = 0;
+  std::string flatTypes;
+  const bool split = checkCells(grid, flat, flatTypes);
+  if (leftOut)
+    *leftOut = flat;
+  if (leftOutTypes)
+    *leftOutTypes = flatTypes;
   if (splitOut)
     *splitOut = split;
   report(0.05);
@@ -189,16 +223,18 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     bare->SetPoints(grid->GetPoints());
     vtkNew<vtkIdList> ids;
     bare->Allocate(grid->GetNumberOfCells());
-    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-    {
-      grid->GetCellPoints(c, ids);
-      bare->InsertNextCell(grid->GetCellType(c), ids);
-    }
     vtkNew<vtkIdTypeArray> cellIds;
     cellIds->SetName("vtkVFRayCell");
-    cellIds->SetNumberOfTuples(grid->GetNumberOfCells());
+    cellIds->Allocate(grid->GetNumberOfCells());
     for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-      cellIds->SetValue(c, c);
+    {
+      const int type = grid->GetCellType(c);
+      if (vtkCellTypes::GetDimension((unsigned char)type) < 3)
+        continue; // left out
+      grid->GetCellPoints(c, ids);
+      bare->InsertNextCell(type, ids);
+      cellIds->InsertNextValue(c);
+    }
     bare->GetCellData()->AddArray(cellIds);
 
     // vtkDataSetTriangleFilter splits each 3D cell with vtkOrderedTriangulator, which
@@ -267,6 +303,8 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   std::size_t left = 0;
   for (vtkIdType t = 0; t < numTets; ++t)
   {
+    if (!splitCells && flat && tets->GetCellType(t) != VTK_TETRA)
+      continue; // not 3D: left out
     vtkIdType n = 0;
     const vtkIdType* ids = nullptr;
     tets->GetCellPoints(t, n, ids, scratch);

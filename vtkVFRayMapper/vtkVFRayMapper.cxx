@@ -469,10 +469,14 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       // Progress: conversion to 0.8 of the range, the layout build the rest.
       this->UpdateProgress(0.0);
       bool split = false;
-      std::size_t collapsed = 0;
+      std::size_t collapsed = 0, leftOut = 0;
+      std::string leftOutTypes;
       vfray::HostMesh mesh = vtkvfray::convertInput(
         input, scalars, cellFlag != 0, scalarsKey.component, [this](double p) { this->UpdateProgress(0.8 * p); },
-        key.worldPoints ? matrix : nullptr, &split, &collapsed, &in.TetCells);
+        key.worldPoints ? matrix : nullptr, &split, &collapsed, &in.TetCells, &leftOut, &leftOutTypes);
+      if (leftOut)
+        vtkWarningMacro(<< "left out " << leftOut << " cells that are not 3D (" << leftOutTypes
+                        << "): a volume is drawn of its 3D cells");
       in.CollapsedTets = collapsed;
       if (collapsed)
         vtkWarningMacro(<< "the input has " << collapsed

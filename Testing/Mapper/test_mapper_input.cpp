@@ -192,13 +192,29 @@ TEST(MapperBadInput, Polyhedron)
   const vtkIdType ids[4] = { 0, 1, 2, 3 };
   const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 3, 2 };
   g->InsertNextCell(VTK_POLYHEDRON, 4, ids, 4, faces);
-  expectRejected(g, "cell 0 is a polyhedron");
+  expectRejected(g, "cell 0 is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported: split them into tetrahedra");
 }
 
 TEST(MapperBadInput, UnsupportedCellType)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TRIANGLE, { 0, 1, 2 } } }, { 0, 1, 2, 3 }),
-    "cell 1 has the unsupported type vtkTriangle");
+  // A 3D cell the mapper does not split is refused, saying what to do instead.
+  std::vector<double> xyz;
+  for (int i = 0; i < 20; ++i)
+    xyz.insert(xyz.end(), { double(i % 2), double((i / 2) % 2), double(i / 4) });
+  std::vector<vtkIdType> ids(20);
+  for (int i = 0; i < 20; ++i)
+    ids[std::size_t(i)] = i;
+  expectRejected(gridOf(xyz, { { VTK_QUADRATIC_HEXAHEDRON, ids } }, std::vector<double>(20, 1.0)),
+    "cell 0 has the unsupported type vtkQuadraticHexahedron (type 25); supported: tetrahedra, hexahedra, voxels, "
+    "wedges, pyramids, quadratic tetrahedra (split the others into tetrahedra first");
+}
+
+TEST(MapperBadInput, OnlyFlatCells)
+{
+  // Faces, lines and vertices only: nothing is a volume.
+  expectRejected(
+    gridOf(kTetXYZ, { { VTK_TRIANGLE, { 0, 1, 2 } }, { VTK_LINE, { 0, 3 } }, { VTK_VERTEX, { 1 } } }, { 0, 1, 2, 3 }),
+    "the input has no 3D cell (its 3 cells are vtkTriangle, vtkLine, vtkVertex): it is empty as a volume");
 }
 
 TEST(MapperBadInput, OnlyCollapsedTets)
