@@ -80,6 +80,8 @@ vfray_mapper_test(test_mapper_state)
 vfray_mapper_test(test_mapper_input)
 # Multi-component arrays: the colour function's vector mode, against the reference.
 vfray_mapper_test(test_mapper_vectors)
+# Cells that are not 3D left out; quadratic tetrahedra split.
+vfray_mapper_test(test_mapper_cell_types)
 vfray_mapper_test(test_mapper_scene)
 # The window against the mapper's own rays, in 8 bits and in a float framebuffer.
 vfray_mapper_test(test_mapper_display)

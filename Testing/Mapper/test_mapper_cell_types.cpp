@@ -1,0 +1,250 @@
+// vtkVFRayMapper on cell types other than linear 3D cells: cells that are not 3D
+// (faces, lines, vertices) are left out with one warning giving their count, and the 3D
+// cells draw bit for bit as they do alone, with cell scalars still those of their input
+// cells; quadratic tetrahedra are split into linear tets on their own ten points, so a
+// quadratic mesh whose mid-edge values are linear draws as the linear mesh (against the
+// reference renderer of the linear mesh). On the backend under test (VFRAY_TEST_BACKEND).
+#include "mapper_test_util.h"
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <utility>
+
+using namespace mapper_test;
+
+namespace
+{
+
+vfray::TransferFunction tfOf(vtkDataArray* s)
+{
+  double r[2];
+  s->GetRange(r);
+  return vfray::rainbowTF(float(r[0]), float(r[1]), 0.8f, 3.0f);
+}
+
+/// A per-cell array "c" of `numCells` values that vary from cell to cell.
+vtkSmartPointer<vtkDoubleArray> cellArray(vtkIdType numCells)
+{
+  auto c = vtkSmartPointer<vtkDoubleArray>::New();
+  c->SetName("c");
+  for (vtkIdType i = 0; i < numCells; ++i)
+    c->InsertNextValue(double((i * 37) % 101));
+  return c;
+}
+
+/// The cells of `tets` (same points and point scalars), with a triangle first, then after
+/// every 7th tet a line or a triangle, and a vertex last; `flat` receives how many
+/// non-3D cells. The cell array "c" holds, for each of the cells, the value `tetValues` gives it,
+/// and for the other cells a value far from all of those.
+vtkSmartPointer<vtkUnstructuredGrid> withFlatCells(vtkUnstructuredGrid* tets, vtkDataArray* tetValues, int& flat)
+{
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  g->SetPoints(tets->GetPoints());
+  g->GetPointData()->ShallowCopy(tets->GetPointData());
+  vtkNew<vtkDoubleArray> c;
+  c->SetName("c");
+  flat = 0;
+  auto addFlat = [&](int type, std::vector<vtkIdType> ids) {
+    g->InsertNextCell(type, vtkIdType(ids.size()), ids.data());
+    c->InsertNextValue(1000.0);
+    ++flat;
+  };
+  addFlat(VTK_TRIANGLE, { 0, 1, 2 });
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType t = 0; t < tets->GetNumberOfCells(); ++t)
+  {
+    tets->GetCellPoints(t, ids);
+    g->InsertNextCell(tets->GetCellType(t), ids);
+    c->InsertNextValue(tetValues->GetComponent(t, 0));
+    if (t % 7 == 0)
+    {
+      if (t % 2)
+        addFlat(VTK_LINE, { ids->GetId(0), ids->GetId(1) });
+      else
+        addFlat(VTK_TRIANGLE, { ids->GetId(0), ids->GetId(1), ids->GetId(2) });
+    }
+  }
+  addFlat(VTK_VERTEX, { 3 });
+  g->GetCellData()->AddArray(c);
+  return g;
+}
+
+/// The tets of `tets` as quadratic tets: a mid-edge point per edge (shared by the tets of
+/// the edge) with the point scalar linearly interpolated; cell data copied.
+vtkSmartPointer<vtkUnstructuredGrid> quadratic(vtkUnstructuredGrid* tets)
+{
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  pts->DeepCopy(tets->GetPoints());
+  vtkDataArray* s = tets->GetPointData()->GetScalars();
+  vtkNew<vtkDoubleArray> qs;
+  qs->SetName(s->GetName());
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+    qs->InsertNextValue(s->GetComponent(i, 0));
+  std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> mid;
+  auto midOf = [&](vtkIdType a, vtkIdType b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto it = mid.find(key);
+    if (it != mid.end())
+      return it->second;
+    double x[3], y[3];
+    pts->GetPoint(a, x);
+    pts->GetPoint(b, y);
+    const vtkIdType id = pts->InsertNextPoint(0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1]), 0.5 * (x[2] + y[2]));
+    qs->InsertNextValue(0.5 * (qs->GetValue(a) + qs->GetValue(b)));
+    mid[key] = id;
+    return id;
+  };
+  g->SetPoints(pts);
+  vtkNew<vtkIdList> ids;
+  // VTK_QUADRATIC_TETRA: the corners, then the edges (0,1), (1,2), (2,0), (0,3), (1,3), (2,3).
+  const int edges[6][2] = { { 0, 1 }, { 1, 2 }, { 2, 0 }, { 0, 3 }, { 1, 3 }, { 2, 3 } };
+  for (vtkIdType t = 0; t < tets->GetNumberOfCells(); ++t)
+  {
+    tets->GetCellPoints(t, ids);
+    vtkIdType q[10];
+    for (int k = 0; k < 4; ++k)
+      q[k] = ids->GetId(k);
+    for (int e = 0; e < 6; ++e)
+      q[4 + e] = midOf(q[edges[e][0]], q[edges[e][1]]);
+    g->InsertNextCell(VTK_QUADRATIC_TETRA, 10, q);
+  }
+  g->GetPointData()->SetScalars(qs);
+  g->GetCellData()->ShallowCopy(tets->GetCellData());
+  return g;
+}
+
+struct Drawn
+{
+  std::vector<float> image;
+  std::vector<std::string> warnings;
+  std::vector<std::string> errors;
+  vfray::CameraDesc camera;
+};
+
+/// Renders `grid` (its point scalars, or the cell array "c") with `tf`, 64 x 64.
+Drawn draw(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, bool cells)
+{
+  auto property = propertyOf(tf);
+  Stage st(grid, property, 64, 64);
+  if (cells)
+  {
+    st.mapper->SetScalarModeToUseCellFieldData();
+    st.mapper->SelectScalarArray("c");
+  }
+  st.orbit(30, 20);
+  EventLog errors(st.mapper);
+  EventLog warnings(st.mapper, vtkCommand::WarningEvent);
+  st.window->Render();
+  EXPECT_DRAWN_BY(st.mapper);
+  Drawn d;
+  d.image = lastImage(st.mapper);
+  d.warnings = warnings.messages;
+  d.errors = errors.messages;
+  d.camera = cameraOf(st.renderer, st.mapper->GetLastImageSize()[0], st.mapper->GetLastImageSize()[1]);
+  return d;
+}
+
+float maxAlpha(const std::vector<float>& img)
+{
+  float a = 0.0f;
+  for (std::size_t p = 3; p < img.size(); p += 4)
+    a = std::max(a, img[p]);
+  return a;
+}
+
+} // namespace
+
+/// `tets` with and without the flat cells of withFlatCells draw bit for bit alike, for
+/// point scalars and for the cell array "c", with one warning giving the count.
+void expectFlatCellsLeftOut(vtkUnstructuredGrid* tets)
+{
+  auto c = cellArray(tets->GetNumberOfCells());
+  tets->GetCellData()->AddArray(c);
+  int flat = 0;
+  auto mixed = withFlatCells(tets, c, flat);
+  ASSERT_GT(flat, 10);
+  const std::string count = "left out " + std::to_string(flat) + " cells that are not 3D (";
+  for (bool cells : { false, true })
+  {
+    const vfray::TransferFunction tf = tfOf(cells ? static_cast<vtkDataArray*>(c) : tets->GetPointData()->GetScalars());
+    const Drawn alone = draw(tets, tf, cells);
+    const Drawn both = draw(mixed, tf, cells);
+    EXPECT_TRUE(alone.errors.empty() && both.errors.empty());
+    EXPECT_TRUE(alone.warnings.empty());
+    ASSERT_EQ(both.warnings.size(), 1u);
+    EXPECT_NE(both.warnings[0].find(count), std::string::npos) << both.warnings[0];
+    EXPECT_NE(
+      both.warnings[0].find("vtkTriangle, vtkLine, vtkVertex): a volume is drawn of its 3D cells"), std::string::npos)
+      << both.warnings[0];
+    EXPECT_GT(maxAlpha(alone.image), 0.2f);
+    // Bit for bit: the same tets, and (for cell scalars) each the value of its own cell.
+    EXPECT_TRUE(alone.image == both.image)
+      << (cells ? "cell" : "point") << " scalars: max difference " << rgbError(alone.image, both.image).max;
+  }
+}
+
+TEST(MapperCellTypes, FlatCellsAreLeftOutWithOneWarning)
+{
+  expectFlatCellsLeftOut(wavelet(4));
+}
+
+TEST(MapperCellTypes, FlatCellsAmongCellsThatAreSplit)
+{
+  // Through the tetrahedralization: each tet keeps the value of its own input cell.
+  expectFlatCellsLeftOut(quadratic(wavelet(3)));
+}
+
+TEST(MapperCellTypes, QuadraticTetsWithLinearMidEdgeValuesDrawAsTheLinearMesh)
+{
+  // The field of the quadratic mesh is the linear mesh's (mid-edge values interpolated
+  // linearly), and each quadratic tet is split into eight tets on which it is linear:
+  // the image differs from the linear mesh's only by the rounding of the finer split,
+  // so it is held to the bound the mapper meets against the reference elsewhere.
+  auto tets = wavelet(4);
+  auto q = quadratic(tets);
+  const vfray::TransferFunction tf = tfOf(tets->GetPointData()->GetScalars());
+  const Drawn d = draw(q, tf, false);
+  EXPECT_TRUE(d.errors.empty()) << d.errors.size();
+  EXPECT_TRUE(d.warnings.empty());
+  EXPECT_GT(maxAlpha(d.image), 0.2f);
+  vfray::Scene scene;
+  scene.mesh = hostMesh(tets);
+  scene.tf = tf;
+  scene.camera = d.camera;
+  const Error e = rgbError(toFloat(vfref::render(scene).rgba), d.image);
+  std::printf("quadratic tets vs reference of the linear mesh: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
+  EXPECT_LE(e.rmse, 2e-3);
+  // Against the linear mesh through the mapper (the same backend): only the rounding of
+  // the finer split differs, well under one 8-bit step (3.9e-3).
+  const Drawn lin = draw(tets, tf, false);
+  const Error el = rgbError(lin.image, d.image);
+  std::printf("quadratic vs linear tets through the mapper: RMSE(RGB) %.3g, max %.3g\n", el.rmse, el.max);
+  EXPECT_LE(el.rmse, 1e-4);
+}
+
+TEST(MapperCellTypes, QuadraticTetsWithCellScalars)
+{
+  // A cell scalar on quadratic tets goes to each of its eight tets: the image is that of
+  // the linear tets holding the same cell values (a constant value integrates alike over
+  // a segment and its pieces, so only rounding differs).
+  auto tets = wavelet(4);
+  auto c = cellArray(tets->GetNumberOfCells());
+  tets->GetCellData()->AddArray(c);
+  auto q = quadratic(tets);
+  const vfray::TransferFunction tf = tfOf(c);
+  const Drawn dq = draw(q, tf, true);
+  const Drawn dl = draw(tets, tf, true);
+  EXPECT_TRUE(dq.errors.empty() && dl.errors.empty());
+  EXPECT_GT(maxAlpha(dl.image), 0.2f);
+  const Error e = rgbError(dl.image, dq.image);
+  std::printf("quadratic vs linear tets, cell scalars: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
+  EXPECT_LE(e.rmse, 1e-4);
+}
