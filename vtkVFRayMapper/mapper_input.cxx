@@ -66,15 +66,42 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
       case VTK_PYRAMID:
         expected = 5;
         break;
+      // Split by vtkDataSetTriangleFilter's ordered triangulator on the cell's own points
+      // (ties broken by point id, so two cells sharing a face split it alike).
       case VTK_QUADRATIC_TETRA:
-        // Split by vtkQuadraticTetra::Triangulate into eight tets on its own ten points,
-        // which two cells sharing a face split alike.
         expected = 10;
         break;
+      case VTK_QUADRATIC_HEXAHEDRON:
+        expected = 20;
+        break;
       case VTK_POLYHEDRON:
-        throw vfray::Error("cell " + std::to_string(c) +
-          " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported: split them into tetrahedra first "
-          "(for example with vtkDataSetTriangleFilter)");
+      {
+        // Split by vtkDataSetTriangleFilter (vtkPolyhedron::Triangulate); its faces must
+        // refer to points of the grid.
+        auto* ug = vtkUnstructuredGrid::SafeDownCast(grid);
+        if (!ug)
+          throw vfray::Error("cell " + std::to_string(c) +
+            " is a polyhedron (VTK_POLYHEDRON) in a grid that is not a vtkUnstructuredGrid: split it into "
+            "tetrahedra first (for example with vtkDataSetTriangleFilter)");
+        ug->GetFaceStream(c, scratch);
+        const vtkIdType numFaces = scratch->GetNumberOfIds() ? scratch->GetId(0) : 0;
+        if (numFaces < 4)
+          throw vfray::Error("cell " + std::to_string(c) + " is a polyhedron with " + std::to_string(numFaces) +
+            " faces (a closed polyhedron has at least four)");
+        for (vtkIdType k = 0, at = 1; k < numFaces; ++k)
+        {
+          const vtkIdType m = at < scratch->GetNumberOfIds() ? scratch->GetId(at) : 0;
+          if (m < 3 || at + m >= scratch->GetNumberOfIds())
+            throw vfray::Error("cell " + std::to_string(c) + " is a polyhedron with a bad face stream");
+          for (vtkIdType j = 1; j <= m; ++j)
+            if (scratch->GetId(at + j) < 0 || scratch->GetId(at + j) >= numPoints)
+              throw vfray::Error("cell " + std::to_string(c) + " (a polyhedron) has a face with point id " +
+                std::to_string(scratch->GetId(at + j)) + ", outside [0, " + std::to_string(numPoints) + ")");
+          at += m + 1;
+        }
+        expected = -1; // any number of points
+        break;
+      }
       default:
         if (type >= 0 && type < VTK_NUMBER_OF_CELL_TYPES && vtkCellTypes::GetDimension((unsigned char)type) < 3)
         {
@@ -88,14 +115,15 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
           continue;
         }
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
-          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, quadratic tetrahedra (split the others into "
+          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, quadratic tetrahedra and hexahedra, "
+          "polyhedra (split the others into "
           "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
     split = split || type != VTK_TETRA;
     vtkIdType n = 0;
     const vtkIdType* ids = nullptr;
     grid->GetCellPoints(c, n, ids, scratch);
-    if (n != expected)
+    if (expected >= 0 && n != expected)
       throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
         " points, not " + std::to_string(expected));
     for (vtkIdType k = 0; k < n; ++k)
@@ -231,7 +259,10 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
       const int type = grid->GetCellType(c);
       if (vtkCellTypes::GetDimension((unsigned char)type) < 3)
         continue; // left out
-      grid->GetCellPoints(c, ids);
+      if (type == VTK_POLYHEDRON)
+        vtkUnstructuredGrid::SafeDownCast(grid)->GetFaceStream(c, ids); // checked by checkCells
+      else
+        grid->GetCellPoints(c, ids);
       bare->InsertNextCell(type, ids);
       cellIds->InsertNextValue(c);
     }

@@ -32,15 +32,15 @@ constexpr int kMagnitude = -1;
 /// whether any was (the library's tet numbers then refer to the tetrahedralization). `progress` receives values in [0,
 /// 1]. With `toWorld`, the points are moved by it (for volume matrices that are not a similarity, which the camera
 /// cannot absorb). Throws vfray::Error naming the problem (and the first offending cell or point) for an empty grid, an
-/// unsupported 3D cell type (polyhedra, non-linear cells other than quadratic tetrahedra), out-of-range point ids,
+/// unsupported 3D cell type (other non-linear cells), a polyhedron with a bad face stream, out-of-range point ids,
 /// non-finite coordinates or scalars, or scalars of the wrong length. Tets that repeat a point id (collapsed cells:
 /// merged coincident points, degenerate hexahedra) have no volume and would make their two faces look shared by more
 /// than two cells; they are left out, and `collapsed` receives how many. Cell scalars are one value per kept tet
 /// (HostMesh::cellScalars), that of its input cell; `tetCells` receives each kept tet's input cell, which
 /// convertScalars needs. Cells that are not 3D (vertices, lines, faces) are no part of a volume: they are left out,
 /// `leftOut` receives how many and `leftOutTypes` their type names; a grid of such cells only is an error. Quadratic
-/// tetrahedra are split by vtkQuadraticTetra::Triangulate into eight tets on their own ten points (no point is added,
-/// so point scalars stay as they are).
+/// tetrahedra and hexahedra are split by the filter's ordered triangulator on their own points, polyhedra by
+/// vtkPolyhedron::Triangulate on theirs (no point is added, so point scalars stay as they are).
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr,
   std::size_t* collapsed = nullptr, std::vector<vtkIdType>* tetCells = nullptr, std::size_t* leftOut = nullptr,

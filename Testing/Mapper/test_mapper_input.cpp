@@ -190,23 +190,24 @@ TEST(MapperBadInput, Polyhedron)
 {
   auto g = gridOf(kTetXYZ, {}, { 0, 1, 2, 3 });
   const vtkIdType ids[4] = { 0, 1, 2, 3 };
-  const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 3, 2 };
+  // Its last face refers to a point the grid does not have.
+  const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 9, 2 };
   g->InsertNextCell(VTK_POLYHEDRON, 4, ids, 4, faces);
-  expectRejected(g, "cell 0 is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported: split them into tetrahedra");
+  expectRejected(g, "cell 0 (a polyhedron) has a face with point id 9, outside [0, 4)");
 }
 
 TEST(MapperBadInput, UnsupportedCellType)
 {
   // A 3D cell the mapper does not split is refused, saying what to do instead.
   std::vector<double> xyz;
-  for (int i = 0; i < 20; ++i)
+  for (int i = 0; i < 15; ++i)
     xyz.insert(xyz.end(), { double(i % 2), double((i / 2) % 2), double(i / 4) });
-  std::vector<vtkIdType> ids(20);
-  for (int i = 0; i < 20; ++i)
+  std::vector<vtkIdType> ids(15);
+  for (int i = 0; i < 15; ++i)
     ids[std::size_t(i)] = i;
-  expectRejected(gridOf(xyz, { { VTK_QUADRATIC_HEXAHEDRON, ids } }, std::vector<double>(20, 1.0)),
-    "cell 0 has the unsupported type vtkQuadraticHexahedron (type 25); supported: tetrahedra, hexahedra, voxels, "
-    "wedges, pyramids, quadratic tetrahedra (split the others into tetrahedra first");
+  expectRejected(gridOf(xyz, { { VTK_QUADRATIC_WEDGE, ids } }, std::vector<double>(15, 1.0)),
+    "cell 0 has the unsupported type vtkQuadraticWedge (type 26); supported: tetrahedra, hexahedra, voxels, "
+    "wedges, pyramids, quadratic tetrahedra and hexahedra, polyhedra (split the others into tetrahedra first");
 }
 
 TEST(MapperBadInput, OnlyFlatCells)
