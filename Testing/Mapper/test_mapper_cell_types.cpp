@@ -1,9 +1,11 @@
 // vtkVFRayMapper on cell types other than linear 3D cells: cells that are not 3D
 // (faces, lines, vertices) are left out with one warning giving their count, and the 3D
 // cells draw bit for bit as they do alone, with cell scalars still those of their input
-// cells; quadratic tetrahedra are split into linear tets on their own ten points, so a
-// quadratic mesh whose mid-edge values are linear draws as the linear mesh (against the
-// reference renderer of the linear mesh). On the backend under test (VFRAY_TEST_BACKEND).
+// cells; quadratic tetrahedra and hexahedra are split into linear tets on their own
+// points, so a quadratic mesh whose mid-edge values are linear draws as the linear mesh
+// (against the reference renderer of the linear mesh, and the mapper's image of it);
+// hexahedra written as polyhedra draw as the hexahedra. On the backend under test
+// (VFRAY_TEST_BACKEND).
 #include "mapper_test_util.h"
 
 #include <vtkCellData.h>
@@ -247,4 +249,141 @@ TEST(MapperCellTypes, QuadraticTetsWithCellScalars)
   const Error e = rgbError(dl.image, dq.image);
   std::printf("quadratic vs linear tets, cell scalars: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
   EXPECT_LE(e.rmse, 1e-4);
+}
+
+TEST(MapperCellTypes, QuadraticHexahedraWithLinearMidEdgeValuesDrawAsTheHexahedra)
+{
+  // Hexahedra with the point scalar x + y + z, and the same cells as quadratic hexahedra
+  // (mid-edge points, their scalar interpolated linearly, so the field stays linear): the
+  // images agree up to the rounding of the finer split.
+  const int n = 3;
+  vtkNew<vtkRTAnalyticSource> src;
+  src->SetWholeExtent(0, n, 0, n, 0, n);
+  src->Update();
+  vtkImageData* im = src->GetOutput();
+  auto hexes = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  auto quads = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts, qpts;
+  vtkNew<vtkDoubleArray> s, qs;
+  s->SetName("s");
+  qs->SetName("s");
+  for (vtkIdType i = 0; i < im->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    im->GetPoint(i, x);
+    pts->InsertNextPoint(x);
+    qpts->InsertNextPoint(x);
+    s->InsertNextValue(x[0] + x[1] + x[2]);
+    qs->InsertNextValue(x[0] + x[1] + x[2]);
+  }
+  hexes->SetPoints(pts);
+  quads->SetPoints(qpts);
+  std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> mid;
+  auto midOf = [&](vtkIdType a, vtkIdType b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto it = mid.find(key);
+    if (it != mid.end())
+      return it->second;
+    double x[3], y[3];
+    qpts->GetPoint(a, x);
+    qpts->GetPoint(b, y);
+    const vtkIdType id = qpts->InsertNextPoint(0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1]), 0.5 * (x[2] + y[2]));
+    qs->InsertNextValue(0.5 * (qs->GetValue(a) + qs->GetValue(b)));
+    mid[key] = id;
+    return id;
+  };
+  // VTK_QUADRATIC_HEXAHEDRON: the corners, then the edges (0,1), (1,2), (2,3), (3,0),
+  // (4,5), (5,6), (6,7), (7,4), (0,4), (1,5), (2,6), (3,7).
+  const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 }, { 7, 4 }, { 0, 4 },
+    { 1, 5 }, { 2, 6 }, { 3, 7 } };
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < im->GetNumberOfCells(); ++c)
+  {
+    im->GetCellPoints(c, ids);
+    const vtkIdType v[8] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2), ids->GetId(4), ids->GetId(5),
+      ids->GetId(7), ids->GetId(6) };
+    hexes->InsertNextCell(VTK_HEXAHEDRON, 8, v);
+    vtkIdType q[20];
+    for (int k = 0; k < 8; ++k)
+      q[k] = v[k];
+    for (int e = 0; e < 12; ++e)
+      q[8 + e] = midOf(v[edges[e][0]], v[edges[e][1]]);
+    quads->InsertNextCell(VTK_QUADRATIC_HEXAHEDRON, 20, q);
+  }
+  hexes->GetPointData()->SetScalars(s);
+  quads->GetPointData()->SetScalars(qs);
+  const vfray::TransferFunction tf = tfOf(s);
+  const Drawn dh = draw(hexes, tf, false);
+  const Drawn dq = draw(quads, tf, false);
+  EXPECT_TRUE(dh.errors.empty());
+  EXPECT_TRUE(dq.errors.empty()) << (dq.errors.empty() ? "" : dq.errors[0]);
+  EXPECT_GT(maxAlpha(dh.image), 0.2f);
+  const Error e = rgbError(dh.image, dq.image);
+  std::printf("quadratic hexahedra vs hexahedra: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
+  EXPECT_LE(e.rmse, 1e-4);
+}
+
+TEST(MapperCellTypes, PolyhedraDrawAsTheHexahedra)
+{
+  // A grid of hexahedra, and the same cells written as polyhedra (their six quad faces):
+  // point scalars x + y + z and a cell scalar. The polyhedra are split by VTK on the same
+  // points; the field is linear on both splits, so the images agree up to rounding.
+  const int n = 3;
+  vtkNew<vtkRTAnalyticSource> src;
+  src->SetWholeExtent(0, n, 0, n, 0, n);
+  src->Update();
+  vtkImageData* im = src->GetOutput();
+  auto hexes = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  auto polys = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  for (vtkIdType i = 0; i < im->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    im->GetPoint(i, x);
+    pts->InsertNextPoint(x);
+    s->InsertNextValue(x[0] + x[1] + x[2]);
+  }
+  hexes->SetPoints(pts);
+  polys->SetPoints(pts);
+  vtkNew<vtkIdList> ids;
+  // The faces of a VTK_HEXAHEDRON by its point order, outward.
+  const int faces[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 }, { 2, 3, 7, 6 },
+    { 3, 0, 4, 7 } };
+  for (vtkIdType c = 0; c < im->GetNumberOfCells(); ++c)
+  {
+    im->GetCellPoints(c, ids);
+    // Voxel order to hexahedron order.
+    const vtkIdType v[8] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2), ids->GetId(4), ids->GetId(5),
+      ids->GetId(7), ids->GetId(6) };
+    hexes->InsertNextCell(VTK_HEXAHEDRON, 8, v);
+    std::vector<vtkIdType> stream;
+    for (const auto& f : faces)
+    {
+      stream.push_back(4);
+      for (int k : f)
+        stream.push_back(v[k]);
+    }
+    polys->InsertNextCell(VTK_POLYHEDRON, 8, v, 6, stream.data());
+  }
+  auto c = cellArray(hexes->GetNumberOfCells());
+  for (vtkUnstructuredGrid* g : { hexes.Get(), polys.Get() })
+  {
+    g->GetPointData()->SetScalars(s);
+    g->GetCellData()->AddArray(c);
+  }
+  for (bool cells : { false, true })
+  {
+    const vfray::TransferFunction tf = tfOf(cells ? static_cast<vtkDataArray*>(c) : s.Get());
+    const Drawn dh = draw(hexes, tf, cells);
+    const Drawn dp = draw(polys, tf, cells);
+    EXPECT_TRUE(dh.errors.empty());
+    EXPECT_TRUE(dp.errors.empty()) << (dp.errors.empty() ? "" : dp.errors[0]);
+    EXPECT_GT(maxAlpha(dh.image), 0.2f);
+    const Error e = rgbError(dh.image, dp.image);
+    std::printf(
+      "polyhedra vs hexahedra, %s scalars: RMSE(RGB) %.3g, max %.3g\n", cells ? "cell" : "point", e.rmse, e.max);
+    EXPECT_LE(e.rmse, 1e-4);
+  }
 }
