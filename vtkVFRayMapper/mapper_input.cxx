@@ -74,6 +74,15 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
       case VTK_QUADRATIC_HEXAHEDRON:
         expected = 20;
         break;
+      case VTK_TRIQUADRATIC_HEXAHEDRON:
+        expected = 27;
+        break;
+      case VTK_QUADRATIC_WEDGE:
+        expected = 15;
+        break;
+      case VTK_QUADRATIC_PYRAMID:
+        expected = 13;
+        break;
       case VTK_POLYHEDRON:
       {
         // Split by vtkDataSetTriangleFilter (vtkPolyhedron::Triangulate); its faces must
@@ -115,8 +124,8 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
           continue;
         }
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
-          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, quadratic tetrahedra and hexahedra, "
-          "polyhedra (split the others into "
+          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, polyhedra, quadratic tetrahedra, "
+          "wedges and pyramids, quadratic and triquadratic hexahedra (split the others into "
           "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
     split = split || type != VTK_TETRA;

@@ -39,8 +39,9 @@ constexpr int kMagnitude = -1;
 /// (HostMesh::cellScalars), that of its input cell; `tetCells` receives each kept tet's input cell, which
 /// convertScalars needs. Cells that are not 3D (vertices, lines, faces) are no part of a volume: they are left out,
 /// `leftOut` receives how many and `leftOutTypes` their type names; a grid of such cells only is an error. Quadratic
-/// tetrahedra and hexahedra are split by the filter's ordered triangulator on their own points, polyhedra by
-/// vtkPolyhedron::Triangulate on theirs (no point is added, so point scalars stay as they are).
+/// tetrahedra, wedges, pyramids and hexahedra and triquadratic hexahedra are split by the filter's ordered triangulator
+/// on their own points, polyhedra by vtkPolyhedron::Triangulate on theirs (no point is added, so point scalars stay as
+/// they are).
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr,
   std::size_t* collapsed = nullptr, std::vector<vtkIdType>* tetCells = nullptr, std::size_t* leftOut = nullptr,

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <limits>
 
 using namespace mapper_test;
@@ -200,14 +202,16 @@ TEST(MapperBadInput, UnsupportedCellType)
 {
   // A 3D cell the mapper does not split is refused, saying what to do instead.
   std::vector<double> xyz;
-  for (int i = 0; i < 15; ++i)
-    xyz.insert(xyz.end(), { double(i % 2), double((i / 2) % 2), double(i / 4) });
-  std::vector<vtkIdType> ids(15);
-  for (int i = 0; i < 15; ++i)
+  for (int i = 0; i < 10; ++i)
+    xyz.insert(xyz.end(), { std::cos(1.2566 * (i % 5)), std::sin(1.2566 * (i % 5)), double(i / 5) });
+  std::vector<vtkIdType> ids(10);
+  for (int i = 0; i < 10; ++i)
     ids[std::size_t(i)] = i;
-  expectRejected(gridOf(xyz, { { VTK_QUADRATIC_WEDGE, ids } }, std::vector<double>(15, 1.0)),
-    "cell 0 has the unsupported type vtkQuadraticWedge (type 26); supported: tetrahedra, hexahedra, voxels, "
-    "wedges, pyramids, quadratic tetrahedra and hexahedra, polyhedra (split the others into tetrahedra first");
+  expectRejected(gridOf(xyz, { { VTK_PENTAGONAL_PRISM, ids } }, std::vector<double>(10, 1.0)),
+    "cell 0 has the unsupported type vtkPentagonalPrism (type 15); supported: tetrahedra, hexahedra, voxels, "
+    "wedges, pyramids, polyhedra, quadratic tetrahedra, wedges and pyramids, quadratic and triquadratic hexahedra "
+    "(split the others into "
+    "tetrahedra first");
 }
 
 TEST(MapperBadInput, OnlyFlatCells)
