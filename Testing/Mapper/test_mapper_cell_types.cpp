@@ -10,11 +10,14 @@
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkGenericCell.h>
 #include <vtkIdList.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -386,4 +389,188 @@ TEST(MapperCellTypes, PolyhedraDrawAsTheHexahedra)
       "polyhedra vs hexahedra, %s scalars: RMSE(RGB) %.3g, max %.3g\n", cells ? "cell" : "point", e.rmse, e.max);
     EXPECT_LE(e.rmse, 1e-4);
   }
+}
+
+TEST(MapperCellTypes, TriquadraticHexahedraWithLinearValuesDrawAsTheHexahedra)
+{
+  // Each node of a VTK_TRIQUADRATIC_HEXAHEDRON placed where VTK's parametric
+  // coordinates of the cell put it (the trilinear map of the corners), shared with the
+  // neighbours by position, with the point scalar x + y + z (linear): the image is the
+  // hexahedra's up to the rounding of the finer split.
+  const int n = 3;
+  vtkNew<vtkGenericCell> proto;
+  proto->SetCellType(VTK_TRIQUADRATIC_HEXAHEDRON);
+  const int numNodes = proto->GetNumberOfPoints();
+  ASSERT_EQ(numNodes, 27);
+  const double* pc = proto->GetParametricCoords();
+  auto hexes = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  auto tri = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts, tpts;
+  vtkNew<vtkDoubleArray> s, ts;
+  s->SetName("s");
+  ts->SetName("s");
+  std::map<std::array<int, 3>, vtkIdType> corner, node;
+  auto pointOf = [](vtkPoints* p, vtkDoubleArray* a, std::map<std::array<int, 3>, vtkIdType>& m, double x, double y,
+                   double z) {
+    const std::array<int, 3> key = { int(std::lround(2 * x)), int(std::lround(2 * y)), int(std::lround(2 * z)) };
+    auto it = m.find(key);
+    if (it != m.end())
+      return it->second;
+    const vtkIdType id = p->InsertNextPoint(x, y, z);
+    a->InsertNextValue(x + y + z);
+    m[key] = id;
+    return id;
+  };
+  hexes->SetPoints(pts);
+  tri->SetPoints(tpts);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        std::vector<vtkIdType> ids(static_cast<std::size_t>(numNodes)), hex(8);
+        for (int p = 0; p < numNodes; ++p)
+          ids[std::size_t(p)] = pointOf(tpts, ts, node, i + pc[3 * p], j + pc[3 * p + 1], k + pc[3 * p + 2]);
+        for (int p = 0; p < 8; ++p)
+          hex[std::size_t(p)] = pointOf(pts, s, corner, i + pc[3 * p], j + pc[3 * p + 1], k + pc[3 * p + 2]);
+        tri->InsertNextCell(VTK_TRIQUADRATIC_HEXAHEDRON, numNodes, ids.data());
+        hexes->InsertNextCell(VTK_HEXAHEDRON, 8, hex.data());
+      }
+  hexes->GetPointData()->SetScalars(s);
+  tri->GetPointData()->SetScalars(ts);
+  const vfray::TransferFunction tf = tfOf(s);
+  const Drawn dh = draw(hexes, tf, false);
+  const Drawn dt = draw(tri, tf, false);
+  EXPECT_TRUE(dh.errors.empty());
+  EXPECT_TRUE(dt.errors.empty()) << (dt.errors.empty() ? "" : dt.errors[0]);
+  EXPECT_GT(maxAlpha(dh.image), 0.2f);
+  const Error e = rgbError(dh.image, dt.image);
+  std::printf("triquadratic hexahedra vs hexahedra: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
+  EXPECT_LE(e.rmse, 1e-4);
+}
+
+namespace
+{
+
+/// Wedges (two per cube) or pyramids (six per cube, apex at its centre) tiling an n^3
+/// block of unit cubes, with the point scalar x + y + z.
+vtkSmartPointer<vtkUnstructuredGrid> linearBlock(int type, int n)
+{
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  std::map<std::array<int, 3>, vtkIdType> at;
+  auto point = [&](double x, double y, double z) {
+    const std::array<int, 3> key = { int(std::lround(4 * x)), int(std::lround(4 * y)), int(std::lround(4 * z)) };
+    auto it = at.find(key);
+    if (it != at.end())
+      return it->second;
+    const vtkIdType id = pts->InsertNextPoint(x, y, z);
+    s->InsertNextValue(x + y + z);
+    at[key] = id;
+    return id;
+  };
+  g->SetPoints(pts);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        auto c = [&](int a, int b, int d) { return point(i + a, j + b, k + d); };
+        if (type == VTK_WEDGE)
+        {
+          const vtkIdType w0[6] = { c(0, 0, 0), c(1, 0, 0), c(0, 1, 0), c(0, 0, 1), c(1, 0, 1), c(0, 1, 1) };
+          const vtkIdType w1[6] = { c(1, 0, 0), c(1, 1, 0), c(0, 1, 0), c(1, 0, 1), c(1, 1, 1), c(0, 1, 1) };
+          g->InsertNextCell(VTK_WEDGE, 6, w0);
+          g->InsertNextCell(VTK_WEDGE, 6, w1);
+        }
+        else
+        {
+          const vtkIdType apex = point(i + 0.5, j + 0.5, k + 0.5);
+          const vtkIdType bases[6][4] = { { c(0, 0, 0), c(0, 1, 0), c(1, 1, 0), c(1, 0, 0) },
+            { c(0, 0, 1), c(1, 0, 1), c(1, 1, 1), c(0, 1, 1) }, { c(0, 0, 0), c(1, 0, 0), c(1, 0, 1), c(0, 0, 1) },
+            { c(0, 1, 0), c(0, 1, 1), c(1, 1, 1), c(1, 1, 0) }, { c(0, 0, 0), c(0, 0, 1), c(0, 1, 1), c(0, 1, 0) },
+            { c(1, 0, 0), c(1, 1, 0), c(1, 1, 1), c(1, 0, 1) } };
+          for (const auto& b : bases)
+          {
+            const vtkIdType p[5] = { b[0], b[1], b[2], b[3], apex };
+            g->InsertNextCell(VTK_PYRAMID, 5, p);
+          }
+        }
+      }
+  g->GetPointData()->SetScalars(s);
+  return g;
+}
+
+/// The cells of `linear` as cells of the higher-order `type` whose first nodes are the
+/// linear cell's corners: every node placed where the linear cell's interpolation puts
+/// VTK's parametric coordinates of it, shared with the neighbours by position, with the
+/// point scalar x + y + z.
+vtkSmartPointer<vtkUnstructuredGrid> higherOrder(vtkUnstructuredGrid* linear, int type)
+{
+  vtkNew<vtkGenericCell> proto, cell;
+  proto->SetCellType(type);
+  const int numNodes = proto->GetNumberOfPoints();
+  const double* pc = proto->GetParametricCoords();
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  std::map<std::array<long, 3>, vtkIdType> at;
+  g->SetPoints(pts);
+  std::vector<double> w(64);
+  for (vtkIdType c = 0; c < linear->GetNumberOfCells(); ++c)
+  {
+    linear->GetCell(c, cell);
+    std::vector<vtkIdType> ids(static_cast<std::size_t>(numNodes));
+    for (int p = 0; p < numNodes; ++p)
+    {
+      cell->InterpolateFunctions(pc + 3 * p, w.data());
+      double x[3] = { 0, 0, 0 };
+      for (int k = 0; k < cell->GetNumberOfPoints(); ++k)
+      {
+        double y[3];
+        cell->GetPoints()->GetPoint(k, y);
+        for (int d = 0; d < 3; ++d)
+          x[d] += w[std::size_t(k)] * y[d];
+      }
+      const std::array<long, 3> key = { std::lround(64 * x[0]), std::lround(64 * x[1]), std::lround(64 * x[2]) };
+      auto it = at.find(key);
+      if (it == at.end())
+      {
+        it = at.emplace(key, pts->InsertNextPoint(x)).first;
+        s->InsertNextValue(x[0] + x[1] + x[2]);
+      }
+      ids[std::size_t(p)] = it->second;
+    }
+    g->InsertNextCell(type, numNodes, ids.data());
+  }
+  g->GetPointData()->SetScalars(s);
+  return g;
+}
+
+/// `linear` and its cells as `type` draw alike up to rounding (the field is linear).
+void expectDrawsAsLinear(vtkUnstructuredGrid* linear, int type, const char* what)
+{
+  auto high = higherOrder(linear, type);
+  const vfray::TransferFunction tf = tfOf(linear->GetPointData()->GetScalars());
+  const Drawn dl = draw(linear, tf, false);
+  const Drawn dh = draw(high, tf, false);
+  EXPECT_TRUE(dl.errors.empty());
+  EXPECT_TRUE(dh.errors.empty()) << (dh.errors.empty() ? "" : dh.errors[0]);
+  EXPECT_GT(maxAlpha(dl.image), 0.2f);
+  const Error e = rgbError(dl.image, dh.image);
+  std::printf("%s vs the linear cells: RMSE(RGB) %.3g, max %.3g\n", what, e.rmse, e.max);
+  EXPECT_LE(e.rmse, 1e-4);
+}
+
+} // namespace
+
+TEST(MapperCellTypes, QuadraticWedgesDrawAsTheWedges)
+{
+  expectDrawsAsLinear(linearBlock(VTK_WEDGE, 3), VTK_QUADRATIC_WEDGE, "quadratic wedges");
+}
+
+TEST(MapperCellTypes, QuadraticPyramidsDrawAsThePyramids)
+{
+  expectDrawsAsLinear(linearBlock(VTK_PYRAMID, 3), VTK_QUADRATIC_PYRAMID, "quadratic pyramids");
 }
