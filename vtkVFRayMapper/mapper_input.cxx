@@ -34,6 +34,20 @@ std::string cellTypeName(int type)
   return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
 }
 
+/// Whether a Lagrange cell of `type` with `n` points has a uniform order p >= 1.
+bool uniformLagrange(int type, vtkIdType n)
+{
+  for (vtkIdType p = 1; p <= 64; ++p)
+  {
+    const vtkIdType count = type == VTK_LAGRANGE_TETRAHEDRON ? (p + 1) * (p + 2) * (p + 3) / 6
+      : type == VTK_LAGRANGE_WEDGE                           ? (p + 1) * (p + 1) * (p + 2) / 2
+                                                             : (p + 1) * (p + 1) * (p + 1);
+    if (count == n)
+      return true;
+  }
+  return false;
+}
+
 /// Checks every cell: a supported 3D type with the right number of points, all point ids
 /// in range. Cells that are not 3D (vertices, lines, faces) are not checked: they are left
 /// out, and `flat` receives how many and `flatTypes` the names of their types. Returns
@@ -83,6 +97,11 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
       case VTK_QUADRATIC_PYRAMID:
         expected = 13;
         break;
+      case VTK_LAGRANGE_TETRAHEDRON:
+      case VTK_LAGRANGE_WEDGE:
+      case VTK_LAGRANGE_HEXAHEDRON:
+        expected = -2; // of a uniform order: checked below
+        break;
       case VTK_POLYHEDRON:
       {
         // Split by vtkDataSetTriangleFilter (vtkPolyhedron::Triangulate); its faces must
@@ -125,13 +144,22 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
         }
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
           "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, polyhedra, quadratic tetrahedra, "
-          "wedges and pyramids, quadratic and triquadratic hexahedra (split the others into "
+          "wedges and pyramids, quadratic and triquadratic hexahedra, Lagrange tetrahedra, wedges and hexahedra (split "
+          "the others into "
           "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
     split = split || type != VTK_TETRA;
     vtkIdType n = 0;
     const vtkIdType* ids = nullptr;
     grid->GetCellPoints(c, n, ids, scratch);
+    if (expected == -2 && grid->GetCellData()->GetHigherOrderDegrees())
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) +
+        ") is of the orders the cell array HigherOrderDegrees gives; orders by direction are not supported: "
+        "split the cells into tetrahedra first (for example with vtkDataSetTriangleFilter)");
+    if (expected == -2 && !uniformLagrange(type, n))
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
+        " points, not the number of a uniform order (of order p, a tetrahedron has (p+1)(p+2)(p+3)/6, a wedge "
+        "(p+1)^2(p+2)/2, a hexahedron (p+1)^3)");
     if (expected >= 0 && n != expected)
       throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
         " points, not " + std::to_string(expected));

@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <limits>
 
 using namespace mapper_test;
@@ -209,9 +208,21 @@ TEST(MapperBadInput, UnsupportedCellType)
     ids[std::size_t(i)] = i;
   expectRejected(gridOf(xyz, { { VTK_PENTAGONAL_PRISM, ids } }, std::vector<double>(10, 1.0)),
     "cell 0 has the unsupported type vtkPentagonalPrism (type 15); supported: tetrahedra, hexahedra, voxels, "
-    "wedges, pyramids, polyhedra, quadratic tetrahedra, wedges and pyramids, quadratic and triquadratic hexahedra "
-    "(split the others into "
+    "wedges, pyramids, polyhedra, quadratic tetrahedra, wedges and pyramids, quadratic and triquadratic hexahedra, "
+    "Lagrange tetrahedra, wedges and hexahedra (split the others into "
     "tetrahedra first");
+}
+
+TEST(MapperBadInput, LagrangeCellOfNoUniformOrder)
+{
+  std::vector<double> xyz;
+  for (int i = 0; i < 26; ++i)
+    xyz.insert(xyz.end(), { double(i % 3), double((i / 3) % 3), double(i / 9) });
+  std::vector<vtkIdType> ids(26);
+  for (int i = 0; i < 26; ++i)
+    ids[std::size_t(i)] = i;
+  expectRejected(gridOf(xyz, { { VTK_LAGRANGE_HEXAHEDRON, ids } }, std::vector<double>(26, 1.0)),
+    "cell 0 (vtkLagrangeHexahedron (type 72)) has 26 points, not the number of a uniform order");
 }
 
 TEST(MapperBadInput, OnlyFlatCells)
