@@ -11,6 +11,9 @@
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkGenericCell.h>
+#include <vtkHigherOrderHexahedron.h>
+#include <vtkHigherOrderTetra.h>
+#include <vtkHigherOrderWedge.h>
 #include <vtkIdList.h>
 
 #include <gtest/gtest.h>
@@ -505,11 +508,25 @@ vtkSmartPointer<vtkUnstructuredGrid> linearBlock(int type, int n)
 /// linear cell's corners: every node placed where the linear cell's interpolation puts
 /// VTK's parametric coordinates of it, shared with the neighbours by position, with the
 /// point scalar x + y + z.
-vtkSmartPointer<vtkUnstructuredGrid> higherOrder(vtkUnstructuredGrid* linear, int type)
+vtkSmartPointer<vtkUnstructuredGrid> higherOrder(vtkUnstructuredGrid* linear, int type, int numNodes = 0)
 {
   vtkNew<vtkGenericCell> proto, cell;
   proto->SetCellType(type);
-  const int numNodes = proto->GetNumberOfPoints();
+  if (numNodes) // a cell of any order: given by its number of points
+  {
+    proto->GetPointIds()->SetNumberOfIds(numNodes);
+    proto->GetPoints()->SetNumberOfPoints(numNodes);
+    for (int p = 0; p < numNodes; ++p)
+      proto->GetPointIds()->SetId(p, p);
+    if (auto* hex = vtkHigherOrderHexahedron::SafeDownCast(proto->GetRepresentativeCell()))
+      hex->SetUniformOrderFromNumPoints(numNodes);
+    if (auto* wedge = vtkHigherOrderWedge::SafeDownCast(proto->GetRepresentativeCell()))
+      wedge->SetUniformOrderFromNumPoints(numNodes);
+    if (auto* tet = vtkHigherOrderTetra::SafeDownCast(proto->GetRepresentativeCell()))
+      tet->Initialize(); // its order from its number of points
+  }
+  else
+    numNodes = proto->GetNumberOfPoints();
   const double* pc = proto->GetParametricCoords();
   auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
   vtkNew<vtkPoints> pts;
@@ -549,9 +566,9 @@ vtkSmartPointer<vtkUnstructuredGrid> higherOrder(vtkUnstructuredGrid* linear, in
 }
 
 /// `linear` and its cells as `type` draw alike up to rounding (the field is linear).
-void expectDrawsAsLinear(vtkUnstructuredGrid* linear, int type, const char* what)
+void expectDrawsAsLinear(vtkUnstructuredGrid* linear, int type, const char* what, int numNodes = 0)
 {
-  auto high = higherOrder(linear, type);
+  auto high = higherOrder(linear, type, numNodes);
   const vfray::TransferFunction tf = tfOf(linear->GetPointData()->GetScalars());
   const Drawn dl = draw(linear, tf, false);
   const Drawn dh = draw(high, tf, false);
@@ -561,6 +578,34 @@ void expectDrawsAsLinear(vtkUnstructuredGrid* linear, int type, const char* what
   const Error e = rgbError(dl.image, dh.image);
   std::printf("%s vs the linear cells: RMSE(RGB) %.3g, max %.3g\n", what, e.rmse, e.max);
   EXPECT_LE(e.rmse, 1e-4);
+}
+
+/// Hexahedra tiling an n^3 block of unit cubes, with the point scalar x + y + z.
+vtkSmartPointer<vtkUnstructuredGrid> cubeBlock(int n)
+{
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  auto id = [n](int i, int j, int k) { return vtkIdType((k * (n + 1) + j) * (n + 1) + i); };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+      {
+        pts->InsertNextPoint(i, j, k);
+        s->InsertNextValue(i + j + k);
+      }
+  g->SetPoints(pts);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const vtkIdType v[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+          id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) };
+        g->InsertNextCell(VTK_HEXAHEDRON, 8, v);
+      }
+  g->GetPointData()->SetScalars(s);
+  return g;
 }
 
 } // namespace
@@ -573,4 +618,32 @@ TEST(MapperCellTypes, QuadraticWedgesDrawAsTheWedges)
 TEST(MapperCellTypes, QuadraticPyramidsDrawAsThePyramids)
 {
   expectDrawsAsLinear(linearBlock(VTK_PYRAMID, 3), VTK_QUADRATIC_PYRAMID, "quadratic pyramids");
+}
+
+TEST(MapperCellTypes, LagrangeHexahedraDrawAsTheHexahedra)
+{
+  // Of order 2 (27 nodes).
+  expectDrawsAsLinear(cubeBlock(3), VTK_LAGRANGE_HEXAHEDRON, "Lagrange hexahedra", 27);
+}
+
+TEST(MapperCellTypes, LagrangeWedgesDrawAsTheWedges)
+{
+  // Of order 3 (40 nodes).
+  expectDrawsAsLinear(linearBlock(VTK_WEDGE, 3), VTK_LAGRANGE_WEDGE, "Lagrange wedges", 40);
+}
+
+TEST(MapperCellTypes, LagrangeTetsDrawAsTheTets)
+{
+  // Of order 2 (10 nodes), on the tetrahedralized wavelet's points with x + y + z.
+  auto tets = wavelet(3);
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  for (vtkIdType i = 0; i < tets->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    tets->GetPoint(i, x);
+    s->InsertNextValue(x[0] + x[1] + x[2]);
+  }
+  tets->GetPointData()->SetScalars(s);
+  expectDrawsAsLinear(tets, VTK_LAGRANGE_TETRAHEDRON, "Lagrange tets", 10);
 }
