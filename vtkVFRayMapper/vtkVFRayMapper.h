@@ -10,8 +10,11 @@
  * Input: tetrahedra; hexahedra, voxels, wedges and pyramids are split into tetrahedra
  * by vtkDataSetTriangleFilter, whose ordered triangulation (by global point id) splits
  * a quad face shared by two cells the same way in both, so the tets stay conforming.
- * Point or cell scalars are chosen as in every VTK volume mapper (SetScalarMode,
- * SelectScalarArray). Cell scalars are rendered exactly, as constant in each cell.
+ * Quadratic tetrahedra, wedges, pyramids and hexahedra, triquadratic hexahedra, Lagrange
+ * tetrahedra, wedges and hexahedra of a uniform order, and polyhedra are split by the
+ * same filter on their own points (no point is added). Cells that are not 3D (vertices,
+ * lines, faces) are left out, with one warning giving their count. Point or cell scalars are chosen as in every VTK
+ * volume mapper (SetScalarMode, SelectScalarArray). Cell scalars are rendered exactly, as constant in each cell.
  *
  * Volume property: RGB or gray colour and scalar opacity of component 0, and the
  * scalar opacity unit distance. Of a multi-component array with independent components
@@ -50,8 +53,8 @@
  * each mode's error bound.
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
- * out-of-range point ids, faces shared by more than two cells, polyhedra or other
- * unsupported cells, a singular volume matrix) is reported with vtkErrorMacro and the
+ * out-of-range point ids, faces shared by more than two cells, other 3D cell types,
+ * no 3D cell at all, a singular volume matrix) is reported with vtkErrorMacro and the
  * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
  * are not errors: they are kept (and reoriented) by the layout and counted
  * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), and zero-volume ones are
