@@ -34,14 +34,33 @@ std::string cellTypeName(int type)
   return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
 }
 
-/// Checks every cell: a supported linear 3D type with the right number of points, all
-/// point ids in range. Returns whether any cell needs splitting into tets.
-bool checkCells(vtkUnstructuredGridBase* grid)
+/// Whether a Lagrange cell of `type` with `n` points has a uniform order p >= 1.
+bool uniformLagrange(int type, vtkIdType n)
+{
+  for (vtkIdType p = 1; p <= 64; ++p)
+  {
+    const vtkIdType count = type == VTK_LAGRANGE_TETRAHEDRON ? (p + 1) * (p + 2) * (p + 3) / 6
+      : type == VTK_LAGRANGE_WEDGE                           ? (p + 1) * (p + 1) * (p + 2) / 2
+                                                             : (p + 1) * (p + 1) * (p + 1);
+    if (count == n)
+      return true;
+  }
+  return false;
+}
+
+/// Checks every cell: a supported 3D type with the right number of points, all point ids
+/// in range. Cells that are not 3D (vertices, lines, faces) are not checked: they are left
+/// out, and `flat` receives how many and `flatTypes` the names of their types. Returns
+/// whether any cell needs splitting into tets.
+bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& flatTypes)
 {
   const vtkIdType numPoints = grid->GetNumberOfPoints();
   const vtkIdType numCells = grid->GetNumberOfCells();
   vtkNew<vtkIdList> scratch;
   bool split = false;
+  flat = 0;
+  flatTypes.clear();
+  std::vector<bool> seen(VTK_NUMBER_OF_CELL_TYPES, false);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     const int type = grid->GetCellType(c);
@@ -61,18 +80,87 @@ bool checkCells(vtkUnstructuredGridBase* grid)
       case VTK_PYRAMID:
         expected = 5;
         break;
+      // Split by vtkDataSetTriangleFilter's ordered triangulator on the cell's own points
+      // (ties broken by point id, so two cells sharing a face split it alike).
+      case VTK_QUADRATIC_TETRA:
+        expected = 10;
+        break;
+      case VTK_QUADRATIC_HEXAHEDRON:
+        expected = 20;
+        break;
+      case VTK_TRIQUADRATIC_HEXAHEDRON:
+        expected = 27;
+        break;
+      case VTK_QUADRATIC_WEDGE:
+        expected = 15;
+        break;
+      case VTK_QUADRATIC_PYRAMID:
+        expected = 13;
+        break;
+      case VTK_LAGRANGE_TETRAHEDRON:
+      case VTK_LAGRANGE_WEDGE:
+      case VTK_LAGRANGE_HEXAHEDRON:
+        expected = -2; // of a uniform order: checked below
+        break;
       case VTK_POLYHEDRON:
-        throw vfray::Error(
-          "cell " + std::to_string(c) + " is a polyhedron (VTK_POLYHEDRON); polyhedra are not supported");
+      {
+        // Split by vtkDataSetTriangleFilter (vtkPolyhedron::Triangulate); its faces must
+        // refer to points of the grid.
+        auto* ug = vtkUnstructuredGrid::SafeDownCast(grid);
+        if (!ug)
+          throw vfray::Error("cell " + std::to_string(c) +
+            " is a polyhedron (VTK_POLYHEDRON) in a grid that is not a vtkUnstructuredGrid: split it into "
+            "tetrahedra first (for example with vtkDataSetTriangleFilter)");
+        ug->GetFaceStream(c, scratch);
+        const vtkIdType numFaces = scratch->GetNumberOfIds() ? scratch->GetId(0) : 0;
+        if (numFaces < 4)
+          throw vfray::Error("cell " + std::to_string(c) + " is a polyhedron with " + std::to_string(numFaces) +
+            " faces (a closed polyhedron has at least four)");
+        for (vtkIdType k = 0, at = 1; k < numFaces; ++k)
+        {
+          const vtkIdType m = at < scratch->GetNumberOfIds() ? scratch->GetId(at) : 0;
+          if (m < 3 || at + m >= scratch->GetNumberOfIds())
+            throw vfray::Error("cell " + std::to_string(c) + " is a polyhedron with a bad face stream");
+          for (vtkIdType j = 1; j <= m; ++j)
+            if (scratch->GetId(at + j) < 0 || scratch->GetId(at + j) >= numPoints)
+              throw vfray::Error("cell " + std::to_string(c) + " (a polyhedron) has a face with point id " +
+                std::to_string(scratch->GetId(at + j)) + ", outside [0, " + std::to_string(numPoints) + ")");
+          at += m + 1;
+        }
+        expected = -1; // any number of points
+        break;
+      }
       default:
+        if (type >= 0 && type < VTK_NUMBER_OF_CELL_TYPES && vtkCellTypes::GetDimension((unsigned char)type) < 3)
+        {
+          ++flat;
+          if (!seen[std::size_t(type)])
+          {
+            seen[std::size_t(type)] = true;
+            const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+            flatTypes += std::string(flatTypes.empty() ? "" : ", ") + (name ? name : "unknown");
+          }
+          continue;
+        }
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
-          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids");
+          "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, polyhedra, quadratic tetrahedra, "
+          "wedges and pyramids, quadratic and triquadratic hexahedra, Lagrange tetrahedra, wedges and hexahedra (split "
+          "the others into "
+          "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
     split = split || type != VTK_TETRA;
     vtkIdType n = 0;
     const vtkIdType* ids = nullptr;
     grid->GetCellPoints(c, n, ids, scratch);
-    if (n != expected)
+    if (expected == -2 && grid->GetCellData()->GetHigherOrderDegrees())
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) +
+        ") is of the orders the cell array HigherOrderDegrees gives; orders by direction are not supported: "
+        "split the cells into tetrahedra first (for example with vtkDataSetTriangleFilter)");
+    if (expected == -2 && !uniformLagrange(type, n))
+      throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
+        " points, not the number of a uniform order (of order p, a tetrahedron has (p+1)(p+2)(p+3)/6, a wedge "
+        "(p+1)^2(p+2)/2, a hexahedron (p+1)^3)");
+    if (expected >= 0 && n != expected)
       throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
         " points, not " + std::to_string(expected));
     for (vtkIdType k = 0; k < n; ++k)
@@ -80,6 +168,9 @@ bool checkCells(vtkUnstructuredGridBase* grid)
         throw vfray::Error("cell " + std::to_string(c) + " refers to point id " + std::to_string(ids[k]) +
           ", outside [0, " + std::to_string(numPoints) + ")");
   }
+  if (flat == std::size_t(numCells))
+    throw vfray::Error("the input has no 3D cell (its " + std::to_string(flat) + " cells are " + flatTypes +
+      "): it is empty as a volume");
   return split;
 }
 
@@ -156,10 +247,12 @@ std::vector<float> scalarValues(
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed,
-  std::vector<vtkIdType>* tetCellsOut)
+  std::vector<vtkIdType>* tetCellsOut, std::size_t* leftOut, std::string* leftOutTypes)
 {
   if (collapsed)
     *collapsed = 0;
+  if (leftOut)
+    *leftOut = 0;
   auto report = [&](double p) {
     if (progress)
       progress(p);
@@ -173,7 +266,13 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
 
   // Ids are checked before anything reads points through them (the triangle filter
   // does not check).
-  const bool split = checkCells(grid);
+  std::size_t flat = 0;
+  std::string flatTypes;
+  const bool split = checkCells(grid, flat, flatTypes);
+  if (leftOut)
+    *leftOut = flat;
+  if (leftOutTypes)
+    *leftOutTypes = flatTypes;
   if (splitOut)
     *splitOut = split;
   report(0.05);
@@ -189,16 +288,21 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     bare->SetPoints(grid->GetPoints());
     vtkNew<vtkIdList> ids;
     bare->Allocate(grid->GetNumberOfCells());
-    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-    {
-      grid->GetCellPoints(c, ids);
-      bare->InsertNextCell(grid->GetCellType(c), ids);
-    }
     vtkNew<vtkIdTypeArray> cellIds;
     cellIds->SetName("vtkVFRayCell");
-    cellIds->SetNumberOfTuples(grid->GetNumberOfCells());
+    cellIds->Allocate(grid->GetNumberOfCells());
     for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-      cellIds->SetValue(c, c);
+    {
+      const int type = grid->GetCellType(c);
+      if (vtkCellTypes::GetDimension((unsigned char)type) < 3)
+        continue; // left out
+      if (type == VTK_POLYHEDRON)
+        vtkUnstructuredGrid::SafeDownCast(grid)->GetFaceStream(c, ids); // checked by checkCells
+      else
+        grid->GetCellPoints(c, ids);
+      bare->InsertNextCell(type, ids);
+      cellIds->InsertNextValue(c);
+    }
     bare->GetCellData()->AddArray(cellIds);
 
     // vtkDataSetTriangleFilter splits each 3D cell with vtkOrderedTriangulator, which
@@ -267,6 +371,8 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   std::size_t left = 0;
   for (vtkIdType t = 0; t < numTets; ++t)
   {
+    if (!splitCells && flat && tets->GetCellType(t) != VTK_TETRA)
+      continue; // not 3D: left out
     vtkIdType n = 0;
     const vtkIdType* ids = nullptr;
     tets->GetCellPoints(t, n, ids, scratch);

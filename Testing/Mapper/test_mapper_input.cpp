@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 using namespace mapper_test;
@@ -190,15 +191,46 @@ TEST(MapperBadInput, Polyhedron)
 {
   auto g = gridOf(kTetXYZ, {}, { 0, 1, 2, 3 });
   const vtkIdType ids[4] = { 0, 1, 2, 3 };
-  const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 3, 2 };
+  // Its last face refers to a point the grid does not have.
+  const vtkIdType faces[16] = { 3, 0, 2, 1, 3, 0, 1, 3, 3, 1, 2, 3, 3, 0, 9, 2 };
   g->InsertNextCell(VTK_POLYHEDRON, 4, ids, 4, faces);
-  expectRejected(g, "cell 0 is a polyhedron");
+  expectRejected(g, "cell 0 (a polyhedron) has a face with point id 9, outside [0, 4)");
 }
 
 TEST(MapperBadInput, UnsupportedCellType)
 {
-  expectRejected(gridOf(kTetXYZ, { { VTK_TETRA, { 0, 1, 2, 3 } }, { VTK_TRIANGLE, { 0, 1, 2 } } }, { 0, 1, 2, 3 }),
-    "cell 1 has the unsupported type vtkTriangle");
+  // A 3D cell the mapper does not split is refused, saying what to do instead.
+  std::vector<double> xyz;
+  for (int i = 0; i < 10; ++i)
+    xyz.insert(xyz.end(), { std::cos(1.2566 * (i % 5)), std::sin(1.2566 * (i % 5)), double(i / 5) });
+  std::vector<vtkIdType> ids(10);
+  for (int i = 0; i < 10; ++i)
+    ids[std::size_t(i)] = i;
+  expectRejected(gridOf(xyz, { { VTK_PENTAGONAL_PRISM, ids } }, std::vector<double>(10, 1.0)),
+    "cell 0 has the unsupported type vtkPentagonalPrism (type 15); supported: tetrahedra, hexahedra, voxels, "
+    "wedges, pyramids, polyhedra, quadratic tetrahedra, wedges and pyramids, quadratic and triquadratic hexahedra, "
+    "Lagrange tetrahedra, wedges and hexahedra (split the others into "
+    "tetrahedra first");
+}
+
+TEST(MapperBadInput, LagrangeCellOfNoUniformOrder)
+{
+  std::vector<double> xyz;
+  for (int i = 0; i < 26; ++i)
+    xyz.insert(xyz.end(), { double(i % 3), double((i / 3) % 3), double(i / 9) });
+  std::vector<vtkIdType> ids(26);
+  for (int i = 0; i < 26; ++i)
+    ids[std::size_t(i)] = i;
+  expectRejected(gridOf(xyz, { { VTK_LAGRANGE_HEXAHEDRON, ids } }, std::vector<double>(26, 1.0)),
+    "cell 0 (vtkLagrangeHexahedron (type 72)) has 26 points, not the number of a uniform order");
+}
+
+TEST(MapperBadInput, OnlyFlatCells)
+{
+  // Faces, lines and vertices only: nothing is a volume.
+  expectRejected(
+    gridOf(kTetXYZ, { { VTK_TRIANGLE, { 0, 1, 2 } }, { VTK_LINE, { 0, 3 } }, { VTK_VERTEX, { 1 } } }, { 0, 1, 2, 3 }),
+    "the input has no 3D cell (its 3 cells are vtkTriangle, vtkLine, vtkVertex): it is empty as a volume");
 }
 
 TEST(MapperBadInput, OnlyCollapsedTets)
