@@ -257,78 +257,6 @@ TEST(MapperCellTypes, QuadraticTetsWithCellScalars)
   EXPECT_LE(e.rmse, 1e-4);
 }
 
-TEST(MapperCellTypes, QuadraticHexahedraWithLinearMidEdgeValuesDrawAsTheHexahedra)
-{
-  // Hexahedra with the point scalar x + y + z, and the same cells as quadratic hexahedra
-  // (mid-edge points, their scalar interpolated linearly, so the field stays linear): the
-  // images agree up to the rounding of the finer split.
-  const int n = 3;
-  vtkNew<vtkRTAnalyticSource> src;
-  src->SetWholeExtent(0, n, 0, n, 0, n);
-  src->Update();
-  vtkImageData* im = src->GetOutput();
-  auto hexes = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  auto quads = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  vtkNew<vtkPoints> pts, qpts;
-  vtkNew<vtkDoubleArray> s, qs;
-  s->SetName("s");
-  qs->SetName("s");
-  for (vtkIdType i = 0; i < im->GetNumberOfPoints(); ++i)
-  {
-    double x[3];
-    im->GetPoint(i, x);
-    pts->InsertNextPoint(x);
-    qpts->InsertNextPoint(x);
-    s->InsertNextValue(x[0] + x[1] + x[2]);
-    qs->InsertNextValue(x[0] + x[1] + x[2]);
-  }
-  hexes->SetPoints(pts);
-  quads->SetPoints(qpts);
-  std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> mid;
-  auto midOf = [&](vtkIdType a, vtkIdType b) {
-    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-    auto it = mid.find(key);
-    if (it != mid.end())
-      return it->second;
-    double x[3], y[3];
-    qpts->GetPoint(a, x);
-    qpts->GetPoint(b, y);
-    const vtkIdType id = qpts->InsertNextPoint(0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1]), 0.5 * (x[2] + y[2]));
-    qs->InsertNextValue(0.5 * (qs->GetValue(a) + qs->GetValue(b)));
-    mid[key] = id;
-    return id;
-  };
-  // VTK_QUADRATIC_HEXAHEDRON: the corners, then the edges (0,1), (1,2), (2,3), (3,0),
-  // (4,5), (5,6), (6,7), (7,4), (0,4), (1,5), (2,6), (3,7).
-  const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 }, { 7, 4 }, { 0, 4 },
-    { 1, 5 }, { 2, 6 }, { 3, 7 } };
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < im->GetNumberOfCells(); ++c)
-  {
-    im->GetCellPoints(c, ids);
-    const vtkIdType v[8] = { ids->GetId(0), ids->GetId(1), ids->GetId(3), ids->GetId(2), ids->GetId(4), ids->GetId(5),
-      ids->GetId(7), ids->GetId(6) };
-    hexes->InsertNextCell(VTK_HEXAHEDRON, 8, v);
-    vtkIdType q[20];
-    for (int k = 0; k < 8; ++k)
-      q[k] = v[k];
-    for (int e = 0; e < 12; ++e)
-      q[8 + e] = midOf(v[edges[e][0]], v[edges[e][1]]);
-    quads->InsertNextCell(VTK_QUADRATIC_HEXAHEDRON, 20, q);
-  }
-  hexes->GetPointData()->SetScalars(s);
-  quads->GetPointData()->SetScalars(qs);
-  const vfray::TransferFunction tf = tfOf(s);
-  const Drawn dh = draw(hexes, tf, false);
-  const Drawn dq = draw(quads, tf, false);
-  EXPECT_TRUE(dh.errors.empty());
-  EXPECT_TRUE(dq.errors.empty()) << (dq.errors.empty() ? "" : dq.errors[0]);
-  EXPECT_GT(maxAlpha(dh.image), 0.2f);
-  const Error e = rgbError(dh.image, dq.image);
-  std::printf("quadratic hexahedra vs hexahedra: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
-  EXPECT_LE(e.rmse, 1e-4);
-}
-
 TEST(MapperCellTypes, PolyhedraDrawAsTheHexahedra)
 {
   // A grid of hexahedra, and the same cells written as polyhedra (their six quad faces):
@@ -392,63 +320,6 @@ TEST(MapperCellTypes, PolyhedraDrawAsTheHexahedra)
       "polyhedra vs hexahedra, %s scalars: RMSE(RGB) %.3g, max %.3g\n", cells ? "cell" : "point", e.rmse, e.max);
     EXPECT_LE(e.rmse, 1e-4);
   }
-}
-
-TEST(MapperCellTypes, TriquadraticHexahedraWithLinearValuesDrawAsTheHexahedra)
-{
-  // Each node of a VTK_TRIQUADRATIC_HEXAHEDRON placed where VTK's parametric
-  // coordinates of the cell put it (the trilinear map of the corners), shared with the
-  // neighbours by position, with the point scalar x + y + z (linear): the image is the
-  // hexahedra's up to the rounding of the finer split.
-  const int n = 3;
-  vtkNew<vtkGenericCell> proto;
-  proto->SetCellType(VTK_TRIQUADRATIC_HEXAHEDRON);
-  const int numNodes = proto->GetNumberOfPoints();
-  ASSERT_EQ(numNodes, 27);
-  const double* pc = proto->GetParametricCoords();
-  auto hexes = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  auto tri = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  vtkNew<vtkPoints> pts, tpts;
-  vtkNew<vtkDoubleArray> s, ts;
-  s->SetName("s");
-  ts->SetName("s");
-  std::map<std::array<int, 3>, vtkIdType> corner, node;
-  auto pointOf = [](vtkPoints* p, vtkDoubleArray* a, std::map<std::array<int, 3>, vtkIdType>& m, double x, double y,
-                   double z) {
-    const std::array<int, 3> key = { int(std::lround(2 * x)), int(std::lround(2 * y)), int(std::lround(2 * z)) };
-    auto it = m.find(key);
-    if (it != m.end())
-      return it->second;
-    const vtkIdType id = p->InsertNextPoint(x, y, z);
-    a->InsertNextValue(x + y + z);
-    m[key] = id;
-    return id;
-  };
-  hexes->SetPoints(pts);
-  tri->SetPoints(tpts);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-      {
-        std::vector<vtkIdType> ids(static_cast<std::size_t>(numNodes)), hex(8);
-        for (int p = 0; p < numNodes; ++p)
-          ids[std::size_t(p)] = pointOf(tpts, ts, node, i + pc[3 * p], j + pc[3 * p + 1], k + pc[3 * p + 2]);
-        for (int p = 0; p < 8; ++p)
-          hex[std::size_t(p)] = pointOf(pts, s, corner, i + pc[3 * p], j + pc[3 * p + 1], k + pc[3 * p + 2]);
-        tri->InsertNextCell(VTK_TRIQUADRATIC_HEXAHEDRON, numNodes, ids.data());
-        hexes->InsertNextCell(VTK_HEXAHEDRON, 8, hex.data());
-      }
-  hexes->GetPointData()->SetScalars(s);
-  tri->GetPointData()->SetScalars(ts);
-  const vfray::TransferFunction tf = tfOf(s);
-  const Drawn dh = draw(hexes, tf, false);
-  const Drawn dt = draw(tri, tf, false);
-  EXPECT_TRUE(dh.errors.empty());
-  EXPECT_TRUE(dt.errors.empty()) << (dt.errors.empty() ? "" : dt.errors[0]);
-  EXPECT_GT(maxAlpha(dh.image), 0.2f);
-  const Error e = rgbError(dh.image, dt.image);
-  std::printf("triquadratic hexahedra vs hexahedra: RMSE(RGB) %.3g, max %.3g\n", e.rmse, e.max);
-  EXPECT_LE(e.rmse, 1e-4);
 }
 
 namespace
@@ -609,6 +480,16 @@ vtkSmartPointer<vtkUnstructuredGrid> cubeBlock(int n)
 }
 
 } // namespace
+
+TEST(MapperCellTypes, QuadraticHexahedraDrawAsTheHexahedra)
+{
+  expectDrawsAsLinear(cubeBlock(3), VTK_QUADRATIC_HEXAHEDRON, "quadratic hexahedra");
+}
+
+TEST(MapperCellTypes, TriquadraticHexahedraDrawAsTheHexahedra)
+{
+  expectDrawsAsLinear(cubeBlock(3), VTK_TRIQUADRATIC_HEXAHEDRON, "triquadratic hexahedra");
+}
 
 TEST(MapperCellTypes, QuadraticWedgesDrawAsTheWedges)
 {
