@@ -44,6 +44,7 @@
 #include <vtkVolumeProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -270,6 +271,15 @@ inline std::vector<float> flat(const vfray::Image& img)
     for (int k = 0; k < 4; ++k)
       v.push_back(c[k]);
   return v;
+}
+
+/// The largest alpha of a flat RGBA image: how far the image is from empty.
+inline float maxAlpha(const std::vector<float>& img)
+{
+  float a = 0.0f;
+  for (std::size_t p = 3; p < img.size(); p += 4)
+    a = std::max(a, img[p]);
+  return a;
 }
 
 /// RMSE and max over RGB of two flat RGBA images.

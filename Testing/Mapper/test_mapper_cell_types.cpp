@@ -160,14 +160,6 @@ Drawn draw(vtkUnstructuredGrid* grid, const vfray::TransferFunction& tf, bool ce
   return d;
 }
 
-float maxAlpha(const std::vector<float>& img)
-{
-  float a = 0.0f;
-  for (std::size_t p = 3; p < img.size(); p += 4)
-    a = std::max(a, img[p]);
-  return a;
-}
-
 } // namespace
 
 /// `tets` with and without the flat cells of withFlatCells draw bit for bit alike, for

@@ -613,13 +613,7 @@ TEST(MapperOptions, EarlyTerminationThresholdStopsRays)
   auto property = propertyOf(vfray::rainbowTF(37.0f, 277.0f, 1.0f, 0.5f));
   Stage s(grid, property, 48, 48);
   s.orbit(30, 20);
-  auto maxAlpha = [&] {
-    const std::vector<float> img = lastImage(s.mapper);
-    float a = 0.0f;
-    for (std::size_t p = 3; p < img.size(); p += 4)
-      a = std::max(a, img[p]);
-    return a;
-  };
+  auto maxAlpha = [&] { return mapper_test::maxAlpha(lastImage(s.mapper)); };
   s.mapper->SetEarlyTerminationThreshold(1.0f);
   s.window->Render();
   EXPECT_DRAWN_BY(s.mapper);

@@ -123,14 +123,6 @@ Rendered renderPoints(vtkUnstructuredGrid* grid, int component)
   return r;
 }
 
-float maxAlpha(const std::vector<float>& img)
-{
-  float a = 0.0f;
-  for (std::size_t p = 3; p < img.size(); p += 4)
-    a = std::max(a, img[p]);
-  return a;
-}
-
 } // namespace
 
 TEST(MapperVectors, PointMagnitudeAgainstTheReference)
