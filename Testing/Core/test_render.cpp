@@ -361,8 +361,11 @@ TEST(Render, RejectsBadCameraAndOptions)
 // whose connectivity sends a ray back and forth between the copies. Seen from inside,
 // the step bound must end each ray, with the tet's stretch counted once and nothing
 // non-finite.
-TEST(Render, CyclicConnectivityIsBounded)
+TEST(Render, DuplicatedTetIsDrawnOnce)
 {
+  // A tet given twice: its four faces are each shared by the two copies, which lie on
+  // one side of each (folded, and cut: cuda/README.md, "Tangled meshes"). Once a cycle
+  // of the walk; now two intervals of each ray, the second wholly integrated already.
   vfray::Scene s;
   s.mesh.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   s.mesh.scalars = { 0, 0, 0, 0 };
@@ -374,20 +377,31 @@ TEST(Render, CyclicConnectivityIsBounded)
   s.camera.focalPoint = { 1.0, 1.0, 0.9 };
   s.camera.viewAngle = 40.0;
   s.camera.width = s.camera.height = 32;
-  vfray::RenderOptions opt;
-  opt.maxStepsPerRay = 1000;
+  EXPECT_EQ(vfray::buildLayout(vfray::arraysOf(s.mesh)).stats.numFoldedFaces, 4u);
   vfray::RenderStats stats;
-  const vfray::Image img = renderLibrary(s, opt, &stats);
+  const vfray::Image img = renderLibrary(s, {}, &stats);
   EXPECT_GT(stats.raysHit, 0u);
-  EXPECT_GT(stats.truncatedRays, 0u);
-  EXPECT_LE(stats.tetSteps, std::size_t(1000) * stats.raysHit);
-  // Counted once: no pixel more opaque than the single tet's chord allows.
+  EXPECT_EQ(stats.truncatedRays, 0u);
   vfray::Scene single = s;
   single.mesh.tets.resize(4);
   const vfray::Image once = renderLibrary(single);
   for (std::size_t p = 0; p < img.rgba.size(); ++p)
-  {
-    EXPECT_TRUE(std::isfinite(img.rgba[p].w));
-    EXPECT_LE(img.rgba[p].w, once.rgba[p].w + 1e-6f);
-  }
+    EXPECT_EQ(img.rgba[p], once.rgba[p]) << "pixel " << p;
+}
+
+TEST(Render, StepBoundStopsRays)
+{
+  // RenderOptions::maxStepsPerRay bounds each ray's tet visits (all its intervals): a
+  // broken mesh cannot hold a ray forever. Three steps do not cross the shell.
+  vfray::Scene s;
+  s.mesh = vfray::defaultSceneMesh(4);
+  s.tf = vfray::rainbowTF(-1.5f, 1.5f, 0.8f, 0.3f);
+  s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 32, 32);
+  vfray::RenderOptions opt;
+  opt.maxStepsPerRay = 3;
+  vfray::RenderStats stats;
+  renderLibrary(s, opt, &stats);
+  EXPECT_GT(stats.raysHit, 0u);
+  EXPECT_GT(stats.truncatedRays, 0u);
+  EXPECT_LE(stats.tetSteps, std::size_t(3) * stats.raysHit);
 }

@@ -73,6 +73,16 @@ glm::dvec3 cShell(const glm::dvec3& p)
   return { r * std::cos(theta), r * std::sin(theta), p.z - 0.5 };
 }
 
+glm::dvec3 foldedCube(const glm::dvec3& p)
+{
+  constexpr double kPi = 3.14159265358979323846;
+  const double sx = std::sin(kPi * p.x), sy = std::sin(kPi * p.y), sz = std::sin(kPi * p.z);
+  // d x' / d x = 1 + 0.6 pi cos(2 pi x) sy^2 sz^2 < 0 where the bump is high: a Z fold.
+  // d z' / d z = 1 + 0.45 pi cos(pi z) sx^2 sy^2 < 0 near z = 1: the layer under the
+  // top face is pushed through it (up to z' = 1.07).
+  return { p.x + 0.3 * std::sin(2.0 * kPi * p.x) * sy * sy * sz * sz, p.y, p.z + 0.45 * sz * sx * sx * sy * sy };
+}
+
 HostMesh defaultSceneMesh(int n)
 {
   return structuredTets(n, 4 * n, n, HexSplit::Six, cShell, [](const glm::dvec3& p) {

@@ -1,5 +1,6 @@
 // Validates an input mesh and builds the compact layout: vertList, positively oriented
-// tetList, conTet through a parallel sort of face keys, extFaces, zero-volume bits.
+// tetList, conTet through a parallel sort of face keys (cut at folded faces), extFaces,
+// zero-volume bits.
 #include "vfray/error.h"
 #include "vfray/layout.h"
 
@@ -168,6 +169,52 @@ std::size_t orientZeroVolumeTets(Layout& L)
   }
   return flipped;
 }
+/// Whether the two tets of a face (tet << 2 | face each) lie on the same side of it: a
+/// fold, where a tangled mesh's cells overlap. Zero-volume tets have no side, and so
+/// never fold.
+bool folded(const Layout& L, uint32_t p, uint32_t q)
+{
+  const MeshView m = L.view();
+  if (m.isZeroVolume(p >> 2) || m.isZeroVolume(q >> 2))
+    return false;
+  // Outward normals of one triangle: opposite across a proper face, alike across a fold.
+  return glm::dot(outwardNormal(L, p >> 2, int(p & 3)), outwardNormal(L, q >> 2, int(q & 3))) > 0.0;
+}
+
+/// Cuts the connectivity at every folded face: both its sides become boundary faces, so
+/// that the parts overlapping there are separate intervals of a ray (cuda/README.md,
+/// "Tangled meshes"). Returns the number of faces cut.
+std::size_t cutFoldedFaces(Layout& L)
+{
+  const std::ptrdiff_t nt = std::ptrdiff_t(L.tetList.size());
+  std::vector<uint32_t> cut; // the side of the lower tet of each folded face
+#pragma omp parallel
+  {
+    std::vector<uint32_t> mine;
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t t = 0; t < nt; ++t)
+      for (int f = 0; f < 4; ++f)
+      {
+        const int nb = L.conTet[t][f];
+        const uint32_t side = uint32_t(t) << 2 | uint32_t(f);
+        if (nb >= 0 && std::ptrdiff_t(uint32_t(nb) >> 2) > t && folded(L, side, uint32_t(nb)))
+          mine.push_back(side);
+      }
+#pragma omp critical
+    cut.insert(cut.end(), mine.begin(), mine.end());
+  }
+  std::sort(cut.begin(), cut.end()); // the same extFaces for any thread count
+  for (const uint32_t p : cut)
+  {
+    const uint32_t q = uint32_t(L.conTet[p >> 2][int(p & 3)]);
+    L.conTet[p >> 2][int(p & 3)] = -1;
+    L.conTet[q >> 2][int(q & 3)] = -1;
+    L.extFaces.push_back(p);
+    L.extFaces.push_back(q);
+  }
+  return cut.size();
+}
+
 /// Throws for the first NaN or infinite scalar.
 void checkScalars(const float* values, std::size_t n, bool perTet)
 {
@@ -336,6 +383,7 @@ Layout buildLayout(const MeshArrays& m)
   if (orientZeroVolumeTets(L) > 0)
     faces = connectFaces(L); // face indices of the flipped tets changed
   L.stats.numFaces = faces;
+  L.stats.numFoldedFaces = cutFoldedFaces(L);
   L.stats.numBoundaryFaces = L.extFaces.size();
   return L;
 }

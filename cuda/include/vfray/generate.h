@@ -30,6 +30,12 @@ glm::dvec3 unitCube(const glm::dvec3& p);
 /// Non-convex: rays leave and re-enter it.
 glm::dvec3 cShell(const glm::dvec3& p);
 
+/// The unit cube folded in its middle: interior points move along x by
+/// 0.3 sin(2 pi x) sin^2(pi y) sin^2(pi z), which reverses x in a band around x = 0.5
+/// near the centre, so cells there overlap their neighbours and some tets are inverted
+/// (a tangled mesh, as a crash simulation's folded region). The boundary stays put.
+glm::dvec3 foldedCube(const glm::dvec3& p);
+
 /// The embedded default scene's mesh: the C shell with a smooth analytic field.
 HostMesh defaultSceneMesh(int n);
 

@@ -78,7 +78,8 @@ struct LayoutStats
   std::size_t numPoints = 0;
   std::size_t numTets = 0;
   std::size_t numFaces = 0;         ///< distinct triangles
-  std::size_t numBoundaryFaces = 0; ///< triangles of one tet
+  std::size_t numBoundaryFaces = 0; ///< triangles of one tet, and both sides of each folded face
+  std::size_t numFoldedFaces = 0;   ///< faces whose two tets lie on one side (cut: a tangled mesh)
   std::size_t numReoriented = 0;    ///< inverted tets whose orientation was flipped
   std::size_t numZeroVolume = 0;    ///< kept for connectivity, contribute nothing
   bool cellScalars = false;         ///< one scalar per tet (else one per point)

@@ -1,0 +1,121 @@
+// Tangled meshes (cuda/README.md, stiff case 13): a structured grid folded in its middle
+// and pushed through its top face (vfray::foldedCube), so that cells overlap their
+// neighbours, some tets are inverted and a part of the mesh pokes out of its boundary.
+// The layout cuts the connectivity at every folded face; the image is the reference
+// renderer's, which uses no connectivity.
+#include "render_test_util.h"
+
+#include "vfray/layout.h"
+
+#include <cstdio>
+
+namespace
+{
+
+vfray::HostMesh foldedMesh(int n, vfray::HexSplit split)
+{
+  return vfray::structuredTets(n, n, n, split, vfray::foldedCube,
+    [](const glm::dvec3& p) { return std::sin(5.0 * p.x) * std::cos(3.0 * p.y) + 0.8 * p.z; });
+}
+
+vfray::Scene foldedScene(vfray::HexSplit split, double azimuth, double elevation)
+{
+  vfray::Scene s;
+  s.mesh = foldedMesh(12, split);
+  const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+  s.tf = vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.4f);
+  s.camera = vfray::orbitCamera(s.mesh, azimuth, elevation, 30.0, 128, 128);
+  return s;
+}
+
+/// Tets whose signed volume is negative in the mesh's own point order, against the same
+/// grid unfolded: those the fold inverted.
+std::size_t invertedByFold(int n, vfray::HexSplit split)
+{
+  const vfray::HostMesh straight =
+    vfray::structuredTets(n, n, n, split, vfray::unitCube, [](const glm::dvec3&) { return 0.0; });
+  auto sign = [](const vfray::HostMesh& m, std::size_t t) {
+    glm::dvec3 v[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      const std::size_t p = std::size_t(m.tets[4 * t + k]);
+      v[k] = glm::dvec3(m.points[3 * p], m.points[3 * p + 1], m.points[3 * p + 2]);
+    }
+    return glm::dot(v[1] - v[0], glm::cross(v[2] - v[0], v[3] - v[0])) > 0.0;
+  };
+  const vfray::HostMesh folded = foldedMesh(n, split);
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < folded.numTets(); ++t)
+    count += sign(folded, t) != sign(straight, t) ? 1 : 0;
+  return count;
+}
+
+} // namespace
+
+TEST(Tangled, FoldedFacesAreCut)
+{
+  for (vfray::HexSplit split : { vfray::HexSplit::Six, vfray::HexSplit::Five })
+  {
+    const vfray::HostMesh folded = foldedMesh(12, split);
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(folded));
+    const vfray::Layout straight = vfray::buildLayout(vfray::arraysOf(
+      vfray::structuredTets(12, 12, 12, split, vfray::unitCube, [](const glm::dvec3& p) { return p.x; })));
+    EXPECT_GT(invertedByFold(12, split), 100u) << "the test mesh should be tangled";
+    EXPECT_GT(L.stats.numFoldedFaces, 100u);
+    EXPECT_EQ(straight.stats.numFoldedFaces, 0u);
+    // The same triangles; each folded face becomes two boundary faces.
+    EXPECT_EQ(L.stats.numFaces, straight.stats.numFaces);
+    EXPECT_EQ(L.stats.numBoundaryFaces, straight.stats.numBoundaryFaces + 2 * L.stats.numFoldedFaces);
+    std::size_t open = 0;
+    for (const glm::ivec4& nb : L.conTet)
+      for (int f = 0; f < 4; ++f)
+        open += nb[f] < 0 ? 1 : 0;
+    EXPECT_EQ(open, L.stats.numBoundaryFaces) << "every cut face is open on both sides";
+  }
+  // Neither a non-convex mesh nor an untangled one with inverted point order folds.
+  vfray::HostMesh shell = vfray::defaultSceneMesh(4);
+  EXPECT_EQ(vfray::buildLayout(vfray::arraysOf(shell)).stats.numFoldedFaces, 0u);
+  for (std::size_t t = 0; t < shell.numTets(); ++t)
+    std::swap(shell.tets[4 * t + 2], shell.tets[4 * t + 3]);
+  EXPECT_EQ(vfray::buildLayout(vfray::arraysOf(shell)).stats.numFoldedFaces, 0u);
+}
+
+TEST(Tangled, TwoTetsOnOneSideOfTheirFace)
+{
+  // Tets (0, 1, 2, 3) and (0, 1, 2, 4) share the face (0, 1, 2), with points 3 and 4
+  // both above it: the smallest fold.
+  vfray::HostMesh m;
+  m.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2f, 0.2f, 1, 0.3f, 0.3f, 0.5f };
+  m.scalars = { 0, 1, 2, 3, 4 };
+  m.tets = { 0, 1, 2, 3, 0, 1, 2, 4 };
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
+  EXPECT_EQ(L.stats.numFoldedFaces, 1u);
+  EXPECT_EQ(L.stats.numBoundaryFaces, 8u);
+  for (const glm::ivec4& nb : L.conTet)
+    EXPECT_EQ(nb, glm::ivec4(-1));
+}
+
+TEST(Tangled, FoldedGridAgainstReference)
+{
+  // Views across the Z fold, along it, from above onto the part pushed through the top
+  // face, from below and obliquely. Before the cut, rays were lost there (up to 582
+  // pixels of 128^2 left empty, RMSE 0.08, max 0.8).
+  for (vfray::HexSplit split : { vfray::HexSplit::Six, vfray::HexSplit::Five })
+    for (const auto& view : { std::pair{ 0.0, 0.0 }, std::pair{ 90.0, 0.0 }, std::pair{ 35.0, 25.0 },
+           std::pair{ 0.0, 80.0 }, std::pair{ 20.0, -70.0 } })
+    {
+      const vfray::Scene s = foldedScene(split, view.first, view.second);
+      vfray::RenderStats stats;
+      vfray_test::renderLibrary(s, {}, &stats);
+      EXPECT_EQ(stats.truncatedRays, 0u);
+      const vfref::ImageError e = vfray_test::compareWithReference(s); // no pixel lost
+      std::printf(
+        "split %d view (%g, %g): RMSE %.3g max %.3g\n", int(split), view.first, view.second, e.rmseRGBA, e.maxRGBA);
+      // Where layers overlap, the scalar is that of the interval reaching a point first
+      // here and of the cell whose segment begins first in the reference: both linear
+      // interpolants of one smooth field, apart by its interpolation error. Measured on
+      // OpenMP: RMSE up to 1.3e-4, max 6e-3.
+      EXPECT_LT(e.rmseRGBA, 5e-4);
+      EXPECT_LT(e.maxRGBA, 2e-2);
+    }
+}
