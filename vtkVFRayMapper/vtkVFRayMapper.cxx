@@ -235,6 +235,11 @@ vtkIdType vtkVFRayMapper::GetNumberOfReorientedTets()
   return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numReoriented) : 0;
 }
 
+vtkIdType vtkVFRayMapper::GetNumberOfFoldedFaces()
+{
+  return this->Internals->Layout ? vtkIdType(this->Internals->Layout->stats.numFoldedFaces) : 0;
+}
+
 vtkIdType vtkVFRayMapper::GetNumberOfCollapsedTets()
 {
   return this->Internals->Layout ? vtkIdType(this->Internals->CollapsedTets) : 0;
@@ -503,6 +508,17 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
         vtkWarningMacro(<< "the input has " << layout->stats.numZeroVolume
                         << " zero-volume (flat) tetrahedra: they are kept for connectivity and "
                            "contribute nothing to the image");
+      const vfray::LayoutStats& st = layout->stats;
+      if (st.numFoldedFaces)
+        vtkWarningMacro(<< "the mesh is tangled: " << st.numFoldedFaces
+                        << " faces are folded (both their cells lie on one side, so cells overlap) and "
+                        << st.numReoriented
+                        << " tetrahedra are inverted; overlapping parts are drawn as separate layers, each "
+                           "point of a ray once. Untangle the mesh where this is not intended");
+      else if (st.numReoriented)
+        vtkWarningMacro(<< "the input has " << st.numReoriented
+                        << " inverted tetrahedra (negative volume in VTK's point order): they are reoriented and "
+                           "drawn");
       in.Layout = std::move(layout);
       this->UpdateProgress(1.0);
     }
@@ -697,6 +713,7 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBoundaryFaces: " << this->GetNumberOfBoundaryFaces() << "\n";
   os << indent << "NumberOfZeroVolumeTets: " << this->GetNumberOfZeroVolumeTets() << "\n";
   os << indent << "NumberOfReorientedTets: " << this->GetNumberOfReorientedTets() << "\n";
+  os << indent << "NumberOfFoldedFaces: " << this->GetNumberOfFoldedFaces() << "\n";
   os << indent << "NumberOfCollapsedTets: " << this->GetNumberOfCollapsedTets() << "\n";
   os << indent << "LastRenderTimeMs: " << this->LastRenderTimeMs << "\n";
   os << indent << "LastRayCastTimeMs: " << this->LastRayCastTimeMs << "\n";

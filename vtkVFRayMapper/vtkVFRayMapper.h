@@ -57,8 +57,12 @@
  * no 3D cell at all, a singular volume matrix) is reported with vtkErrorMacro and the
  * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
  * are not errors: they are kept (and reoriented) by the layout and counted
- * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), and zero-volume ones are
- * reported with one vtkWarningMacro per layout build. Nor are tets that repeat a point
+ * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), each reported with one
+ * vtkWarningMacro per layout build. Nor are tangled meshes, whose cells overlap: a face
+ * whose two cells lie on one side of it is folded and cut (GetNumberOfFoldedFaces), the
+ * overlapping parts are drawn as separate layers and each point of a ray is integrated
+ * once (cuda/README.md, "Tangled meshes"), with one warning per layout build giving the
+ * counts of folded faces and inverted tets. Nor are tets that repeat a point
  * id (collapsed cells, which merging coincident points makes, as ParaView's parallel
  * redistribution does): they are left out, with one warning per layout build
  * (GetNumberOfCollapsedTets).
@@ -232,8 +236,9 @@ public:
   ///@{
   /**
    * Figures of the current layout: bytes per tet (all memory the backend holds for the
-   * mesh over the tet count), tets, boundary faces, zero-volume and reoriented tets, and
-   * the input's tets left out for repeating a point. 0 without a layout.
+   * mesh over the tet count), tets, boundary faces, zero-volume and reoriented tets,
+   * folded faces (a tangled mesh's, cut into boundary faces), and the input's tets left
+   * out for repeating a point. 0 without a layout.
    */
   double GetBytesPerTet();
   vtkTypeUInt64 GetLayoutBytes();
@@ -241,6 +246,7 @@ public:
   vtkIdType GetNumberOfBoundaryFaces();
   vtkIdType GetNumberOfZeroVolumeTets();
   vtkIdType GetNumberOfReorientedTets();
+  vtkIdType GetNumberOfFoldedFaces();
   vtkIdType GetNumberOfCollapsedTets();
   ///@}
 

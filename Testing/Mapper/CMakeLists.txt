@@ -82,6 +82,8 @@ vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_vectors)
 # Cells that are not 3D left out; quadratic tetrahedra split.
 vfray_mapper_test(test_mapper_cell_types)
+# A tangled mesh of hexahedra: folded faces cut and warned of, against the reference.
+vfray_mapper_test(test_mapper_tangled)
 vfray_mapper_test(test_mapper_scene)
 # The window against the mapper's own rays, in 8 bits and in a float framebuffer.
 vfray_mapper_test(test_mapper_display)

@@ -263,12 +263,13 @@ TEST(MapperInput, ZeroVolumeAndInvertedTetsAreNotErrors)
   EXPECT_EQ(s.mapper->GetNumberOfReorientedTets(), 1);
   EXPECT_EQ(s.mapper->GetNumberOfZeroVolumeTets(), 1);
   EXPECT_TRUE(drew(s.mapper));
-  // The flat tet is reported once per layout build, as a warning.
-  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  // The flat and the inverted tet are reported once per layout build, as warnings.
+  EXPECT_EQ(warnings.messages.size(), 2u) << warnings.all();
   EXPECT_TRUE(warnings.contains("the input has 1 zero-volume (flat) tetrahedra")) << warnings.all();
+  EXPECT_TRUE(warnings.contains("the input has 1 inverted tetrahedra")) << warnings.all();
   s.renderer->GetActiveCamera()->Azimuth(10.0);
   s.window->Render();
-  EXPECT_EQ(warnings.messages.size(), 1u) << warnings.all();
+  EXPECT_EQ(warnings.messages.size(), 2u) << warnings.all();
 }
 
 TEST(MapperInput, CollapsedTetsAreLeftOut)
