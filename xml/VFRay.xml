@@ -101,7 +101,47 @@
 
     <Extension name="UnstructuredGridRepresentation">
       <Documentation>
-        Adds "VF-Ray Volume" to the representation types of unstructured grids.
+        Adds "VF-Ray Volume" to the representation types of unstructured grids (and
+        composite datasets of them).
+      </Documentation>
+      <RepresentationType subproxy="VFRayVolumeRepresentation" text="VF-Ray Volume" />
+      <SubProxy>
+        <Proxy name="VFRayVolumeRepresentation"
+               proxygroup="representations"
+               proxyname="VFRayVolumeRepresentation" />
+        <!-- The colour map, opacity function, unit distance and colouring array are the
+             Volume representation's: switching between the two keeps them. -->
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="SelectMapper" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="VF-Ray">
+            <Property name="VFRayBackend" />
+            <Property name="VFRayIntegration" />
+            <Property name="VFRayEarlyTermination" />
+            <Property name="VFRaySampleDistance" />
+            <Property name="VFRayNumberOfThreads" />
+            <Property name="ScalarOpacityUnitDistance"
+                      exposed_name="VFRayScalarOpacityUnitDistance" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator"
+                                       mode="visibility"
+                                       property="Representation"
+                                       value="VF-Ray Volume" />
+            </Hints>
+          </PropertyGroup>
+          <Property name="VFRayActiveBackend" />
+          <Property name="VFRayLastRenderTime" />
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+    <Extension name="StructuredGridRepresentation">
+      <Documentation>
+        Adds "VF-Ray Volume" to the representation types of structured grids (and
+        multiblock datasets of them, as the PLOT3D reader gives), as ParaView's Volume
+        is offered there.
       </Documentation>
       <RepresentationType subproxy="VFRayVolumeRepresentation" text="VF-Ray Volume" />
       <SubProxy>

@@ -1,6 +1,6 @@
 # Tests of the ParaView plugin VFRay (label paraview), under xvfb-run like the rest:
-# pvbatch scenes against the mapper's baselines, a state file round trip, loading
-# through PV_PLUGIN_PATH and from an installed tree, 4 MPI ranks against 1, client-server
+# pvbatch scenes against the mapper's baselines, composite datasets, a state file round
+# trip, loading through PV_PLUGIN_PATH and from an installed tree, 4 MPI ranks against 1, client-server
 # with pvserver, and the paraview GUI (an XML test: Tools > Manage Plugins, the
 # representation toolbar, the Properties panel, an image comparison).
 find_program(VFRAY_PVBATCH pvbatch)
@@ -29,6 +29,10 @@ endfunction()
 if(VFRAY_PVBATCH)
   vfray_paraview_test(pvbatch_scenes
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_pvbatch_scenes.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
+  vfray_paraview_test(composite
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_composite.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
+  vfray_paraview_test(no_array
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_no_array.py ${_pv_out})
   vfray_paraview_test(settings
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_settings.py ${_pv_out})
   vfray_paraview_test(state_file.save

@@ -10,7 +10,7 @@ import os
 import sys
 
 from paraview import simple as pvs
-from vfray_pv_images import difference  # noqa: F401  (for the tests)
+from vfray_pv_images import difference, read_png  # noqa: F401  (for the tests)
 from vtkmodules.vtkRenderingCore import vtkCamera
 
 BASELINES = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'Data', 'Baseline')
@@ -92,6 +92,20 @@ def blunt_fin(folder):
     merged.UpdatePipeline()
     lo, hi = merged.PointData['Density'].GetRange()
     return merged, 'Density', (lo, hi, 0.6, 0.5), 256
+
+
+def plot3d(folder):
+    """Blunt Fin as the PLOT3D reader gives it (a multiblock of one structured grid),
+    with the array, transfer function and size of the scene "BluntFin"; None without
+    data."""
+    xyz = os.path.join(folder, 'bluntfinxyz.bin')
+    q = os.path.join(folder, 'bluntfinq.bin')
+    if not (os.path.exists(xyz) and os.path.exists(q)):
+        return None
+    reader = pvs.PLOT3DReader(registrationName='bluntfin.plot3d', FileName=xyz, QFileName=[q])
+    reader.UpdatePipeline()
+    lo, hi = reader.PointData['Density'].GetRange()
+    return reader, 'Density', (lo, hi, 0.6, 0.5), 256
 
 
 def show_vfray(source, view, array, tf, backend='OpenMP'):

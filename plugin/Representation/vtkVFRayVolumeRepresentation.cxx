@@ -2,6 +2,7 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
+#include "vtkDataObject.h"
 #include "vtkDataSet.h"
 #include "vtkInformation.h"
 #include "vtkObjectFactory.h"
@@ -40,6 +41,18 @@ vtkVFRayVolumeRepresentation::~vtkVFRayVolumeRepresentation() = default;
 void vtkVFRayVolumeRepresentation::SetActiveVolumeMapper(const char*)
 {
   this->Superclass::SetActiveVolumeMapper(MapperName);
+}
+
+//------------------------------------------------------------------------------
+int vtkVFRayVolumeRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  // The superclass's types and vtkStructuredGridVolumeRepresentation's: the
+  // preprocessor merges blocks and splits every cell into tetrahedra.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGridBase");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
 }
 
 //------------------------------------------------------------------------------
@@ -135,8 +148,32 @@ int vtkVFRayVolumeRepresentation::ProcessViewRequest(
     {
       this->Actor->SetMapper(nullptr);
     }
+    else if (!this->HasColorArray())
+    {
+      // Volume picks an array when chosen on Solid Color; ParaView 5.11 does that for
+      // its own representation types only. Say so rather than draw an empty view.
+      if (!this->WarnedNoColorArray)
+      {
+        vtkWarningMacro(<< "VF-Ray Volume has no array to draw: colour the data by a point or cell "
+                           "array (the colour toolbar, or ColorBy in Python)");
+        this->WarnedNoColorArray = true;
+      }
+      this->Actor->SetMapper(nullptr);
+    }
+    else
+    {
+      this->WarnedNoColorArray = false;
+    }
   }
   return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkVFRayVolumeRepresentation::HasColorArray()
+{
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* name = info && info->Has(vtkDataObject::FIELD_NAME()) ? info->Get(vtkDataObject::FIELD_NAME()) : nullptr;
+  return name && name[0];
 }
 
 //------------------------------------------------------------------------------

@@ -17,7 +17,14 @@
  * role, and a still render always uses ImageSampleDistance.
  *
  * A rank whose piece holds no cells draws nothing and reports nothing (in parallel
- * that is a normal state, not bad input).
+ * that is a normal state, not bad input). Without a colouring array (Solid Color) it
+ * draws nothing and warns once, saying to colour by an array: ParaView 5.11 picks one
+ * itself only for its own Volume.
+ *
+ * It takes what ParaView's Volume takes of the datasets VF-Ray can draw: unstructured
+ * grids, structured grids (the PLOT3D reader's, say) and composite datasets (multiblock
+ * or partitioned) of them, whose blocks the inherited preprocessor merges into one grid
+ * and splits into tetrahedra, drawn as one volume.
  */
 #ifndef vtkVFRayVolumeRepresentation_h
 #define vtkVFRayVolumeRepresentation_h
@@ -82,11 +89,20 @@ protected:
   vtkVFRayVolumeRepresentation();
   ~vtkVFRayVolumeRepresentation() override;
 
+  /**
+   * Unstructured grids, structured grids and composite datasets.
+   */
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
 private:
   vtkVFRayVolumeRepresentation(const vtkVFRayVolumeRepresentation&) = delete;
   void operator=(const vtkVFRayVolumeRepresentation&) = delete;
 
+  /// Whether the colouring array (ParaView's ColorArrayName) names an array.
+  bool HasColorArray();
+
   vtkSmartPointer<vtkVFRayMapper> Mapper;
+  bool WarnedNoColorArray = false; ///< once until an array is chosen
 };
 
 #endif
