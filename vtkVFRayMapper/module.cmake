@@ -66,7 +66,11 @@ if(VFRAY_WRAP_PYTHON)
   # extension module is vfray.vtkVFRay).
   set(_vfray_init "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}/vfray/__init__.py")
   configure_file("${CMAKE_CURRENT_LIST_DIR}/__init__.py.in" "${_vfray_init}" @ONLY)
-  install(FILES "${_vfray_init}" DESTINATION "${VFRAY_PYTHON_MODULE_DESTINATION}/vfray")
+  # vfray.pyvista: the route from PyVista (imports PyVista only when used).
+  configure_file("${CMAKE_CURRENT_LIST_DIR}/pyvista.py"
+    "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}/vfray/pyvista.py" COPYONLY)
+  install(FILES "${_vfray_init}" "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}/vfray/pyvista.py"
+    DESTINATION "${VFRAY_PYTHON_MODULE_DESTINATION}/vfray")
   set(VFRAY_PYTHONPATH "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}")
 endif()
 set(BUILD_SHARED_LIBS "${_vfray_shared}")

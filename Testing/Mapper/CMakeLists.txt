@@ -9,6 +9,13 @@ if(VFRAY_WRAP_PYTHON)
     COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_import.py)
   set_tests_properties(vtkVFRayMapper.python.import PROPERTIES
     LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
+  # vfray.pyvista with PyVista 0.44, which the test installs into the build tree from
+  # the package index (skipped where it cannot).
+  add_test(NAME vtkVFRayMapper.python.pyvista
+    COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_pyvista.py
+      ${CMAKE_CURRENT_BINARY_DIR}/pyvista-site ${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md)
+  set_tests_properties(vtkVFRayMapper.python.pyvista PROPERTIES
+    LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}" SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 set(_vfray_mapper_test_vtk VTK::CommonCore VTK::CommonDataModel VTK::FiltersGeneral
