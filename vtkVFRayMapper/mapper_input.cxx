@@ -142,6 +142,13 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
           }
           continue;
         }
+        if (type == VTK_BEZIER_TETRAHEDRON || type == VTK_BEZIER_HEXAHEDRON || type == VTK_BEZIER_WEDGE ||
+          type == VTK_BEZIER_PYRAMID)
+          // Their control points are not on the cell: a split on them would draw the
+          // control net, not the cell. vtkTessellatorFilter evaluates the cells.
+          throw vfray::Error("cell " + std::to_string(c) + " is a Bezier cell (" + cellTypeName(type) +
+            "), whose control points do not lie on it: tessellate the grid first with vtkTessellatorFilter "
+            "(ParaView: Tessellate), which evaluates the cells, then draw its output");
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
           "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, polyhedra, quadratic tetrahedra, "
           "wedges and pyramids, quadratic and triquadratic hexahedra, Lagrange tetrahedra, wedges and hexahedra (split "
