@@ -8,6 +8,7 @@
 #include <vtkCellTypes.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkDataSetTriangleFilter.h>
 #include <vtkFloatArray.h>
 #include <vtkIdList.h>
@@ -17,6 +18,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkTessellatorFilter.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <cmath>
@@ -34,14 +36,21 @@ std::string cellTypeName(int type)
   return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
 }
 
-/// Whether a Lagrange cell of `type` with `n` points has a uniform order p >= 1.
-bool uniformLagrange(int type, vtkIdType n)
+bool isBezier(int type)
 {
+  return type == VTK_BEZIER_TETRAHEDRON || type == VTK_BEZIER_HEXAHEDRON || type == VTK_BEZIER_WEDGE;
+}
+
+/// Whether a Lagrange or Bezier cell of `type` with `n` points has a uniform order p >= 1.
+bool uniformOrder(int type, vtkIdType n)
+{
+  const bool tet = type == VTK_LAGRANGE_TETRAHEDRON || type == VTK_BEZIER_TETRAHEDRON;
+  const bool wedge = type == VTK_LAGRANGE_WEDGE || type == VTK_BEZIER_WEDGE;
   for (vtkIdType p = 1; p <= 64; ++p)
   {
-    const vtkIdType count = type == VTK_LAGRANGE_TETRAHEDRON ? (p + 1) * (p + 2) * (p + 3) / 6
-      : type == VTK_LAGRANGE_WEDGE                           ? (p + 1) * (p + 1) * (p + 2) / 2
-                                                             : (p + 1) * (p + 1) * (p + 1);
+    const vtkIdType count = tet ? (p + 1) * (p + 2) * (p + 3) / 6
+      : wedge                   ? (p + 1) * (p + 1) * (p + 2) / 2
+                                : (p + 1) * (p + 1) * (p + 1);
     if (count == n)
       return true;
   }
@@ -50,10 +59,11 @@ bool uniformLagrange(int type, vtkIdType n)
 
 /// Checks every cell: a supported 3D type with the right number of points, all point ids
 /// in range. Cells that are not 3D (vertices, lines, faces) are not checked: they are left
-/// out, and `flat` receives how many and `flatTypes` the names of their types. Returns
-/// whether any cell needs splitting into tets.
-bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& flatTypes)
+/// out, and `flat` receives how many and `flatTypes` the names of their types; `bezier`
+/// whether any cell is a Bezier cell. Returns whether any cell needs splitting into tets.
+bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& flatTypes, bool& bezier)
 {
+  bezier = false;
   const vtkIdType numPoints = grid->GetNumberOfPoints();
   const vtkIdType numCells = grid->GetNumberOfCells();
   vtkNew<vtkIdList> scratch;
@@ -102,6 +112,14 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
       case VTK_LAGRANGE_HEXAHEDRON:
         expected = -2; // of a uniform order: checked below
         break;
+      // Tessellated by vtkTessellatorFilter, which evaluates them: their control points
+      // are off the cell, so a split on them would draw the control net.
+      case VTK_BEZIER_TETRAHEDRON:
+      case VTK_BEZIER_WEDGE:
+      case VTK_BEZIER_HEXAHEDRON:
+        expected = -2;
+        bezier = true;
+        break;
       case VTK_POLYHEDRON:
       {
         // Split by vtkDataSetTriangleFilter (vtkPolyhedron::Triangulate); its faces must
@@ -142,16 +160,10 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
           }
           continue;
         }
-        if (type == VTK_BEZIER_TETRAHEDRON || type == VTK_BEZIER_HEXAHEDRON || type == VTK_BEZIER_WEDGE ||
-          type == VTK_BEZIER_PYRAMID)
-          // Their control points are not on the cell: a split on them would draw the
-          // control net, not the cell. vtkTessellatorFilter evaluates the cells.
-          throw vfray::Error("cell " + std::to_string(c) + " is a Bezier cell (" + cellTypeName(type) +
-            "), whose control points do not lie on it: tessellate the grid first with vtkTessellatorFilter "
-            "(ParaView: Tessellate), which evaluates the cells, then draw its output");
         throw vfray::Error("cell " + std::to_string(c) + " has the unsupported type " + cellTypeName(type) +
           "; supported: tetrahedra, hexahedra, voxels, wedges, pyramids, polyhedra, quadratic tetrahedra, "
-          "wedges and pyramids, quadratic and triquadratic hexahedra, Lagrange tetrahedra, wedges and hexahedra (split "
+          "wedges and pyramids, quadratic and triquadratic hexahedra, Lagrange and Bezier tetrahedra, wedges and "
+          "hexahedra (split "
           "the others into "
           "tetrahedra first, for example with vtkDataSetTriangleFilter)");
     }
@@ -161,9 +173,10 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
     grid->GetCellPoints(c, n, ids, scratch);
     if (expected == -2 && grid->GetCellData()->GetHigherOrderDegrees())
       throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) +
-        ") is of the orders the cell array HigherOrderDegrees gives; orders by direction are not supported: "
-        "split the cells into tetrahedra first (for example with vtkDataSetTriangleFilter)");
-    if (expected == -2 && !uniformLagrange(type, n))
+        ") is of the orders the cell array HigherOrderDegrees gives; orders by direction are not supported: " +
+        (isBezier(type) ? "tessellate the grid first (vtkTessellatorFilter)"
+                        : "split the cells into tetrahedra first (for example with vtkDataSetTriangleFilter)"));
+    if (expected == -2 && !uniformOrder(type, n))
       throw vfray::Error("cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " + std::to_string(n) +
         " points, not the number of a uniform order (of order p, a tetrahedron has (p+1)(p+2)(p+3)/6, a wedge "
         "(p+1)^2(p+2)/2, a hexahedron (p+1)^3)");
@@ -250,6 +263,52 @@ std::vector<float> scalarValues(
   return v;
 }
 
+/// The grid tessellated into linear cells by vtkTessellatorFilter, which evaluates its
+/// Bezier cells (points are added, shared between the cells), with `scalars` carried as
+/// the point or cell array "vtkVFRayScalars". The chord error is relative to the grid's
+/// size, so the tessellation does not depend on its units.
+vtkSmartPointer<vtkUnstructuredGrid> tessellate(
+  vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, const std::function<void(double)>& progress)
+{
+  vtkNew<vtkUnstructuredGrid> bare;
+  bare->SetPoints(grid->GetPoints());
+  bare->Allocate(grid->GetNumberOfCells());
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    if (grid->GetCellType(c) == VTK_POLYHEDRON)
+      vtkUnstructuredGrid::SafeDownCast(grid)->GetFaceStream(c, ids); // checked by checkCells
+    else
+      grid->GetCellPoints(c, ids);
+    bare->InsertNextCell(grid->GetCellType(c), ids);
+  }
+  vtkSmartPointer<vtkDataArray> copy = vtk::TakeSmartPointer(scalars->NewInstance());
+  copy->ShallowCopy(scalars);
+  copy->SetName("vtkVFRayScalars");
+  (cellScalars ? static_cast<vtkDataSetAttributes*>(bare->GetCellData()) : bare->GetPointData())->AddArray(copy);
+  // What the Bezier cells read of their grid besides the points.
+  if (vtkDataArray* w = grid->GetPointData()->GetRationalWeights())
+    bare->GetPointData()->SetRationalWeights(w);
+
+  vtkNew<vtkTessellatorFilter> filter;
+  filter->SetInputData(bare);
+  filter->SetOutputDimension(3);
+  filter->MergePointsOn();
+  filter->SetMaximumNumberOfSubdivisions(3);
+  double b[6];
+  grid->GetBounds(b);
+  filter->SetChordError(
+    1e-3 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4])));
+  ProgressForward forward{ &progress, 0.05, 0.5 };
+  vtkNew<vtkCallbackCommand> onProgress;
+  onProgress->SetCallback(&ProgressForward::call);
+  onProgress->SetClientData(&forward);
+  filter->AddObserver(vtkCommand::ProgressEvent, onProgress);
+  filter->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> out = filter->GetOutput();
+  return out;
+}
+
 } // namespace
 
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
@@ -275,7 +334,24 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   // does not check).
   std::size_t flat = 0;
   std::string flatTypes;
-  const bool split = checkCells(grid, flat, flatTypes);
+  bool bezier = false;
+  const bool split = checkCells(grid, flat, flatTypes, bezier);
+  if (bezier)
+  {
+    // Converted as the tessellation (its cells all linear), whose tets then refer to
+    // its points and cells, not the input's.
+    vtkSmartPointer<vtkUnstructuredGrid> t = tessellate(grid, scalars, cellScalars, progress);
+    vtkDataArray* carried = (cellScalars ? static_cast<vtkDataSetAttributes*>(t->GetCellData()) : t->GetPointData())
+                              ->GetArray("vtkVFRayScalars");
+    if (!carried)
+      throw vfray::Error("the scalars were lost in the tessellation of the Bezier cells");
+    vfray::HostMesh mesh = convertInput(
+      t, carried, cellScalars, component, [&](double p) { report(0.5 + 0.5 * p); }, toWorld, splitOut, collapsed,
+      tetCellsOut, leftOut, leftOutTypes);
+    if (splitOut)
+      *splitOut = true;
+    return mesh;
+  }
   if (leftOut)
     *leftOut = flat;
   if (leftOutTypes)
@@ -409,6 +485,14 @@ std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* s
   const std::vector<vtkIdType>& tetCells)
 {
   checkScalars(grid, scalars, cellScalars, component);
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+    if (isBezier(grid->GetCellType(c)))
+    {
+      // The layout's points and tets are the tessellation's: the same again for the
+      // same geometry, so its scalars fit the layout.
+      vfray::HostMesh mesh = convertInput(grid, scalars, cellScalars, component, {});
+      return cellScalars ? mesh.cellScalars : mesh.scalars;
+    }
   return scalarValues(scalars, cellScalars, component, grid->GetNumberOfPoints(), tetCells);
 }
 

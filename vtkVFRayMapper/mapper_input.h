@@ -41,7 +41,8 @@ constexpr int kMagnitude = -1;
 /// `leftOut` receives how many and `leftOutTypes` their type names; a grid of such cells only is an error. Quadratic
 /// tetrahedra, wedges, pyramids and hexahedra and triquadratic hexahedra are split by the filter's ordered triangulator
 /// on their own points, polyhedra by vtkPolyhedron::Triangulate on theirs (no point is added, so point scalars stay as
-/// they are).
+/// they are). A grid with Bezier cells (tetrahedra, wedges, hexahedra of a uniform order) is tessellated as a whole by
+/// vtkTessellatorFilter, which evaluates them: the mesh's points and `tetCells` are then the tessellation's.
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr,
   std::size_t* collapsed = nullptr, std::vector<vtkIdType>* tetCells = nullptr, std::size_t* leftOut = nullptr,
@@ -49,8 +50,9 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
 
 /// The scalars of a grid convertInput converted (its geometry unchanged), for
 /// vfray::updateScalars: one value per point, or with `cellScalars` one per kept tet,
-/// `tetCells` as convertInput gave them. Throws vfray::Error as convertInput does for
-/// missing scalars, a bad component, a wrong length or non-finite values.
+/// `tetCells` as convertInput gave them (of a grid with Bezier cells, the scalars of its
+/// tessellation again). Throws vfray::Error as convertInput does for missing scalars, a
+/// bad component, a wrong length or non-finite values.
 std::vector<float> convertScalars(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::vector<vtkIdType>& tetCells);
 

@@ -12,7 +12,9 @@
  * a quad face shared by two cells the same way in both, so the tets stay conforming.
  * Quadratic tetrahedra, wedges, pyramids and hexahedra, triquadratic hexahedra, Lagrange
  * tetrahedra, wedges and hexahedra of a uniform order, and polyhedra are split by the
- * same filter on their own points (no point is added). Cells that are not 3D (vertices,
+ * same filter on their own points (no point is added). Bezier tetrahedra, wedges and
+ * hexahedra, whose control points are off the cell, are tessellated by
+ * vtkTessellatorFilter, which evaluates them (adding points). Cells that are not 3D (vertices,
  * lines, faces) are left out, with one warning giving their count. Point or cell scalars are chosen as in every VTK
  * volume mapper (SetScalarMode, SelectScalarArray). Cell scalars are rendered exactly, as constant in each cell.
  *

@@ -15,6 +15,7 @@
 #include <vtkHigherOrderTetra.h>
 #include <vtkHigherOrderWedge.h>
 #include <vtkIdList.h>
+#include <vtkTessellatorFilter.h>
 
 #include <gtest/gtest.h>
 
@@ -519,4 +520,136 @@ TEST(MapperCellTypes, LagrangeTetsDrawAsTheTets)
   }
   tets->GetPointData()->SetScalars(s);
   expectDrawsAsLinear(tets, VTK_LAGRANGE_TETRAHEDRON, "Lagrange tets", 10);
+}
+
+TEST(MapperCellTypes, BezierTetsDrawAsTheTets)
+{
+  // Of order 2, the control points on the linear tets: the cells are the tets and the
+  // field linear (Bernstein polynomials reproduce linear functions).
+  auto tets = wavelet(3);
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  for (vtkIdType i = 0; i < tets->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    tets->GetPoint(i, x);
+    s->InsertNextValue(x[0] + x[1] + x[2]);
+  }
+  tets->GetPointData()->SetScalars(s);
+  expectDrawsAsLinear(tets, VTK_BEZIER_TETRAHEDRON, "Bezier tets", 10);
+}
+
+TEST(MapperCellTypes, BezierHexahedraDrawAsTheHexahedra)
+{
+  // Of order 2 (27 control points).
+  expectDrawsAsLinear(cubeBlock(3), VTK_BEZIER_HEXAHEDRON, "Bezier hexahedra", 27);
+}
+
+TEST(MapperCellTypes, CurvedBezierCellsAreEvaluated)
+{
+  // One quadratic Bezier tet whose control point of edge (0, 1) is pulled down by 0.6:
+  // the edge, a parabola, reaches z = -0.3 of the control point's -0.6. The mapper's
+  // image is that of a fine tessellation of the cell (vtkTessellatorFilter, made here
+  // with 5 subdivisions and a chord error of 1e-5), not that of the control net (the same
+  // points as a Lagrange tet, which the mapper splits on its points).
+  const double corner[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  const int edges[6][2] = { { 0, 1 }, { 1, 2 }, { 2, 0 }, { 0, 3 }, { 1, 3 }, { 2, 3 } };
+  auto cellOf = [&](int type) {
+    auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    vtkNew<vtkPoints> pts;
+    vtkNew<vtkDoubleArray> s;
+    s->SetName("s");
+    for (const auto& c : corner)
+      pts->InsertNextPoint(c);
+    for (const auto& e : edges)
+    {
+      double m[3];
+      for (int k = 0; k < 3; ++k)
+        m[k] = 0.5 * (corner[e[0]][k] + corner[e[1]][k]);
+      if (e[0] == 0 && e[1] == 1)
+        m[2] -= 0.6;
+      pts->InsertNextPoint(m);
+    }
+    for (vtkIdType i = 0; i < 10; ++i)
+      s->InsertNextValue(double(i % 4));
+    g->SetPoints(pts);
+    g->GetPointData()->SetScalars(s);
+    const vtkIdType ids[10] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+    g->InsertNextCell(type, 10, ids);
+    return g;
+  };
+  auto bezier = cellOf(VTK_BEZIER_TETRAHEDRON);
+  vtkNew<vtkTessellatorFilter> fine;
+  fine->SetInputData(bezier);
+  fine->SetOutputDimension(3);
+  fine->MergePointsOn();
+  fine->SetMaximumNumberOfSubdivisions(5);
+  fine->SetChordError(1e-5);
+  fine->Update();
+  double lowest[6];
+  fine->GetOutput()->GetBounds(lowest);
+  EXPECT_NEAR(lowest[4], -0.3, 1e-3) << "the tessellation should reach the parabola's lowest point";
+
+  const vfray::TransferFunction tf = vfray::rainbowTF(0.0f, 3.0f, 0.9f, 0.3f);
+  auto property = propertyOf(tf);
+  auto drawAt = [&](vtkDataSet* grid) {
+    Stage st(grid, property, 64, 64);
+    // One camera for all three: the control net's bounds, seen from the side of the
+    // pulled edge.
+    st.renderer->ResetCamera(-0.1, 1.1, -0.1, 1.1, -0.7, 1.1);
+    st.renderer->GetActiveCamera()->Elevation(-15);
+    st.renderer->ResetCameraClippingRange();
+    EventLog errors(st.mapper);
+    st.window->Render();
+    EXPECT_DRAWN_BY(st.mapper);
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    return lastImage(st.mapper);
+  };
+  const std::vector<float> ours = drawAt(bezier), reference = drawAt(fine->GetOutput()),
+                           net = drawAt(cellOf(VTK_LAGRANGE_TETRAHEDRON));
+  const Error e = rgbError(reference, ours), n = rgbError(reference, net);
+  std::printf("curved Bezier tet vs its fine tessellation: RMSE(RGB) %.3g, max %.3g; the control net: %.3g\n", e.rmse,
+    e.max, n.rmse);
+  EXPECT_GT(maxAlpha(ours), 0.2f);
+  // 3 subdivisions with a chord error of 1e-3 of the size against 5 and 1e-5: the
+  // parabola's chords differ by under 1e-3, at the cell's silhouette.
+  EXPECT_LE(e.rmse, 2e-3);
+  EXPECT_GT(n.rmse, 5 * e.rmse) << "the control net should draw otherwise";
+}
+
+TEST(MapperCellTypes, BezierScalarSwitchReplacesOnlyTheScalars)
+{
+  // Another point array of the Bezier grid: the tessellation is made again for its
+  // values, and the layout keeps its geometry; the image is a fresh mapper's.
+  auto high = higherOrder(cubeBlock(2), VTK_BEZIER_HEXAHEDRON, 27);
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("t");
+  for (vtkIdType i = 0; i < high->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    high->GetPoint(i, x);
+    t->InsertNextValue(x[0] * x[1] + x[2]);
+  }
+  high->GetPointData()->AddArray(t);
+  const vfray::TransferFunction tf = vfray::rainbowTF(0.0f, 3.0f, 0.8f, 3.0f);
+  auto property = propertyOf(tf);
+  auto render = [&](Stage& st, const char* array) {
+    st.mapper->SetScalarModeToUsePointFieldData();
+    st.mapper->SelectScalarArray(array);
+    EventLog errors(st.mapper);
+    st.window->Render();
+    EXPECT_DRAWN_BY(st.mapper);
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    return lastImage(st.mapper);
+  };
+  Stage st(high, property, 48, 48);
+  st.orbit(30, 20);
+  const std::vector<float> first = render(st, "s");
+  const std::vector<float> switched = render(st, "t");
+  EXPECT_EQ(st.mapper->GetNumberOfLayoutBuilds(), 1);
+  EXPECT_EQ(st.mapper->GetNumberOfScalarUpdates(), 1);
+  Stage fresh(high, property, 48, 48);
+  fresh.orbit(30, 20);
+  EXPECT_EQ(switched, render(fresh, "t"));
+  EXPECT_GT(rgbError(first, switched).max, 1e-2) << "the two arrays should draw differently";
 }

@@ -209,25 +209,7 @@ TEST(MapperBadInput, UnsupportedCellType)
   expectRejected(gridOf(xyz, { { VTK_PENTAGONAL_PRISM, ids } }, std::vector<double>(10, 1.0)),
     "cell 0 has the unsupported type vtkPentagonalPrism (type 15); supported: tetrahedra, hexahedra, voxels, "
     "wedges, pyramids, polyhedra, quadratic tetrahedra, wedges and pyramids, quadratic and triquadratic hexahedra, "
-    "Lagrange tetrahedra, wedges and hexahedra (split the others into "
-    "tetrahedra first");
-}
-
-TEST(MapperBadInput, BezierCellsAskForTessellation)
-{
-  // A quadratic Bezier tet: its mid-edge control points are off the cell, so a split on
-  // them would draw the control net. Refused, naming the filter that evaluates it.
-  std::vector<double> xyz = kTetXYZ;
-  const int edges[6][2] = { { 0, 1 }, { 1, 2 }, { 2, 0 }, { 0, 3 }, { 1, 3 }, { 2, 3 } };
-  for (const auto& e : edges)
-    for (int k = 0; k < 3; ++k)
-      xyz.push_back(0.5 * (kTetXYZ[std::size_t(3 * e[0] + k)] + kTetXYZ[std::size_t(3 * e[1] + k)]));
-  std::vector<vtkIdType> ids(10);
-  for (int i = 0; i < 10; ++i)
-    ids[std::size_t(i)] = i;
-  expectRejected(gridOf(xyz, { { VTK_BEZIER_TETRAHEDRON, ids } }, std::vector<double>(10, 1.0)),
-    "cell 0 is a Bezier cell (vtkBezierTetra (type 78)), whose control points do not lie on it: tessellate the grid "
-    "first with vtkTessellatorFilter");
+    "Lagrange and Bezier tetrahedra, wedges and hexahedra (split the others into tetrahedra first");
 }
 
 TEST(MapperBadInput, LagrangeCellOfNoUniformOrder)
