@@ -10,6 +10,21 @@ add_test(NAME vfray-bench.unknown-name COMMAND vfray-bench --integration nope)
 set_tests_properties(vfray-bench.unknown-name PROPERTIES LABELS core
   PASS_REGULAR_EXPRESSION "unknown integration mode 'nope' \\(exact, ")
 
+# Out of memory (a virtual-memory limit): an error naming what ran out, never an abort,
+# for the frame's image, the layout build and mesh refinement.
+set(_vfray_oom ${CMAKE_CURRENT_SOURCE_DIR}/under_memory_limit.sh)
+add_test(NAME vfray-bench.out_of_memory.frame COMMAND ${_vfray_oom} 3000000
+  "frame: out of host memory for a 40000 x 40000 image"
+  $<TARGET_FILE:vfray-bench> --backend openmp --size 40000x40000 --frames 1 --warmup 0 --n 4)
+add_test(NAME vfray-bench.out_of_memory.layout COMMAND ${_vfray_oom} 4500000
+  "mesh: out of host memory building the layout of 50331648 tets"
+  $<TARGET_FILE:vfray-bench> --backend openmp --size 64x64 --frames 1 --warmup 0 --n 16 --refine 3)
+add_test(NAME vfray-bench.out_of_memory.refine COMMAND ${_vfray_oom} 3000000
+  "refine8: out of host memory for 402653184 tets"
+  $<TARGET_FILE:vfray-bench> --backend openmp --size 64x64 --frames 1 --warmup 0 --n 16 --refine 4)
+set_tests_properties(vfray-bench.out_of_memory.frame vfray-bench.out_of_memory.layout
+  vfray-bench.out_of_memory.refine PROPERTIES LABELS core RUN_SERIAL ON)
+
 # vfray-demo (make demo): the default scene through vtkVFRayMapper and VTK's own
 # unstructured-grid mappers, each against the reference renderer.
 if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)

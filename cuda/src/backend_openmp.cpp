@@ -1,6 +1,7 @@
 // The OpenMP backend: a thin launcher of the shared per-face and per-pixel stages on
 // CPU threads; the frame's order is runFrame's (frame_pipeline.cpp).
 #include "vfray/backend_openmp.h"
+#include "parallel_errors.h"
 #include "vfray/error.h"
 #include "vfray/frame.h"
 #include "vfray/psi_table.h"
@@ -106,7 +107,8 @@ void OpenMPRenderer::checkFrame(const Layout&, const Camera& camera) const
 {
   const std::size_t numPixels = std::size_t(camera.width) * std::size_t(camera.height);
   if (numPixels == 0 || numPixels > std::numeric_limits<uint32_t>::max())
-    throw Error("render: image size out of range");
+    throw Error("render: a " + std::to_string(camera.width) + " x " + std::to_string(camera.height) +
+      " image is out of range (at most 2^32 - 1 pixels)");
 }
 
 void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const RenderOptions& opt, FrameParams& F)
@@ -171,21 +173,23 @@ EntryCounts OpenMPRenderer::countEntries(const FrameParams& F)
   b.perThread.resize(std::size_t(b.threads));
   for (auto& list : b.perThread)
     list.clear();
+  ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
 #pragma omp parallel for num_threads(b.threads) schedule(dynamic, 64)
   for (std::ptrdiff_t k = 0; k < numVisible; ++k)
-  {
-    auto& out = b.perThread[std::size_t(omp_get_thread_num())];
-    const uint32_t ext = m.extFaces[b.visible[k]];
-    const glm::ivec4 box = b.bounds[k];
-    for (int j = box.y; j < box.w; ++j)
-      for (int i = box.x; i < box.z; ++i)
-      {
-        CrossFace face;
-        float t, s;
-        if (boundaryEntry(m, rayFrame(F.camera, i, j), ext, face, t, s))
-          out.push_back({ uint32_t(j) * uint32_t(W) + uint32_t(i), Entry{ t, b.visible[k] } });
-      }
-  }
+    errors.run([&] {
+      auto& out = b.perThread[std::size_t(omp_get_thread_num())];
+      const uint32_t ext = m.extFaces[b.visible[k]];
+      const glm::ivec4 box = b.bounds[k];
+      for (int j = box.y; j < box.w; ++j)
+        for (int i = box.x; i < box.z; ++i)
+        {
+          CrossFace face;
+          float t, s;
+          if (boundaryEntry(m, rayFrame(F.camera, i, j), ext, face, t, s))
+            out.push_back({ uint32_t(j) * uint32_t(W) + uint32_t(i), Entry{ t, b.visible[k] } });
+        }
+    });
+  errors.rethrow();
   // Their offsets per pixel (a counting sort's first half).
   b.offsets.assign(b.numPixels + 1, 0u);
   std::size_t total = 0;

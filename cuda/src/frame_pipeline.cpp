@@ -2,6 +2,8 @@
 #include "vfray/frame_pipeline.h"
 
 #include <chrono>
+#include <new>
+#include <string>
 
 namespace vfray
 {
@@ -72,6 +74,14 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     // starts afresh, and a caller falling back to another backend gets the memory back.
     b.abandonFrame();
     throw;
+  }
+  catch (const std::bad_alloc&)
+  {
+    b.abandonFrame();
+    throw Error("frame: out of host memory for a " + std::to_string(camera.width) + " x " +
+      std::to_string(camera.height) +
+      " image (the image, its depth and the rays' entries): free memory, or "
+      "render a smaller image");
   }
 }
 

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <new>
+#include <string>
 
 #if defined(_OPENMP)
 #include <parallel/algorithm>
@@ -90,11 +92,17 @@ HostMesh defaultSceneMesh(int n)
   });
 }
 
-HostMesh refine8(const HostMesh& in)
+namespace
+{
+HostMesh refine(const HostMesh& in)
 {
   const std::size_t np = in.numPoints(), nt = in.numTets();
   if (np >= (std::size_t(1) << 32))
     throw Error("refine8: too many points");
+  // Refused before anything is allocated: the result could not be drawn.
+  if (nt > kMaxTets / 8)
+    throw Error("refine8: 8 x " + std::to_string(nt) + " tets exceed the layout's limit of " +
+      std::to_string(kMaxTets) + " tets; refine fewer times");
   static const int kEdge[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
   auto key = [](int64_t a, int64_t b) {
     return a < b ? uint64_t(a) << 32 | uint64_t(b) : uint64_t(b) << 32 | uint64_t(a);
@@ -105,7 +113,7 @@ HostMesh refine8(const HostMesh& in)
     for (int e = 0; e < 6; ++e)
       edges[6 * t + e] = key(in.tets[4 * t + kEdge[e][0]], in.tets[4 * t + kEdge[e][1]]);
 #if defined(_OPENMP)
-  __gnu_parallel::sort(edges.begin(), edges.end());
+  __gnu_parallel::sort(edges.begin(), edges.end(), __gnu_parallel::balanced_quicksort_tag()); // in place
 #else
   std::sort(edges.begin(), edges.end());
 #endif
@@ -177,6 +185,23 @@ HostMesh refine8(const HostMesh& in)
     }
   }
   return out;
+}
+
+} // namespace
+
+HostMesh refine8(const HostMesh& in)
+{
+  try
+  {
+    return refine(in);
+  }
+  catch (const std::bad_alloc&)
+  {
+    // The refined mesh: 8 x 16 bytes a tet, and about as many points as tets.
+    const double mb = 8.0 * double(in.numTets()) * (32.0 + 16.0) / 1e6;
+    throw Error("refine8: out of host memory for " + std::to_string(8 * in.numTets()) + " tets (about " +
+      std::to_string(std::lround(mb)) + " MB): refine fewer times");
+  }
 }
 
 HostMesh splitCells(const HostMesh& m, const std::vector<float>& cells)

@@ -3,11 +3,13 @@
 // zero-volume bits.
 #include "vfray/error.h"
 #include "vfray/layout.h"
+#include "parallel_errors.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <sstream>
 
 #if defined(_OPENMP)
@@ -41,7 +43,9 @@ template <typename It>
 void parallelSort(It first, It last)
 {
 #if defined(_OPENMP)
-  __gnu_parallel::sort(first, last);
+  // In place: the default multiway mergesort allocates its buffer inside its parallel
+  // region, where running out of memory would abort the program.
+  __gnu_parallel::sort(first, last, __gnu_parallel::balanced_quicksort_tag());
 #else
   std::sort(first, last);
 #endif
@@ -188,21 +192,25 @@ std::size_t cutFoldedFaces(Layout& L)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(L.tetList.size());
   std::vector<uint32_t> cut; // the side of the lower tet of each folded face
+  // Every thread meets the loop and the critical section whatever fails: only the
+  // appends, which may run out of memory, run through `errors`.
+  ParallelErrors errors;
 #pragma omp parallel
   {
     std::vector<uint32_t> mine;
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(static)
     for (std::ptrdiff_t t = 0; t < nt; ++t)
       for (int f = 0; f < 4; ++f)
       {
         const int nb = L.conTet[t][f];
         const uint32_t side = uint32_t(t) << 2 | uint32_t(f);
         if (nb >= 0 && std::ptrdiff_t(uint32_t(nb) >> 2) > t && folded(L, side, uint32_t(nb)))
-          mine.push_back(side);
+          errors.run([&] { mine.push_back(side); });
       }
 #pragma omp critical
-    cut.insert(cut.end(), mine.begin(), mine.end());
+    errors.run([&] { cut.insert(cut.end(), mine.begin(), mine.end()); });
   }
+  errors.rethrow();
   std::sort(cut.begin(), cut.end()); // the same extFaces for any thread count
   for (const uint32_t p : cut)
   {
@@ -291,7 +299,9 @@ MeshView Layout::view() const
   return v;
 }
 
-Layout buildLayout(const MeshArrays& m)
+namespace
+{
+Layout build(const MeshArrays& m)
 {
   if (m.numPoints == 0 || m.numTets == 0)
     throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " + std::to_string(m.numTets) + " tets)");
@@ -386,6 +396,24 @@ Layout buildLayout(const MeshArrays& m)
   L.stats.numFoldedFaces = cutFoldedFaces(L);
   L.stats.numBoundaryFaces = L.extFaces.size();
   return L;
+}
+} // namespace
+
+Layout buildLayout(const MeshArrays& m)
+{
+  try
+  {
+    return build(m);
+  }
+  catch (const std::bad_alloc&)
+  {
+    // The layout's arrays (16 bytes a point, 32 a tet) and, while it is built, the face
+    // keys (64 bytes a tet).
+    const double mb = (16.0 * double(m.numPoints) + 96.0 * double(m.numTets)) / 1e6;
+    throw Error("mesh: out of host memory building the layout of " + std::to_string(m.numTets) + " tets and " +
+      std::to_string(m.numPoints) + " points (about " + std::to_string(std::lround(mb)) +
+      " MB while it is built): free memory, or draw a smaller mesh");
+  }
 }
 
 } // namespace vfray
