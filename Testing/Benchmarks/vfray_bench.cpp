@@ -70,6 +70,7 @@ const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all
                         own (no shared faces: how cell data was drawn before the
                         layout took cell scalars)
   --reference           measure the error against the independent reference renderer
+                        (cell scalars: against their split cells)
   --compare-openmp      measure the difference from the OpenMP backend's image
   --uploads             time frames that change only the camera, only the transfer
                         function, only the scalars (two arrays in turn, through
@@ -289,13 +290,21 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     else
       throw vfray::Error("unknown scene '" + a.scene + "' (default, grid)");
     description = a.mesh.empty() ? "generated " + a.scene + " n=" + std::to_string(a.n) : "mesh of " + a.mesh;
-    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+    const std::vector<float>& values = s.mesh.cellScalars.empty() ? s.mesh.scalars : s.mesh.cellScalars;
+    const auto range = std::minmax_element(values.begin(), values.end());
     s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" && a.mesh.empty() ? 0.2f : 0.5f);
     s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 512, 512);
   }
+  // A snapshot may hold cell scalars (vfray-convert writes them as version 2).
+  const bool snapshotCells = !s.mesh.cellScalars.empty();
+  if (snapshotCells && (a.cellScalars || a.splitCells))
+    throw vfray::Error("--cell-scalars and --split-cells take point scalars; the snapshot has cell scalars already");
+  if (snapshotCells && a.refine)
+    throw vfray::Error("--refine takes point scalars; the snapshot has cell scalars");
   if (!a.tf.empty())
   {
-    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+    const std::vector<float>& values = snapshotCells ? s.mesh.cellScalars : s.mesh.scalars;
+    const auto range = std::minmax_element(values.begin(), values.end());
     const float lo = *range.first, hi = *range.second, w = hi - lo;
     const float unit = s.tf.unitDistance;
     if (a.tf == "rainbow")
@@ -495,8 +504,6 @@ int main(int argc, char** argv)
   try
   {
     const Args a = parse(argc, argv);
-    if ((a.cellScalars || a.splitCells) && a.reference)
-      throw vfray::Error("--reference takes point scalars; --cell-scalars has none");
     const vfray::Backend backend = a.backend;
     std::string description;
     vfray::Scene scene = makeScene(a, description);
@@ -604,9 +611,9 @@ int main(int argc, char** argv)
         opt.skipTransparent ? "" : ", transparent segments integrated");
     std::printf("features: %s, %s, %s, %s scalars; code %s\n", scene.camera.parallel ? "parallel" : "perspective",
       a.depth ? "opaque depth" : "no depth", opt.earlyTermination < 1.0f ? "early termination" : "no early termination",
-      a.cellScalars    ? "cell"
-        : a.splitCells ? "split-cell"
-                       : "point",
+      layout.stats.cellScalars ? "cell"
+        : a.splitCells         ? "split-cell"
+                               : "point",
       opt.specialise ? "specialised" : "unspecialised");
     const double pixels = double(scene.camera.width) * scene.camera.height;
     std::printf("bytes/tet: %.2f (%s %zu bytes)\n", double(firstStats.meshBytes) / double(st.numTets),
@@ -683,7 +690,15 @@ int main(int argc, char** argv)
     if (a.reference)
     {
       const auto r0 = std::chrono::steady_clock::now();
-      const vfref::Image ref = vfref::render(scene);
+      // The reference takes point scalars: cell scalars as point scalars on each tet's own
+      // vertices, which draw the cells at exactly their values.
+      vfray::Scene pointScene;
+      if (!scene.mesh.cellScalars.empty())
+      {
+        pointScene = scene;
+        pointScene.mesh = vfray::splitCells(scene.mesh, scene.mesh.cellScalars);
+      }
+      const vfref::Image ref = vfref::render(scene.mesh.cellScalars.empty() ? scene : pointScene);
       const double refS = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
       std::vector<float> ours(4 * first.rgba.size());
       std::memcpy(ours.data(), first.rgba.data(), ours.size() * sizeof(float));

@@ -1,14 +1,19 @@
 // The compact layout: counts on generated meshes, symmetric connectivity, orientation,
-// and a clear error for each kind of bad input.
+// and a clear error for each kind of bad input. Also the snapshot format (vfray/scene.h):
+// point scalars as version 1, cell scalars as version 2, read back as written.
 #include "vfray/error.h"
 #include "vfray/generate.h"
 #include "vfray/layout.h"
+#include "vfray/scene.h"
 
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -193,4 +198,102 @@ TEST(LayoutErrors, FaceSharedByThreeTets)
   m.scalars = { 0, 0, 0, 0, 0, 0 };
   m.tets = { 0, 1, 2, 3, 0, 1, 2, 4, 0, 1, 2, 5 };
   expectThrowWith(m, "shared by 3 tets");
+}
+
+namespace
+{
+/// A small scene: a 2^3 grid, its camera and transfer function; with `cells`, one scalar
+/// per tet (a different value each) and no point scalars.
+vfray::Scene snapshotScene(bool cells)
+{
+  vfray::Scene s;
+  s.mesh = grid(2, vfray::HexSplit::Five);
+  if (cells)
+  {
+    s.mesh.scalars.clear();
+    for (std::size_t t = 0; t < s.mesh.numTets(); ++t)
+      s.mesh.cellScalars.push_back(0.25f * float(t) - 1.0f);
+  }
+  s.tf = vfray::rainbowTF(-1.0f, 2.0f, 0.6f, 0.5f);
+  s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 40, 30);
+  return s;
+}
+
+std::string fileBytes(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+uint32_t versionOf(const std::string& bytes)
+{
+  uint32_t v = 0;
+  bytes.copy(reinterpret_cast<char*>(&v), sizeof(v), 8);
+  return v;
+}
+} // namespace
+
+TEST(Snapshot, PointAndCellScalarsRoundTrip)
+{
+  for (const bool cells : { false, true })
+  {
+    const vfray::Scene s = snapshotScene(cells);
+    const std::string path = testing::TempDir() + (cells ? "cells.vfs" : "points.vfs");
+    vfray::writeSnapshot(path, s);
+    const std::string bytes = fileBytes(path);
+    // Version 1 (point scalars, the format every older reader reads) or 2 (cell scalars).
+    EXPECT_EQ(versionOf(bytes), cells ? 2u : 1u);
+    const std::size_t np = s.mesh.numPoints(), nt = s.mesh.numTets();
+    const std::size_t header = 8 + 4 + 16, tf = 4 + 16 * s.tf.color.size() + 4 + 8 * s.tf.opacity.size() + 4;
+    const std::size_t camera = 11 * 8 + 3 * 4;
+    EXPECT_EQ(bytes.size(), header + 12 * np + 4 * (cells ? nt : np) + 32 * nt + tf + camera);
+
+    const vfray::Scene r = vfray::readSnapshot(path);
+    EXPECT_EQ(r.mesh.points, s.mesh.points);
+    EXPECT_EQ(r.mesh.tets, s.mesh.tets);
+    EXPECT_EQ(r.mesh.scalars, s.mesh.scalars);
+    EXPECT_EQ(r.mesh.cellScalars, s.mesh.cellScalars);
+    EXPECT_EQ(r.tf.color.size(), s.tf.color.size());
+    EXPECT_EQ(r.tf.unitDistance, s.tf.unitDistance);
+    EXPECT_EQ(r.camera.position, s.camera.position);
+    EXPECT_EQ(r.camera.width, 40);
+    EXPECT_EQ(r.camera.height, 30);
+    // The layout takes what was read as it took the original.
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(r.mesh));
+    EXPECT_EQ(L.stats.cellScalars, cells);
+    EXPECT_EQ(L.cellScalars.size(), cells ? nt : 0u);
+  }
+}
+
+TEST(Snapshot, BadMeshesAndFilesAreRefused)
+{
+  const std::string path = testing::TempDir() + "bad.vfs";
+  auto expectThrow = [](auto&& f, const std::string& needle) {
+    try
+    {
+      f();
+      ADD_FAILURE() << "no error; expected one mentioning '" << needle << "'";
+    }
+    catch (const vfray::Error& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  // Both kinds of scalars, or cell scalars of the wrong count.
+  vfray::Scene both = snapshotScene(true);
+  both.mesh.scalars.assign(both.mesh.numPoints(), 0.0f);
+  expectThrow([&] { vfray::writeSnapshot(path, both); }, "inconsistent mesh arrays");
+  vfray::Scene short_ = snapshotScene(true);
+  short_.mesh.cellScalars.pop_back();
+  expectThrow([&] { vfray::writeSnapshot(path, short_); }, "inconsistent mesh arrays");
+
+  // A version-2 file cut short in its cell scalars, and an unknown version.
+  vfray::writeSnapshot(path, snapshotScene(true));
+  std::string bytes = fileBytes(path);
+  const std::size_t np = snapshotScene(true).mesh.numPoints();
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, 28 + 12 * np + 8);
+  expectThrow([&] { vfray::readSnapshot(path); }, "truncated");
+  bytes[8] = 3;
+  std::ofstream(path, std::ios::binary) << bytes;
+  expectThrow([&] { vfray::readSnapshot(path); }, "has version 3, this build reads versions 1 and 2");
 }

@@ -13,7 +13,8 @@ namespace vfray
 namespace
 {
 constexpr char kMagic[8] = { 'V', 'F', 'R', 'A', 'Y', 'S', 'N', 'P' };
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kPointScalars = 1; // version 1: one scalar per point
+constexpr uint32_t kCellScalars = 2;  // version 2: one scalar per tet
 
 class Writer
 {
@@ -112,17 +113,17 @@ glm::dvec3 getVec(Reader& r)
 void writeSnapshot(const std::string& path, const Scene& s)
 {
   const HostMesh& m = s.mesh;
-  if (!m.cellScalars.empty())
-    throw Error("snapshot: version 1 holds point scalars; this mesh has cell scalars");
-  if (m.points.size() != 3 * m.scalars.size() || m.tets.size() % 4 != 0)
+  const bool cells = !m.cellScalars.empty();
+  if (m.points.size() % 3 != 0 || m.tets.size() % 4 != 0 || (cells && !m.scalars.empty()) ||
+    (cells ? m.cellScalars.size() != m.numTets() : m.scalars.size() != m.numPoints()))
     throw Error("snapshot: inconsistent mesh arrays");
   Writer w(path);
   w.bytes(kMagic, sizeof(kMagic));
-  w.put(kVersion);
+  w.put(cells ? kCellScalars : kPointScalars);
   w.put(uint64_t(m.numPoints()));
   w.put(uint64_t(m.numTets()));
   w.array(m.points);
-  w.array(m.scalars);
+  w.array(cells ? m.cellScalars : m.scalars);
   w.array(m.tets);
   w.put(uint32_t(s.tf.color.size()));
   w.array(s.tf.color);
@@ -148,16 +149,21 @@ Scene readSnapshot(const std::string& path)
   if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
     throw Error("snapshot: '" + path + "' is not a VF-Ray snapshot");
   const uint32_t version = r.get<uint32_t>();
-  if (version != kVersion)
-    throw Error("snapshot: '" + path + "' has version " + std::to_string(version) + ", this build reads version " +
-      std::to_string(kVersion));
+  if (version != kPointScalars && version != kCellScalars)
+    throw Error(
+      "snapshot: '" + path + "' has version " + std::to_string(version) + ", this build reads versions 1 and 2");
+  const bool cells = version == kCellScalars;
   Scene s;
   const uint64_t np = r.get<uint64_t>();
   const uint64_t nt = r.get<uint64_t>();
-  if (np > r.remaining() / 16 || nt > r.remaining() / 32)
+  // Bytes per point and per tet: a float scalar goes with each point or each tet.
+  if (np > r.remaining() / (cells ? 12 : 16) || nt > r.remaining() / (cells ? 36 : 32))
     throw Error("snapshot: '" + path + "' is truncated (header claims more data than the file holds)");
   r.array(s.mesh.points, 3 * np, "points");
-  r.array(s.mesh.scalars, np, "scalars");
+  if (cells)
+    r.array(s.mesh.cellScalars, nt, "cell scalars");
+  else
+    r.array(s.mesh.scalars, np, "scalars");
   r.array(s.mesh.tets, 4 * nt, "tets");
   r.array(s.tf.color, r.get<uint32_t>(), "colour points");
   r.array(s.tf.opacity, r.get<uint32_t>(), "opacity points");

@@ -1,12 +1,13 @@
 // A scene: mesh, transfer function and camera (with image size). Read and written as a
 // binary snapshot so that meshes converted where VTK exists reach the GPU machine.
 //
-// Snapshot format, little-endian, version 1:
+// Snapshot format, little-endian, version 1 (point scalars) or 2 (cell scalars):
 //   char[8]  magic "VFRAYSNP"
-//   uint32   version (1)
+//   uint32   version (1 or 2)
 //   uint64   numPoints, numTets
 //   float32  points[3 * numPoints]    x, y, z per point
-//   float32  scalars[numPoints]
+//   float32  scalars[numPoints]       version 1: one per point (HostMesh::scalars);
+//            scalars[numTets]         version 2: one per tet (HostMesh::cellScalars)
 //   int64    tets[4 * numTets]         point ids
 //   uint32   numColor;   float32 (s, r, g, b) * numColor
 //   uint32   numOpacity; float32 (s, a) * numOpacity
@@ -31,7 +32,9 @@ struct Scene
   CameraDesc camera;
 };
 
-/// Throw vfray::Error naming the file and what is wrong with it.
+/// Throw vfray::Error naming the file and what is wrong with it. A mesh with point
+/// scalars is written as version 1 (which every reader of snapshots reads), one with cell
+/// scalars as version 2; both are read.
 void writeSnapshot(const std::string& path, const Scene& scene);
 Scene readSnapshot(const std::string& path);
 
