@@ -1,9 +1,14 @@
-# vfray-convert: VTK datasets (and PLOT3D) to VF-Ray scene snapshots. Built only where
-# VTK is found (needs VTK::RenderingCore for VTK's own camera set-up, and
-# VTK::IOParallel for vtkMultiBlockPLOT3DReader).
+# vfray-convert: VTK datasets (and PLOT3D) to VF-Ray scene snapshots. Built where the
+# mapper is (VTK::RenderingCore for VTK's own camera set-up, VTK::IOParallel for
+# vtkMultiBlockPLOT3DReader): its input conversion is the mapper's own,
+# vtkvfray::convertInput of libvtkVFRay (mapper_input.h, a private header of the module).
+if(NOT TARGET VFRay::vtkVFRayMapper)
+  message(STATUS "VF-Ray: vfray-convert not built (it needs vtkVFRayMapper)")
+  return()
+endif()
 add_executable(vfray-convert vfray_convert.cxx)
-target_link_libraries(vfray-convert PRIVATE vfray_core ${VFRAY_VTK_LIBRARIES})
-# The camera conversion the mapper uses (header-only).
+target_link_libraries(vfray-convert PRIVATE VFRay::vtkVFRayMapper vfray_core ${VFRAY_VTK_LIBRARIES})
+# The mapper's private headers: its input conversion and camera conversion.
 target_include_directories(vfray-convert PRIVATE ${PROJECT_SOURCE_DIR}/vtkVFRayMapper)
 target_compile_options(vfray-convert PRIVATE ${VFRAY_WARNINGS})
 vtk_module_autoinit(TARGETS vfray-convert MODULES ${VFRAY_VTK_LIBRARIES})
@@ -36,4 +41,55 @@ if(BUILD_TESTING)
       --opacity 0.9 --unit-distance 0.7 -o "${VFRAY_DELAUNAY_SNAPSHOT}")
   set_tests_properties(delaunay_cube.snapshot PROPERTIES FIXTURES_REQUIRED delaunay_vtu FIXTURES_SETUP delaunay)
   set(VFRAY_DELAUNAY_SNAPSHOT "${VFRAY_DELAUNAY_SNAPSHOT}" PARENT_SCOPE)
+endif()
+
+# vfray-convert on files made for it (convert_cases.py make): cell scalars by magnitude
+# and by component, a point array, a multiblock of two blocks; each snapshot against
+# values computed by the script from the files, rendered by vfray-bench against the
+# reference; with the package vfray, the mapper's tet and boundary-face counts of the
+# same file against the snapshot's. Then the refusals, each with its message.
+if(BUILD_TESTING)
+  set(_cases_py "${CMAKE_CURRENT_SOURCE_DIR}/convert_cases.py")
+  set(_cases_dir "${CMAKE_CURRENT_BINARY_DIR}/convert_cases")
+  add_test(NAME vfray-convert.cases.make COMMAND ${VFRAY_PYTHON} ${_cases_py} make ${_cases_dir})
+  set_tests_properties(vfray-convert.cases.make PROPERTIES LABELS python FIXTURES_SETUP convert_cases)
+  foreach(case cell-magnitude cell-component point-array blocks)
+    set(_check_args ${case} --bench $<TARGET_FILE:vfray-bench>)
+    if(VFRAY_WRAP_PYTHON AND NOT case STREQUAL "blocks")
+      list(APPEND _check_args --mapper)
+    endif()
+    add_test(NAME vfray-convert.${case}
+      COMMAND ${VFRAY_PYTHON} ${_cases_py} check $<TARGET_FILE:vfray-convert> ${_cases_dir} ${_check_args})
+    set_tests_properties(vfray-convert.${case} PROPERTIES LABELS python FIXTURES_REQUIRED convert_cases)
+    if(VFRAY_WRAP_PYTHON AND NOT case STREQUAL "blocks")
+      # The mapper renders in a window, taking turns on the X server with the mapper's tests.
+      set_tests_properties(vfray-convert.${case} PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${VFRAY_PYTHONPATH}" RESOURCE_LOCK x_display)
+    endif()
+  endforeach()
+
+  # vfray_convert_refuses(NAME REGEX ARGS...): vfray-convert ARGS must fail with a message
+  # matching REGEX.
+  function(vfray_convert_refuses name regex)
+    add_test(NAME vfray-convert.refuses.${name} COMMAND vfray-convert ${ARGN} -o ${_cases_dir}/refused.vfs)
+    set_tests_properties(vfray-convert.refuses.${name} PROPERTIES LABELS python FIXTURES_REQUIRED convert_cases
+      PASS_REGULAR_EXPRESSION "vfray-convert: error: (.*)?${regex}")
+  endfunction()
+  vfray_convert_refuses(missing-array
+    "has no point or cell array 'nope' \\(point arrays: 'p'; cell arrays: 'v'\\)" ${_cases_dir}/cells.vtu --array nope)
+  vfray_convert_refuses(missing-array-in-blocks
+    "blocks.vtm' \\(of its 2 blocks merged, which keep the arrays that every block has\\) has no point or cell array 'f' \\(point arrays: 's'; cell arrays: none\\)"
+    ${_cases_dir}/blocks.vtm --array f)
+  vfray_convert_refuses(component-out-of-range
+    "--component 3: the cell array 'v' has 3 components: give K from 0 to 2, or leave --component out for the magnitude"
+    ${_cases_dir}/cells.vtu --array v --component 3)
+  vfray_convert_refuses(component-of-a-scalar "--component 1: the point array 'p' has 1 component: the only one is 0"
+    ${_cases_dir}/cells.vtu --array p --component 1)
+  vfray_convert_refuses(component-not-a-number "option --component: '-1' is not a component number"
+    ${_cases_dir}/cells.vtu --component -1)
+  vfray_convert_refuses(no-active-scalars
+    "has no active point or cell scalars; choose an array with --array NAME \\(point arrays: 'q'; cell arrays: none\\)"
+    ${_cases_dir}/inactive.vtu)
+  vfray_convert_refuses(no-arrays "has no point or cell array to render" ${_cases_dir}/no_arrays.vtu)
+  vfray_convert_refuses(no-3d-cells "the input has no 3D cell \\(its 1 cells are vtkTriangle\\)" ${_cases_dir}/flat.vtp)
 endif()

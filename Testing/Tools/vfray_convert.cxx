@@ -3,40 +3,47 @@
 //   vfray-convert INPUT -o OUT.vfs [options]
 //   vfray-convert --plot3d XYZFILE QFILE -o OUT.vfs [options]
 //
-// The input is tetrahedralized (vtkDataSetTriangleFilter, tetrahedra only); points go
-// out as float, the chosen point scalars (first component) as float, the tets as int64.
+// The input becomes the grid vtkVFRayMapper takes: an unstructured grid as it is, any
+// other dataset tetrahedralized by vtkDataSetTriangleFilter (as ParaView does for its
+// unstructured volume mappers), the leaf datasets of a composite input (a multiblock
+// .vtm, PLOT3D's blocks) each so and merged into one (vtkAppendFilter, coincident points
+// merged). That grid goes through the mapper's own conversion (vtkvfray::convertInput,
+// vtkVFRayMapper/mapper_input.h): the same tets, float points and float scalars, one per
+// point or one per tet (cell scalars: a version-2 snapshot), as the mapper renders. The
+// scalars: --array NAME (a point array, else a cell array), else the active point
+// scalars, else the active cell scalars; of a multi-component array its magnitude (as
+// ParaView colours vectors), or one component with --component K.
+//
 // The camera is VTK's own: a vtkRenderer of aspect W/H with a default vtkCamera at the
 // given view angle, ResetCamera(bounds), Azimuth, Elevation (ResetCamera forces a view
 // angle of 30 degrees; the given one is set again after it). It is cross-checked against
 // vfray::orbitCamera, the library's re-implementation of the same steps.
 #include "camera_from_vtk.h"
+#include "mapper_input.h"
 
 #include "vfray/error.h"
 #include "vfray/scene.h"
 
+#include <vtkAppendFilter.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
 #include <vtkCellData.h>
-#include <vtkCellType.h>
 #include <vtkCommand.h>
+#include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
 #include <vtkDataSet.h>
 #include <vtkDataSetReader.h>
 #include <vtkDataSetTriangleFilter.h>
-#include <vtkIdList.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkMultiBlockPLOT3DReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkPoints.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLGenericDataObjectReader.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
 #include <cctype>
@@ -59,7 +66,8 @@ struct Options
   std::string plot3dXYZ;
   std::string plot3dQ;
   std::string output;
-  std::string array; // empty: the active point scalars
+  std::string array;  // empty: the active point scalars, else the active cell scalars
+  int component = -1; // -1: the magnitude of a multi-component array
   int width = 512;
   int height = 512;
   double azimuth = 30.0;
@@ -75,14 +83,17 @@ void usage(std::ostream& os)
   os << "usage: vfray-convert INPUT -o OUT.vfs [options]\n"
         "       vfray-convert --plot3d XYZFILE QFILE -o OUT.vfs [options]\n"
         "\n"
-        "INPUT: .vtu (XML unstructured grid), .vtk (legacy), or any other VTK XML dataset\n"
-        "(.vti, .vts, .vtr, .vtp, .pvtu, ...). --plot3d reads a PLOT3D grid and solution\n"
-        "(density, scalar function 100; block 0).\n"
+        "INPUT: .vtk (legacy), or any VTK XML file (.vtu, .vti, .vts, .vtr, .pvtu, ...);\n"
+        "a multiblock (.vtm) has its datasets merged into one. --plot3d reads a PLOT3D grid\n"
+        "and solution (density, scalar function 100; all blocks, merged).\n"
         "\n"
         "options:\n"
         "  -o, --output OUT.vfs   snapshot to write (required)\n"
-        "  --array NAME           point array to use (default: the active point scalars;\n"
-        "                         first component)\n"
+        "  --array NAME           the array to render: a point array of that name, else a\n"
+        "                         cell array (default: the active point scalars, else the\n"
+        "                         active cell scalars)\n"
+        "  --component K          of a multi-component array, component K (default: the\n"
+        "                         magnitude of each tuple)\n"
         "  --size WxH             image size (default 512x512)\n"
         "  --azimuth A            degrees (default 30)\n"
         "  --elevation E          degrees (default 20)\n"
@@ -134,6 +145,17 @@ Options parseArgs(int argc, char* argv[])
     }
     else if (a == "--array")
       o.array = value(i);
+    else if (a == "--component")
+    {
+      const std::string k = value(i);
+      char* end = nullptr;
+      const long v = std::strtol(k.c_str(), &end, 10);
+      if (k.empty() || *end != '\0' || v < 0 || v > std::numeric_limits<int>::max())
+        fail("option --component: '" + k +
+          "' is not a component number (0, 1, ...); leave --component out for "
+          "the magnitude");
+      o.component = int(v);
+    }
     else if (a == "--size")
     {
       const std::string s = value(i);
@@ -232,14 +254,15 @@ private:
 };
 
 /// A shallow copy that no longer refers to the reader that made it.
-vtkSmartPointer<vtkDataSet> detached(vtkDataSet* ds)
+vtkSmartPointer<vtkDataObject> detached(vtkDataObject* d)
 {
-  auto copy = vtkSmartPointer<vtkDataSet>::Take(ds->NewInstance());
-  copy->ShallowCopy(ds);
+  auto copy = vtkSmartPointer<vtkDataObject>::Take(d->NewInstance());
+  copy->ShallowCopy(d);
   return copy;
 }
 
-vtkSmartPointer<vtkDataSet> readInput(const Options& o, std::string& description)
+/// What the reader gives: a dataset, or a composite dataset (PLOT3D's blocks, a .vtm).
+vtkSmartPointer<vtkDataObject> readInput(const Options& o, std::string& description)
 {
   ErrorCatcher errors;
   if (!o.plot3dXYZ.empty())
@@ -255,24 +278,15 @@ vtkSmartPointer<vtkDataSet> readInput(const Options& o, std::string& description
     reader->Update();
     errors.check("reading PLOT3D '" + o.plot3dXYZ + "', '" + o.plot3dQ + "'");
     vtkMultiBlockDataSet* mb = reader->GetOutput();
-    vtkDataSet* block = mb && mb->GetNumberOfBlocks() > 0 ? vtkDataSet::SafeDownCast(mb->GetBlock(0)) : nullptr;
-    if (!block)
-      fail("PLOT3D '" + o.plot3dXYZ + "': the reader produced no block 0");
+    if (!mb || mb->GetNumberOfBlocks() == 0)
+      fail("PLOT3D '" + o.plot3dXYZ + "': the reader produced no block");
     description = "PLOT3D " + o.plot3dXYZ;
-    return detached(block);
+    return detached(mb);
   }
 
   requireReadable(o.input);
   vtkSmartPointer<vtkDataObject> out;
-  if (endsWith(o.input, ".vtu"))
-  {
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    errors.watch(reader);
-    reader->SetFileName(o.input.c_str());
-    reader->Update();
-    out = reader->GetOutputDataObject(0);
-  }
-  else if (endsWith(o.input, ".vtk"))
+  if (endsWith(o.input, ".vtk"))
   {
     vtkNew<vtkDataSetReader> reader;
     errors.watch(reader);
@@ -291,14 +305,66 @@ vtkSmartPointer<vtkDataSet> readInput(const Options& o, std::string& description
   errors.check("reading '" + o.input + "'");
   if (!out)
     fail("'" + o.input + "': no VTK reader produced a dataset from it");
-  if (vtkCompositeDataSet::SafeDownCast(out))
-    fail(
-      "'" + o.input + "' holds a composite dataset (" + out->GetClassName() + "); only single datasets are supported");
-  vtkDataSet* ds = vtkDataSet::SafeDownCast(out);
-  if (!ds)
-    fail("'" + o.input + "' holds a " + out->GetClassName() + ", not a VTK dataset");
+  if (!vtkDataSet::SafeDownCast(out) && !vtkCompositeDataSet::SafeDownCast(out))
+    fail("'" + o.input + "' holds a " + out->GetClassName() + ", not a VTK dataset or a composite of datasets");
   description = o.input;
-  return detached(ds);
+  return detached(out);
+}
+
+/// A dataset as vtkVFRayMapper takes it: an unstructured grid as it is (the mapper splits
+/// its cells), any other dataset tetrahedralized by vtkDataSetTriangleFilter.
+vtkSmartPointer<vtkUnstructuredGridBase> unstructured(vtkDataSet* ds, const std::string& input)
+{
+  if (auto* ug = vtkUnstructuredGridBase::SafeDownCast(ds))
+    return ug;
+  ErrorCatcher errors;
+  vtkNew<vtkDataSetTriangleFilter> tetra;
+  errors.watch(tetra);
+  tetra->SetInputData(ds);
+  tetra->Update();
+  errors.check("tetrahedralizing '" + input + "'");
+  vtkSmartPointer<vtkUnstructuredGridBase> out = tetra->GetOutput();
+  return out;
+}
+
+/// The input as one grid: a dataset as unstructured() makes it; of a composite dataset
+/// every leaf so, merged into one vtkUnstructuredGrid (vtkAppendFilter, exactly
+/// coincident points merged, so that blocks sharing points join there; the merged grid
+/// keeps the point and cell arrays that every block has). One leaf is taken as it is.
+/// `blocks` receives the number of leaf datasets (0 for a dataset).
+vtkSmartPointer<vtkUnstructuredGridBase> inputGrid(vtkDataObject* data, const std::string& input, int& blocks)
+{
+  blocks = 0;
+  auto* composite = vtkCompositeDataSet::SafeDownCast(data);
+  if (!composite)
+    return unstructured(vtkDataSet::SafeDownCast(data), input);
+  std::vector<vtkSmartPointer<vtkUnstructuredGridBase>> leaves;
+  vtkSmartPointer<vtkCompositeDataIterator> it =
+    vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    auto* ds = vtkDataSet::SafeDownCast(leaf);
+    if (!ds)
+      fail("'" + input + "': block " + std::to_string(leaves.size()) + " is a " + leaf->GetClassName() +
+        ", not a VTK dataset");
+    leaves.push_back(unstructured(ds, input));
+  }
+  blocks = int(leaves.size());
+  if (leaves.empty())
+    fail("'" + input + "' holds a " + data->GetClassName() + " without any dataset");
+  if (leaves.size() == 1)
+    return leaves[0];
+  ErrorCatcher errors;
+  vtkNew<vtkAppendFilter> merge;
+  errors.watch(merge);
+  merge->MergePointsOn();
+  for (const auto& leaf : leaves)
+    merge->AddInputData(leaf);
+  merge->Update();
+  errors.check("merging the " + std::to_string(leaves.size()) + " blocks of '" + input + "'");
+  vtkSmartPointer<vtkUnstructuredGridBase> out = merge->GetOutput();
+  return out;
 }
 
 std::string arrayList(vtkFieldData* fd)
@@ -314,25 +380,77 @@ std::string arrayList(vtkFieldData* fd)
   return s.empty() ? "none" : s;
 }
 
-/// The point array the scene colours by: the named one, else the active scalars.
-vtkDataArray* chooseScalars(vtkDataSet* ds, const std::string& name, const std::string& input)
+/// The scalars the scene is coloured by, as the mapper is given them: the array, whether
+/// it is cell data, and the component (vtkvfray::kMagnitude: the magnitude).
+struct Scalars
+{
+  vtkDataArray* array = nullptr;
+  bool cells = false;
+  int component = 0;
+  std::string label; ///< what is rendered, for the summary
+};
+
+/// The named array (a point array, else a cell array), else the active point scalars,
+/// else the active cell scalars; of a multi-component array its magnitude, or the
+/// component asked for.
+Scalars chooseScalars(vtkDataSet* ds, const Options& o, const std::string& input, int blocks)
 {
   vtkPointData* pd = ds->GetPointData();
   vtkCellData* cd = ds->GetCellData();
-  if (!name.empty())
+  const std::string arrays = "point arrays: " + arrayList(pd) + "; cell arrays: " + arrayList(cd);
+  const std::string merged = blocks > 1
+    ? " (of its " + std::to_string(blocks) + " blocks merged, which keep the arrays that every block has)"
+    : "";
+  Scalars s;
+  if (!o.array.empty())
   {
-    if (vtkDataArray* a = pd->GetArray(name.c_str()))
-      return a;
-    if (cd->GetArray(name.c_str()))
-      fail("'" + input + "': '" + name + "' is a cell array; cell scalars are not supported yet");
-    fail("'" + input + "' has no point array '" + name + "' (point arrays: " + arrayList(pd) + ")");
+    s.array = pd->GetArray(o.array.c_str());
+    if (!s.array)
+    {
+      s.array = cd->GetArray(o.array.c_str());
+      s.cells = s.array != nullptr;
+    }
+    if (!s.array)
+      fail("'" + input + "'" + merged + " has no point or cell array '" + o.array + "' (" + arrays + ")");
   }
-  if (vtkDataArray* a = pd->GetScalars())
-    return a;
-  if (cd->GetScalars())
-    fail("'" + input + "' has cell scalars only; cell scalars are not supported yet");
-  fail("'" + input + "' has no active point scalars; choose a point array with --array NAME " +
-    "(point arrays: " + arrayList(pd) + ")");
+  else if ((s.array = pd->GetScalars()))
+    s.cells = false;
+  else if ((s.array = cd->GetScalars()))
+    s.cells = true;
+  else if (arrayList(pd) == "none" && arrayList(cd) == "none")
+    fail("'" + input + "'" + merged +
+      " has no point or cell array to render: a volume is coloured by the scalars of one (add a point or cell array "
+      "to the file)");
+  else
+    fail("'" + input + "'" + merged + " has no active point or cell scalars; choose an array with --array NAME (" +
+      arrays + ")");
+
+  const std::string name = s.array->GetName() ? s.array->GetName() : "";
+  const std::string kind = s.cells ? "cell" : "point";
+  const int n = s.array->GetNumberOfComponents();
+  if (o.component >= n)
+    fail("--component " + std::to_string(o.component) + ": the " + kind + " array '" + name + "' has " +
+      std::to_string(n) +
+      (n == 1
+          ? " component: the only one is 0"
+          : " components: give K from 0 to " + std::to_string(n - 1) + ", or leave --component out for the magnitude"));
+  if (n == 1)
+  {
+    s.component = 0;
+    s.label = kind + " scalars '" + name + "'";
+  }
+  else if (o.component < 0)
+  {
+    s.component = vtkvfray::kMagnitude;
+    s.label = "the magnitude of the " + std::to_string(n) + "-component " + kind + " array '" + name + "'";
+  }
+  else
+  {
+    s.component = o.component;
+    s.label = "component " + std::to_string(o.component) + " of the " + std::to_string(n) + "-component " + kind +
+      " array '" + name + "'";
+  }
+  return s;
 }
 
 /// VTK's camera for these bounds: what a vtkRenderWindow of W x H shows after
@@ -381,91 +499,41 @@ int run(int argc, char* argv[])
   const Options o = parseArgs(argc, argv);
 
   std::string input;
-  vtkSmartPointer<vtkDataSet> ds = readInput(o, input);
+  vtkSmartPointer<vtkDataObject> data = readInput(o, input);
+  int blocks = 0;
+  vtkSmartPointer<vtkUnstructuredGridBase> grid = inputGrid(data, input, blocks);
+  const Scalars scalars = chooseScalars(grid, o, input, blocks);
 
-  // Name and check the scalars before tetrahedralizing, so that a missing array fails
-  // fast; the filter passes point data through.
-  const std::string scalarName = [&] {
-    vtkDataArray* a = chooseScalars(ds, o.array, input);
-    return std::string(a->GetName() ? a->GetName() : "");
-  }();
-
-  ErrorCatcher errors;
-  vtkNew<vtkDataSetTriangleFilter> tetra;
-  errors.watch(tetra);
-  tetra->SetInputData(ds);
-  tetra->TetrahedraOnlyOn();
-  tetra->Update();
-  errors.check("tetrahedralizing '" + input + "'");
-  vtkUnstructuredGrid* ug = tetra->GetOutput();
-
-  vtkDataArray* scalars =
-    scalarName.empty() ? ug->GetPointData()->GetScalars() : ug->GetPointData()->GetArray(scalarName.c_str());
-  if (!scalars)
-    fail("'" + input + "': the point scalars were lost in tetrahedralization");
-
-  const std::string scalarLabel = "'" + scalarName + "'" +
-    (scalars->GetNumberOfComponents() > 1 ? " (component 0 of " + std::to_string(scalars->GetNumberOfComponents()) + ")"
-                                          : std::string());
-
+  // The mapper's conversion: its tets (cells split, cells that are not 3D and collapsed
+  // tets left out), points and scalars.
   vfray::Scene scene;
   vfray::HostMesh& mesh = scene.mesh;
-
-  // Tets.
-  const vtkIdType numCells = ug->GetNumberOfCells();
-  vtkCellArray* cells = ug->GetCells();
-  vtkNew<vtkIdList> scratch;
-  mesh.tets.reserve(std::size_t(numCells) * 4);
-  vtkIdType skipped = 0;
-  for (vtkIdType c = 0; c < numCells; ++c)
+  std::size_t collapsed = 0, leftOut = 0;
+  std::string leftOutTypes;
+  try
   {
-    vtkIdType n = 0;
-    const vtkIdType* ids = nullptr;
-    cells->GetCellAtId(c, n, ids, scratch);
-    if (ug->GetCellType(c) != VTK_TETRA || n != 4)
-    {
-      ++skipped;
-      continue;
-    }
-    for (int k = 0; k < 4; ++k)
-      mesh.tets.push_back(int64_t(ids[k]));
+    mesh = vtkvfray::convertInput(grid, scalars.array, scalars.cells, scalars.component, {}, nullptr, nullptr,
+      &collapsed, nullptr, &leftOut, &leftOutTypes);
+  }
+  catch (const vfray::Error& e)
+  {
+    fail("'" + input + "': " + e.what());
   }
   if (mesh.tets.empty())
-    fail("'" + input + "': tetrahedralization gave no tetrahedra (the input has no 3D cells)");
-  if (skipped)
-    std::cerr << "vfray-convert: warning: skipped " << skipped << " non-tetrahedral cells\n";
+    fail("'" + input + "': no tetrahedra are left (every one repeats a point)");
+  if (leftOut)
+    std::cerr << "vfray-convert: warning: left out " << leftOut << " cells that are not 3D (" << leftOutTypes
+              << "): a volume is drawn of its 3D cells\n";
+  if (collapsed)
+    std::cerr << "vfray-convert: warning: left out " << collapsed
+              << " tetrahedra that repeat a point (collapsed cells, for example from merged coincident points)\n";
 
-  // Points, as float.
-  const vtkIdType numPoints = ug->GetNumberOfPoints();
-  vtkPoints* pts = ug->GetPoints();
-  mesh.points.resize(std::size_t(numPoints) * 3);
-  for (vtkIdType i = 0; i < numPoints; ++i)
-  {
-    double x[3];
-    pts->GetPoint(i, x);
-    for (int k = 0; k < 3; ++k)
-      mesh.points[std::size_t(i) * 3 + k] = float(x[k]);
-  }
-
-  // Scalars, first component, as float.
-  mesh.scalars.resize(std::size_t(numPoints));
-  float smin = std::numeric_limits<float>::infinity();
-  float smax = -std::numeric_limits<float>::infinity();
-  for (vtkIdType i = 0; i < numPoints; ++i)
-  {
-    const float s = float(scalars->GetComponent(i, 0));
-    mesh.scalars[std::size_t(i)] = s;
-    if (std::isfinite(s))
-    {
-      smin = std::min(smin, s);
-      smax = std::max(smax, s);
-    }
-  }
-  if (!(smin <= smax))
-    fail("'" + input + "': the scalars '" + scalarName + "' have no finite value");
+  const std::vector<float>& values = scalars.cells ? mesh.cellScalars : mesh.scalars;
+  const auto range = std::minmax_element(values.begin(), values.end()); // finite: convertInput checks
+  const float smin = *range.first, smax = *range.second;
   if (smin == smax)
-    std::cerr << "vfray-convert: warning: the scalars '" << scalarName
-              << "' are constant; the transfer function has an empty range\n";
+    std::cerr << "vfray-convert: warning: the scalars (" << scalars.label
+              << ") are constant; the transfer function has an empty range\n";
 
   scene.tf = vfray::rainbowTF(smin, smax, o.opacity, o.unitDistance);
 
@@ -490,12 +558,13 @@ int run(int argc, char* argv[])
   vfray::writeSnapshot(o.output, scene);
 
   const vfray::CameraDesc& c = scene.camera;
-  std::printf("vfray-convert: %s -> %s: %zu points, %zu tets, scalars %s [%.9g, %.9g], "
+  std::printf("vfray-convert: %s -> %s: %zu points, %zu tets, %s [%.9g, %.9g], "
               "camera %dx%d %s position %s focal point %s view up %s view angle %.9g "
               "parallel scale %.9g (orbitCamera %s VTK, max rel diff %.3g)\n",
-    input.c_str(), o.output.c_str(), mesh.numPoints(), mesh.numTets(), scalarLabel.c_str(), double(smin), double(smax),
-    c.width, c.height, c.parallel ? "parallel" : "perspective", vec(c.position).c_str(), vec(c.focalPoint).c_str(),
-    vec(c.viewUp).c_str(), c.viewAngle, c.parallelScale, diff <= 1e-6 ? "matches" : "DIFFERS FROM", diff);
+    input.c_str(), o.output.c_str(), mesh.numPoints(), mesh.numTets(), scalars.label.c_str(), double(smin),
+    double(smax), c.width, c.height, c.parallel ? "parallel" : "perspective", vec(c.position).c_str(),
+    vec(c.focalPoint).c_str(), vec(c.viewUp).c_str(), c.viewAngle, c.parallelScale,
+    diff <= 1e-6 ? "matches" : "DIFFERS FROM", diff);
   return 0;
 }
 
