@@ -144,15 +144,19 @@ add_test(NAME vtkVFRayMapper.test_baselines.bluntfin COMMAND test_baselines --gt
 set_tests_properties(vtkVFRayMapper.test_baselines.bluntfin PROPERTIES LABELS vtk
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ENVIRONMENT "${_vfray_bluntfin_env}")
 
-# The Python script of vtkVFRayMapper/README.md, run as it stands.
+# The Python scripts of vtkVFRayMapper/README.md (render.py, plot3d.py), run as they
+# stand; Blunt Fin on its own, skipped (77) where the data is missing.
 if(VFRAY_WRAP_PYTHON)
-  vfray_mapper_executable(test_readme)
-  target_link_libraries(test_readme PRIVATE VTK::IOXML VTK::IOImage)
-  add_test(NAME vtkVFRayMapper.test_readme COMMAND test_readme)
+  vfray_mapper_executable(test_readme mapper_test_main.cpp)
+  target_link_libraries(test_readme PRIVATE GTest::gtest VTK::IOXML VTK::IOLegacy VTK::IOImage)
+  add_test(NAME vtkVFRayMapper.test_readme COMMAND test_readme --gtest_filter=-*BluntFin*)
+  add_test(NAME vtkVFRayMapper.test_readme.bluntfin COMMAND test_readme --gtest_filter=*BluntFin*)
   target_compile_definitions(test_readme PRIVATE VFRAY_README="${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md"
     VFRAY_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" VFRAY_PYTHON="${VFRAY_PYTHON}"
     VFRAY_PYTHONPATH="${VFRAY_PYTHONPATH}")
-  set_tests_properties(vtkVFRayMapper.test_readme PROPERTIES LABELS "vtk;python")
+  set_tests_properties(vtkVFRayMapper.test_readme vtkVFRayMapper.test_readme.bluntfin PROPERTIES
+    LABELS "vtk;python" SKIP_RETURN_CODE 77)
+  set_tests_properties(vtkVFRayMapper.test_readme.bluntfin PROPERTIES ENVIRONMENT "${_vfray_bluntfin_env}")
 endif()
 
 # cmake --install into a scratch prefix, then the import from there alone (no build-tree
