@@ -145,6 +145,8 @@ public:
   bool HaveKey = false;
   std::string LayoutError;         ///< why the layout for Key could not be built ("" if it was)
   std::string ScalarsError;        ///< why the scalars for Scalars could not be converted
+  std::string ReportedError;       ///< the last error reported ("" after a frame drawn)
+  vtkMTimeType ReportedTime = 0;   ///< the mapper's, input's and property's latest MTime then
   std::size_t CollapsedTets = 0;   ///< tets of the input left out for repeating a point
   std::vector<vtkIdType> TetCells; ///< per layout tet, its input cell (for cell scalars)
 
@@ -213,6 +215,42 @@ double vtkVFRayMapper::GetBytesPerTet()
 vtkTypeUInt64 vtkVFRayMapper::GetLayoutBytes()
 {
   return this->Internals->Layout ? vtkTypeUInt64(this->Internals->Layout->bytes()) : 0;
+}
+
+void vtkVFRayMapper::SetClampedFloat(const char* name, float& member, float value, float lo, float hi)
+{
+  if (std::isnan(value))
+  {
+    vtkErrorMacro(<< name << " set to NaN, which is no value: kept at " << member << " (give one in [" << lo << ", "
+                  << hi << "])");
+    return;
+  }
+  value = std::min(std::max(value, lo), hi);
+  if (member != value)
+  {
+    member = value;
+    this->Modified();
+  }
+}
+
+void vtkVFRayMapper::SetImageSampleDistance(float distance)
+{
+  this->SetClampedFloat("ImageSampleDistance", this->ImageSampleDistance, distance, 0.1f, 100.0f);
+}
+
+void vtkVFRayMapper::SetMinimumImageSampleDistance(float distance)
+{
+  this->SetClampedFloat("MinimumImageSampleDistance", this->MinimumImageSampleDistance, distance, 0.1f, 100.0f);
+}
+
+void vtkVFRayMapper::SetMaximumImageSampleDistance(float distance)
+{
+  this->SetClampedFloat("MaximumImageSampleDistance", this->MaximumImageSampleDistance, distance, 0.1f, 100.0f);
+}
+
+void vtkVFRayMapper::SetEarlyTerminationThreshold(float threshold)
+{
+  this->SetClampedFloat("EarlyTerminationThreshold", this->EarlyTerminationThreshold, threshold, 0.0f, 1.0f);
 }
 
 vtkIdType vtkVFRayMapper::GetNumberOfTets()
@@ -403,8 +441,20 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.Image.rgba.clear();
     in.Image.rgba8 = nullptr;
     this->LastImageSize[0] = this->LastImageSize[1] = 0;
-    vtkErrorMacro(<< "volume not drawn: " << e.what());
+    // Once per change: the same error of the same input (and property) is not repeated
+    // every frame (a camera move redraws the scene many times a second).
+    vtkUnstructuredGridBase* input = this->GetInput();
+    const vtkMTimeType changed = std::max({ this->GetMTime(), input ? input->GetMTime() : vtkMTimeType(0),
+      vol && vol->GetProperty() ? vol->GetProperty()->GetMTime() : vtkMTimeType(0) });
+    if (e.what() != in.ReportedError || changed != in.ReportedTime)
+    {
+      in.ReportedError = e.what();
+      in.ReportedTime = changed;
+      vtkErrorMacro(<< "volume not drawn: " << e.what());
+    }
+    return;
   }
+  in.ReportedError.clear();
 }
 
 double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, int component,

@@ -56,8 +56,10 @@
  *
  * Bad input (no cells, no scalars, a missing array, NaN coordinates or scalars,
  * out-of-range point ids, faces shared by more than two cells, other 3D cell types,
- * no 3D cell at all, a singular volume matrix) is reported with vtkErrorMacro and the
- * volume is not drawn; the rest of the scene renders. Zero-volume and inverted tetrahedra
+ * no 3D cell at all, a singular volume matrix, running out of memory) is reported with
+ * vtkErrorMacro, once per change of the input, its property or the mapper (not every
+ * frame), and the volume is not drawn; the rest of the scene renders. A float setting
+ * given NaN is refused with an error and keeps its value. Zero-volume and inverted tetrahedra
  * are not errors: they are kept (and reoriented) by the layout and counted
  * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), each reported with one
  * vtkWarningMacro per layout build. Nor are tangled meshes, whose cells overlap: a face
@@ -158,12 +160,13 @@ public:
    * Distance in screen pixels between rays (default 1). With AutoAdjustSampleDistances
    * on, the mapper scales it every frame by sqrt(last render time / allocated render
    * time) of this renderer and volume, kept in [Minimum, Maximum]ImageSampleDistance.
+   * Each is clamped to [0.1, 100]; NaN is refused with an error, and the value kept.
    */
-  vtkSetClampMacro(ImageSampleDistance, float, 0.1f, 100.0f);
+  void SetImageSampleDistance(float distance);
   vtkGetMacro(ImageSampleDistance, float);
-  vtkSetClampMacro(MinimumImageSampleDistance, float, 0.1f, 100.0f);
+  void SetMinimumImageSampleDistance(float distance);
   vtkGetMacro(MinimumImageSampleDistance, float);
-  vtkSetClampMacro(MaximumImageSampleDistance, float, 0.1f, 100.0f);
+  void SetMaximumImageSampleDistance(float distance);
   vtkGetMacro(MaximumImageSampleDistance, float);
   vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
   vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
@@ -183,8 +186,9 @@ public:
   ///@{
   /**
    * Opacity at which a ray stops (early ray termination; default 0.999); 1 disables it.
+   * Clamped to [0, 1]; NaN is refused with an error, and the value kept.
    */
-  vtkSetClampMacro(EarlyTerminationThreshold, float, 0.0f, 1.0f);
+  void SetEarlyTerminationThreshold(float threshold);
   vtkGetMacro(EarlyTerminationThreshold, float);
   ///@}
 
@@ -340,6 +344,10 @@ protected:
   int ChooseComponent(vtkDataArray* scalars, int cellFlag, vtkVolumeProperty* property);
   /// The transfer-function table for this property, unless the cached one fits.
   void UpdateTransferFunction(vtkVolumeProperty* property, double volumeScale);
+  /// Sets a float property clamped to [lo, hi]; NaN, which passes a clamp, is refused
+  /// with an error and the value kept.
+  void SetClampedFloat(const char* name, float& member, float value, float lo, float hi);
+
   /// A vtkWarningMacro, once per message and mapper.
   void WarnOnce(const std::string& what);
   /// AutoAdjustSampleDistances: the new ImageSampleDistance for this frame.

@@ -191,6 +191,24 @@ TEST(LayoutErrors, OutOfRangeAndRepeatedIds)
   expectThrowWith(m, "repeats a point");
 }
 
+TEST(LayoutErrors, ArrayLengthsThatDisagree)
+{
+  // Read past their ends (scalars), or cut short silently (a partial tet), before.
+  vfray::HostMesh m = grid(1, vfray::HexSplit::Six);
+  m.scalars.pop_back();
+  expectThrowWith(m, "7 point scalars for 8 points");
+  m = grid(1, vfray::HexSplit::Six);
+  m.tets.pop_back();
+  expectThrowWith(m, "23 tet point ids, not 4 per tet");
+  m = grid(1, vfray::HexSplit::Six);
+  m.points.pop_back();
+  expectThrowWith(m, "23 point coordinates, not 3 per point");
+  m = grid(1, vfray::HexSplit::Six);
+  m.cellScalars.assign(m.numTets() + 1, 0.0f);
+  m.scalars.clear();
+  expectThrowWith(m, "7 cell scalars for 6 tets");
+}
+
 TEST(LayoutErrors, FaceSharedByThreeTets)
 {
   vfray::HostMesh m;

@@ -112,8 +112,13 @@ void expectRejected(vtkDataSet* bad, const std::string& message, void (*setup)(v
   EXPECT_TRUE(goodErrors.messages.empty()) << goodErrors.all();
   EXPECT_DRAWN_BY(s.mapper);
   EXPECT_TRUE(drew(s.mapper));
-  // Asking again does not rebuild, and reports again.
+  // Asking again does not rebuild, nor report again (once per change of input); a
+  // change of the input reports again.
   errors.messages.clear();
+  s.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(badMapper->GetActiveBackend(), -1);
+  bad->Modified();
   s.window->Render();
   EXPECT_TRUE(errors.contains(message)) << errors.all();
 }

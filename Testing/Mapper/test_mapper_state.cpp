@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <sstream>
 
 using namespace mapper_test;
@@ -507,6 +509,36 @@ TEST(MapperProperty, UnsupportedFeaturesWarnOnce)
   warnings.messages.clear();
   s.window->Render();
   EXPECT_TRUE(warnings.messages.empty()) << warnings.all();
+}
+
+TEST(MapperProperty, NaNSettingsAreRefused)
+{
+  // NaN passes a clamp (every comparison is false): once it gave a 2 x 1 image and no
+  // message. Each float setting refuses it with an error and keeps its value.
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  s.orbit(0, 0);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EventLog errors(s.mapper);
+  s.mapper->SetImageSampleDistance(nan);
+  s.mapper->SetMinimumImageSampleDistance(nan);
+  s.mapper->SetMaximumImageSampleDistance(nan);
+  s.mapper->SetEarlyTerminationThreshold(nan);
+  EXPECT_EQ(errors.messages.size(), 4u) << errors.all();
+  for (const char* name :
+    { "ImageSampleDistance", "MinimumImageSampleDistance", "MaximumImageSampleDistance", "EarlyTerminationThreshold" })
+    EXPECT_TRUE(errors.contains(std::string(name) + " set to NaN")) << errors.all();
+  EXPECT_EQ(s.mapper->GetImageSampleDistance(), 1.0f);
+  EXPECT_EQ(s.mapper->GetEarlyTerminationThreshold(), 0.999f);
+  s.mapper->SetImageSampleDistance(1000.0f); // clamped, as before
+  EXPECT_EQ(s.mapper->GetImageSampleDistance(), 100.0f);
+  s.mapper->SetImageSampleDistance(1.0f);
+  errors.messages.clear();
+  s.window->Render();
+  EXPECT_TRUE(errors.messages.empty()) << errors.all();
+  EXPECT_EQ(s.mapper->GetLastImageSize()[0], 32);
+  EXPECT_TRUE(drew(s.mapper));
 }
 
 TEST(MapperProperty, GrayAndSampledFunctionsMatchTheirLinearEquivalents)

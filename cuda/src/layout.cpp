@@ -272,6 +272,22 @@ void updateScalars(Layout& L, const float* values, std::size_t count)
   L.scalarsId = Identity{};
 }
 
+MeshArrays arraysOf(const HostMesh& m)
+{
+  if (m.points.size() % 3 != 0)
+    throw Error("mesh: " + std::to_string(m.points.size()) + " point coordinates, not 3 per point");
+  if (m.tets.size() % 4 != 0)
+    throw Error("mesh: " + std::to_string(m.tets.size()) + " tet point ids, not 4 per tet");
+  if (!m.scalars.empty() && m.scalars.size() != m.numPoints())
+    throw Error(
+      "mesh: " + std::to_string(m.scalars.size()) + " point scalars for " + std::to_string(m.numPoints()) + " points");
+  if (!m.cellScalars.empty() && m.cellScalars.size() != m.numTets())
+    throw Error(
+      "mesh: " + std::to_string(m.cellScalars.size()) + " cell scalars for " + std::to_string(m.numTets()) + " tets");
+  return { m.points.data(), m.scalars.empty() ? nullptr : m.scalars.data(), m.tets.data(), m.numPoints(), m.numTets(),
+    m.cellScalars.empty() ? nullptr : m.cellScalars.data() };
+}
+
 Identity::Identity()
 {
   static std::atomic<uint64_t> next{ 1 };

@@ -66,11 +66,9 @@ struct MeshArrays
   const float* cellScalars = nullptr;
 };
 
-inline MeshArrays arraysOf(const HostMesh& m)
-{
-  return { m.points.data(), m.scalars.empty() ? nullptr : m.scalars.data(), m.tets.data(), m.numPoints(), m.numTets(),
-    m.cellScalars.empty() ? nullptr : m.cellScalars.data() };
-}
+/// The view of a HostMesh. Throws vfray::Error where its arrays' lengths disagree (a
+/// partial point or tet, scalars of another count), which the view could not express.
+MeshArrays arraysOf(const HostMesh& m);
 
 /// What the layout build found, for reports and tests.
 struct LayoutStats
