@@ -31,6 +31,8 @@ if(VFRAY_PVBATCH)
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_pvbatch_scenes.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
   vfray_paraview_test(composite
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_composite.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR})
+  vfray_paraview_test(vectors
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_vectors.py ${_pv_out})
   vfray_paraview_test(no_array
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_no_array.py ${_pv_out})
   vfray_paraview_test(settings
