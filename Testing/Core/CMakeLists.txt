@@ -30,7 +30,7 @@ function(vfray_image_test_executable name)
 endfunction()
 
 # Image tests, on OpenMP and again on the device with each schedule.
-set(VFRAY_IMAGE_TESTS test_render test_tangled test_stiff test_transparent test_cell_scalars test_specialise test_footprint)
+set(VFRAY_IMAGE_TESTS test_render test_tangled test_fuzz test_stiff test_transparent test_cell_scalars test_specialise test_footprint)
 foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   vfray_image_test_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
@@ -55,13 +55,18 @@ if(VFRAY_HAVE_CUDA)
 endif()
 
 # The host image tests and the face schedule's again from a build that lets the
-# compiler fuse multiply-adds (contracted_build.sh); skipped where the compiler or the
-# CPU has no FMA.
+# compiler fuse multiply-adds, and the kernel library's tests from one under ASan and
+# UBSan (flagged_build.sh); each skipped where the compiler or the CPU cannot.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
-  add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/contracted_build.sh
+  add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh contracted
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER}
     ${VFRAY_IMAGE_TESTS} test_face_schedule)
-  set_tests_properties(ContractedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 1200)
+  add_test(NAME SanitizedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh sanitized
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
+    ${VFRAY_IMAGE_TESTS} test_image_format test_face_schedule test_layout test_integrate test_backend
+    test_residency)
+  set_tests_properties(ContractedHostBuild SanitizedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77
+    PROCESSORS 2 TIMEOUT 1500)
 endif()
 
 if(VFRAY_HAVE_CUDA)

@@ -28,6 +28,7 @@ struct PixelResult
   double rgba[4];
   double depth;
   int segments;
+  int overlaps;
 };
 
 PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const TileBins& bins, int i,
@@ -52,9 +53,18 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
   std::sort(segs.begin(), segs.end(),
     [](const Segment& a, const Segment& b) { return std::tie(a.tIn, a.tOut, a.tet) < std::tie(b.tIn, b.tOut, b.tet); });
 
-  PixelResult r{ { 0.0, 0.0, 0.0, 0.0 }, std::numeric_limits<double>::infinity(), int(segs.size()) };
+  PixelResult r{ { 0.0, 0.0, 0.0, 0.0 }, std::numeric_limits<double>::infinity(), int(segs.size()), 0 };
   if (!segs.empty())
     r.depth = segs.front().tIn;
+  // Segments that begin before those sorted ahead of them end: cells that overlap along
+  // this ray (a shared face gives equal ends, to rounding).
+  double reach = -std::numeric_limits<double>::infinity();
+  for (const Segment& s : segs)
+  {
+    if (s.tOut > s.tIn && s.tIn < reach - 1e-9 * std::max(1.0, std::fabs(reach)))
+      ++r.overlaps;
+    reach = std::max(reach, s.tOut);
+  }
   RayAccum acc;
   double cursor = 0.0;
   for (const Segment& s : segs)
@@ -96,6 +106,7 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
   img.rgba.assign(4 * numPixels, 0.0);
   img.depth.assign(numPixels, std::numeric_limits<double>::infinity());
   img.segments.assign(numPixels, 0);
+  img.overlaps.assign(numPixels, 0);
 
   const int threads = opt.numThreads > 0 ? opt.numThreads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
@@ -110,6 +121,7 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
       std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
       img.depth[p] = r.depth;
       img.segments[p] = r.segments;
+      img.overlaps[p] = r.overlaps;
     }
   }
   return img;

@@ -29,6 +29,10 @@ struct Image
   std::vector<double> rgba;  ///< 4 per pixel, premultiplied, row 0 at the bottom, index 4 * (j * W + i)
   std::vector<double> depth; ///< t of the first non-empty segment, +infinity where none
   std::vector<int> segments; ///< number of tet segments of positive length per pixel
+  /// Per pixel, the segments that begin before those sorted ahead of them end: where
+  /// cells overlap along the ray, and the choice of scalar is a convention (the first
+  /// segment's here).
+  std::vector<int> overlaps;
 };
 
 /// farT (W * H values, or nullptr): per-pixel t where integration stops (opaque

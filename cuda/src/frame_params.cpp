@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace vfray
 {
@@ -24,9 +25,31 @@ void subVolumes(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p, dou
   d[2] = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
   d[3] = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
 }
+/// The tets an eye on their boundary lies in (to 1e-5 of their barycentric
+/// coordinates), for rays to choose from by the point `step` along them.
+void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams& F)
+{
+  const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
+  const glm::dvec3 p(eye);
+  const MeshView m = layout.view();
+  std::vector<int> star;
+  for (std::ptrdiff_t t = 0; t < nt && star.size() < std::size_t(kEyeStar); ++t)
+  {
+    if (m.isZeroVolume(uint32_t(t)))
+      continue;
+    double d[4];
+    subVolumes(layout, t, p, d);
+    const double sum = d[0] + d[1] + d[2] + d[3];
+    if (sum > 0.0 && std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum >= -1e-5)
+      star.push_back(int(t));
+  }
+  F.eyeStarCount = int(star.size());
+  std::copy(star.begin(), star.end(), F.eyeStar);
+  F.eyeStep = step;
+}
 } // namespace
 
-int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
+int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, double* margin)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
   const glm::dvec3 p(point);
@@ -43,10 +66,46 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar)
       found = std::min(found, int(t));
   }
   if (found == std::numeric_limits<int>::max())
-    return -1;
+  {
+    // None holds it exactly: an eye on a face (a boundary face of a soup of tets, say)
+    // rounds to either side of it. The tet it is nearest inside of, to 1e-5 of its
+    // barycentric coordinates, holds it; else it is outside, and a boundary face just
+    // behind it would keep every ray from the tet in front.
+    double best = -1e-5;
+#pragma omp parallel
+    {
+      double mineBest = best;
+      int mine = -1;
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t t = 0; t < nt; ++t)
+      {
+        if (m.isZeroVolume(uint32_t(t)))
+          continue;
+        double d[4];
+        subVolumes(layout, t, p, d);
+        const double sum = d[0] + d[1] + d[2] + d[3];
+        const double least = std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum;
+        if (sum > 0.0 && least > mineBest)
+        {
+          mineBest = least;
+          mine = int(t);
+        }
+      }
+#pragma omp critical
+      if (mine >= 0 && (mineBest > best || (mineBest == best && mine < found)))
+      {
+        best = mineBest;
+        found = mine;
+      }
+    }
+    if (found == std::numeric_limits<int>::max())
+      return -1;
+  }
   double d[4];
   subVolumes(layout, found, p, d);
   const double sum = d[0] + d[1] + d[2] + d[3];
+  if (margin)
+    *margin = std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum;
   if (layout.stats.cellScalars)
   {
     scalar = layout.cellScalars[std::size_t(found)];
@@ -86,7 +145,12 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   {
     const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
     if (glm::all(glm::greaterThanEqual(camera.eye, lo)) && glm::all(glm::lessThanEqual(camera.eye, hi)))
-      F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar);
+    {
+      double margin = 1.0;
+      F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar, &margin);
+      if (F.eyeTet >= 0 && margin < 1e-6)
+        eyeStar(layout, camera.eye, 1e-5f * glm::length(hi - lo), F);
+    }
   }
   return F;
 }

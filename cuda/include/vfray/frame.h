@@ -118,6 +118,46 @@ VFRAY_HD inline void sortByDepth(T* items, int count)
   }
 }
 
+/// How far inside tet t (positively oriented) point q lies, in float: the least of the
+/// four signed volumes with q in place of each vertex, over the tet's (its least
+/// barycentric coordinate; negative outside).
+VFRAY_HD inline float tetMargin(const MeshView& m, uint32_t t, const glm::vec3& q)
+{
+  const glm::ivec4 ids = m.tets[t];
+  const glm::vec3 a = glm::vec3(m.verts[ids.x]) - q, b = glm::vec3(m.verts[ids.y]) - q,
+                  c = glm::vec3(m.verts[ids.z]) - q, d = glm::vec3(m.verts[ids.w]) - q;
+  const float v0 = glm::dot(b, glm::cross(c, d)), v1 = glm::dot(a, glm::cross(d, c)),
+              v2 = glm::dot(a, glm::cross(b, d)), v3 = glm::dot(a, glm::cross(c, b));
+  const float sum = v0 + v1 + v2 + v3;
+  return sum > 0.0f ? math::min(math::min(v0, v1), math::min(v2, v3)) / sum : -INFINITY;
+}
+
+/// The tet a ray from a perspective eye inside the mesh starts in: the eye's, or for an
+/// eye on a vertex, edge or face, the tet of its star holding the point eyeStep along the
+/// ray (to rounding: a ray grazing a face of the star takes the tet it is nearest inside
+/// of, within 1e-3 of its barycentric coordinates); -1 where none does (the ray leaves
+/// the mesh there).
+VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r)
+{
+  if (F.eyeStarCount == 0)
+    return F.eyeTet;
+  const glm::vec3 q = r.origin + F.eyeStep * r.dir;
+  int best = -1;
+  float bestMargin = -1e-3f;
+  for (int k = 0; k < F.eyeStarCount; ++k)
+  {
+    const float margin = tetMargin(F.trace.mesh, uint32_t(F.eyeStar[k]), q);
+    if (margin >= 0.0f)
+      return F.eyeStar[k];
+    if (margin > bestMargin)
+    {
+      bestMargin = margin;
+      best = F.eyeStar[k];
+    }
+  }
+  return best;
+}
+
 /// Stage 3 for one pixel: sorts its entries (in place) and traces them as the frame's
 /// FrameSpec S says (see withFrameSpec).
 template <class S>
@@ -130,10 +170,11 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   RayState st;
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
   depth = INFINITY;
-  if (F.eyeTet >= 0)
+  const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
+  if (eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside<S>(F.trace, r, uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<S>(F.trace, r, uint32_t(eyeTet), 0.0f, F.eyeScalar, st);
   }
   for (int k = 0; k < count && !st.done; ++k)
   {
@@ -150,7 +191,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
       break;
     traceFrom<S>(F.trace, r, ext >> 2, face, t, s, st);
   }
-  rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  rgba = st.acc.rgba();
   steps = st.steps;
   truncated = st.truncated;
 }
@@ -192,7 +233,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
   if (S::depth(F.trace.depth) && t >= st.tFar)
     return seg; // counts for the depth, adds nothing
   traceFrom<S>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
-  seg.rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  seg.rgba = st.acc.rgba();
   seg.tEnd = math::max(t, st.tCursor);
   steps = st.steps;
   truncated = st.truncated;
@@ -217,12 +258,14 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   RayState st;
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
   depth = INFINITY;
-  if (F.eyeTet >= 0)
+  const RayFrame r = rayFrame<S>(F.camera, i, j);
+  const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
+  if (eyeTet >= 0)
   {
     depth = 0.0f;
-    traceFromInside<S>(F.trace, rayFrame<S>(F.camera, i, j), uint32_t(F.eyeTet), 0.0f, F.eyeScalar, st);
+    traceFromInside<S>(F.trace, r, uint32_t(eyeTet), 0.0f, F.eyeScalar, st);
   }
-  float cursor = F.eyeTet >= 0 ? st.tCursor : -INFINITY;
+  float cursor = eyeTet >= 0 ? st.tCursor : -INFINITY;
   for (int k = 0; k < count && !st.done; ++k)
   {
     const Segment& seg = segs[k];
@@ -238,7 +281,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
     st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
     cursor = math::max(cursor, seg.tEnd);
   }
-  rgba = glm::vec4(st.acc.color, st.acc.alpha);
+  rgba = st.acc.rgba();
   steps = st.steps;
   truncated = st.truncated;
 }

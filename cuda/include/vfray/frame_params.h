@@ -12,6 +12,10 @@ namespace vfray
 
 struct RenderOptions;
 
+/// Tets of an eye's star that a frame holds (an eye on a vertex of more tets than this
+/// loses the rays that start in the others).
+constexpr int kEyeStar = 64;
+
 /// Everything the per-pixel stage reads.
 struct FrameParams
 {
@@ -20,9 +24,16 @@ struct FrameParams
   const float* farDepth = nullptr; ///< per pixel t of opaque geometry, or null
   int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
   float eyeScalar = 0.0f;
+  /// An eye on a vertex, edge or face lies in every tet of its star: each ray starts in
+  /// the one it goes into, the one holding the point eyeStep along it (eyeTetOf). Empty
+  /// for an eye inside one tet.
+  int eyeStar[kEyeStar] = {};
+  int eyeStarCount = 0;
+  float eyeStep = 0.0f;
   bool specialise = true; ///< launchers: the frame's FrameSpec, or else the Unspecialised one
 };
 static_assert(std::is_trivially_copyable_v<FrameParams>);
+static_assert(sizeof(FrameParams) <= 2048, "a kernel argument: CUDA takes 4 KB of them in all");
 
 /// What the launchers specialise a frame on.
 inline FrameFeatures frameFeatures(const FrameParams& F)
@@ -39,9 +50,11 @@ void withFrameSpec(const FrameParams& P, F&& f)
     P.trace.integration, [&](auto mode) { withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f); });
 }
 
-/// Locates the tet holding a point (the smallest id if several share it), or -1;
-/// gives the interpolated scalar there.
-int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar);
+/// Locates the tet holding a point (the smallest id if several share it; else the one
+/// it is inside of to 1e-5 of the barycentric coordinates), or -1; gives the
+/// interpolated scalar there, and in `margin` the point's least barycentric coordinate
+/// in that tet (0 on its boundary).
+int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar, double* margin = nullptr);
 
 /// What every backend's frame starts from: the options checked (Error for a bad early
 /// termination threshold), the per-ray parameters over the host layout and table, and

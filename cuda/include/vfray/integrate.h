@@ -32,7 +32,11 @@ struct RayAccum
   glm::vec3 colorComp{ 0.0f };
   float alphaComp = 0.0f;
 
-  VFRAY_HD float transmittance() const { return 1.0f - alpha; }
+  /// Never below 0: the compensated sum can leave alpha an ulp above 1.
+  VFRAY_HD float transmittance() const { return math::max(1.0f - alpha, 0.0f); }
+
+  /// The premultiplied colour and the opacity, which rounding keeps from exceeding 1.
+  VFRAY_HD glm::vec4 rgba() const { return glm::vec4(color, math::min(alpha, 1.0f)); }
 
   /// Composites a segment of colour c and opacity a behind what is accumulated.
   VFRAY_HD void add(const glm::vec3& c, float a)

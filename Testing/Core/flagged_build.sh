@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The kernel library and the given host test executables built again with other
+# compiler flags, then run:
+#   contracted: fused multiply-adds allowed everywhere (-mfma -ffp-contract=fast, what
+#     -march=native gives with Clang's default contraction or GCC's fast mode). The
+#     per-ray code must give the same images wherever it is inlined; a compiler fusing
+#     each site its own way breaks the tests that compare schedules and
+#     specialisations bit for bit. Exits 77 (skipped) where the compiler or the CPU has
+#     no FMA.
+#   sanitized: AddressSanitizer and UndefinedBehaviorSanitizer, every report an error
+#     (-fno-sanitize-recover). Exits 77 where the compiler has neither.
+#   usage: flagged_build.sh contracted|sanitized SOURCE_DIR BINARY_DIR CXX_COMPILER TEST...
+set -u
+mode=$1
+src=$2
+bin=$3
+cxx=$4
+shift 4
+targets="$*"
+[ -n "$targets" ] || { echo "no test executables given"; exit 1; }
+case $mode in
+  contracted)
+    flags="-mfma -ffp-contract=fast"
+    if ! grep -qw fma /proc/cpuinfo 2>/dev/null; then
+      echo "this CPU has no FMA: skipped"
+      exit 77
+    fi
+    ;;
+  sanitized)
+    flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1"
+    # Leaks are looked for too; a report is a failure.
+    export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:exitcode=23"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+    ;;
+  *)
+    echo "unknown mode '$mode' (contracted or sanitized)"
+    exit 1
+    ;;
+esac
+# shellcheck disable=SC2086
+if ! echo 'int main() { return 0; }' | "$cxx" -x c++ $flags -o /dev/null - 2>/dev/null; then
+  echo "$cxx does not take $flags: skipped"
+  exit 77
+fi
+cmake -S "$src" -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
+  -DVFRAY_CORE_ONLY=ON -DVFRAY_ENABLE_CUDA=OFF -DCMAKE_CXX_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="$([ "$mode" = sanitized ] && echo "$flags")" > "$bin.configure.log" 2>&1 ||
+  { cat "$bin.configure.log"; exit 1; }
+# shellcheck disable=SC2086
+cmake --build "$bin" -j 2 --target $targets > "$bin.build.log" 2>&1 || { tail -40 "$bin.build.log"; exit 1; }
+echo "built with CMAKE_CXX_FLAGS=$flags"
+status=0
+for t in $targets; do
+  "$bin/Testing/Core/$t" --gtest_brief=1 > "$bin/$t.log" 2>&1
+  rc=$?
+  echo "$t: rc $rc, $(grep -E '^\[  (PASSED|FAILED) ' "$bin/$t.log" | tr '\n' ' ')"
+  [ $rc -eq 0 ] || { grep -E -B2 -A12 'Failure|ERROR: |runtime error' "$bin/$t.log" | head -60; status=1; }
+done
+exit $status
