@@ -506,9 +506,9 @@ TEST(MapperCellTypes, LagrangeWedgesDrawAsTheWedges)
   expectDrawsAsLinear(linearBlock(VTK_WEDGE, 3), VTK_LAGRANGE_WEDGE, "Lagrange wedges", 40);
 }
 
-TEST(MapperCellTypes, LagrangeTetsDrawAsTheTets)
+/// The tetrahedralized wavelet (n = 3) with the linear point scalars x + y + z.
+vtkSmartPointer<vtkUnstructuredGrid> linearWavelet()
 {
-  // Of order 2 (10 nodes), on the tetrahedralized wavelet's points with x + y + z.
   auto tets = wavelet(3);
   vtkNew<vtkDoubleArray> s;
   s->SetName("s");
@@ -519,6 +519,13 @@ TEST(MapperCellTypes, LagrangeTetsDrawAsTheTets)
     s->InsertNextValue(x[0] + x[1] + x[2]);
   }
   tets->GetPointData()->SetScalars(s);
+  return tets;
+}
+
+TEST(MapperCellTypes, LagrangeTetsDrawAsTheTets)
+{
+  // Of order 2 (10 nodes), on the tetrahedralized wavelet's points with x + y + z.
+  auto tets = linearWavelet();
   expectDrawsAsLinear(tets, VTK_LAGRANGE_TETRAHEDRON, "Lagrange tets", 10);
 }
 
@@ -526,16 +533,7 @@ TEST(MapperCellTypes, BezierTetsDrawAsTheTets)
 {
   // Of order 2, the control points on the linear tets: the cells are the tets and the
   // field linear (Bernstein polynomials reproduce linear functions).
-  auto tets = wavelet(3);
-  vtkNew<vtkDoubleArray> s;
-  s->SetName("s");
-  for (vtkIdType i = 0; i < tets->GetNumberOfPoints(); ++i)
-  {
-    double x[3];
-    tets->GetPoint(i, x);
-    s->InsertNextValue(x[0] + x[1] + x[2]);
-  }
-  tets->GetPointData()->SetScalars(s);
+  auto tets = linearWavelet();
   expectDrawsAsLinear(tets, VTK_BEZIER_TETRAHEDRON, "Bezier tets", 10);
 }
 

@@ -25,6 +25,17 @@ void subVolumes(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p, dou
   d[2] = glm::dot(v1 - v0, glm::cross(p - v0, v3 - v0));
   d[3] = glm::dot(v1 - v0, glm::cross(v2 - v0, p - v0));
 }
+/// Point p's least barycentric coordinate in tet t (negative outside), or -infinity for
+/// a tet of no positive volume.
+double leastBarycentric(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p)
+{
+  double d[4];
+  subVolumes(layout, t, p, d);
+  const double sum = d[0] + d[1] + d[2] + d[3];
+  return sum > 0.0 ? std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum
+                   : -std::numeric_limits<double>::infinity();
+}
+
 /// The tets an eye on their boundary lies in (to 1e-5 of their barycentric
 /// coordinates), for rays to choose from by the point `step` along them.
 void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams& F)
@@ -37,10 +48,7 @@ void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams
   {
     if (m.isZeroVolume(uint32_t(t)))
       continue;
-    double d[4];
-    subVolumes(layout, t, p, d);
-    const double sum = d[0] + d[1] + d[2] + d[3];
-    if (sum > 0.0 && std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum >= -1e-5)
+    if (leastBarycentric(layout, t, p) >= -1e-5)
       star.push_back(int(t));
   }
   F.eyeStarCount = int(star.size());
@@ -81,11 +89,8 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, dou
       {
         if (m.isZeroVolume(uint32_t(t)))
           continue;
-        double d[4];
-        subVolumes(layout, t, p, d);
-        const double sum = d[0] + d[1] + d[2] + d[3];
-        const double least = std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum;
-        if (sum > 0.0 && least > mineBest)
+        const double least = leastBarycentric(layout, t, p);
+        if (least > mineBest)
         {
           mineBest = least;
           mine = int(t);
