@@ -1,6 +1,7 @@
 #include "mapper_input.h"
 
 #include "vfray/error.h"
+#include "vfray/host_memory.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
@@ -21,6 +22,7 @@
 #include <vtkTessellatorFilter.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -311,9 +313,22 @@ vtkSmartPointer<vtkUnstructuredGrid> tessellate(
 
 } // namespace
 
+double conversionBytes(double cells, double points, bool split)
+{
+  // The tets, up to 6 a cell where cells are split, 4 ids and the input cell each (40
+  // bytes) here and ids, offset and type (41 bytes) in the filter's output; the points.
+  return (split ? 6.0 * cells * (40.0 + 41.0) : 40.0 * cells) + 16.0 * points;
+}
+
+std::string outOfMemoryConverting(vtkUnstructuredGridBase* grid)
+{
+  return "out of host memory converting the input's " + std::to_string(grid->GetNumberOfCells()) + " cells and " +
+    std::to_string(grid->GetNumberOfPoints()) + " points into tets";
+}
+
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld, bool* splitOut, std::size_t* collapsed,
-  std::vector<vtkIdType>* tetCellsOut, std::size_t* leftOut, std::string* leftOutTypes)
+  std::vector<vtkIdType>* tetCellsOut, std::size_t* leftOut, std::string* leftOutTypes, glm::dvec3* origin)
 {
   if (collapsed)
     *collapsed = 0;
@@ -347,7 +362,7 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
       throw vfray::Error("the scalars were lost in the tessellation of the Bezier cells");
     vfray::HostMesh mesh = convertInput(
       t, carried, cellScalars, component, [&](double p) { report(0.5 + 0.5 * p); }, toWorld, splitOut, collapsed,
-      tetCellsOut, leftOut, leftOutTypes);
+      tetCellsOut, leftOut, leftOutTypes, origin);
     if (splitOut)
       *splitOut = true;
     return mesh;
@@ -358,6 +373,9 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     *leftOutTypes = flatTypes;
   if (splitOut)
     *splitOut = split;
+  // Refused before anything is allocated: VTK's filters do not survive running out.
+  vfray::checkHostMemory(conversionBytes(double(grid->GetNumberOfCells()), double(grid->GetNumberOfPoints()), split),
+    outOfMemoryConverting(grid), kOutOfMemoryAdvice);
   report(0.05);
 
   // The grid the tets come from: the input itself, or its tetrahedralization. Only the
@@ -418,26 +436,55 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
   if (!pts)
     throw vfray::Error("the input has no points");
 
-  // Points as float, as the layout stores them.
-  std::vector<float> xyz(std::size_t(numPoints) * 3);
-  if (toWorld)
+  // Points as float, as the layout stores them, measured from `origin` where asked:
+  // the bounds' centre for a mesh farther from the world's origin than four times its
+  // extent, so that float keeps the precision of its size (vfray::MeshArrays::origin).
+  auto pointAt = [&](vtkIdType i, double y[3]) {
+    if (!toWorld)
+    {
+      pts->GetPoint(i, y);
+      return;
+    }
+    double x[4] = { 0.0, 0.0, 0.0, 1.0 }, h[4];
+    pts->GetPoint(i, x);
+    toWorld->MultiplyPoint(x, h);
+    for (int k = 0; k < 3; ++k)
+      y[k] = h[k] / h[3];
+  };
+  double shift[3] = { 0.0, 0.0, 0.0 };
+  if (origin)
+  {
+    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
     for (vtkIdType i = 0; i < numPoints; ++i)
     {
-      double x[4] = { 0.0, 0.0, 0.0, 1.0 }, y[4];
-      pts->GetPoint(i, x);
-      toWorld->MultiplyPoint(x, y);
+      double y[3];
+      pointAt(i, y);
       for (int k = 0; k < 3; ++k)
-        xyz[std::size_t(i) * 3 + k] = float(y[k] / y[3]);
+      {
+        lo[k] = std::min(lo[k], y[k]);
+        hi[k] = std::max(hi[k], y[k]);
+      }
     }
-  else if (auto* fa = vtkFloatArray::SafeDownCast(pts->GetData()))
+    const double extent = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
+    double distance = 0.0;
+    for (int k = 0; k < 3; ++k)
+      distance = std::max(distance, std::fabs(0.5 * (lo[k] + hi[k])));
+    if (std::isfinite(distance) && std::isfinite(extent) && distance > 4.0 * extent)
+      for (int k = 0; k < 3; ++k)
+        shift[k] = 0.5 * (lo[k] + hi[k]);
+    *origin = glm::dvec3(shift[0], shift[1], shift[2]);
+  }
+  std::vector<float> xyz(std::size_t(numPoints) * 3);
+  auto* fa = vtkFloatArray::SafeDownCast(pts->GetData());
+  if (fa && !toWorld && shift[0] == 0.0 && shift[1] == 0.0 && shift[2] == 0.0)
     std::memcpy(xyz.data(), fa->GetPointer(0), xyz.size() * sizeof(float));
   else
     for (vtkIdType i = 0; i < numPoints; ++i)
     {
-      double x[3];
-      pts->GetPoint(i, x);
+      double y[3];
+      pointAt(i, y);
       for (int k = 0; k < 3; ++k)
-        xyz[std::size_t(i) * 3 + k] = float(x[k]);
+        xyz[std::size_t(i) * 3 + k] = float(y[k] - shift[k]);
     }
   report(0.7);
 

@@ -42,11 +42,23 @@ constexpr int kMagnitude = -1;
 /// tetrahedra, wedges, pyramids and hexahedra and triquadratic hexahedra are split by the filter's ordered triangulator
 /// on their own points, polyhedra by vtkPolyhedron::Triangulate on theirs (no point is added, so point scalars stay as
 /// they are). A grid with Bezier cells (tetrahedra, wedges, hexahedra of a uniform order) is tessellated as a whole by
-/// vtkTessellatorFilter, which evaluates them: the mesh's points and `tetCells` are then the tessellation's.
+/// vtkTessellatorFilter, which evaluates them: the mesh's points and `tetCells` are then the tessellation's. With
+/// `origin`, the points are measured from the origin it receives (vfray::MeshArrays::origin): the bounds' centre for a
+/// mesh far from the world's origin, whose coordinates would lose their precision in float, else 0.
 vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalars, bool cellScalars, int component,
   const std::function<void(double)>& progress, vtkMatrix4x4* toWorld = nullptr, bool* split = nullptr,
   std::size_t* collapsed = nullptr, std::vector<vtkIdType>* tetCells = nullptr, std::size_t* leftOut = nullptr,
-  std::string* leftOutTypes = nullptr);
+  std::string* leftOutTypes = nullptr, glm::dvec3* origin = nullptr);
+
+/// Host memory that converting `cells` cells and `points` points takes, the cells split
+/// into tets where `split` (tetrahedralized by VTK's filter): what convertInput checks
+/// before it starts.
+double conversionBytes(double cells, double points, bool split);
+
+/// What convertInput's Error says where the conversion would not fit in host memory
+/// (checked before it starts), with kOutOfMemoryAdvice: for a std::bad_alloc on the way.
+std::string outOfMemoryConverting(vtkUnstructuredGridBase* grid);
+constexpr const char* kOutOfMemoryAdvice = "free memory, or draw a smaller or decimated mesh";
 
 /// The scalars of a grid convertInput converted (its geometry unchanged), for
 /// vfray::updateScalars: one value per point, or with `cellScalars` one per kept tet,

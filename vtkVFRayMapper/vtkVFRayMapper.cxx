@@ -38,6 +38,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <new>
 #include <string>
 #include <utility>
 #include <vector>
@@ -79,7 +80,7 @@ E valueOf(const vfray::EnumTable<E, N>& table, int index)
 class BackendRenderer
 {
 public:
-  void render(int backend, const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
+  void render(int backend, const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::CameraDesc& camera,
     const vfray::RenderOptions& options, vfray::Image& image, vfray::RenderStats* stats)
   {
     this->Impl.setBackend(valueOf(vfray::kBackends, backend));
@@ -144,6 +145,7 @@ public:
   ScalarsKey Scalars;
   bool HaveKey = false;
   std::string LayoutError;         ///< why the layout for Key could not be built ("" if it was)
+  bool LayoutOutOfMemory = false;  ///< that was host memory, not the input
   std::string ScalarsError;        ///< why the scalars for Scalars could not be converted
   std::string ReportedError;       ///< the last error reported ("" after a frame drawn)
   vtkMTimeType ReportedTime = 0;   ///< the mapper's, input's and property's latest MTime then
@@ -376,7 +378,6 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const vtkvfray::View& view = in.View;
     for (const std::string& warning : view.warnings)
       this->WarnOnce(warning);
-    const vfray::Camera camera = vfray::Camera::fromDesc(view.camera);
 
     // The image comes back in what the framebuffer holds: 8 bits a channel where it has
     // no more (found now, while it is bound: the display draws into it in this call) and
@@ -404,7 +405,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const auto castStart = std::chrono::steady_clock::now();
     vfray::RenderStats stats;
     this->LastFrameUploadedBytes = 0;
-    in.Renderer.render(this->Backend, *in.Layout, *in.TF, camera, options, in.Image, &stats);
+    in.Renderer.render(this->Backend, *in.Layout, *in.TF, view.camera, options, in.Image, &stats);
     this->LastFrameUploadedBytes = vtkTypeUInt64(stats.uploadedBytes);
     this->DeviceBytesUploaded += vtkTypeUInt64(stats.uploadedBytes);
     // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
@@ -446,11 +447,17 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkUnstructuredGridBase* input = this->GetInput();
     const vtkMTimeType changed = std::max({ this->GetMTime(), input ? input->GetMTime() : vtkMTimeType(0),
       vol && vol->GetProperty() ? vol->GetProperty()->GetMTime() : vtkMTimeType(0) });
-    if (e.what() != in.ReportedError || changed != in.ReportedTime)
+    // Memory the frame itself could not have (its image, the rays' entries) says so.
+    const std::string what = dynamic_cast<const std::bad_alloc*>(&e)
+      ? "out of host memory for the frame: free memory, or raise ImageSampleDistance"
+      : e.what();
+    // The same error again, though the memory it found available differs.
+    const std::string stem = what.substr(0, what.find(" (needs about "));
+    if (stem != in.ReportedError || changed != in.ReportedTime)
     {
-      in.ReportedError = e.what();
+      in.ReportedError = stem;
       in.ReportedTime = changed;
-      vtkErrorMacro(<< "volume not drawn: " << e.what());
+      vtkErrorMacro(<< "volume not drawn: " << what);
     }
     return;
   }
@@ -510,9 +517,12 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       in.ScalarsError = e.what();
     }
   }
-  if (!in.HaveKey || !(key == in.Key) || (!in.Layout && !(scalarsKey == in.Scalars)))
+  // Memory that was short may be free now: a layout it stopped is tried again each frame
+  // (refused again at once where it is still short).
+  if (!in.HaveKey || !(key == in.Key) || (!in.Layout && (!(scalarsKey == in.Scalars) || in.LayoutOutOfMemory)))
   {
     in.Layout.reset();
+    in.LayoutOutOfMemory = false;
     in.Key = key;
     in.Scalars = scalarsKey;
     in.HaveKey = true;
@@ -526,9 +536,10 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       bool split = false;
       std::size_t collapsed = 0, leftOut = 0;
       std::string leftOutTypes;
+      glm::dvec3 origin(0.0);
       vfray::HostMesh mesh = vtkvfray::convertInput(
         input, scalars, cellFlag != 0, scalarsKey.component, [this](double p) { this->UpdateProgress(0.8 * p); },
-        key.worldPoints ? matrix : nullptr, &split, &collapsed, &in.TetCells, &leftOut, &leftOutTypes);
+        key.worldPoints ? matrix : nullptr, &split, &collapsed, &in.TetCells, &leftOut, &leftOutTypes, &origin);
       if (leftOut)
         vtkWarningMacro(<< "left out " << leftOut << " cells that are not 3D (" << leftOutTypes
                         << "): a volume is drawn of its 3D cells");
@@ -540,7 +551,13 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       std::unique_ptr<vfray::Layout> layout;
       try
       {
-        layout = std::make_unique<vfray::Layout>(vfray::buildLayout(vfray::arraysOf(mesh)));
+        vfray::MeshArrays arrays = vfray::arraysOf(mesh);
+        arrays.origin = origin;
+        layout = std::make_unique<vfray::Layout>(vfray::buildLayout(arrays));
+      }
+      catch (const vfray::HostMemoryError&)
+      {
+        throw; // not about the tets
       }
       catch (const vfray::Error& e)
       {
@@ -572,16 +589,28 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
       in.Layout = std::move(layout);
       this->UpdateProgress(1.0);
     }
-    catch (const std::exception& e)
+    catch (const std::bad_alloc&)
+    {
+      in.LayoutError = vtkvfray::outOfMemoryConverting(input) + ": " + vtkvfray::kOutOfMemoryAdvice;
+      in.LayoutOutOfMemory = true;
+      this->UpdateProgress(1.0);
+    }
+    catch (const vfray::HostMemoryError& e)
     {
       in.LayoutError = e.what();
+      in.LayoutOutOfMemory = true;
+      this->UpdateProgress(1.0);
+    }
+    catch (const std::exception& e)
+    {
+      in.LayoutError = "bad input: " + std::string(e.what());
       this->UpdateProgress(1.0);
     }
     buildMs = msSince(t0);
     this->LastLayoutBuildTimeMs = buildMs;
   }
   if (!in.Layout)
-    throw vfray::Error("bad input: " + in.LayoutError);
+    throw vfray::Error(in.LayoutError);
   if (!in.ScalarsError.empty())
     throw vfray::Error("bad input: " + in.ScalarsError);
   return buildMs;

@@ -9,7 +9,10 @@
 #     no FMA.
 #   sanitized: AddressSanitizer and UndefinedBehaviorSanitizer, every report an error
 #     (-fno-sanitize-recover). Exits 77 where the compiler has neither.
-#   usage: flagged_build.sh contracted|sanitized SOURCE_DIR BINARY_DIR CXX_COMPILER TEST...
+#   sanitized-mapper: the same for vtkVFRayMapper and the given tests of Testing/Mapper
+#     (VTK itself as installed), which need a display. Leaks are not looked for: VTK's
+#     and Mesa's singletons outlive main.
+#   usage: flagged_build.sh contracted|sanitized|sanitized-mapper SOURCE_DIR BINARY_DIR CXX_COMPILER TEST...
 set -u
 mode=$1
 src=$2
@@ -26,10 +29,11 @@ case $mode in
       exit 77
     fi
     ;;
-  sanitized)
+  sanitized | sanitized-mapper)
     flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1"
-    # Leaks are looked for too; a report is a failure.
-    export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:exitcode=23"
+    # Leaks are looked for too (in the kernel library's tests); a report is a failure.
+    leaks=$([ "$mode" = sanitized ] && echo 1 || echo 0)
+    export ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=0:exitcode=23"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     ;;
   *)
@@ -42,16 +46,23 @@ if ! echo 'int main() { return 0; }' | "$cxx" -x c++ $flags -o /dev/null - 2>/de
   echo "$cxx does not take $flags: skipped"
   exit 77
 fi
+linker=$([ "$mode" != contracted ] && echo "$flags")
+tests=Testing/Core
+config=(-DVFRAY_CORE_ONLY=ON)
+if [ "$mode" = sanitized-mapper ]; then
+  tests=Testing/Mapper
+  config=(-DVFRAY_CORE_ONLY=OFF -DVFRAY_ENABLE_PARAVIEW=OFF)
+fi
 cmake -S "$src" -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
-  -DVFRAY_CORE_ONLY=ON -DVFRAY_ENABLE_CUDA=OFF -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="$([ "$mode" = sanitized ] && echo "$flags")" > "$bin.configure.log" 2>&1 ||
+  "${config[@]}" -DVFRAY_ENABLE_CUDA=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$linker" \
+  -DCMAKE_SHARED_LINKER_FLAGS="$linker" -DCMAKE_MODULE_LINKER_FLAGS="$linker" > "$bin.configure.log" 2>&1 ||
   { cat "$bin.configure.log"; exit 1; }
 # shellcheck disable=SC2086
 cmake --build "$bin" -j 2 --target $targets > "$bin.build.log" 2>&1 || { tail -40 "$bin.build.log"; exit 1; }
 echo "built with CMAKE_CXX_FLAGS=$flags"
 status=0
 for t in $targets; do
-  "$bin/Testing/Core/$t" --gtest_brief=1 > "$bin/$t.log" 2>&1
+  "$bin/$tests/$t" --gtest_brief=1 > "$bin/$t.log" 2>&1
   rc=$?
   echo "$t: rc $rc, $(grep -E '^\[  (PASSED|FAILED) ' "$bin/$t.log" | tr '\n' ' ')"
   [ $rc -eq 0 ] || { grep -E -B2 -A12 'Failure|ERROR: |runtime error' "$bin/$t.log" | head -60; status=1; }

@@ -94,7 +94,9 @@ inline double maxDifference(const vfray::Image& a, const vfray::Image& b)
 /// Renders with the test backend. On CUDA the frame is also rendered on OpenMP and
 /// the two must agree (RGBA RMSE 1e-5, depth of the same pixels hit), so every image
 /// test checks the backends against each other as well as against its own reference.
-inline vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf, const vfray::Camera& camera,
+/// `camera`: a vfray::Camera or a vfray::CameraDesc.
+template <class Cam>
+vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf, const Cam& camera,
   vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
 {
   vfray::Image img;

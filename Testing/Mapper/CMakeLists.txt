@@ -91,11 +91,27 @@ vfray_mapper_test(test_mapper_vectors)
 vfray_mapper_test(test_mapper_cell_types)
 # A tangled mesh of hexahedra: folded faces cut and warned of, against the reference.
 vfray_mapper_test(test_mapper_tangled)
+# Units of every size and meshes far from the origin, against the reference at unit scale.
+vfray_mapper_test(test_mapper_scale)
+# A volume out of host memory under an address-space limit: an error, the rest drawn.
+vfray_mapper_test(test_mapper_memory)
 vfray_mapper_test(test_mapper_scene)
 # The window against the mapper's own rays, in 8 bits and in a float framebuffer.
 vfray_mapper_test(test_mapper_display)
 # The 8-bit display: the window against the float rays rounded, and where it stays float.
 vfray_mapper_test(test_mapper_eight_bit)
+
+# The mapper and its C++ tests built again with AddressSanitizer and
+# UndefinedBehaviorSanitizer and run (Testing/Core/flagged_build.sh sanitized-mapper),
+# every report an error; all but test_mapper_memory, whose address-space limit the
+# sanitizer's shadow memory would take.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
+  add_test(NAME SanitizedMapperBuild COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Core/flagged_build.sh
+    sanitized-mapper ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
+    test_mapper_input test_mapper_state test_mapper_cell_types test_mapper_tangled test_mapper_vectors
+    test_mapper_scene test_mapper_scale test_mapper_image test_mapper_display test_mapper_eight_bit)
+  set_tests_properties(SanitizedMapperBuild PROPERTIES LABELS vtk SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 2400)
+endif()
 
 # Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
 # of every baseline against the reference renderer.

@@ -92,4 +92,10 @@ if(BUILD_TESTING)
     ${_cases_dir}/inactive.vtu)
   vfray_convert_refuses(no-arrays "has no point or cell array to render" ${_cases_dir}/no_arrays.vtu)
   vfray_convert_refuses(no-3d-cells "the input has no 3D cell \\(its 1 cells are vtkTriangle\\)" ${_cases_dir}/flat.vtp)
+  # Under a 1.5 GB address-space limit, 24.6 million tets (some 2 GB to convert) are
+  # refused with the memory they need, before VTK's filter runs, not an abort.
+  add_test(NAME vfray-convert.out_of_memory COMMAND ${PROJECT_SOURCE_DIR}/Testing/Benchmarks/under_memory_limit.sh
+    1500000 "out of host memory tetrahedralizing '.*large.vti' (4096000 cells) (needs about"
+    $<TARGET_FILE:vfray-convert> ${_cases_dir}/large.vti -o ${_cases_dir}/refused.vfs)
+  set_tests_properties(vfray-convert.out_of_memory PROPERTIES LABELS python FIXTURES_REQUIRED convert_cases)
 endif()

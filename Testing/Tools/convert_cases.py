@@ -10,6 +10,9 @@ writes against values computed here from those files (not by the converter).
         inactive.vtu  one tet with the point array "q", not active
         no_arrays.vtu one tet without any array
         flat.vtp      a triangle with point scalars: no 3D cell
+        large.vti     160^3 voxels with the point scalars "f": 24.6 million tets, some
+                      2 GB to convert (vfray-convert.out_of_memory refuses it under a
+                      1.5 GB address-space limit)
 
     convert_cases.py check CONVERT OUTDIR CASE [--mapper] [--bench VFRAY_BENCH]
         runs CONVERT (vfray-convert) on the case's file, checks what it printed, reads the
@@ -31,16 +34,16 @@ import subprocess
 import sys
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkFloatArray, vtkIdList, vtkPoints
 from vtkmodules.vtkCommonDataModel import (VTK_HEXAHEDRON, VTK_TETRA, VTK_TRIANGLE,
                                            vtkCellTypes, vtkImageData, vtkMultiBlockDataSet,
                                            vtkPolyData, vtkUnstructuredGrid)
 from vtkmodules.vtkFiltersCore import vtkExtractCells
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
-from vtkmodules.vtkIOXML import (vtkXMLMultiBlockDataReader, vtkXMLMultiBlockDataWriter,
-                                 vtkXMLPolyDataWriter, vtkXMLUnstructuredGridReader,
-                                 vtkXMLUnstructuredGridWriter)
+from vtkmodules.vtkIOXML import (vtkXMLImageDataWriter, vtkXMLMultiBlockDataReader,
+                                 vtkXMLMultiBlockDataWriter, vtkXMLPolyDataWriter,
+                                 vtkXMLUnstructuredGridReader, vtkXMLUnstructuredGridWriter)
 
 # The sheared lattice of cells.vtu: point (i, j, k) at SHEAR @ (i, j, k).
 SHEAR = np.array([[1.0, 0.3, 0.0], [0.0, 1.2, 0.2], [0.1, 0.0, 0.9]])
@@ -162,6 +165,12 @@ def make(out):
         f.InsertNextValue(v)
     flat.GetPointData().SetScalars(f)
     write(vtkXMLPolyDataWriter(), os.path.join(out, "flat.vtp"), flat)
+    large = vtkImageData()
+    large.SetDimensions(161, 161, 161)
+    f = numpy_to_vtk(np.linspace(0.0, 1.0, 161**3, dtype=np.float32), deep=1)
+    f.SetName("f")
+    large.GetPointData().SetScalars(f)
+    write(vtkXMLImageDataWriter(), os.path.join(out, "large.vti"), large)
     print(f"convert_cases: test files in {out}")
 
 

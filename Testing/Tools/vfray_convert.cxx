@@ -22,6 +22,7 @@
 #include "mapper_input.h"
 
 #include "vfray/error.h"
+#include "vfray/host_memory.h"
 #include "vfray/scene.h"
 
 #include <vtkAppendFilter.h>
@@ -53,6 +54,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -317,6 +319,11 @@ vtkSmartPointer<vtkUnstructuredGridBase> unstructured(vtkDataSet* ds, const std:
 {
   if (auto* ug = vtkUnstructuredGridBase::SafeDownCast(ds))
     return ug;
+  // VTK's filter does not survive running out of memory: refused before it starts.
+  vfray::checkHostMemory(
+    vtkvfray::conversionBytes(double(ds->GetNumberOfCells()), double(ds->GetNumberOfPoints()), true),
+    "out of host memory tetrahedralizing '" + input + "' (" + std::to_string(ds->GetNumberOfCells()) + " cells)",
+    vtkvfray::kOutOfMemoryAdvice);
   ErrorCatcher errors;
   vtkNew<vtkDataSetTriangleFilter> tetra;
   errors.watch(tetra);
@@ -519,6 +526,10 @@ int run(int argc, char* argv[])
   {
     fail("'" + input + "': " + e.what());
   }
+  catch (const std::bad_alloc&)
+  {
+    fail("'" + input + "': " + vtkvfray::outOfMemoryConverting(grid) + ": " + vtkvfray::kOutOfMemoryAdvice);
+  }
   if (mesh.tets.empty())
     fail("'" + input + "': no tetrahedra are left (every one repeats a point)");
   if (leftOut)
@@ -575,6 +586,11 @@ int main(int argc, char* argv[])
   try
   {
     return run(argc, argv);
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "vfray-convert: error: out of host memory: free memory, or convert a smaller mesh\n";
+    return 1;
   }
   catch (const std::exception& e)
   {

@@ -170,7 +170,7 @@ struct CudaRenderer::Impl
     Mesh.extFaces = M.ExtFaces.data();
     Mesh.zeroVolume = L.zeroVolume.empty() ? nullptr : M.ZeroVolume.data();
     Mesh.cellScalars = L.cellScalars.empty() ? nullptr : M.CellScalars.data();
-    const glm::vec3 lo = L.stats.boundsMin, hi = L.stats.boundsMax;
+    const glm::vec3 lo = L.frame.boundsMin, hi = L.frame.boundsMax;
     Centre = 0.5f * (lo + hi);
     Radius = 0.5f * glm::length(hi - lo);
     ++LayoutUploads;

@@ -4,6 +4,7 @@
 #include "parallel_errors.h"
 #include "vfray/error.h"
 #include "vfray/frame.h"
+#include "vfray/host_memory.h"
 #include "vfray/psi_table.h"
 #include "vfray/rgba8.h"
 
@@ -109,6 +110,12 @@ void OpenMPRenderer::checkFrame(const Layout&, const Camera& camera) const
   if (numPixels == 0 || numPixels > std::numeric_limits<uint32_t>::max())
     throw Error("render: a " + std::to_string(camera.width) + " x " + std::to_string(camera.height) +
       " image is out of range (at most 2^32 - 1 pixels)");
+  // The float image and its depth, the pixels' entry offsets, and the caller's copy of
+  // the image: the entries come on top, a few a pixel where the mesh covers it.
+  checkHostMemory(44.0 * double(numPixels),
+    "frame: out of host memory for a " + std::to_string(camera.width) + " x " + std::to_string(camera.height) +
+      " image",
+    "free memory, or render a smaller image");
 }
 
 void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const RenderOptions& opt, FrameParams& F)
@@ -117,7 +124,7 @@ void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const R
   b.threads = opt.numThreads > 0 ? opt.numThreads : omp_get_max_threads();
   b.traced = TraceCounts{};
   b.faceSchedule = opt.schedule == Schedule::Face;
-  const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
+  const glm::vec3 lo = layout.frame.boundsMin, hi = layout.frame.boundsMax;
   b.centre = 0.5f * (lo + hi);
   b.radius = 0.5f * glm::length(hi - lo);
   b.meshBytes = layout.bytes() + tf.storage().size() * sizeof(TFNode) +

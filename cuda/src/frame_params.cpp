@@ -57,6 +57,25 @@ void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams
 }
 } // namespace
 
+Camera localCamera(const LayoutFrame& frame, const Camera& world)
+{
+  Camera c = world;
+  c.eye = frame.toLocal(glm::dvec3(world.eye));
+  if (world.parallel)
+    c.pixelSize = world.pixelSize / frame.scale;
+  return c;
+}
+
+Camera localCamera(const LayoutFrame& frame, const CameraDesc& world)
+{
+  CameraDesc d = world;
+  const double scale = frame.scale;
+  d.position = (world.position - frame.origin) / scale;
+  d.focalPoint = (world.focalPoint - frame.origin) / scale;
+  d.parallelScale = world.parallelScale / scale;
+  return Camera::fromDesc(d);
+}
+
 int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, double* margin)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
@@ -136,6 +155,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   F.trace.depth = opt.farDepth != nullptr;
   F.trace.integration = opt.integration;
   F.trace.skipTransparent = opt.skipTransparent;
+  F.trace.lengthScale = layout.frame.scale;
   // The table is built on the first PsiTable frame; the other modes never touch it.
   if (opt.integration == IntegrationMode::PsiTable)
     F.trace.psi = psiTableView();
@@ -148,7 +168,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   // A perspective eye inside the mesh starts every ray in its tet.
   if (!camera.parallel)
   {
-    const glm::vec3 lo = layout.stats.boundsMin, hi = layout.stats.boundsMax;
+    const glm::vec3 lo = layout.frame.boundsMin, hi = layout.frame.boundsMax;
     if (glm::all(glm::greaterThanEqual(camera.eye, lo)) && glm::all(glm::lessThanEqual(camera.eye, hi)))
     {
       double margin = 1.0;

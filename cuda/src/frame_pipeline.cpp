@@ -78,7 +78,7 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
   catch (const std::bad_alloc&)
   {
     b.abandonFrame();
-    throw Error("frame: out of host memory for a " + std::to_string(camera.width) + " x " +
+    throw HostMemoryError("frame: out of host memory for a " + std::to_string(camera.width) + " x " +
       std::to_string(camera.height) +
       " image (the image, its depth and the rays' entries): free memory, or "
       "render a smaller image");

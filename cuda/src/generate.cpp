@@ -2,6 +2,7 @@
 // 1-to-8 refinement.
 #include "vfray/generate.h"
 #include "vfray/error.h"
+#include "vfray/host_memory.h"
 
 #include <algorithm>
 #include <array>
@@ -94,6 +95,17 @@ HostMesh defaultSceneMesh(int n)
 
 namespace
 {
+/// What refining nt tets takes: 8 x 32 bytes of ids a tet and about as many points as
+/// tets (16 bytes each), and the edges' keys (6 x 8 bytes a tet of the input).
+double refinedBytes(std::size_t nt)
+{
+  return 8.0 * double(nt) * (32.0 + 16.0) + 48.0 * double(nt);
+}
+std::string refineOutOfMemory(std::size_t nt)
+{
+  return "refine8: out of host memory for " + std::to_string(8 * nt) + " tets";
+}
+
 HostMesh refine(const HostMesh& in)
 {
   const std::size_t np = in.numPoints(), nt = in.numTets();
@@ -103,6 +115,7 @@ HostMesh refine(const HostMesh& in)
   if (nt > kMaxTets / 8)
     throw Error("refine8: 8 x " + std::to_string(nt) + " tets exceed the layout's limit of " +
       std::to_string(kMaxTets) + " tets; refine fewer times");
+  checkHostMemory(refinedBytes(nt), refineOutOfMemory(nt), "refine fewer times");
   static const int kEdge[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
   auto key = [](int64_t a, int64_t b) {
     return a < b ? uint64_t(a) << 32 | uint64_t(b) : uint64_t(b) << 32 | uint64_t(a);
@@ -197,10 +210,8 @@ HostMesh refine8(const HostMesh& in)
   }
   catch (const std::bad_alloc&)
   {
-    // The refined mesh: 8 x 16 bytes a tet, and about as many points as tets.
-    const double mb = 8.0 * double(in.numTets()) * (32.0 + 16.0) / 1e6;
-    throw Error("refine8: out of host memory for " + std::to_string(8 * in.numTets()) + " tets (about " +
-      std::to_string(std::lround(mb)) + " MB): refine fewer times");
+    throw HostMemoryError(refineOutOfMemory(in.numTets()) + " (about " +
+      std::to_string(std::llround(refinedBytes(in.numTets()) / 1e6)) + " MB): refine fewer times");
   }
 }
 

@@ -2,6 +2,7 @@
 // tetList, conTet through a parallel sort of face keys (cut at folded faces), extFaces,
 // zero-volume bits.
 #include "vfray/error.h"
+#include "vfray/host_memory.h"
 #include "vfray/layout.h"
 #include "parallel_errors.h"
 
@@ -317,6 +318,54 @@ MeshView Layout::view() const
 
 namespace
 {
+/// Axis-aligned bounds of n points of `stride` floats, xyz first.
+void boundsOf(const float* p, std::size_t n, std::size_t stride, glm::dvec3& lo, glm::dvec3& hi)
+{
+  float lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY, hz = -INFINITY;
+#pragma omp parallel for reduction(min : lx, ly, lz) reduction(max : hx, hy, hz) schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i)
+  {
+    const float* q = p + stride * std::size_t(i);
+    lx = std::min(lx, q[0]);
+    ly = std::min(ly, q[1]);
+    lz = std::min(lz, q[2]);
+    hx = std::max(hx, q[0]);
+    hy = std::max(hy, q[1]);
+    hz = std::max(hz, q[2]);
+  }
+  lo = { lx, ly, lz };
+  hi = { hx, hy, hz };
+}
+
+/// The layout's frame for the input's points (LayoutFrame); its bounds are set once the
+/// points are in it. Throws Error for an extent beyond kMaxExtent.
+LayoutFrame frameOf(const MeshArrays& m)
+{
+  glm::dvec3 lo, hi;
+  boundsOf(m.points, m.numPoints, 3, lo, hi);
+  const glm::dvec3 size = hi - lo;
+  const double extent = std::max(std::max(size.x, size.y), size.z);
+  if (!(extent <= kMaxExtent))
+  {
+    std::ostringstream msg;
+    msg << "mesh: its extent of " << extent << " exceeds " << kMaxExtent
+        << ", beyond which lengths along rays overflow float: draw it in larger units";
+    throw Error(msg.str());
+  }
+  LayoutFrame f;
+  // 2^e with extent / 2^e in [1, 2), within float's normal range; a mesh of one point
+  // keeps scale 1.
+  int e = 0;
+  if (extent > 0.0)
+  {
+    std::frexp(extent, &e);
+    e = std::min(127, std::max(-126, e - 1));
+  }
+  f.scale = std::ldexp(1.0f, e);
+  f.origin = m.origin;
+  return f;
+}
+
 Layout build(const MeshArrays& m)
 {
   if (m.numPoints == 0 || m.numTets == 0)
@@ -359,20 +408,21 @@ Layout build(const MeshArrays& m)
   L.stats.numPoints = np;
   L.stats.numTets = nt;
   L.stats.cellScalars = m.cellScalars != nullptr;
+  L.frame = frameOf(m);
   L.vertList.resize(np);
+  const float toLocal = 1.0f / L.frame.scale; // a power of two: exact
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
-    L.vertList[i] = { m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2], m.scalars ? m.scalars[i] : 0.0f };
+    L.vertList[i] = { m.points[3 * i] * toLocal, m.points[3 * i + 1] * toLocal, m.points[3 * i + 2] * toLocal,
+      m.scalars ? m.scalars[i] : 0.0f };
   if (m.cellScalars)
     L.cellScalars.assign(m.cellScalars, m.cellScalars + nt);
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const auto& v : L.vertList)
-  {
-    lo = glm::min(lo, glm::vec3(v));
-    hi = glm::max(hi, glm::vec3(v));
-  }
-  L.stats.boundsMin = lo;
-  L.stats.boundsMax = hi;
+  glm::dvec3 lo, hi;
+  boundsOf(&L.vertList[0].x, np, 4, lo, hi);
+  L.frame.boundsMin = glm::vec3(lo);
+  L.frame.boundsMax = glm::vec3(hi);
+  L.stats.boundsMin = glm::vec3(L.frame.toWorld(glm::vec3(lo)));
+  L.stats.boundsMax = glm::vec3(L.frame.toWorld(glm::vec3(hi)));
   setScalarRange(L);
 
   // Orientation: flip inverted tets; mark zero-volume ones (relative to the longest edge,
@@ -417,18 +467,22 @@ Layout build(const MeshArrays& m)
 
 Layout buildLayout(const MeshArrays& m)
 {
+  // The layout's arrays (16 bytes a point, 32 a tet) and, while it is built, the face
+  // keys (64 bytes a tet).
+  const double bytes = 16.0 * double(m.numPoints) + 96.0 * double(m.numTets);
+  const std::string what = "mesh: out of host memory building the layout of " + std::to_string(m.numTets) +
+    " tets and " + std::to_string(m.numPoints) + " points";
+  const char* advice = "free memory, or draw a smaller mesh";
+  checkHostMemory(bytes, what, advice);
   try
   {
     return build(m);
   }
   catch (const std::bad_alloc&)
   {
-    // The layout's arrays (16 bytes a point, 32 a tet) and, while it is built, the face
-    // keys (64 bytes a tet).
-    const double mb = (16.0 * double(m.numPoints) + 96.0 * double(m.numTets)) / 1e6;
-    throw Error("mesh: out of host memory building the layout of " + std::to_string(m.numTets) + " tets and " +
-      std::to_string(m.numPoints) + " points (about " + std::to_string(std::lround(mb)) +
-      " MB while it is built): free memory, or draw a smaller mesh");
+    std::ostringstream msg;
+    msg << what << " (about " << std::llround(bytes / 1e6) << " MB while it is built): " << advice;
+    throw HostMemoryError(msg.str());
   }
 }
 

@@ -76,6 +76,18 @@ void Renderer::setBackend(Backend backend)
 void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
   Image& image, RenderStats* stats)
 {
+  renderLocal(layout, tf, localCamera(layout.frame, camera), options, image, stats);
+}
+
+void Renderer::render(const Layout& layout, const TFTable& tf, const CameraDesc& camera, const RenderOptions& options,
+  Image& image, RenderStats* stats)
+{
+  renderLocal(layout, tf, localCamera(layout.frame, camera), options, image, stats);
+}
+
+void Renderer::renderLocal(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
+  Image& image, RenderStats* stats)
+{
   for (std::size_t k = 0; k < kNumMakers; ++k)
   {
     const BackendMaker& maker = kMakers[k];
@@ -91,7 +103,7 @@ void Renderer::render(const Layout& layout, const TFTable& tf, const Camera& cam
         Backends[i] = maker.make(options);
       if (fallback)
         Active = maker.backend;
-      Backends[i]->render(layout, tf, camera, options, image, stats);
+      runFrame(*Backends[i], layout, tf, camera, options, image, stats);
       if (!fallback)
       {
         Active = maker.backend;

@@ -15,4 +15,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A request beyond the host memory there is (refused up front by checkHostMemory, or
+/// std::bad_alloc on the way): not the input's fault, and worth trying again once
+/// memory is free.
+class HostMemoryError : public Error
+{
+public:
+  using Error::Error;
+};
+
 } // namespace vfray

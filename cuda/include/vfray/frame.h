@@ -168,7 +168,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   const int pixel = j * F.camera.width + i;
   const RayFrame r = rayFrame<S>(F.camera, i, j);
   RayState st;
-  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
   const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
   if (eyeTet >= 0)
@@ -192,6 +192,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
     traceFrom<S>(F.trace, r, ext >> 2, face, t, s, st);
   }
   rgba = st.acc.rgba();
+  depth *= F.trace.lengthScale;
   steps = st.steps;
   truncated = st.truncated;
 }
@@ -229,7 +230,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
     return seg;
   }
   RayState st;
-  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   if (S::depth(F.trace.depth) && t >= st.tFar)
     return seg; // counts for the depth, adds nothing
   traceFrom<S>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
@@ -256,7 +257,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   sortByDepth(segs, count);
   const int pixel = j * F.camera.width + i;
   RayState st;
-  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] : INFINITY;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
   const RayFrame r = rayFrame<S>(F.camera, i, j);
   const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
@@ -282,6 +283,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
     cursor = math::max(cursor, seg.tEnd);
   }
   rgba = st.acc.rgba();
+  depth *= F.trace.lengthScale;
   steps = st.steps;
   truncated = st.truncated;
 }

@@ -20,8 +20,8 @@ constexpr int kEyeStar = 64;
 struct FrameParams
 {
   TraceParams trace;
-  Camera camera;
-  const float* farDepth = nullptr; ///< per pixel t of opaque geometry, or null
+  Camera camera;                   ///< in the layout's frame (localCamera)
+  const float* farDepth = nullptr; ///< per pixel t of opaque geometry (world lengths), or null
   int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
   float eyeScalar = 0.0f;
   /// An eye on a vertex, edge or face lies in every tet of its star: each ray starts in
@@ -50,7 +50,15 @@ void withFrameSpec(const FrameParams& P, F&& f)
     P.trace.integration, [&](auto mode) { withFrameSpec<decltype(mode)::value>(frameFeatures(P), P.specialise, f); });
 }
 
-/// Locates the tet holding a point (the smallest id if several share it; else the one
+/// A camera in world coordinates moved into the layout's frame (LayoutFrame): the eye
+/// moved and scaled, a parallel camera's pixel size scaled, the directions as they are.
+/// Exact where the frame's origin is 0.
+Camera localCamera(const LayoutFrame& frame, const Camera& world);
+/// The same from the camera's description, in double precision: the eye keeps the
+/// precision of the mesh's size for a mesh far from the origin, as its points do.
+Camera localCamera(const LayoutFrame& frame, const CameraDesc& world);
+
+/// Locates the tet holding a point, in the layout's frame (the smallest id if several share it; else the one
 /// it is inside of to 1e-5 of the barycentric coordinates), or -1; gives the
 /// interpolated scalar there, and in `margin` the point's least barycentric coordinate
 /// in that tet (0 on its boundary).
@@ -58,7 +66,8 @@ int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar, double*
 
 /// What every backend's frame starts from: the options checked (Error for a bad early
 /// termination threshold), the per-ray parameters over the host layout and table, and
-/// the tet holding a perspective eye inside the mesh. A device backend swaps in its own
+/// the tet holding a perspective eye inside the mesh. `camera` is in the layout's frame
+/// (localCamera). A device backend swaps in its own
 /// views of the mesh, table and far depth.
 FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options);
 

@@ -53,8 +53,9 @@ struct FrameCosts
 
 class FrameBackend;
 
-/// Renders a frame with `backend`'s stages; throws Error for bad options or a frame the
-/// backend cannot take, and DeviceError for a device failure (after abandonFrame).
+/// Renders a frame with `backend`'s stages, `camera` in the layout's frame
+/// (localCamera); throws Error for bad options or a frame the backend cannot take, and
+/// DeviceError for a device failure (after abandonFrame).
 void runFrame(FrameBackend& backend, const Layout& layout, const TFTable& tf, const Camera& camera,
   const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
 
@@ -66,10 +67,16 @@ class FrameBackend
 public:
   virtual ~FrameBackend() = default;
 
+  /// A frame of the world camera `camera` (its description keeps a far eye's precision).
   void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options, Image& image,
     RenderStats* stats = nullptr)
   {
-    runFrame(*this, layout, tf, camera, options, image, stats);
+    runFrame(*this, layout, tf, localCamera(layout.frame, camera), options, image, stats);
+  }
+  void render(const Layout& layout, const TFTable& tf, const CameraDesc& camera, const RenderOptions& options,
+    Image& image, RenderStats* stats = nullptr)
+  {
+    runFrame(*this, layout, tf, localCamera(layout.frame, camera), options, image, stats);
   }
 
   /// Since construction (0 where nothing moves to a device): layout uploads, scalars-only

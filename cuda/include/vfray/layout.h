@@ -64,6 +64,10 @@ struct MeshArrays
   std::size_t numPoints = 0;
   std::size_t numTets = 0;
   const float* cellScalars = nullptr;
+  /// Where the points are measured from: point i lies at origin + points[3i..3i+2]. A
+  /// caller with double coordinates far from the origin subtracts a nearby origin before
+  /// rounding to float, which keeps the mesh's precision.
+  glm::dvec3 origin{ 0.0 };
 };
 
 /// The view of a HostMesh. Throws vfray::Error where its arrays' lengths disagree (a
@@ -83,8 +87,24 @@ struct LayoutStats
   bool cellScalars = false;         ///< one scalar per tet (else one per point)
   float scalarMin = 0.0f;
   float scalarMax = 0.0f;
-  glm::vec3 boundsMin{ 0.0f }; ///< axis-aligned bounds of the points
+  glm::vec3 boundsMin{ 0.0f }; ///< axis-aligned bounds of the points (world coordinates)
   glm::vec3 boundsMax{ 0.0f };
+};
+
+/// The layout's own coordinates: world = origin + scale * local. The scale is the power
+/// of two that brings the mesh's largest extent into [1, 2), so that every product the
+/// rays take of coordinates stays in float's range whatever the mesh's units, and
+/// scaling by it is exact: a mesh and its camera scaled by a power of two draw the same
+/// image bit for bit. The origin is the input's (MeshArrays::origin).
+struct LayoutFrame
+{
+  glm::dvec3 origin{ 0.0 };
+  float scale = 1.0f;
+  glm::vec3 boundsMin{ 0.0f }; ///< axis-aligned bounds of vertList (local coordinates)
+  glm::vec3 boundsMax{ 0.0f };
+
+  glm::vec3 toLocal(const glm::dvec3& world) const { return glm::vec3((world - origin) / double(scale)); }
+  glm::dvec3 toWorld(const glm::vec3& local) const { return origin + double(scale) * glm::dvec3(local); }
 };
 
 /// Trivially copyable view that per-ray code reads (host or device pointers).
@@ -132,13 +152,14 @@ private:
 /// The compact layout on the host. Move-only: it is large.
 struct Layout
 {
-  std::vector<glm::vec4> vertList; ///< x, y, z and the point's scalar (0 with cell scalars)
+  std::vector<glm::vec4> vertList; ///< x, y, z (in `frame`) and the point's scalar (0 with cell scalars)
   std::vector<glm::ivec4> tetList;
   std::vector<glm::ivec4> conTet;
   std::vector<uint32_t> extFaces;
   std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume
   std::vector<float> cellScalars;   ///< per tet with cell scalars, else empty
   LayoutStats stats;
+  LayoutFrame frame;
   Identity id;        ///< new for every layout built: geometry and connectivity
   Identity scalarsId; ///< new whenever the scalars change (built, or updateScalars)
 
@@ -156,12 +177,15 @@ struct Layout
 
 /// Largest tet count the 32-bit encodings of conTet and extFaces address.
 constexpr std::size_t kMaxTets = std::size_t(1) << 29;
+/// Largest extent of a mesh along an axis: lengths along its rays (in world units, as
+/// the transfer function's unit distance measures them) stay below float's maximum.
+constexpr double kMaxExtent = 1e38;
 
 /// Validates the input and builds the layout in O(n log n), in parallel. Throws
 /// vfray::Error naming the problem (and the first offending point or cell) for NaN or
 /// infinite coordinates or scalars, out-of-range ids, a vertex repeated in a tet, a face
-/// shared by more than two tets, an empty mesh, or neither or both of scalars and
-/// cellScalars.
+/// shared by more than two tets, an empty mesh, neither or both of scalars and
+/// cellScalars, or an extent beyond kMaxExtent.
 Layout buildLayout(const MeshArrays& mesh);
 
 /// Replaces the scalars of a layout (same geometry, another array or component): `count`

@@ -32,6 +32,10 @@ public:
   /// with Auto it falls back to OpenMP for this frame and the next ones on this layout.
   void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options, Image& image,
     RenderStats* stats = nullptr);
+  /// The same from the camera's description, which keeps the precision of an eye far from
+  /// the origin (see localCamera).
+  void render(const Layout& layout, const TFTable& tf, const CameraDesc& camera, const RenderOptions& options,
+    Image& image, RenderStats* stats = nullptr);
 
   /// Since construction (0 on OpenMP): layout uploads, scalars-only uploads, bytes moved
   /// to the device and device allocations. A switch to one backend drops the others (the
@@ -49,6 +53,10 @@ public:
   void floatImage(Image& image);
 
 private:
+  /// `camera` in the layout's frame.
+  void renderLocal(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options,
+    Image& image, RenderStats* stats);
+
   Backend Requested;
   Backend Active;
   std::string Reason;

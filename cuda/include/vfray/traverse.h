@@ -23,6 +23,9 @@ struct TraceParams
   uint32_t maxSteps = 0;       ///< tet visits per ray
   bool skipTransparent = true; ///< segments meeting only zero attenuation skip integration
   bool depth = false;          ///< rays stop at a per-pixel far depth (FrameParams::farDepth)
+  /// World length per layout length (LayoutFrame::scale, a power of two): the transfer
+  /// function's attenuation, the far depth and the depth image are per world length.
+  float lengthScale = 1.0f;
 };
 static_assert(std::is_trivially_copyable_v<TraceParams>);
 
@@ -54,7 +57,7 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
       sa = s0 + (s1 - s0) * ((ta - t0) * inv);
       sb = s0 + (s1 - s0) * ((tb - t0) * inv);
     }
-    integrateSegment<S::mode>(P.tf, P.psi, sa, sb, tb - ta, st.acc, st.piece, P.skipTransparent);
+    integrateSegment<S::mode>(P.tf, P.psi, sa, sb, (tb - ta) * P.lengthScale, st.acc, st.piece, P.skipTransparent);
     st.tCursor = tb;
     if (S::stop(P.stopAlpha) && st.acc.alpha >= P.stopAlpha)
       st.done = true;
