@@ -92,6 +92,8 @@ if(BUILD_TESTING)
     ${_cases_dir}/inactive.vtu)
   vfray_convert_refuses(no-arrays "has no point or cell array to render" ${_cases_dir}/no_arrays.vtu)
   vfray_convert_refuses(no-3d-cells "the input has no 3D cell \\(its 1 cells are vtkTriangle\\)" ${_cases_dir}/flat.vtp)
+  vfray_convert_refuses(bad-ids "cell 0 refers to point id 99, outside \\[0, 8\\)" ${_cases_dir}/bad_ids.vtu)
+  vfray_convert_refuses(nan-point "point 2 has a NaN or infinite coordinate" ${_cases_dir}/nan_point.vtu)
   # Under a 1.5 GB address-space limit, 24.6 million tets (some 2 GB to convert) are
   # refused with the memory they need, before VTK's filter runs, not an abort.
   add_test(NAME vfray-convert.out_of_memory COMMAND ${PROJECT_SOURCE_DIR}/Testing/Benchmarks/under_memory_limit.sh

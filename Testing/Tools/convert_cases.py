@@ -10,6 +10,8 @@ writes against values computed here from those files (not by the converter).
         inactive.vtu  one tet with the point array "q", not active
         no_arrays.vtu one tet without any array
         flat.vtp      a triangle with point scalars: no 3D cell
+        bad_ids.vtu   a hexahedron one of whose point ids is 99, of 8 points
+        nan_point.vtu one tet with a NaN coordinate
         large.vti     160^3 voxels with the point scalars "f": 24.6 million tets, some
                       2 GB to convert (vfray-convert.out_of_memory refuses it under a
                       1.5 GB address-space limit)
@@ -165,6 +167,22 @@ def make(out):
         f.InsertNextValue(v)
     flat.GetPointData().SetScalars(f)
     write(vtkXMLPolyDataWriter(), os.path.join(out, "flat.vtp"), flat)
+    hexahedron = vtkUnstructuredGrid()
+    points = vtkPoints()
+    for p in [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]:
+        points.InsertNextPoint(p)
+    hexahedron.SetPoints(points)
+    hexahedron.InsertNextCell(VTK_HEXAHEDRON, 8, [0, 1, 2, 3, 4, 5, 6, 99])
+    s = vtkFloatArray()
+    s.SetName("s")
+    for v in range(8):
+        s.InsertNextValue(v)
+    hexahedron.GetPointData().SetScalars(s)
+    write(vtkXMLUnstructuredGridWriter(), os.path.join(out, "bad_ids.vtu"), hexahedron)
+    nan = one_tet("s")
+    nan.GetPoints().SetPoint(2, 0.0, float("nan"), 0.0)
+    nan.GetPointData().SetActiveScalars("s")
+    write(vtkXMLUnstructuredGridWriter(), os.path.join(out, "nan_point.vtu"), nan)
     large = vtkImageData()
     large.SetDimensions(161, 161, 161)
     f = numpy_to_vtk(np.linspace(0.0, 1.0, 161**3, dtype=np.float32), deep=1)
