@@ -1,4 +1,22 @@
 # The independent reference renderer, vfray-bench, the VTK converter and the tests.
+
+# vfray_add_x_test(NAME COMMAND PROGRAM ARGS...): a test that opens a window. It runs on
+# an X server of its own (Benchmarks/own_xvfb.sh: Xvfb on a free display, with its own
+# cookie and -noreset, stopped when the test ends), so tests that open windows run side
+# by side, never on a server that another test's start or end could reset, and ctest
+# needs no X server around it. A target's name as PROGRAM stands for its file.
+set(VFRAY_OWN_X "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/own_xvfb.sh")
+function(vfray_add_x_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "COMMAND")
+  set(command ${arg_COMMAND})
+  list(GET command 0 program)
+  if(TARGET "${program}")
+    list(REMOVE_AT command 0)
+    list(PREPEND command "$<TARGET_FILE:${program}>")
+  endif()
+  add_test(NAME ${name} COMMAND "${VFRAY_OWN_X}" ${command})
+endfunction()
+
 add_subdirectory(Reference)
 add_subdirectory(Benchmarks)
 if(VTK_FOUND)

@@ -6,6 +6,7 @@
 # which runs the same functions in a bare root.
 #   vfray_unpack PART ROOT   unpacks part 1 or 2 under ROOT (/ on the GPU machine)
 #   vfray_env ROOT           exports the environment that finds everything in the packs
+#                            (and the carried Xvfb's keymaps for own_xvfb.sh)
 #   vfray_xvfb ROOT          starts Xvfb on a free display and exports DISPLAY
 # The packs go to ROOT/opt/vfray/{gl,vtk} (never over the machine's own libraries), the
 # build tree to build-gpupack/ in the checkout, which must be seen as /work/main, where it
@@ -58,6 +59,9 @@ vfray_env() {
   # NVIDIA's driver libraries (GLX, EGL) where the machine mounts them.
   [ -d /usr/local/nvidia/lib64 ] && LD_LIBRARY_PATH=$LD_LIBRARY_PATH:/usr/local/nvidia/lib64
   export PATH=$p/gl/bin:$PATH
+  # The X server that own_xvfb.sh starts for each test that opens a window: this one
+  # (first on PATH), with its keymaps.
+  export VFRAY_XVFB_ARGS="-xkbdir $p/gl/xkb"
 }
 
 vfray_xvfb() {
