@@ -52,18 +52,18 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
   vtk_module_autoinit(TARGETS vfray-window MODULES ${_vfray_demo_vtk})
   if(BUILD_TESTING)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
-    add_test(NAME vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
+    vfray_add_x_test(vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
       --out "${CMAKE_CURRENT_BINARY_DIR}/vfray-demo-small")
-    set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk RESOURCE_LOCK x_display
+    set_tests_properties(vfray-demo.small PROPERTIES LABELS vtk
       PASS_REGULAR_EXPRESSION "vtkUnstructuredGridVolumeRayCastMapper \\(Bunyk\\) +[0-9]")
     # make bench's tool and report on a tiny window: every mapper's rows in the CSV.
-    add_test(NAME vfray-mappers.small COMMAND ${VFRAY_PYTHON}
+    vfray_add_x_test(vfray-mappers.small COMMAND ${VFRAY_PYTHON}
       ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
       ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
-    set_tests_properties(vfray-mappers.small PROPERTIES LABELS "vtk;python" TIMEOUT 120 RESOURCE_LOCK x_display)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS "vtk;python" TIMEOUT 120)
     # It runs and prints both displays' rows, the 8-bit one drawn in 8 bits.
-    add_test(NAME vfray-window.small COMMAND vfray-window --scene default --sizes 24,32 --frames 2 --warmup 1)
-    set_tests_properties(vfray-window.small PROPERTIES LABELS vtk RESOURCE_LOCK x_display
+    vfray_add_x_test(vfray-window.small COMMAND vfray-window --scene default --sizes 24,32 --frames 2 --warmup 1)
+    set_tests_properties(vfray-window.small PROPERTIES LABELS vtk
       PASS_REGULAR_EXPRESSION "\nfloat( +[0-9.]+)+\n8-bit( +[0-9.]+)+\n"
       FAIL_REGULAR_EXPRESSION "not 8-bit")
   endif()

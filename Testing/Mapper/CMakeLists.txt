@@ -1,17 +1,17 @@
 # Tests of vtkVFRayMapper (label vtk): Python import and rendering, C++ tests of the
 # caching counters, bad input and images against the kernel library and the reference.
-# They render offscreen: run ctest under xvfb-run -a.
+# They render offscreen, each test program on an X server of its own (vfray_add_x_test).
 
 if(VFRAY_WRAP_PYTHON)
   # The build tree's package beside the system's vtkmodules (python3-paraview).
   set(_vfray_py_env "PYTHONPATH=${VFRAY_PYTHONPATH}")
-  add_test(NAME vtkVFRayMapper.python.import
+  vfray_add_x_test(vtkVFRayMapper.python.import
     COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_import.py)
   set_tests_properties(vtkVFRayMapper.python.import PROPERTIES
     LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
   # vfray.pyvista with PyVista 0.44, which the test installs into the build tree from
   # the package index (skipped where it cannot).
-  add_test(NAME vtkVFRayMapper.python.pyvista
+  vfray_add_x_test(vtkVFRayMapper.python.pyvista
     COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_pyvista.py
       ${CMAKE_CURRENT_BINARY_DIR}/pyvista-site ${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md)
   set_tests_properties(vtkVFRayMapper.python.pyvista PROPERTIES
@@ -42,7 +42,7 @@ function(vfray_mapper_add_test suffix)
       list(APPEND labels gpu)
       list(PREPEND environment "VFRAY_TEST_BACKEND=CUDA")
     endif()
-    add_test(NAME ${name} COMMAND ${arg_COMMAND})
+    vfray_add_x_test(${name} COMMAND ${arg_COMMAND})
     set_tests_properties(${name} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE ${arg_SKIP_RETURN_CODE})
     if(environment)
       set_tests_properties(${name} PROPERTIES ENVIRONMENT "${environment}")
@@ -126,14 +126,14 @@ if(VFRAY_HAVE_CUDA)
   string(JOIN "," _vfray_scene_names ${VFRAY_REGRESSION_SCENES})
   target_compile_definitions(test_mapper_backends PRIVATE VFRAY_TEST_NEEDS_CUDA
     VFRAY_REGRESSION_SCENES="${_vfray_scene_names}")
-  add_test(NAME vtkVFRayMapper.test_mapper_backends COMMAND test_mapper_backends)
+  vfray_add_x_test(vtkVFRayMapper.test_mapper_backends COMMAND test_mapper_backends)
   set_tests_properties(vtkVFRayMapper.test_mapper_backends PROPERTIES LABELS "vtk;gpu" SKIP_RETURN_CODE 77
     ENVIRONMENT "${_vfray_bluntfin_env}")
 endif()
 # Some of the same scenes from Python (vtkmodules.test.Testing), against the same baselines.
 if(VFRAY_WRAP_PYTHON)
   foreach(scene Wavelet WaveletSphere)
-    add_test(NAME vtkVFRayMapper.python.TestVFRayMapper${scene}
+    vfray_add_x_test(vtkVFRayMapper.python.TestVFRayMapper${scene}
       COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_regression.py ${scene}
         "${VFRAY_BASELINE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}")
     set_tests_properties(vtkVFRayMapper.python.TestVFRayMapper${scene} PROPERTIES
@@ -156,8 +156,8 @@ set_tests_properties(vtkVFRayMapper.test_baselines.bluntfin PROPERTIES LABELS vt
 if(VFRAY_WRAP_PYTHON)
   vfray_mapper_executable(test_readme mapper_test_main.cpp)
   target_link_libraries(test_readme PRIVATE GTest::gtest VTK::IOXML VTK::IOLegacy VTK::IOImage)
-  add_test(NAME vtkVFRayMapper.test_readme COMMAND test_readme --gtest_filter=-*BluntFin*)
-  add_test(NAME vtkVFRayMapper.test_readme.bluntfin COMMAND test_readme --gtest_filter=*BluntFin*)
+  vfray_add_x_test(vtkVFRayMapper.test_readme COMMAND test_readme --gtest_filter=-*BluntFin*)
+  vfray_add_x_test(vtkVFRayMapper.test_readme.bluntfin COMMAND test_readme --gtest_filter=*BluntFin*)
   target_compile_definitions(test_readme PRIVATE VFRAY_README="${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md"
     VFRAY_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" VFRAY_PYTHON="${VFRAY_PYTHON}"
     VFRAY_PYTHONPATH="${VFRAY_PYTHONPATH}")
@@ -179,10 +179,3 @@ if(VFRAY_WRAP_PYTHON)
   set_tests_properties(vtkVFRayMapper.install.import PROPERTIES LABELS "vtk;python"
     FIXTURES_REQUIRED vfray_installed PASS_REGULAR_EXPRESSION "^vtkVFRayMapper")
 endif()
-
-# The tests of this folder open windows on the one X server of `xvfb-run -a`, where
-# clients that start together now and then fail to open the display ("bad X server
-# connection"); they take turns (with vfray-demo.small and vfray-mappers.small; the
-# ParaView tests run alone), beside the tests that need no display.
-get_property(_vfray_mapper_tests DIRECTORY PROPERTY TESTS)
-set_tests_properties(${_vfray_mapper_tests} PROPERTIES RESOURCE_LOCK x_display)

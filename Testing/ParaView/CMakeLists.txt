@@ -1,4 +1,5 @@
-# Tests of the ParaView plugin VFRay (label paraview), under xvfb-run like the rest:
+# Tests of the ParaView plugin VFRay (label paraview), each on an X server of its own
+# (vfray_add_x_test; the MPI ranks of one test, pvserver and its client share theirs):
 # pvbatch scenes against the mapper's baselines, composite datasets, a state file round
 # trip, loading through PV_PLUGIN_PATH and from an installed tree, 4 MPI ranks against 1, client-server
 # with pvserver, and the paraview GUI (an XML test: Tools > Manage Plugins, the
@@ -16,14 +17,11 @@ set(_pv_plugin "${VFRAY_PARAVIEW_PLUGIN_DIR}/VFRay.so")
 set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
   "PYTHONPATH=${VFRAY_PYTHONPATH}")
 
-# ParaView's programs run one at a time: started together on one Xvfb, one in ten or
-# twenty fails to open the display ("bad X server connection"; measured on the 2-core
-# machine with nothing else running, never when started one after another).
 function(vfray_paraview_test name)
   cmake_parse_arguments(_t "" "" "COMMAND;PROPERTIES" ${ARGN})
-  add_test(NAME paraview.${name} COMMAND ${_t_COMMAND})
+  vfray_add_x_test(paraview.${name} COMMAND ${_t_COMMAND})
   set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env}"
-    RUN_SERIAL ON ${_t_PROPERTIES})
+    ${_t_PROPERTIES})
 endfunction()
 
 if(VFRAY_PVBATCH)
@@ -46,22 +44,21 @@ if(VFRAY_PVBATCH)
 endif()
 
 if(VFRAY_PVPYTHON)
-  add_test(NAME paraview.plugin_path
+  vfray_add_x_test(paraview.plugin_path
     COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${VFRAY_PARAVIEW_PLUGIN_DIR}"
       ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out})
-  set_tests_properties(paraview.plugin_path PROPERTIES LABELS paraview RUN_SERIAL ON
-    ENVIRONMENT "${_pv_env}")
+  set_tests_properties(paraview.plugin_path PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env}")
   # cmake --install into a folder of the build tree; the installed plugin must load from
   # there alone (its run path finds the installed libvtkVFRay).
   set(_pv_prefix "${_pv_out}/install")
   add_test(NAME paraview.install
     COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_pv_prefix})
   set_tests_properties(paraview.install PROPERTIES LABELS paraview FIXTURES_SETUP vfray_install)
-  add_test(NAME paraview.installed_plugin
+  vfray_add_x_test(paraview.installed_plugin
     COMMAND ${CMAKE_COMMAND} -E env
       "PV_PLUGIN_PATH=${_pv_prefix}/${CMAKE_INSTALL_LIBDIR}/${VFRAY_PARAVIEW_PLUGIN_SUBDIR}/VFRay"
       ${VFRAY_PVPYTHON} ${_pv_dir}/check_autoload.py ${_pv_out}/install)
-  set_tests_properties(paraview.installed_plugin PROPERTIES LABELS paraview RUN_SERIAL ON
+  set_tests_properties(paraview.installed_plugin PROPERTIES LABELS paraview
     FIXTURES_REQUIRED vfray_install ENVIRONMENT "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
     PASS_REGULAR_EXPRESSION "loaded from PV_PLUGIN_PATH=${_pv_prefix}")
 endif()

@@ -58,14 +58,15 @@ if(BUILD_TESTING)
     if(VFRAY_WRAP_PYTHON AND NOT case STREQUAL "blocks")
       list(APPEND _check_args --mapper)
     endif()
-    add_test(NAME vfray-convert.${case}
-      COMMAND ${VFRAY_PYTHON} ${_cases_py} check $<TARGET_FILE:vfray-convert> ${_cases_dir} ${_check_args})
-    set_tests_properties(vfray-convert.${case} PROPERTIES LABELS python FIXTURES_REQUIRED convert_cases)
+    set(_check ${VFRAY_PYTHON} ${_cases_py} check $<TARGET_FILE:vfray-convert> ${_cases_dir} ${_check_args})
     if(VFRAY_WRAP_PYTHON AND NOT case STREQUAL "blocks")
-      # The mapper renders in a window, taking turns on the X server with the mapper's tests.
-      set_tests_properties(vfray-convert.${case} PROPERTIES
-        ENVIRONMENT "PYTHONPATH=${VFRAY_PYTHONPATH}" RESOURCE_LOCK x_display)
+      # The mapper renders in a window.
+      vfray_add_x_test(vfray-convert.${case} COMMAND ${_check})
+      set_tests_properties(vfray-convert.${case} PROPERTIES ENVIRONMENT "PYTHONPATH=${VFRAY_PYTHONPATH}")
+    else()
+      add_test(NAME vfray-convert.${case} COMMAND ${_check})
     endif()
+    set_tests_properties(vfray-convert.${case} PROPERTIES LABELS python FIXTURES_REQUIRED convert_cases)
   endforeach()
 
   # vfray_convert_refuses(NAME REGEX ARGS...): vfray-convert ARGS must fail with a message
