@@ -1,7 +1,5 @@
 """Client-server: starts pvserver on a free localhost port, runs the pvpython client
-(client_render.py) against it, and stops the server. The server and the client open
-their X displays at about the same time; on one Xvfb such a start now and then fails
-(see CMakeLists.txt), and a run that fails so, and only so, is tried once more.
+(client_render.py) against it, and stops the server.
 Usage: python3 test_client_server.py OUTDIR"""
 import os
 import socket
@@ -11,22 +9,20 @@ import threading
 
 out = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
-X_FAILURE = 'bad X server connection'
 
 
-def run_once():
-    """One server and one client; returns the client's exit code and all output."""
+def run():
+    """One server and one client; returns the client's exit code."""
     with socket.socket() as s:
         s.bind(('localhost', 0))
         port = s.getsockname()[1]
     server = subprocess.Popen(['pvserver', '--server-port=%d' % port, '--timeout=5'],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    lines, listening = [], threading.Event()
+    listening = threading.Event()
 
     def drain():
         # Read the server's output to its end, so that it never blocks on a full pipe.
         for line in server.stdout:
-            lines.append(line)
             print('pvserver: ' + line.rstrip(), flush=True)
             if 'Accepting connection' in line:
                 listening.set()
@@ -36,12 +32,13 @@ def run_once():
     reader.start()
     try:
         if not listening.wait(60) or server.poll() is not None:
-            return 1, ''.join(lines) + 'pvserver did not start listening\n'
+            print('pvserver did not start listening', flush=True)
+            return 1
         client = subprocess.run(['pvpython', os.path.join(here, 'client_render.py'), str(port), out],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                 timeout=300)
         print(client.stdout, flush=True)
-        return client.returncode, ''.join(lines) + client.stdout
+        return client.returncode
     finally:
         server.terminate()
         try:
@@ -51,8 +48,4 @@ def run_once():
         reader.join(timeout=5)
 
 
-code, output = run_once()
-if code != 0 and X_FAILURE in output:
-    print('the server or the client could not open the X display: once more', flush=True)
-    code, output = run_once()
-sys.exit(code)
+sys.exit(run())

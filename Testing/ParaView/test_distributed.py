@@ -30,17 +30,10 @@ for ranks in (1, 4):
     threads = max(1, cores // ranks)
     cmd = ['mpiexec', '--oversubscribe', '-n', str(ranks), 'pvbatch', '--symmetric', script,
            image, folder, str(size), str(frames), str(threads)]
-    # The ranks start together, and on one Xvfb a start now and then fails to open the
-    # display (see CMakeLists.txt), more often with four ranks than with one: such a run,
-    # and only such a run, is tried again, up to five times in all.
-    for attempt in range(1, 6):
-        print(' '.join(cmd), flush=True)
-        run = subprocess.run(cmd, env=env, timeout=900, stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True)
-        print(run.stdout, flush=True)
-        if run.returncode == 0 or 'bad X server connection' not in run.stdout or attempt == 5:
-            break
-        print('a rank could not open the X display: again', flush=True)
+    print(' '.join(cmd), flush=True)
+    run = subprocess.run(cmd, env=env, timeout=900, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    print(run.stdout, flush=True)
     if run.returncode != 0:
         sys.exit('%s failed with exit code %d' % (cmd[0], run.returncode))
     with open(os.path.splitext(image)[0] + '.json') as f:
