@@ -4,10 +4,11 @@
 PRESET ?= default
 BUILD ?= build
 JOBS ?= $(shell nproc)
-# One Xvfb for a whole run. -noreset: by default Xvfb resets when its last client
-# disconnects and refuses connections meanwhile, so a program that opens the display,
-# closes it and opens it again (ParaView's OpenGL check, then its window) or one that
-# starts as another ends could fail with "bad X server connection".
+# The X server of make demo and make bench. -noreset: by default Xvfb resets when its
+# last client disconnects and drops the connections that arrive meanwhile, so a program
+# that opens the display, closes it and opens it again could fail with "bad X server
+# connection". make test needs none: each test that opens a window starts its own
+# (Testing/Benchmarks/own_xvfb.sh).
 XVFB ?= xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
 
 .PHONY: setup configure build demo test bench clean
@@ -42,7 +43,7 @@ bench: build
 	  /usr/bin/python3 Testing/Benchmarks/bench_report.py $(BENCH_OUT) && exit $$status
 
 test: build
-	cd $(BUILD) && $(XVFB) ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log
