@@ -22,6 +22,7 @@ add_test(NAME vfray-bench.out_of_memory.layout COMMAND ${_vfray_oom} 4500000
 add_test(NAME vfray-bench.out_of_memory.refine COMMAND ${_vfray_oom} 3000000
   "refine8: out of host memory for 402653184 tets"
   $<TARGET_FILE:vfray-bench> --backend openmp --size 64x64 --frames 1 --warmup 0 --n 16 --refine 4)
+# They run alone for their memory (each up to its limit of 3 to 4.5 GB), not a display.
 set_tests_properties(vfray-bench.out_of_memory.frame vfray-bench.out_of_memory.layout
   vfray-bench.out_of_memory.refine PROPERTIES LABELS core RUN_SERIAL ON)
 

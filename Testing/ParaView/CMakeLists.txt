@@ -17,6 +17,7 @@ set(_pv_plugin "${VFRAY_PARAVIEW_PLUGIN_DIR}/VFRay.so")
 set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
   "PYTHONPATH=${VFRAY_PYTHONPATH}")
 
+# paraview.NAME (label paraview) on an X server of its own, beside the other tests.
 function(vfray_paraview_test name)
   cmake_parse_arguments(_t "" "" "COMMAND;PROPERTIES" ${ARGN})
   vfray_add_x_test(paraview.${name} COMMAND ${_t_COMMAND})
