@@ -96,6 +96,17 @@
                             default_values="0">
         <Documentation>Milliseconds the mapper took for the last frame.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="VFRayRegionBounds"
+                            command="GetRegionBounds"
+                            information_only="1"
+                            number_of_elements="6"
+                            default_values="1 -1 1 -1 1 -1">
+        <Documentation>
+          In parallel, the box of space this process draws: its region of the k-d tree
+          of ordered compositing, as of the last render (uninitialized bounds without
+          one).
+        </Documentation>
+      </DoubleVectorProperty>
       <!-- end of VFRayVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -134,6 +145,7 @@
           </PropertyGroup>
           <Property name="VFRayActiveBackend" />
           <Property name="VFRayLastRenderTime" />
+          <Property name="VFRayRegionBounds" />
         </ExposedProperties>
       </SubProxy>
     </Extension>
@@ -173,6 +185,7 @@
           </PropertyGroup>
           <Property name="VFRayActiveBackend" />
           <Property name="VFRayLastRenderTime" />
+          <Property name="VFRayRegionBounds" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -5,9 +5,12 @@
 #include "vtkDataObject.h"
 #include "vtkDataSet.h"
 #include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
+#include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkVFRayMapper.h"
 
 namespace
@@ -22,6 +25,7 @@ vtkStandardNewMacro(vtkVFRayVolumeRepresentation);
 vtkVFRayVolumeRepresentation::vtkVFRayVolumeRepresentation()
   : Mapper(vtkSmartPointer<vtkVFRayMapper>::New())
 {
+  vtkMath::UninitializeBounds(this->RegionBounds);
   // A still render casts the rays ImageSampleDistance asks for; interaction is ParaView's
   // LOD's business, not the mapper's frame-rate heuristics.
   this->Mapper->AutoAdjustSampleDistancesOff();
@@ -126,6 +130,27 @@ double vtkVFRayVolumeRepresentation::GetLastRenderTimeMs()
 vtkIdType vtkVFRayVolumeRepresentation::GetNumberOfTets()
 {
   return this->Mapper->GetNumberOfTets();
+}
+
+//------------------------------------------------------------------------------
+double* vtkVFRayVolumeRepresentation::GetRegionBounds()
+{
+  vtkMath::UninitializeBounds(this->RegionBounds);
+  auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
+  auto* delivery = view ? vtkPVRenderViewDataDeliveryManager::SafeDownCast(view->GetDeliveryManager()) : nullptr;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (delivery && controller)
+  {
+    // One cut a rendering rank, in rank order: vtkOrderedCompositeDistributor sends the
+    // cells of cut i to rank i.
+    const std::vector<vtkBoundingBox>& cuts = delivery->GetCuts();
+    const int rank = controller->GetLocalProcessId();
+    if (rank >= 0 && rank < static_cast<int>(cuts.size()) && cuts[rank].IsValid())
+    {
+      cuts[rank].GetBounds(this->RegionBounds);
+    }
+  }
+  return this->RegionBounds;
 }
 
 //------------------------------------------------------------------------------

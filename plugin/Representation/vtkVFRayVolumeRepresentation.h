@@ -73,6 +73,15 @@ public:
   ///@}
 
   /**
+   * The region of space this process draws in parallel: its box of the view's k-d tree
+   * for ordered compositing (vtkPVRenderViewDataDeliveryManager's cuts, one a rank), as
+   * of the last render. Uninitialized bounds (vtkMath::UninitializeBounds) where the view
+   * has none (one process, or no ordered compositing). For tests (the information
+   * property VFRayRegionBounds).
+   */
+  double* GetRegionBounds() VTK_SIZEHINT(6);
+
+  /**
    * The mapper, for scripts that inspect it (its counters and last image).
    */
   vtkVFRayMapper* GetVFRayMapper();
@@ -103,6 +112,7 @@ private:
 
   vtkSmartPointer<vtkVFRayMapper> Mapper;
   bool WarnedNoColorArray = false; ///< once until an array is chosen
+  double RegionBounds[6];          ///< what GetRegionBounds returned last
 };
 
 #endif
