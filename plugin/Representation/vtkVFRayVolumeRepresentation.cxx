@@ -161,7 +161,18 @@ int vtkVFRayVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_RENDER())
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    // Ordered compositing blends the ranks' images in the order of their k-d regions,
+    // which is right only where each rank's piece lies inside its region. The superclass
+    // hands each cell that straddles a region boundary whole to the region of its centre
+    // (its mappers take tetrahedra only; clipped tetrahedra are wedges and pyramids), so
+    // pieces stick out into their neighbours' regions and what sticks out is blended in
+    // the wrong order. VF-Ray takes the clipped cells: each piece is then cut to its
+    // region (see plugin/README.md, "In parallel").
+    vtkPVRenderView::SetRedistributionModeToSplitBoundaryCells(inInfo, this);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
   {
     // After redistribution a rank may hold no cells of this dataset: it then has nothing
     // to draw, which the mapper alone would report as bad input.
