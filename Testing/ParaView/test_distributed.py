@@ -49,16 +49,17 @@ for ranks in (1, 4):
 
 rmse, dmax = vfray_pv_images.difference(runs[1]['image'], runs[4]['image'])
 one, four = runs[1], runs[4]
-# Each rank's piece: its tets and those it left out for repeating a point.
-total = one['tets_per_rank'][0] + one['collapsed_per_rank'][0]
-pieces = [t + c for t, c in zip(four['tets_per_rank'], four['collapsed_per_rank'])]
-spread = sum(pieces) == total and all(0 < p < total for p in pieces)
+# Each rank's piece by its volume (its boundary cells are split at its region's planes).
+total = one['volume_per_rank'][0]
+pieces = four['volume_per_rank']
+spread = abs(sum(pieces) - total) <= 1e-6 * total and all(0 < p < total for p in pieces)
 for r in (one, four):
     print('%d rank(s) x %d thread(s), %dx%d, backend %s: frame %.0f ms (median of %d), '
           'mapper per rank %s ms, tets per rank %s (and left out: %s)'
           % (r['ranks'], r['threads_per_rank'], size, size, r['backend'], r['frame_ms_median'],
              r['frames'], ', '.join('%.0f' % t for t in r['mapper_ms_per_rank']),
              r['tets_per_rank'], r['collapsed_per_rank']))
-print('4 ranks vs 1: RMSE %.3g, max %.3g (limit RMSE %.0e); pieces %s cover the %d tets: %s'
-      % (rmse, dmax, MAX_RMSE, pieces, total, 'yes' if spread else 'NO'))
+print('4 ranks vs 1: RMSE %.3g, max %.3g (limit RMSE %.0e); pieces of volume %s cover the '
+      'grid\'s %.6g: %s' % (rmse, dmax, MAX_RMSE, ', '.join('%.6g' % p for p in pieces), total,
+                            'yes' if spread else 'NO'))
 sys.exit(0 if rmse <= MAX_RMSE and spread else 1)

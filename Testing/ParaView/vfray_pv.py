@@ -11,6 +11,9 @@ import sys
 
 from paraview import simple as pvs
 from vfray_pv_images import difference, read_png  # noqa: F401  (for the tests)
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, vtkUnstructuredGrid
+from vtkmodules.vtkParallelCore import vtkMultiProcessController
 from vtkmodules.vtkRenderingCore import vtkCamera
 
 BASELINES = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'Data', 'Baseline')
@@ -61,9 +64,12 @@ def orbit_camera(view, bounds, azimuth=30.0, elevation=20.0):
 
 
 def new_view(size):
-    """A render view that shows the volume alone on black, as the mapper tests render."""
+    """A render view that shows the volume alone on black, as the mapper tests render.
+    Without FXAA, which ParaView applies to the image composited on several ranks (not
+    on one): see plugin/README.md, "In parallel"."""
     view = pvs.CreateRenderView()
     view.ViewSize = [size, size]
+    view.UseFXAA = 0
     view.OrientationAxesVisibility = 0
     view.UseColorPaletteForBackground = 0
     view.Background = [0.0, 0.0, 0.0]
@@ -92,6 +98,48 @@ def blunt_fin(folder):
     merged.UpdatePipeline()
     lo, hi = merged.PointData['Density'].GetRange()
     return merged, 'Density', (lo, hi, 0.6, 0.5), 256
+
+
+def c_shell(n):
+    """The non-convex C-shaped shell of the default scene (vfray::defaultSceneMesh,
+    vfray::cShell), coarse: n x 4n x n hexahedra, tetrahedralized by ParaView, its point
+    array 'f' the default scene's field; rainbow, opacity 0.6, unit distance 0.2 (as
+    make demo), 512x512. In parallel the whole grid is made on rank 0 and the other
+    ranks hold none, as a reader of one file gives it (PVTrivialProducer: a
+    ProgrammableSource would run ParaView's script preamble in the caller's globals)."""
+    nx, ny, nz = n, 4 * n, n
+    points, values = vtkPoints(), vtkFloatArray()
+    values.SetName('f')
+    for k in range(nz + 1):
+        for j in range(ny + 1):
+            for i in range(nx + 1):
+                x, y, z = i / nx, j / ny, k / nz
+                r, theta = 0.5 + 0.5 * x, 1.5 * math.pi * y
+                points.InsertNextPoint(r * math.cos(theta), r * math.sin(theta), z - 0.5)
+                values.InsertNextValue(
+                    math.sin(4.0 * x + 1.0) * math.cos(3.0 * y) * math.cos(2.5 * z) + 0.6 * z)
+    lo, hi = values.GetRange()
+    grid = vtkUnstructuredGrid()
+    controller = vtkMultiProcessController.GetGlobalController()
+    if not controller or controller.GetLocalProcessId() == 0:
+        grid.SetPoints(points)
+        grid.GetPointData().SetScalars(values)
+
+        def index(i, j, k):
+            return i + (nx + 1) * (j + (ny + 1) * k)
+        grid.Allocate(nx * ny * nz)
+        for k in range(nz):
+            for j in range(ny):
+                for i in range(nx):
+                    grid.InsertNextCell(VTK_HEXAHEDRON, 8, [
+                        index(i, j, k), index(i + 1, j, k), index(i + 1, j + 1, k),
+                        index(i, j + 1, k), index(i, j, k + 1), index(i + 1, j, k + 1),
+                        index(i + 1, j + 1, k + 1), index(i, j + 1, k + 1)])
+    producer = pvs.PVTrivialProducer(registrationName='cshell')
+    producer.GetClientSideObject().SetOutput(grid)
+    tets = pvs.Tetrahedralize(Input=producer)
+    tets.UpdatePipeline()
+    return tets, 'f', (lo, hi, 0.6, 0.2), 512
 
 
 def plot3d(folder):
