@@ -8,7 +8,10 @@
  * cell), the actor's transform, the LOD surface shown while interacting, and, in
  * parallel, the redistribution of the data over the ranks with ordered compositing
  * (each rank renders its piece, which may be non-convex; the pieces are composited in
- * depth order).
+ * depth order). One thing differs there: cells that straddle the boundary of a rank's
+ * region are clipped at it (SPLIT_BOUNDARY_CELLS, where the superclass gives them whole
+ * to one region), so that each piece lies inside its region, as the order of the
+ * compositing assumes (plugin/README.md, "In parallel").
  *
  * The mapper's own settings are forwarded: the backend, the integration mode, the
  * early-termination threshold, the image sample distance and the number of OpenMP
