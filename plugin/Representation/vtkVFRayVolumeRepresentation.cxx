@@ -5,9 +5,12 @@
 #include "vtkDataObject.h"
 #include "vtkDataSet.h"
 #include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
+#include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkVFRayMapper.h"
 
 namespace
@@ -22,6 +25,7 @@ vtkStandardNewMacro(vtkVFRayVolumeRepresentation);
 vtkVFRayVolumeRepresentation::vtkVFRayVolumeRepresentation()
   : Mapper(vtkSmartPointer<vtkVFRayMapper>::New())
 {
+  vtkMath::UninitializeBounds(this->RegionBounds);
   // A still render casts the rays ImageSampleDistance asks for; interaction is ParaView's
   // LOD's business, not the mapper's frame-rate heuristics.
   this->Mapper->AutoAdjustSampleDistancesOff();
@@ -129,6 +133,27 @@ vtkIdType vtkVFRayVolumeRepresentation::GetNumberOfTets()
 }
 
 //------------------------------------------------------------------------------
+double* vtkVFRayVolumeRepresentation::GetRegionBounds()
+{
+  vtkMath::UninitializeBounds(this->RegionBounds);
+  auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
+  auto* delivery = view ? vtkPVRenderViewDataDeliveryManager::SafeDownCast(view->GetDeliveryManager()) : nullptr;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (delivery && controller)
+  {
+    // One cut a rendering rank, in rank order: vtkOrderedCompositeDistributor sends the
+    // cells of cut i to rank i.
+    const std::vector<vtkBoundingBox>& cuts = delivery->GetCuts();
+    const int rank = controller->GetLocalProcessId();
+    if (rank >= 0 && rank < static_cast<int>(cuts.size()) && cuts[rank].IsValid())
+    {
+      cuts[rank].GetBounds(this->RegionBounds);
+    }
+  }
+  return this->RegionBounds;
+}
+
+//------------------------------------------------------------------------------
 int vtkVFRayVolumeRepresentation::ProcessViewRequest(
   vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
 {
@@ -136,7 +161,18 @@ int vtkVFRayVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_RENDER())
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    // Ordered compositing blends the ranks' images in the order of their k-d regions,
+    // which is right only where each rank's piece lies inside its region. The superclass
+    // hands each cell that straddles a region boundary whole to the region of its centre
+    // (its mappers take tetrahedra only; clipped tetrahedra are wedges and pyramids), so
+    // pieces stick out into their neighbours' regions and what sticks out is blended in
+    // the wrong order. VF-Ray takes the clipped cells: each piece is then cut to its
+    // region (see plugin/README.md, "In parallel").
+    vtkPVRenderView::SetRedistributionModeToSplitBoundaryCells(inInfo, this);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
   {
     // After redistribution a rank may hold no cells of this dataset: it then has nothing
     // to draw, which the mapper alone would report as bad input.

@@ -8,7 +8,10 @@
  * cell), the actor's transform, the LOD surface shown while interacting, and, in
  * parallel, the redistribution of the data over the ranks with ordered compositing
  * (each rank renders its piece, which may be non-convex; the pieces are composited in
- * depth order).
+ * depth order). One thing differs there: cells that straddle the boundary of a rank's
+ * region are clipped at it (SPLIT_BOUNDARY_CELLS, where the superclass gives them whole
+ * to one region), so that each piece lies inside its region, as the order of the
+ * compositing assumes (plugin/README.md, "In parallel").
  *
  * The mapper's own settings are forwarded: the backend, the integration mode, the
  * early-termination threshold, the image sample distance and the number of OpenMP
@@ -73,6 +76,15 @@ public:
   ///@}
 
   /**
+   * The region of space this process draws in parallel: its box of the view's k-d tree
+   * for ordered compositing (vtkPVRenderViewDataDeliveryManager's cuts, one a rank), as
+   * of the last render. Uninitialized bounds (vtkMath::UninitializeBounds) where the view
+   * has none (one process, or no ordered compositing). For tests (the information
+   * property VFRayRegionBounds).
+   */
+  double* GetRegionBounds() VTK_SIZEHINT(6);
+
+  /**
    * The mapper, for scripts that inspect it (its counters and last image).
    */
   vtkVFRayMapper* GetVFRayMapper();
@@ -103,6 +115,7 @@ private:
 
   vtkSmartPointer<vtkVFRayMapper> Mapper;
   bool WarnedNoColorArray = false; ///< once until an array is chosen
+  double RegionBounds[6];          ///< what GetRegionBounds returned last
 };
 
 #endif
