@@ -106,7 +106,7 @@ vfray_mapper_test(test_mapper_eight_bit)
 # every report an error; all but test_mapper_memory, whose address-space limit the
 # sanitizer's shadow memory would take.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
-  add_test(NAME SanitizedMapperBuild COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Core/flagged_build.sh
+  vfray_add_x_test(SanitizedMapperBuild COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Core/flagged_build.sh
     sanitized-mapper ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
     test_mapper_input test_mapper_state test_mapper_cell_types test_mapper_tangled test_mapper_vectors
     test_mapper_scene test_mapper_scale test_mapper_image test_mapper_display test_mapper_eight_bit)
