@@ -65,6 +65,10 @@ case $number in
     ;;
 esac
 
+# MPI's hwloc (in ParaView's programs) looks for GPUs on the displays :0 to :9, which
+# here are other tests' servers; they refuse it ("Invalid MIT-MAGIC-COOKIE-1 key", a
+# dozen lines a program). Without its GL component it opens no display.
+export HWLOC_COMPONENTS=${HWLOC_COMPONENTS:--gl}
 DISPLAY=:$number XAUTHORITY=$auth "$@"
 rc=$?
 exit $rc
