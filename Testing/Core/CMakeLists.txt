@@ -58,14 +58,9 @@ endif()
 # compiler fuse multiply-adds, and the kernel library's tests from one under ASan and
 # UBSan (flagged_build.sh); each skipped where the compiler or the CPU cannot.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
-  # Not test_scale: with fused multiply-adds its float mesh 2^20 from the origin loses
-  # pixels (61 of 4,096, RMSE 0.021; an open fault, found by this build), which the
-  # default build, whose per-ray code is compiled without contraction, does not.
-  set(_vfray_contracted_tests ${VFRAY_IMAGE_TESTS})
-  list(REMOVE_ITEM _vfray_contracted_tests test_scale)
   add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh contracted
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER}
-    ${_vfray_contracted_tests} test_face_schedule)
+    ${VFRAY_IMAGE_TESTS} test_face_schedule)
   add_test(NAME SanitizedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh sanitized
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
     ${VFRAY_IMAGE_TESTS} test_image_format test_face_schedule test_layout test_integrate test_backend

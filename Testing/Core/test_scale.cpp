@@ -42,6 +42,15 @@ vfray::Scene scaled(const vfray::Scene& s, double k, const glm::dvec3& offset = 
   return out;
 }
 
+/// v to float and back, through volatile floats: GCC 12 at -O3 with -mavx2 or -mfma
+/// (ContractedHostBuild) compiled glm::dvec3(glm::vec3(v)), and plain float variables,
+/// in the test below to no conversion at all, so the camera kept its double digits.
+glm::dvec3 roundedToFloat(const glm::dvec3& v)
+{
+  volatile float x = float(v.x), y = float(v.y), z = float(v.z);
+  return { x, y, z };
+}
+
 std::size_t differingPixels(const vfray::Image& a, const vfray::Image& b)
 {
   std::size_t n = 0;
@@ -154,8 +163,8 @@ TEST(Scale, FloatMeshFarFromTheOriginAgainstReference)
   {
     vfray::Scene s = scaled(unit, 1.0, offset);
     // The camera in float too, so that the library's and the reference's are the same.
-    s.camera.position = glm::dvec3(glm::vec3(s.camera.position));
-    s.camera.focalPoint = glm::dvec3(glm::vec3(s.camera.focalPoint));
+    s.camera.position = roundedToFloat(s.camera.position);
+    s.camera.focalPoint = roundedToFloat(s.camera.focalPoint);
     const vfref::ImageError err = compareWithReference(s);
     std::printf("offset (%g, %g, %g): RMSE %.3g max %.3g\n", offset.x, offset.y, offset.z, err.rmseRGBA, err.maxRGBA);
     EXPECT_LT(err.rmseRGBA, 1e-4);
