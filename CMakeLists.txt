@@ -102,7 +102,18 @@ endif()
 option(VFRAY_ENABLE_PARAVIEW "Build the ParaView plugin when ParaView is found" ON)
 set(VFRAY_HAVE_PARAVIEW OFF)
 if(VFRAY_ENABLE_PARAVIEW AND TARGET VFRay::vtkVFRayMapper)
-  find_package(ParaView 5.11 CONFIG QUIET COMPONENTS RemotingViews
+  # The plugin's GUI part (plugin/CMakeLists.txt) needs ParaView's Qt client and Qt 5's
+  # development files; found here, where VTK's and ParaView's targets are.
+  # Its libraries link VTK modules whose own packages the first find of VTK did not look
+  # for (libhdf5-dev, libnetcdf-dev, libboost-dev, libqt5opengl5-dev).
+  find_package(Qt5 5.15 QUIET COMPONENTS Widgets Network Svg Help OpenGL)
+  set(_vfray_paraview_optional)
+  if(Qt5_FOUND)
+    find_package(VTK CONFIG QUIET OPTIONAL_COMPONENTS libxml2 hdf5 netcdf xdmf3 GUISupportQt
+      HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
+    set(_vfray_paraview_optional OPTIONAL_COMPONENTS pqComponents)
+  endif()
+  find_package(ParaView 5.11 CONFIG QUIET COMPONENTS RemotingViews ${_vfray_paraview_optional}
     HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11)
   if(ParaView_FOUND)
     include(plugin/plugin.cmake)

@@ -12,6 +12,8 @@ packages=(
   python3-scipy                       # Delaunay meshes for tests (Qhull)
   libopenmpi-dev                      # the SDK's CMake package requires MPI's
   libglew-dev                         # the SDK's RenderingOpenGL2 module requires GLEW's
+  qtbase5-dev libqt5svg5-dev qttools5-dev libqt5opengl5-dev   # the plugin's GUI part:
+  libhdf5-dev libnetcdf-dev libboost-dev                      # ParaView's Qt client, its VTK
   xvfb xauth                          # offscreen rendering for VTK tests
   python3-numpy python3-matplotlib    # benchmark scripts and plots
 )

@@ -19,9 +19,9 @@ set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
 
 # paraview.NAME (label paraview) on an X server of its own, beside the other tests.
 function(vfray_paraview_test name)
-  cmake_parse_arguments(_t "" "" "COMMAND;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(_t "" "" "COMMAND;ENV;PROPERTIES" ${ARGN})
   vfray_add_x_test(paraview.${name} COMMAND ${_t_COMMAND})
-  set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env}"
+  set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env};${_t_ENV}"
     ${_t_PROPERTIES})
 endfunction()
 
@@ -97,6 +97,17 @@ if(VFRAY_PARAVIEW)
     PROPERTIES TIMEOUT 120
       PASS_REGULAR_EXPRESSION "Success =  true"
       FAIL_REGULAR_EXPRESSION "critical:|FAILED")
+  # The same from Solid Color: the plugin's GUI part picks the array (where it is built).
+  get_property(_pv_gui GLOBAL PROPERTY VFRAY_PLUGIN_GUI)
+  if(_pv_gui)
+    vfray_paraview_test(gui_pick_array
+      COMMAND ${VFRAY_PARAVIEW} --dr --test-script=${_pv_out}/gui_select_vfray.xml
+        --test-directory=${_pv_out}/pick --exit
+      ENV VFRAY_GUI_SOLID_COLOR=1
+      PROPERTIES TIMEOUT 120
+        PASS_REGULAR_EXPRESSION "Success =  true"
+        FAIL_REGULAR_EXPRESSION "critical:|FAILED")
+  endif()
 endif()
 
 if(VFRAY_PVBATCH)

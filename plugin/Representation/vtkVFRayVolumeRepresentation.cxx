@@ -186,8 +186,8 @@ int vtkVFRayVolumeRepresentation::ProcessViewRequest(
     }
     else if (!this->HasColorArray())
     {
-      // Volume picks an array when chosen on Solid Color; ParaView 5.11 does that for
-      // its own representation types only. Say so rather than draw an empty view.
+      // In the GUI the plugin's client part picks an array (plugin/Client); in
+      // pvpython, or for data without arrays, say so rather than draw an empty view.
       if (!this->WarnedNoColorArray)
       {
         vtkWarningMacro(<< "VF-Ray Volume has no array to draw: colour the data by a point or cell "
