@@ -142,10 +142,18 @@ RegressionScene defaultScene(vfray::HostMesh& mesh)
   return s;
 }
 
-vfray::TransferFunction scriptTF(const std::vector<float>& values)
+/// render.py's unit distance for `grid`: its bounds' diagonal over the cube root of its
+/// cell count (ParaView's default, an approximate cell length).
+float scriptUnitDistance(vtkDataSet* grid)
+{
+  return float(grid->GetLength() / std::cbrt(double(grid->GetNumberOfCells())));
+}
+
+/// render.py's transfer function over `values` for `grid`.
+vfray::TransferFunction scriptTF(const std::vector<float>& values, vtkDataSet* grid)
 {
   const auto mm = std::minmax_element(values.begin(), values.end());
-  return vfray::rainbowTF(*mm.first, *mm.second, 0.6f, 0.2f); // render.py's
+  return vfray::rainbowTF(*mm.first, *mm.second, 0.6f, scriptUnitDistance(grid));
 }
 
 } // namespace
@@ -159,6 +167,7 @@ TEST(Readme, ScriptRendersTheDefaultScene)
   writer->SetFileName(vtu.c_str());
   writer->SetInputData(s.grid);
   ASSERT_EQ(writer->Write(), 1);
+  s.tf.unitDistance = scriptUnitDistance(s.grid); // the scene's colours, render.py's unit
   expectScriptRenders(vtu, s, "rendering the point array 's'");
 }
 
@@ -190,7 +199,7 @@ TEST(Readme, LegacyFileWithCellScalarsOnly)
 
   // The reference draws point scalars: the cells on vertices of their own.
   s.referenceMesh = vfray::splitCells(mesh, cells);
-  s.tf = scriptTF(cells);
+  s.tf = scriptTF(cells, s.grid);
   expectScriptRenders(vtk, s, "rendering the cell array 'c'");
 }
 
@@ -224,7 +233,7 @@ TEST(Readme, PointVectorByItsMagnitude)
   vfray::HostMesh reference = mesh;
   reference.scalars = magnitude;
   s.referenceMesh = reference;
-  s.tf = scriptTF(magnitude);
+  s.tf = scriptTF(magnitude, s.grid);
   expectScriptRenders(vtu, s, "rendering the magnitude of the 3-component point array 'velocity'");
 }
 
@@ -263,7 +272,7 @@ TEST(Readme, Plot3DSnippetOnBluntFin)
   s.size = 512;
   double range[2];
   s.grid->GetPointData()->GetScalars()->GetRange(range);
-  s.tf = vfray::rainbowTF(float(range[0]), float(range[1]), 0.6f, 0.2f); // render.py's
+  s.tf = vfray::rainbowTF(float(range[0]), float(range[1]), 0.6f, scriptUnitDistance(s.grid)); // render.py's
   const std::string printed = expectScriptRenders(vtm, s, "rendering the point array 'Density'");
   // The tets of vfray-convert's Blunt Fin and of the mapper's regression scene.
   EXPECT_NE(printed.find(": 187395 tets"), std::string::npos) << printed;
