@@ -10,6 +10,14 @@ add_test(NAME vfray-bench.unknown-name COMMAND vfray-bench --integration nope)
 set_tests_properties(vfray-bench.unknown-name PROPERTIES LABELS core
   PASS_REGULAR_EXPRESSION "unknown integration mode 'nope' \\(exact, ")
 
+# vfray-encoding: the bytes per tet of more compact topologies, measured on the host.
+# Its test checks that it counts the current layout's bytes as the layout does.
+add_executable(vfray-encoding vfray_encoding.cpp)
+target_link_libraries(vfray-encoding PRIVATE vfray_core)
+target_compile_options(vfray-encoding PRIVATE ${VFRAY_WARNINGS})
+add_test(NAME vfray-encoding.default COMMAND vfray-encoding --scene default --n 8)
+set_tests_properties(vfray-encoding.default PROPERTIES LABELS core)
+
 # Out of memory (a virtual-memory limit): an error naming what ran out, never an abort,
 # for the frame's image, the layout build and mesh refinement.
 set(_vfray_oom ${CMAKE_CURRENT_SOURCE_DIR}/under_memory_limit.sh)
