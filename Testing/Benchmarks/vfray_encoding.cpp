@@ -3,7 +3,8 @@
 // the layout's tets and points along a Morton curve and counts, for each encoding in
 // its table, the bytes per tet and the neighbour references that would need an escape.
 //
-// The encodings (Testing/Benchmarks/README.md#compact-topology-a-host-side-study):
+// The encodings (Testing/Benchmarks/README.md#vfray-encoding); every one but the current
+// stores a boundary face as (tet, its three vertex ids), 16 B:
 //   current   vertList (x, y, z, scalar: 16 B a point), tetList and conTet (16 B a tet
 //             each), extFaces (4 B a boundary face), the zero-volume bitset
 //   xor32     a tet's four vertex ids as their XOR (4 B: a ray entering by a face has its
@@ -197,6 +198,9 @@ int main(int argc, char** argv)
     // Bytes per tet, all in. A boundary face is (tet, face): 4 B below 2^30 tets, 8 above.
     const double bitset = layout.zeroVolume.empty() ? 0.0 : 4.0 * double((tets + 31) / 32);
     const double extBytes = 4.0 * double(ext);
+    // Without tetList a boundary face must carry its three vertex ids (a ray starts there
+    // with them): (tet, v0, v1, v2), 16 B.
+    const double extXor = 16.0 * double(ext);
     const double verts = 16.0 * double(points), vertsHalf = 14.0 * double(points);
     // The better of the two orders for each width.
     const double escapes = 16.0 * double(std::min(curve.far, asBuilt.far));
@@ -208,10 +212,10 @@ int main(int argc, char** argv)
     };
     const Row rows[] = {
       { "current", verts, 32.0 * double(tets) + bitset, extBytes },
-      { "xor32", verts, 20.0 * double(tets) + bitset, extBytes },
-      { "delta16", verts, 12.0 * double(tets) + escapes + bitset, extBytes },
-      { "delta16h", vertsHalf, 12.0 * double(tets) + escapes + bitset, extBytes },
-      { "delta24", verts, 16.0 * double(tets) + escapes24 + bitset, extBytes },
+      { "xor32", verts, 20.0 * double(tets) + bitset, extXor },
+      { "delta16", verts, 12.0 * double(tets) + escapes + bitset, extXor },
+      { "delta16h", vertsHalf, 12.0 * double(tets) + escapes + bitset, extXor },
+      { "delta24", verts, 16.0 * double(tets) + escapes24 + bitset, extXor },
     };
     std::printf("%-10s %10s %10s %10s %10s\n", "encoding", "vertices", "topology", "boundary", "bytes/tet");
     for (const Row& r : rows)
