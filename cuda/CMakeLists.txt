@@ -16,6 +16,7 @@ target_compile_options(vfray_core_headers INTERFACE
 add_library(vfray_core STATIC
   src/backend_openmp.cpp
   src/camera.cpp
+  src/compact_topology.cpp
   src/enum_table.cpp
   src/frame_params.cpp
   src/frame_pipeline.cpp

@@ -20,6 +20,7 @@
 //             escapes only for neighbours 2^23 or more tets away
 // Each delta row takes the better of the two orders, as built and Morton.
 //   usage: vfray-encoding (--snapshot FILE | --scene default|grid [--n N]) [--refine K]
+#include "vfray/compact_topology.h"
 #include "vfray/generate.h"
 #include "vfray/layout.h"
 #include "vfray/scene.h"
@@ -96,14 +97,14 @@ NeighbourCounts neighbourDistances(const vfray::Layout& layout, const std::vecto
       const int64_t self = rank ? (*rank)[t] : int64_t(t);
       const int64_t other = rank ? (*rank)[n] : int64_t(n);
       const int64_t d = other - self;
-      // Two of the 65,536 values are taken: boundary and far.
       if (d >= -127 && d <= 127)
         ++c.near8;
-      if (d >= -32767 && d <= 32766)
+      // Two values of each width are taken by the boundary and far markers.
+      if (d >= -32766 && d <= 32766)
         ++c.near16;
       else
         ++c.far;
-      if (d < -(1 << 23) + 1 || d > (1 << 23) - 2)
+      if (d < -vfray::kMaxDelta || d > vfray::kMaxDelta)
         ++c.far24;
     }
   }
@@ -221,6 +222,10 @@ int main(int argc, char** argv)
     for (const Row& r : rows)
       std::printf("%-10s %10.2f %10.2f %10.2f %10.2f\n", r.name, perTet(r.vertices, tets), perTet(r.topology, tets),
         perTet(r.boundary, tets), perTet(r.vertices + r.topology + r.boundary, tets));
+    // delta24 in the order as built is what buildCompactTopology makes: its bytes.
+    const vfray::CompactTopology built = vfray::buildCompactTopology(layout);
+    std::printf("buildCompactTopology: %.2f bytes/tet of topology (%zu escapes)\n",
+      perTet(double(built.bytes()) + bitset, tets), built.escapeSlots.size());
     // The current row is counted as the others are; it must be what the layout holds.
     const double current = perTet(rows[0].vertices + rows[0].topology + rows[0].boundary, tets);
     std::printf("layout.bytesPerTet(): %.2f\n", layout.bytesPerTet());

@@ -1,0 +1,177 @@
+// The compact topology (compact_topology.h): its fields and escapes hold every
+// neighbour, 64-bit ones included, and rays traced through it with CompactFetch give
+// the results they give through tetList and conTet (DirectFetch), bit for bit, on a
+// convex grid, the non-convex shell, a tangled mesh and a refined mesh, with the escape
+// table empty and with nearly every neighbour escaped.
+#include "vfray/compact_topology.h"
+#include "vfray/frame.h"
+#include "vfray/generate.h"
+#include "vfray/scene.h"
+#include "vfray/transfer_function.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace
+{
+
+struct Case
+{
+  const char* name;
+  vfray::HostMesh mesh;
+};
+
+std::vector<Case> meshes()
+{
+  auto field = [](const glm::dvec3& p) { return std::sin(3.0 * p.x) + p.y * p.z; };
+  std::vector<Case> c;
+  c.push_back({ "grid", vfray::structuredTets(6, 5, 4, vfray::HexSplit::Six, vfray::unitCube, field) });
+  c.push_back({ "shell", vfray::defaultSceneMesh(6) });
+  c.push_back({ "folded", vfray::structuredTets(8, 8, 8, vfray::HexSplit::Five, vfray::foldedCube, field) });
+  c.push_back({ "refined", vfray::refine8(vfray::defaultSceneMesh(3)) });
+  return c;
+}
+
+/// The neighbour across the face opposite local vertex i, from conTet (or kNoNeighbour).
+uint64_t conTetNeighbour(const vfray::Layout& layout, std::size_t t, int i)
+{
+  const int code = vfray::component(layout.conTet[t], (i + 1) & 3);
+  return code < 0 ? vfray::kNoNeighbour : uint64_t(uint32_t(code) >> 2);
+}
+
+bool sameBits(float a, float b)
+{
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+} // namespace
+
+TEST(CompactTopology, FieldsHoldEveryDifference)
+{
+  // The extremes are neither marker.
+  EXPECT_NE(-vfray::kMaxDelta, int64_t(vfray::kDeltaFar));
+  EXPECT_NE(-vfray::kMaxDelta, int64_t(vfray::kDeltaBoundary));
+  for (int slot = 0; slot < 4; ++slot)
+    for (int32_t v : { int32_t(0), int32_t(1), int32_t(-1), int32_t(vfray::kMaxDelta), int32_t(-vfray::kMaxDelta),
+           vfray::kDeltaBoundary, vfray::kDeltaFar, int32_t(123456), int32_t(-654321) })
+    {
+      // The other fields hold something else, which must survive.
+      glm::uvec4 c(0x12345678u, 0xffffffffu, 0xffffffffu, 0xffffffffu);
+      for (int other = 0; other < 4; ++other)
+        vfray::setDeltaField(c, other, other == slot ? v : int32_t(-7 - other));
+      EXPECT_EQ(vfray::deltaField(c, slot), v) << "slot " << slot;
+      for (int other = 0; other < 4; ++other)
+      {
+        if (other != slot)
+        {
+          EXPECT_EQ(vfray::deltaField(c, other), -7 - other) << "slot " << other << " beside " << slot;
+        }
+      }
+      EXPECT_EQ(c.x, 0x12345678u);
+    }
+}
+
+// Tet indices past 2^32, as a mesh of billions of tets has: differences from them, and
+// escaped neighbours, come back whole.
+TEST(CompactTopology, NeighboursPastTwoToTheThirtyTwo)
+{
+  const uint64_t tet = (uint64_t(1) << 32) + 12345;
+  glm::uvec4 record(0u);
+  vfray::setDeltaField(record, 0, int32_t(vfray::kMaxDelta));
+  vfray::setDeltaField(record, 1, int32_t(-vfray::kMaxDelta));
+  vfray::setDeltaField(record, 2, vfray::kDeltaBoundary);
+  vfray::setDeltaField(record, 3, vfray::kDeltaFar);
+  // Other tets' escapes around this one's, as a sorted table has them.
+  const std::vector<uint64_t> slots = { 17, tet * 4 + 1, tet * 4 + 3, (tet + 1) * 4, uint64_t(9) << 34 };
+  const std::vector<uint64_t> far = { 1, 2, uint64_t(5) << 32, 4, 5 };
+  const vfray::EscapeTable escapes{ slots.data(), far.data(), slots.size() };
+  EXPECT_EQ(vfray::neighbourOf(record, tet, 0, escapes), tet + uint64_t(vfray::kMaxDelta));
+  EXPECT_EQ(vfray::neighbourOf(record, tet, 1, escapes), tet - uint64_t(vfray::kMaxDelta));
+  EXPECT_EQ(vfray::neighbourOf(record, tet, 2, escapes), vfray::kNoNeighbour);
+  EXPECT_EQ(vfray::neighbourOf(record, tet, 3, escapes), uint64_t(5) << 32);
+  for (std::size_t k = 0; k < slots.size(); ++k)
+    EXPECT_EQ(escapes.find(slots[k]), far[k]);
+}
+
+TEST(CompactTopology, EveryNeighbourDecodes)
+{
+  for (const Case& c : meshes())
+  {
+    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
+    for (int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
+    {
+      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
+      const vfray::CompactView v = topo.view();
+      std::size_t checked = 0;
+      for (std::size_t t = 0; t < layout.tetList.size(); ++t)
+      {
+        const glm::ivec4 tv = layout.tetList[t];
+        const int ids[4] = { tv.x, tv.y, tv.z, tv.w };
+        int rank[4];
+        vfray::vertexRanks(ids, rank);
+        ASSERT_EQ(int(topo.tets[t].x), tv.x ^ tv.y ^ tv.z ^ tv.w);
+        for (int i = 0; i < 4; ++i, ++checked)
+          ASSERT_EQ(v.neighbour(t, rank[i]), conTetNeighbour(layout, t, i))
+            << c.name << " tet " << t << " vertex " << i;
+      }
+      std::printf("%s, differences to %lld: %zu tets, %zu neighbours checked, %zu escaped, %.2f bytes/tet\n", c.name,
+        (long long)maxDelta, layout.tetList.size(), checked, topo.escapeSlots.size(),
+        double(topo.bytes()) / double(layout.tetList.size()));
+      if (maxDelta == vfray::kMaxDelta)
+        EXPECT_EQ(topo.escapeSlots.size(), 0u) << c.name;
+      else
+        EXPECT_GT(topo.escapeSlots.size(), layout.tetList.size()) << c.name;
+    }
+  }
+}
+
+TEST(CompactTopology, TracesAsTetListAndConTet)
+{
+  using S = vfray::Unspecialised<vfray::IntegrationMode::Exact>;
+  for (const Case& c : meshes())
+  {
+    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
+    const auto range = std::minmax_element(c.mesh.scalars.begin(), c.mesh.scalars.end());
+    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
+    vfray::TraceParams P;
+    P.mesh = layout.view();
+    P.tf = tf.view();
+    P.maxSteps = 1u << 20;
+    const vfray::Camera cam = vfray::localCamera(layout.frame, vfray::orbitCamera(c.mesh, 35.0, 25.0, 30.0, 40, 40));
+    for (int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
+    {
+      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
+      vfray::DirectFetch direct;
+      vfray::CompactFetch compact{ topo.view() };
+      std::size_t rays = 0, steps = 0;
+      for (int j = 0; j < cam.height; ++j)
+        for (int i = 0; i < cam.width; ++i)
+        {
+          const vfray::RayFrame r = vfray::rayFrame<S>(cam, i, j);
+          for (uint32_t k = 0; k < P.mesh.numExtFaces; ++k)
+          {
+            vfray::CrossFace face;
+            float t, s;
+            if (!vfray::boundaryEntry(P.mesh, r, P.mesh.extFaces[k], face, t, s) || t < 0.0f)
+              continue;
+            vfray::RayState a, b;
+            a.tFar = b.tFar = INFINITY;
+            vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, a, direct);
+            vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, b, compact);
+            ++rays;
+            steps += a.steps;
+            ASSERT_EQ(a.steps, b.steps) << c.name << " pixel " << i << ", " << j;
+            const glm::vec4 ca = a.acc.rgba(), cb = b.acc.rgba();
+            for (int q = 0; q < 4; ++q)
+              ASSERT_TRUE(sameBits(ca[q], cb[q])) << c.name << " pixel " << i << ", " << j << " channel " << q;
+            ASSERT_TRUE(sameBits(a.tCursor, b.tCursor)) << c.name;
+          }
+        }
+      std::printf("%s, differences to %lld: %zu entries traced, %zu steps, the same bit for bit\n", c.name,
+        (long long)maxDelta, rays, steps);
+      EXPECT_GT(rays, 100u) << c.name;
+    }
+  }
+}
