@@ -1,7 +1,7 @@
 // vfray-encoding: what a more compact topology would cost per tet, measured on the host
-// from a built layout. It renders nothing and changes nothing: it reorders a copy of
-// the layout's tets and points along a Morton curve and counts, for each encoding in
-// its table, the bytes per tet and the neighbour references that would need an escape.
+// from a built layout. It renders nothing and changes nothing: it ranks the layout's
+// tets along a Morton curve of their centroids and counts, for each encoding in its
+// table, the bytes per tet and the neighbour references that would need an escape.
 //
 // The encodings (Testing/Benchmarks/README.md#vfray-encoding); every one but the current
 // stores a boundary face as (tet, its three vertex ids), 16 B:
@@ -173,7 +173,7 @@ int main(int argc, char** argv)
     std::printf("mesh: %s: %zu tets, %zu points (%.3f a tet), %zu boundary faces (%.4f a tet)\n", what.c_str(), tets,
       points, double(points) / double(tets), ext, double(ext) / double(tets));
 
-    // Tets by the Morton key of their centroid; points by their own.
+    // Tets by the Morton key of their centroid.
     const auto start = std::chrono::steady_clock::now();
     std::vector<uint64_t> keys(tets);
     for (std::size_t t = 0; t < tets; ++t)
@@ -196,7 +196,7 @@ int main(int argc, char** argv)
         100.0 * double(c.near16) / inner, 100.0 * double(c.far) / inner, 100.0 * double(c.far24) / inner);
     std::printf("Morton order of the tets: %.2f s (one thread)\n", orderSeconds);
 
-    // Bytes per tet, all in. A boundary face is (tet, face): 4 B below 2^30 tets, 8 above.
+    // Bytes per tet, all in. The layout's boundary face is (tet << 2 | face), 4 B.
     const double bitset = layout.zeroVolume.empty() ? 0.0 : 4.0 * double((tets + 31) / 32);
     const double extBytes = 4.0 * double(ext);
     // Without tetList a boundary face must carry its three vertex ids (a ray starts there
@@ -222,10 +222,15 @@ int main(int argc, char** argv)
     for (const Row& r : rows)
       std::printf("%-10s %10.2f %10.2f %10.2f %10.2f\n", r.name, perTet(r.vertices, tets), perTet(r.topology, tets),
         perTet(r.boundary, tets), perTet(r.vertices + r.topology + r.boundary, tets));
-    // delta24 in the order as built is what buildCompactTopology makes: its bytes.
+    // delta24 in the order as built is what buildCompactTopology makes: its escapes
+    // must be the ones counted here.
     const vfray::CompactTopology built = vfray::buildCompactTopology(layout);
-    std::printf("buildCompactTopology: %.2f bytes/tet of topology (%zu escapes)\n",
-      perTet(double(built.bytes()) + bitset, tets), built.escapeSlots.size());
+    if (built.escapeSlots.size() != asBuilt.far24)
+    {
+      std::fprintf(stderr, "vfray-encoding: buildCompactTopology escapes %zu references, the count here %zu\n",
+        built.escapeSlots.size(), asBuilt.far24);
+      return 1;
+    }
     // The current row is counted as the others are; it must be what the layout holds.
     const double current = perTet(rows[0].vertices + rows[0].topology + rows[0].boundary, tets);
     std::printf("layout.bytesPerTet(): %.2f\n", layout.bytesPerTet());

@@ -21,7 +21,8 @@ set(_pv_env "VFRAY_PLUGIN=${_pv_plugin}" "VFRAY_PARAVIEW_TESTS=${_pv_dir}"
 function(vfray_paraview_test name)
   cmake_parse_arguments(_t "" "" "COMMAND;ENV;PROPERTIES" ${ARGN})
   vfray_add_x_test(paraview.${name} COMMAND ${_t_COMMAND})
-  set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${_pv_env};${_t_ENV}"
+  set(environment ${_pv_env} ${_t_ENV})
+  set_tests_properties(paraview.${name} PROPERTIES LABELS paraview ENVIRONMENT "${environment}"
     ${_t_PROPERTIES})
 endfunction()
 

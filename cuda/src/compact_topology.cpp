@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 namespace vfray
 {
@@ -16,6 +17,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
   const std::size_t n = layout.tetList.size();
   CompactTopology c;
   c.tets.assign(n, glm::uvec4(0u));
+  std::vector<std::pair<uint64_t, uint64_t>> escapes; // (tet * 4 + slot, neighbour)
   for (std::size_t t = 0; t < n; ++t)
   {
     const glm::ivec4 tv = layout.tetList[t];
@@ -31,34 +33,28 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
       int32_t field = kDeltaBoundary;
       if (code >= 0)
       {
-        const int64_t delta = int64_t(uint32_t(code) >> 2) - int64_t(t);
+        const uint64_t neighbour = uint32_t(code) >> 2;
+        const int64_t delta = int64_t(neighbour) - int64_t(t);
         if (delta >= -maxDelta && delta <= maxDelta)
           field = int32_t(delta);
         else
         {
           field = kDeltaFar;
-          c.escapeSlots.push_back(uint64_t(t) * 4 + uint64_t(rank[i]));
-          c.escapeTets.push_back(uint64_t(uint32_t(code) >> 2));
+          escapes.emplace_back(uint64_t(t) * 4 + uint64_t(rank[i]), neighbour);
         }
       }
       setDeltaField(out, rank[i], field);
     }
   }
-  // Slots were appended tet by tet, each tet's in the order of its local vertices: sort
-  // by slot, keeping each neighbour with its slot.
-  std::vector<std::size_t> order(c.escapeSlots.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = k;
-  std::sort(
-    order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.escapeSlots[a] < c.escapeSlots[b]; });
-  std::vector<uint64_t> slots(order.size()), tets(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
+  // Appended tet by tet, each tet's in the order of its local vertices, not its slots.
+  std::sort(escapes.begin(), escapes.end());
+  c.escapeSlots.reserve(escapes.size());
+  c.escapeTets.reserve(escapes.size());
+  for (const auto& [slot, neighbour] : escapes)
   {
-    slots[k] = c.escapeSlots[order[k]];
-    tets[k] = c.escapeTets[order[k]];
+    c.escapeSlots.push_back(slot);
+    c.escapeTets.push_back(neighbour);
   }
-  c.escapeSlots = std::move(slots);
-  c.escapeTets = std::move(tets);
   return c;
 }
 

@@ -139,7 +139,9 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta = kM
 
 /// What a traversal step reads, from the compact topology: the fourth vertex by the XOR,
 /// and the neighbours in the slots DirectFetch gives them (the tet's ids in ascending
-/// order, the neighbour opposite tv[i] at component (i + 1) & 3, as (tet << 2)).
+/// order, the neighbour opposite tv[i] at component (i + 1) & 3, as (tet << 2)). It
+/// decodes all four neighbours, as DirectFetch's interface asks, where a step uses one:
+/// a check of the encoding against the layout, not yet a fast path.
 struct CompactFetch
 {
   CompactView topology;
