@@ -68,40 +68,59 @@ inline std::vector<float> flat(const vfray::Image& img)
   return v;
 }
 
-/// RMSE over RGBA of two images of one size.
-inline double rmse(const vfray::Image& a, const vfray::Image& b)
+/// Pixels a comparison leaves out: those where `overlaps` (the reference's count of
+/// cells overlapping along each ray, or null: none) is positive.
+inline bool leftOut(const std::vector<int>* overlaps, std::size_t p)
+{
+  return overlaps && (*overlaps)[p] > 0;
+}
+
+/// RMSE over RGBA of two images of one size, over the pixels not left out.
+inline double rmse(const vfray::Image& a, const vfray::Image& b, const std::vector<int>* overlaps = nullptr)
 {
   double sum = 0.0;
+  std::size_t n = 0;
   for (std::size_t p = 0; p < a.rgba.size(); ++p)
+  {
+    if (leftOut(overlaps, p))
+      continue;
+    ++n;
     for (int k = 0; k < 4; ++k)
     {
       const double d = double(a.rgba[p][k]) - double(b.rgba[p][k]);
       sum += d * d;
     }
-  return a.rgba.empty() ? 0.0 : std::sqrt(sum / (4.0 * double(a.rgba.size())));
+  }
+  return n ? std::sqrt(sum / (4.0 * double(n))) : 0.0;
 }
 
-/// Largest RGBA difference of two images of one size.
-inline double maxDifference(const vfray::Image& a, const vfray::Image& b)
+/// Largest RGBA difference of two images of one size, over the pixels not left out.
+inline double maxDifference(const vfray::Image& a, const vfray::Image& b, const std::vector<int>* overlaps = nullptr)
 {
   double worst = 0.0;
   for (std::size_t p = 0; p < a.rgba.size(); ++p)
-    for (int k = 0; k < 4; ++k)
-      worst = std::max(worst, std::abs(double(a.rgba[p][k]) - double(b.rgba[p][k])));
+    if (!leftOut(overlaps, p))
+      for (int k = 0; k < 4; ++k)
+        worst = std::max(worst, std::abs(double(a.rgba[p][k]) - double(b.rgba[p][k])));
   return worst;
 }
 
 /// Renders with the test backend. On CUDA the frame is also rendered on OpenMP and
 /// the two must agree (RGBA RMSE 1e-5, depth of the same pixels hit), so every image
 /// test checks the backends against each other as well as against its own reference.
-/// `camera`: a vfray::Camera or a vfray::CameraDesc.
+/// `camera`: a vfray::Camera or a vfray::CameraDesc. `overlaps` (the reference's, or
+/// null) leaves out of that check the pixels whose rays meet overlapping cells (a soup, a
+/// tangled mesh): there which cell counts is a convention, and the order in which the
+/// two backends sort tied entries need not be the same.
 template <class Cam>
 vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf, const Cam& camera,
-  vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)
+  vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr, const std::vector<int>* overlaps = nullptr)
 {
   vfray::Image img;
   if (testBackend() != vfray::Backend::CUDA)
   {
+    if (std::getenv("VFRAY_TEST_SCHEDULE"))
+      opt.schedule = testSchedule();
     vfray::OpenMPRenderer r;
     r.render(layout, tf, camera, opt, img, stats);
     return img;
@@ -118,16 +137,17 @@ vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf,
   const bool exact = opt.schedule == vfray::Schedule::Pixel || opt.earlyTermination == 1.0f;
   if (exact)
   {
-    EXPECT_LE(rmse(img, cpu), 1e-5) << "CUDA (" << vfray::scheduleName(opt.schedule) << ") and OpenMP images differ";
+    EXPECT_LE(rmse(img, cpu, overlaps), 1e-5)
+      << "CUDA (" << vfray::scheduleName(opt.schedule) << ") and OpenMP images differ";
   }
   else
   {
-    EXPECT_LE(maxDifference(img, cpu), 1.0 - double(opt.earlyTermination) + 1e-5)
+    EXPECT_LE(maxDifference(img, cpu, overlaps), 1.0 - double(opt.earlyTermination) + 1e-5)
       << "CUDA (face) and OpenMP images differ by more than early termination allows";
   }
   std::size_t depthMismatch = 0;
   for (std::size_t p = 0; p < img.depth.size(); ++p)
-    depthMismatch += (img.depth[p] < INFINITY) != (cpu.depth[p] < INFINITY) ? 1 : 0;
+    depthMismatch += leftOut(overlaps, p) ? 0 : (img.depth[p] < INFINITY) != (cpu.depth[p] < INFINITY) ? 1 : 0;
   EXPECT_EQ(depthMismatch, 0u) << "pixels hit on one backend only";
   if (stats)
   {

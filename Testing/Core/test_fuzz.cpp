@@ -213,13 +213,19 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
     const Case c = makeCase(seed);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + c.what);
     vfray::Image img;
+    vfref::Image ref;
     std::size_t folded = 0;
     try
     {
       const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.scene.mesh));
       folded = layout.stats.numFoldedFaces;
-      img = vfray_test::renderLayout(
-        layout, vfray::TFTable(c.scene.tf), vfray::Camera::fromDesc(c.scene.camera), vfray::RenderOptions{});
+      // The reference takes point scalars: cells on points of their own, at their values.
+      vfray::Scene refScene = c.scene;
+      if (!c.scene.mesh.cellScalars.empty())
+        refScene.mesh = vfray::splitCells(c.scene.mesh, c.scene.mesh.cellScalars);
+      ref = vfref::render(refScene);
+      img = vfray_test::renderLayout(layout, vfray::TFTable(c.scene.tf), vfray::Camera::fromDesc(c.scene.camera),
+        vfray::RenderOptions{}, nullptr, &ref.overlaps);
     }
     catch (const vfray::Error& e)
     {
@@ -235,11 +241,6 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
     EXPECT_EQ(bad, 0u) << "pixels not finite or alpha outside [0, 1]";
 
     tangled += folded ? 1 : 0;
-    // The reference takes point scalars: cells on points of their own, at their values.
-    vfray::Scene refScene = c.scene;
-    if (!c.scene.mesh.cellScalars.empty())
-      refScene.mesh = vfray::splitCells(c.scene.mesh, c.scene.mesh.cellScalars);
-    const vfref::Image ref = vfref::render(refScene);
     // Where cells overlap along a ray (a tangled mesh, a soup, segments tied at the
     // start), which cell's scalar counts is a convention the two need not share: those
     // pixels are left out.

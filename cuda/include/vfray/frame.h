@@ -277,7 +277,10 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
     if ((S::depth(F.trace.depth) && seg.t >= st.tFar) ||
       (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
       break;
-    if (seg.t < cursor && cursor - seg.t >= 0.5f * (seg.tEnd - seg.t))
+    // What the piece integrated starts at 0 where its entry lies behind a parallel
+    // view's plane.
+    const float start = math::max(seg.t, 0.0f);
+    if (start < cursor && cursor - start >= 0.5f * (seg.tEnd - start))
       continue; // a copy of a piece composited already
     st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
     cursor = math::max(cursor, seg.tEnd);
