@@ -43,11 +43,17 @@ foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   endif()
 endforeach()
 
+# The fuzz cases again on OpenMP's face schedule (the GPU variants run both schedules).
+gtest_discover_tests(test_fuzz DISCOVERY_TIMEOUT 30 TEST_PREFIX "face." PROPERTIES LABELS core
+  ENVIRONMENT "VFRAY_TEST_SCHEDULE=face")
+
 # The image a frame gives back (float or 8-bit), on OpenMP and on the device with each
 # schedule; its comparison of the CUDA backend's bytes with OpenMP's skips on OpenMP.
+# (The skip pattern has no "]": CMake 4.4's GoogleTest module writes a property holding
+# one into a bracket argument it cannot close.)
 vfray_image_test_executable(test_image_format)
 gtest_discover_tests(test_image_format DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core
-  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED ")
 if(VFRAY_HAVE_CUDA)
   foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
     gtest_discover_tests(test_image_format DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
@@ -71,6 +77,17 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja
 endif()
 
 if(VFRAY_HAVE_CUDA)
+  # Device faults: another process holds the device's memory (device_memory_hog), so
+  # these run alone.
+  add_executable(device_memory_hog device_memory_hog.cpp)
+  target_link_libraries(device_memory_hog PRIVATE CUDA::cudart)
+  target_compile_options(device_memory_hog PRIVATE ${VFRAY_WARNINGS})
+  vfray_image_test_executable(test_device_faults)
+  target_compile_definitions(test_device_faults PRIVATE VFRAY_DEVICE_HOG="$<TARGET_FILE:device_memory_hog>")
+  add_dependencies(test_device_faults device_memory_hog)
+  gtest_discover_tests(test_device_faults DISCOVERY_TIMEOUT 30 PROPERTIES LABELS gpu SKIP_RETURN_CODE 77
+    RUN_SERIAL TRUE ENVIRONMENT "VFRAY_TEST_BACKEND=cuda")
+
   vfray_image_test_executable(test_cuda_backend)
   gtest_discover_tests(test_cuda_backend DISCOVERY_TIMEOUT 30 PROPERTIES LABELS gpu SKIP_RETURN_CODE 77
     ENVIRONMENT "VFRAY_TEST_BACKEND=cuda")
@@ -91,7 +108,7 @@ function(vfray_fixture_test name fixture variable)
     endforeach()
   endif()
   foreach(test IN LISTS tests)
-    set_tests_properties(${test} PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    set_tests_properties(${test} PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED ")
     if(${variable})
       set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "${variable}=${${variable}}")
       set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ${fixture})
