@@ -4,8 +4,8 @@
 # the order given. GLM comes from .glm/ and GoogleTest from .gtest/ where they are not
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
-#   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest bench key large
-#          sanitize modes transparent cache savings uploads copyback profile)
+#   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
+#          large sanitize modes transparent cache savings uploads copyback profile)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
 # `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
@@ -13,7 +13,7 @@
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
-B=$PWD/build-gpu
+B=${VFRAY_BUILD:-$PWD/build-gpu} # the VTK build of gpu_pack.sh: VFRAY_BUILD=/work/main/build-gpupack
 D=$PWD/.data
 BENCH=$B/Testing/Benchmarks/vfray-bench
 SUMMARY=$OUT/summary.txt
@@ -82,6 +82,18 @@ for step in "$@"; do
             say "$tool $sched [$scene]: rc $? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/san.log" | tail -1)"
           done
         done
+      done
+      ;;
+    faults)
+      # Device faults (test_device_faults, which runs alone), and the fuzz cases under
+      # compute-sanitizer on each schedule.
+      phase faults
+      (cd "$B" && ctest -R "^DeviceFaults" --output-on-failure > "$OUT/ctest-faults.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest-faults.log" | tee -a "$SUMMARY"
+      for sched in pixel face; do
+        VFRAY_TEST_BACKEND=cuda VFRAY_TEST_SCHEDULE=$sched VFRAY_FUZZ_CASES=${FUZZ_CASES:-300} compute-sanitizer \
+          --tool memcheck --error-exitcode 9 "$B/Testing/Core/test_fuzz" > "$OUT/san-fuzz-$sched.log" 2>&1
+        say "memcheck fuzz $sched: rc $? $(grep -E 'cases from seed|ERROR SUMMARY' "$OUT/san-fuzz-$sched.log" | cut -c1-90 | tr '\n' ' ')"
       done
       ;;
     bench)

@@ -154,7 +154,7 @@ struct CudaRenderer::Impl
     std::size_t freeBytes = 0, total = 0;
     VFRAY_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &total));
     if (grow > freeBytes + freed)
-      throw DeviceError("the mesh needs " + mebibytes(L.bytes()) + " of device memory, " + mebibytes(freeBytes) +
+      throw DeviceMemoryError("the mesh needs " + mebibytes(L.bytes()) + " of device memory, " + mebibytes(freeBytes) +
         " free of " + mebibytes(total));
     cudaStream_t s = Stream.get();
     M.Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
@@ -417,6 +417,7 @@ void CudaRenderer::tracePixels(const FrameParams& F)
   const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
   kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(), b.Depth.data(),
     b.Counters.data(), s);
+  kernels::injectedFault(s);
 }
 
 void CudaRenderer::traceSegments(const FrameParams& F)
@@ -428,6 +429,7 @@ void CudaRenderer::traceSegments(const FrameParams& F)
   b.Segments.reserve(std::max<std::size_t>(d.NumEntries, 1), d.Budget, "segments");
   kernels::traceFaces(F, b.Visible.data(), b.Bounds.data(), d.NumVisible, d.Centre, d.Radius, b.Offsets.data(),
     b.Cursor.data(), b.Segments.data(), b.Counters.data(), d.Stream.get());
+  kernels::injectedFault(d.Stream.get());
 }
 
 void CudaRenderer::compositeSegments(const FrameParams& F)

@@ -126,7 +126,7 @@ private:
     release();
     const std::size_t bytes = want * sizeof(T);
     if (budget.limit && budget.held + bytes > budget.limit)
-      throw DeviceError(std::string("device memory limit: ") + what + " needs " + mebibytes(bytes) + ", " +
+      throw DeviceMemoryError(std::string("device memory limit: ") + what + " needs " + mebibytes(bytes) + ", " +
         mebibytes(budget.limit - budget.held) + " left of the " + mebibytes(budget.limit) + " allowed");
     void* p = nullptr;
     const cudaError_t e = cudaMalloc(&p, bytes);
@@ -135,7 +135,7 @@ private:
       cudaGetLastError();
       std::size_t freeBytes = 0, total = 0;
       cudaMemGetInfo(&freeBytes, &total);
-      throw DeviceError(std::string("out of device memory: ") + what + " needs " + mebibytes(bytes) + ", " +
+      throw DeviceMemoryError(std::string("out of device memory: ") + what + " needs " + mebibytes(bytes) + ", " +
         mebibytes(freeBytes) + " free of " + mebibytes(total));
     }
     cudaCheck(e, "cudaMalloc", __FILE__, __LINE__);

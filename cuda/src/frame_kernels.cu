@@ -268,6 +268,17 @@ void selectActivePixels(const uint32_t* counts, int width, int height, bool all,
     tiledPixels(width, height), HasWork{ counts, all }, stream));
 }
 
+__global__ void faultKernel() {}
+
+void injectedFault(cudaStream_t stream)
+{
+  const char* fault = std::getenv("VFRAY_CUDA_INJECT_FAULT");
+  if (!fault || std::strcmp(fault, "trace") != 0)
+    return;
+  faultKernel<<<1, 2048, 0, stream>>>(); // above every device's 1024 threads a block
+  VFRAY_CUDA_CHECK_LAUNCH();
+}
+
 void clearImage(glm::vec4* rgba, float* depth, std::size_t numPixels, cudaStream_t stream)
 {
   clearKernel<<<blocksFor(numPixels, 256), 256, 0, stream>>>(rgba, depth, numPixels);

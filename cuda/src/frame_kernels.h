@@ -74,4 +74,9 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
 void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
   Counters* counters, cudaStream_t stream);
 
+/// For tests of device faults: a launch that fails as a kernel that cannot run does
+/// (cudaErrorInvalidConfiguration, through the launch check), when the environment sets
+/// VFRAY_CUDA_INJECT_FAULT=trace. The backend calls it after its trace kernels.
+void injectedFault(cudaStream_t stream);
+
 } // namespace vfray::kernels

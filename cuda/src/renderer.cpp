@@ -67,6 +67,7 @@ void Renderer::setBackend(Backend backend)
   Active = firstTried(backend);
   Reason.clear();
   FailedLayout.fill(0);
+  RetryIn.fill(0);
   if (backend != Backend::Auto)
     for (std::size_t k = 0; k < Backends.size(); ++k)
       if (k != slot(backend))
@@ -95,8 +96,11 @@ void Renderer::renderLocal(const Layout& layout, const TFTable& tf, const Camera
     const bool fallback = k + 1 == kNumMakers;
     if (Requested != Backend::Auto && maker.backend != Requested)
       continue;
-    if (Requested == Backend::Auto && !fallback && FailedLayout[i] == layout.id.value())
+    if (Requested == Backend::Auto && !fallback && FailedLayout[i] == layout.id.value() && RetryIn[i] > 0)
+    {
+      --RetryIn[i];
       continue;
+    }
     try
     {
       if (!Backends[i])
@@ -116,10 +120,13 @@ void Renderer::renderLocal(const Layout& layout, const TFTable& tf, const Camera
       if (Requested != Backend::Auto || fallback)
         throw;
       Reason = e.what();
-      // The backend gives back all device memory of a failed frame itself; the next
-      // layout tries the device again (and a device that could not be opened, again to
-      // open it).
-      FailedLayout[i] = layout.id.value();
+      // The backend gives back all device memory of a failed frame itself. A shortage of
+      // memory is found before anything is allocated, so the next frame asks again; any
+      // other failure (a failed launch, a device that could not be opened) is tried
+      // again with the next layout or after kDeviceRetryFrames frames.
+      const bool memory = dynamic_cast<const DeviceMemoryError*>(&e) != nullptr;
+      FailedLayout[i] = memory ? 0 : layout.id.value();
+      RetryIn[i] = memory ? 0 : kDeviceRetryFrames;
     }
   }
   throw Error("render: no backend for " + std::string(backendName(Requested)));

@@ -69,4 +69,14 @@ public:
   using Error::Error;
 };
 
+/// A device without the memory a frame needs, free on the device or left under
+/// RenderOptions::deviceMemoryLimit. Found before the allocation is tried, so it is
+/// cheap to find again: Renderer's Auto asks the device again every frame, and is back
+/// on it once memory is free.
+class DeviceMemoryError : public DeviceError
+{
+public:
+  using DeviceError::DeviceError;
+};
+
 } // namespace vfray

@@ -13,6 +13,10 @@
 namespace vfray
 {
 
+/// Frames Auto draws on its fallback, after a device failure other than memory, before it
+/// tries the device again on the same layout.
+constexpr uint32_t kDeviceRetryFrames = 32;
+
 class Renderer
 {
 public:
@@ -29,7 +33,9 @@ public:
   const std::string& fallbackReason() const { return Reason; }
 
   /// As FrameBackend::render. With Backend::CUDA a device failure throws DeviceError;
-  /// with Auto it falls back to OpenMP for this frame and the next ones on this layout.
+  /// with Auto it falls back to OpenMP for this frame, and tries the device again: every
+  /// frame after a DeviceMemoryError (memory may be free now), and after any other
+  /// failure on the next layout or kDeviceRetryFrames frames later.
   void render(const Layout& layout, const TFTable& tf, const Camera& camera, const RenderOptions& options, Image& image,
     RenderStats* stats = nullptr);
   /// The same from the camera's description, which keeps the precision of an eye far from
@@ -62,8 +68,10 @@ private:
   std::string Reason;
   /// Indexed by Backend (kBackends; Auto's row unused), each made on first use.
   std::array<std::unique_ptr<FrameBackend>, kBackends.size()> Backends;
-  /// Auto: per backend, the layout it could not take.
+  /// Auto: per backend, the layout it could not take and the frames left before it is
+  /// tried again on that layout.
   std::array<uint64_t, kBackends.size()> FailedLayout{};
+  std::array<uint32_t, kBackends.size()> RetryIn{};
 };
 
 } // namespace vfray
