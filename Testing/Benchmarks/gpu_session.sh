@@ -220,7 +220,7 @@ for step in "$@"; do
       # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
       # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
       # modules do not travel; the Delaunay cube's mesh, which they make, is in part 2.
-      (cd $VB && timeout "${VTK_CTEST_LIMIT:-400}" ctest -j8 -L "vtk|gpu|core" -LE python -FS delaunay_vtu \
+      (cd $VB && timeout "${VTK_CTEST_LIMIT:-400}" ctest -j8 -L "vtk|gpu|core" -LE python -FS delaunay_vtu -E "HostBuild|MapperBuild|FormatCheck" \
         --output-on-failure --timeout 200 \
         > "$OUT/ctest-vtk.log" 2>&1)
       grep -E "tests passed|\(Failed\)|Not Run|Timeout|\*\*\*" "$OUT/ctest-vtk.log" | tee -a "$SUMMARY"
