@@ -138,36 +138,37 @@ struct CompactTopology
 CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta = kMaxDelta);
 
 /// What a traversal step reads, from the compact topology: the fourth vertex by the XOR,
-/// and the neighbours in the slots DirectFetch gives them (the tet's ids in ascending
-/// order, the neighbour opposite tv[i] at component (i + 1) & 3, as (tet << 2)). It
-/// decodes all four neighbours, as DirectFetch's interface asks, where a step uses one:
-/// a check of the encoding against the layout, not yet a fast path.
+/// and then the one neighbour across the exit, whose slot is the rank of the vertex the
+/// exit leaves out among the tet's four ids.
 struct CompactFetch
 {
   CompactView topology;
+  glm::uvec4 record{ 0u }; ///< the tet read last: its record, index and vertex ids
+  uint32_t tet = 0;
+  int ids[4] = { 0, 0, 0, 0 };
 
-  VFRAY_HD_INLINE void operator()(
-    const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tv, glm::ivec4& nb, int& d, glm::vec4& vd) const
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t t, const CrossFace& F, int& d, glm::vec4& vd)
   {
-    const glm::uvec4 c = topology.tets[tet];
-    d = int(c.x) ^ F.id[0] ^ F.id[1] ^ F.id[2];
+    record = topology.tets[t];
+    tet = t;
+    d = int(record.x) ^ F.id[0] ^ F.id[1] ^ F.id[2];
     vd = m.verts[d];
-    const int ids[4] = { F.id[0], F.id[1], F.id[2], d };
-    int rank[4];
-    vertexRanks(ids, rank);
-    int sorted[4] = { 0, 0, 0, 0 };
+    ids[0] = F.id[0];
+    ids[1] = F.id[1];
+    ids[2] = F.id[2];
+    ids[3] = d;
+  }
+
+  /// As DirectFetch::next: (tet << 2), or -1 at the boundary. The face number in the low
+  /// bits, which traversal does not read, is 0.
+  VFRAY_HD_INLINE int next(int omitted) const
+  {
+    int slot = 0;
     VFRAY_UNROLL
     for (int k = 0; k < 4; ++k)
-      sorted[rank[k]] = ids[k];
-    tv = glm::ivec4(sorted[0], sorted[1], sorted[2], sorted[3]);
-    int code[4];
-    VFRAY_UNROLL
-    for (int s = 0; s < 4; ++s)
-    {
-      const uint64_t n = topology.neighbour(tet, s);
-      code[s] = n == kNoNeighbour ? -1 : int(n << 2);
-    }
-    nb = glm::ivec4(code[3], code[0], code[1], code[2]);
+      slot += ids[k] < omitted ? 1 : 0;
+    const uint64_t n = neighbourOf(record, tet, slot, topology.escapes);
+    return n == kNoNeighbour ? -1 : int(n << 2);
   }
 };
 

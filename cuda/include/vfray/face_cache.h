@@ -26,6 +26,7 @@ struct FaceCache
   glm::vec4 vd[N];
   float tLo = 0.0f;
   float scale = 0.0f;
+  DirectFetch read; ///< the tet of the current step, from the table or the layout
 
   VFRAY_HD void clear()
   {
@@ -40,17 +41,16 @@ struct FaceCache
     scale = radius > 0.0f ? float(N) / (2.0f * radius) : 0.0f;
   }
 
-  VFRAY_HD_INLINE void operator()(
-    const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tvOut, glm::ivec4& nbOut, int& d, glm::vec4& vdOut)
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, int& d, glm::vec4& vdOut)
   {
     const float centroid = (F.t[0] + F.t[1] + F.t[2]) * (1.0f / 3.0f);
     const float u = (centroid - tLo) * scale;
     const int slot = !(u > 0.0f) ? 0 : u >= float(N - 1) ? N - 1 : int(u);
     if (key[slot] == tet)
     {
-      tvOut = tv[slot];
-      nbOut = nb[slot];
-      d = tvOut.x ^ tvOut.y ^ tvOut.z ^ tvOut.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
+      read.tv = tv[slot];
+      read.nb = nb[slot];
+      d = read.tv.x ^ read.tv.y ^ read.tv.z ^ read.tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
       if (vertex[slot] == d)
       {
         vdOut = vd[slot];
@@ -60,14 +60,16 @@ struct FaceCache
     }
     else
     {
-      DirectFetch{}(m, tet, F, tvOut, nbOut, d, vdOut);
+      read(m, tet, F, d, vdOut);
       key[slot] = tet;
-      tv[slot] = tvOut;
-      nb[slot] = nbOut;
+      tv[slot] = read.tv;
+      nb[slot] = read.nb;
     }
     vertex[slot] = d;
     vd[slot] = vdOut;
   }
+
+  VFRAY_HD_INLINE int next(int omitted) const { return read.next(omitted); }
 };
 
 /// The layout read directly, with the cache's interface: the face schedule without

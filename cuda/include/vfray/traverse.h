@@ -199,12 +199,15 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
   return k;
 }
 
-/// What a step reads of the tet `tet` it enters through F: its vertex ids, its
-/// neighbours, and its vertex d not on F (id and x, y, z, scalar).
+/// What a step reads of the tet `tet` it enters through F: its vertex d not on F (id
+/// and x, y, z, scalar); then, once the step knows its exit, the one neighbour across it.
+/// DirectFetch reads tetList and conTet.
 struct DirectFetch
 {
-  VFRAY_HD_INLINE void operator()(
-    const MeshView& m, uint32_t tet, const CrossFace& F, glm::ivec4& tv, glm::ivec4& nb, int& d, glm::vec4& vd) const
+  glm::ivec4 tv; ///< the tet read last: its vertex ids
+  glm::ivec4 nb; ///< and its neighbours (conTet)
+
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, int& d, glm::vec4& vd)
   {
     tv = m.tets[tet];
     // The neighbours are loaded early: the next step waits on them, and so they are
@@ -212,6 +215,14 @@ struct DirectFetch
     nb = m.conTet[tet];
     d = tv.x ^ tv.y ^ tv.z ^ tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
     vd = m.verts[d];
+  }
+
+  /// The neighbour of the tet read last across the face opposite its vertex `omitted`
+  /// (local face (i + 1) & 3 for vertex i), as conTet holds it: (tet << 2 | its face), or
+  /// negative at the boundary.
+  VFRAY_HD_INLINE int next(int omitted) const
+  {
+    return tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
   }
 };
 
@@ -222,7 +233,8 @@ struct DirectFetch
 /// leaves through the face keeping F's edge (v_k, v_(k+1)) for the k with
 /// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
 /// F.w[k] (known), -x_(k+1) and x_k: all negative again.
-/// `fetch` reads what a step needs of the tet it enters (DirectFetch: the layout).
+/// `fetch` reads what a step needs of the tet it enters and gives the neighbour across
+/// its exit (DirectFetch: the layout).
 template <class S, class Fetch>
 VFRAY_HD inline void traceFrom(
   const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0, float s0, RayState& st, Fetch& fetch)
@@ -236,10 +248,9 @@ VFRAY_HD inline void traceFrom(
       return;
     }
     ++st.steps;
-    glm::ivec4 tv, nb;
     int d;
     glm::vec4 vd;
-    fetch(m, tet, F, tv, nb, d, vd);
+    fetch(m, tet, F, d, vd);
     const glm::vec3 pd = glm::vec3(vd) - r.origin;
     const float td = glm::dot(pd, r.dir), sd = vd.w;
     float x[3];
@@ -281,8 +292,8 @@ VFRAY_HD inline void traceFrom(
     if (!crossTet<S>(P, tet, F, t0, s0, t1, s1, st))
       return;
 
-    // The exit face is the one opposite the omitted vertex v_i: local face (i + 1) & 3.
-    const int next = tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
+    // The exit face is the one opposite the omitted vertex.
+    const int next = fetch.next(omitted);
     if (next < 0)
       return; // left the mesh
     tet = uint32_t(next) >> 2;
