@@ -1,6 +1,7 @@
 // The compact topology (compact_topology.h): its fields and escapes hold every
 // neighbour, 64-bit ones included, and rays traced through it with CompactFetch give
-// the results they give through tetList and conTet (DirectFetch), bit for bit, on a
+// the results they give through tetList and conTet (DirectFetch), bit for bit, entering
+// by the boundary faces' own records with no tetList, conTet or extFaces in sight, on a
 // convex grid, the non-convex shell, a tangled mesh and a refined mesh, with the escape
 // table empty and with nearly every neighbour escaped.
 #include "vfray/compact_topology.h"
@@ -145,6 +146,13 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
       const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
       vfray::DirectFetch direct;
       vfray::CompactFetch compact{ topo.view() };
+      // The compact traversal sees no tetList, conTet or extFaces: its entries are the
+      // boundary faces' own records.
+      vfray::TraceParams PC = P;
+      PC.mesh.tets = nullptr;
+      PC.mesh.conTet = nullptr;
+      PC.mesh.extFaces = nullptr;
+      ASSERT_EQ(topo.boundary.size(), std::size_t(P.mesh.numExtFaces));
       std::size_t rays = 0, steps = 0;
       for (int j = 0; j < cam.height; ++j)
         for (int i = 0; i < cam.width; ++i)
@@ -156,10 +164,16 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
             float t, s;
             if (!vfray::boundaryEntry(P.mesh, r, P.mesh.extFaces[k], face, t, s) || t < 0.0f)
               continue;
+            vfray::CrossFace faceC;
+            float tc, sc;
+            ASSERT_TRUE(vfray::compactBoundaryEntry(PC.mesh, r, topo.boundary[k], faceC, tc, sc)) << c.name;
+            ASSERT_TRUE(sameBits(t, tc) && sameBits(s, sc)) << c.name << " entry " << k;
+            ASSERT_EQ(std::memcmp(&face, &faceC, sizeof face), 0) << c.name << " entry " << k;
+            ASSERT_EQ(topo.boundary[k].tet, P.mesh.extFaces[k] >> 2);
             vfray::RayState a, b;
             a.tFar = b.tFar = INFINITY;
             vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, a, direct);
-            vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, b, compact);
+            vfray::traceFrom<S>(PC, r, topo.boundary[k].tet, faceC, tc, sc, b, compact);
             ++rays;
             steps += a.steps;
             ASSERT_EQ(a.steps, b.steps) << c.name << " pixel " << i << ", " << j;

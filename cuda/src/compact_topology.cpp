@@ -46,6 +46,15 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
       setDeltaField(out, rank[i], field);
     }
   }
+  c.boundary.reserve(layout.extFaces.size());
+  for (const uint32_t ext : layout.extFaces)
+  {
+    const glm::ivec4 tv = layout.tetList[ext >> 2];
+    const int f = int(ext & 3);
+    c.boundary.push_back({ { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
+                             component(tv, outwardFaceVertex(f, 2)) },
+      ext >> 2 });
+  }
   // Appended tet by tet, each tet's in the order of its local vertices, not its slots.
   std::sort(escapes.begin(), escapes.end());
   c.escapeSlots.reserve(escapes.size());

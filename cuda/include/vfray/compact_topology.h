@@ -106,11 +106,22 @@ VFRAY_HD_INLINE uint64_t neighbourOf(const glm::uvec4& record, uint64_t tet, int
   return escapes.find(tet * 4 + uint64_t(slot));
 }
 
+/// A boundary face as a ray's entry needs it without tetList: its vertex ids wound
+/// outward, and its tet (16 B, where extFaces' 4 B needed the tet's 16 B record).
+struct BoundaryFace
+{
+  int v[3];
+  uint32_t tet;
+};
+static_assert(sizeof(BoundaryFace) == 16);
+
 /// Trivially copyable view of a CompactTopology (host or device pointers).
 struct CompactView
 {
   const glm::uvec4* tets = nullptr; ///< x: XOR of the vertex ids; y, z, w: the fields
   EscapeTable escapes;
+  const BoundaryFace* boundary = nullptr; ///< in extFaces' order
+  uint32_t numBoundary = 0;
 
   VFRAY_HD_INLINE uint64_t neighbour(uint64_t tet, int slot) const
   {
@@ -119,21 +130,36 @@ struct CompactView
 };
 static_assert(std::is_trivially_copyable_v<CompactView>);
 
+/// Does the ray enter the mesh through boundary face `b`? As boundaryEntry (traverse.h),
+/// from the face's own vertex ids: the same face, distance and scalar, bit for bit.
+VFRAY_HD_INLINE bool compactBoundaryEntry(
+  const MeshView& m, const RayFrame& r, const BoundaryFace& b, CrossFace& F, float& t, float& s)
+{
+  faceOf(m, r, b.v[0], b.v[1], b.v[2], F);
+  return allNegative(F.w) && F.hit(t, s);
+}
+
 /// The encoded topology on the host.
 struct CompactTopology
 {
   std::vector<glm::uvec4> tets;
   std::vector<uint64_t> escapeSlots;
   std::vector<uint64_t> escapeTets;
+  std::vector<BoundaryFace> boundary;
 
   std::size_t bytes() const
   {
-    return tets.size() * sizeof(glm::uvec4) + (escapeSlots.size() + escapeTets.size()) * sizeof(uint64_t);
+    return tets.size() * sizeof(glm::uvec4) + (escapeSlots.size() + escapeTets.size()) * sizeof(uint64_t) +
+      boundary.size() * sizeof(BoundaryFace);
   }
-  CompactView view() const { return { tets.data(), { escapeSlots.data(), escapeTets.data(), escapeSlots.size() } }; }
+  CompactView view() const
+  {
+    return { tets.data(), { escapeSlots.data(), escapeTets.data(), escapeSlots.size() }, boundary.data(),
+      uint32_t(boundary.size()) };
+  }
 };
 
-/// Encodes the layout's tetList and conTet. Differences beyond maxDelta (at most
+/// Encodes the layout's tetList, conTet and extFaces. Differences beyond maxDelta (at most
 /// kMaxDelta; smaller in tests, to fill the escape table) are escaped.
 CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta = kMaxDelta);
 

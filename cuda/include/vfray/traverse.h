@@ -101,13 +101,12 @@ VFRAY_HD_INLINE void loadVertex(const MeshView& m, const RayFrame& r, int id, gl
   s = v.w;
 }
 
-/// Face f of `tet` wound outward, with the ray's sides along that winding.
-VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
+/// The face of vertices a, b, c (wound outward), with the ray's sides along that winding.
+VFRAY_HD_INLINE void faceOf(const MeshView& m, const RayFrame& r, int a, int b, int c, CrossFace& F)
 {
-  const glm::ivec4 t = m.tets[tet];
-  F.id[0] = component(t, outwardFaceVertex(f, 0));
-  F.id[1] = component(t, outwardFaceVertex(f, 1));
-  F.id[2] = component(t, outwardFaceVertex(f, 2));
+  F.id[0] = a;
+  F.id[1] = b;
+  F.id[2] = c;
   VFRAY_UNROLL
   for (int k = 0; k < 3; ++k)
     loadVertex(m, r, F.id[k], F.p[k], F.t[k], F.s[k]);
@@ -117,6 +116,14 @@ VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t 
     const int n = e == 2 ? 0 : e + 1;
     F.w[e] = edgeSide(r, F.id[e], F.p[e], F.id[n], F.p[n]);
   }
+}
+
+/// Face f of `tet` wound outward, with the ray's sides along that winding.
+VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
+{
+  const glm::ivec4 t = m.tets[tet];
+  faceOf(m, r, component(t, outwardFaceVertex(f, 0)), component(t, outwardFaceVertex(f, 1)),
+    component(t, outwardFaceVertex(f, 2)), F);
 }
 
 /// Reverses a face's winding (the same face seen from the other tet).
