@@ -189,3 +189,59 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
     }
   }
 }
+
+// A ray that starts inside a tet (the eye's) takes its exit's neighbour from the compact
+// topology, given the tet's ids from the host, as it does from conTet: bit for bit.
+TEST(CompactTopology, StartsInsideAsTetListAndConTet)
+{
+  using S = vfray::Unspecialised<vfray::IntegrationMode::Exact>;
+  for (const Case& c : meshes())
+  {
+    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
+    const auto range = std::minmax_element(c.mesh.scalars.begin(), c.mesh.scalars.end());
+    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
+    vfray::TraceParams P;
+    P.mesh = layout.view();
+    P.tf = tf.view();
+    P.maxSteps = 1u << 20;
+    const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, 3);
+    vfray::TraceParams PC = P;
+    PC.mesh.tets = nullptr;
+    PC.mesh.conTet = nullptr;
+    PC.mesh.extFaces = nullptr;
+    std::size_t rays = 0, steps = 0;
+    for (std::size_t t = 0; t < layout.tetList.size(); t += layout.tetList.size() / 5 + 1)
+    {
+      if (P.mesh.isZeroVolume(uint32_t(t)))
+        continue;
+      const glm::ivec4 tv = layout.tetList[t];
+      const glm::vec3 centroid = 0.25f *
+        (glm::vec3(layout.vertList[std::size_t(tv.x)]) + glm::vec3(layout.vertList[std::size_t(tv.y)]) +
+          glm::vec3(layout.vertList[std::size_t(tv.z)]) + glm::vec3(layout.vertList[std::size_t(tv.w)]));
+      vfray::CameraDesc desc;
+      desc.position = layout.frame.toWorld(centroid);
+      desc.focalPoint = layout.frame.toWorld(0.5f * (layout.frame.boundsMin + layout.frame.boundsMax));
+      desc.viewAngle = 120.0;
+      desc.width = desc.height = 12;
+      const vfray::Camera cam = vfray::localCamera(layout.frame, desc);
+      for (int j = 0; j < cam.height; ++j)
+        for (int i = 0; i < cam.width; ++i)
+        {
+          const vfray::RayFrame r = vfray::rayFrame<S>(cam, i, j);
+          vfray::RayState a, b;
+          a.tFar = b.tFar = INFINITY;
+          vfray::traceFromInside<S>(P, r, uint32_t(t), 0.0f, 0.5f, a);
+          vfray::CompactFetch compact{ topo.view() };
+          vfray::traceFromInside<S>(PC, r, uint32_t(t), tv, 0.0f, 0.5f, b, compact);
+          ++rays;
+          steps += a.steps;
+          ASSERT_EQ(a.steps, b.steps) << c.name << " tet " << t;
+          const glm::vec4 ca = a.acc.rgba(), cb = b.acc.rgba();
+          for (int q = 0; q < 4; ++q)
+            ASSERT_TRUE(sameBits(ca[q], cb[q])) << c.name << " tet " << t << " channel " << q;
+        }
+    }
+    std::printf("%s: %zu rays from inside, %zu steps, the same bit for bit\n", c.name, rays, steps);
+    EXPECT_GT(steps, rays * 2) << c.name << ": the rays should cross more than the eye's tet";
+  }
+}

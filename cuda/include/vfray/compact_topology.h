@@ -185,6 +185,17 @@ struct CompactFetch
     ids[3] = d;
   }
 
+  /// As DirectFetch::enter: the eye's tet, its ids from the host's tetList.
+  VFRAY_HD_INLINE void enter(const MeshView&, uint32_t t, const glm::ivec4& tv)
+  {
+    record = topology.tets[t];
+    tet = t;
+    ids[0] = tv.x;
+    ids[1] = tv.y;
+    ids[2] = tv.z;
+    ids[3] = tv.w;
+  }
+
   /// As DirectFetch::next: (tet << 2), or -1 at the boundary. The face number in the low
   /// bits, which traversal does not read, is 0.
   VFRAY_HD_INLINE int next(int omitted) const

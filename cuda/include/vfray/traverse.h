@@ -224,6 +224,14 @@ struct DirectFetch
     vd = m.verts[d];
   }
 
+  /// Makes `tet`, whose vertex ids are `ids`, the tet read last, for next (a ray that
+  /// starts inside it).
+  VFRAY_HD_INLINE void enter(const MeshView& m, uint32_t tet, const glm::ivec4& ids)
+  {
+    tv = ids;
+    nb = m.conTet[tet];
+  }
+
   /// The neighbour of the tet read last across the face opposite its vertex `omitted`
   /// (local face (i + 1) & 3 for vertex i), as conTet holds it: (tet << 2 | its face), or
   /// negative at the boundary.
@@ -317,11 +325,13 @@ VFRAY_HD inline void traceFrom(
   traceFrom<S>(P, r, tet, F, t0, s0, st, fetch);
 }
 
-/// Starts a ray inside `tet` (the eye's) at t0 with scalar s0: its exit is the face with
-/// all outward sides positive (or, after rounding, the closest to it).
-template <class S>
-VFRAY_HD inline void traceFromInside(
-  const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0, RayState& st)
+/// Starts a ray inside `tet` (the eye's), whose vertex ids are tv in the layout's order,
+/// at t0 with scalar s0: its exit is the face with all outward sides positive (or, after
+/// rounding, the closest to it). `fetch` gives the neighbour across it (enter, then next)
+/// and the rest of the walk.
+template <class S, class Fetch>
+VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, const glm::ivec4& tv,
+  float t0, float s0, RayState& st, Fetch& fetch)
 {
   const MeshView& m = P.mesh;
   CrossFace best;
@@ -330,7 +340,8 @@ VFRAY_HD inline void traceFromInside(
   for (int f = 0; f < 4; ++f)
   {
     CrossFace F;
-    outwardFace(m, r, tet, f, F);
+    faceOf(m, r, component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
+      component(tv, outwardFaceVertex(f, 2)), F);
     const float score = math::min(F.w[0], math::min(F.w[1], F.w[2]));
     if (bestFace < 0 || score > bestScore)
     {
@@ -345,11 +356,22 @@ VFRAY_HD inline void traceFromInside(
   float t1, s1;
   if (!crossTet<S>(P, tet, best, t0, s0, t1, s1, st))
     return;
-  const int next = component(m.conTet[tet], bestFace);
+  // Face f leaves out local vertex (f + 3) & 3.
+  fetch.enter(m, tet, tv);
+  const int next = fetch.next(component(tv, (bestFace + 3) & 3));
   if (next < 0)
     return;
   reverseFace(best);
-  traceFrom<S>(P, r, uint32_t(next) >> 2, best, t1, s1, st);
+  traceFrom<S>(P, r, uint32_t(next) >> 2, best, t1, s1, st, fetch);
+}
+
+/// The same through the layout (tetList and conTet).
+template <class S>
+VFRAY_HD inline void traceFromInside(
+  const TraceParams& P, const RayFrame& r, uint32_t tet, float t0, float s0, RayState& st)
+{
+  DirectFetch fetch;
+  traceFromInside<S>(P, r, tet, P.mesh.tets[tet], t0, s0, st, fetch);
 }
 
 } // namespace vfray
