@@ -156,6 +156,22 @@ vfray::Image renderLayout(const vfray::Layout& layout, const vfray::TFTable& tf,
   return img;
 }
 
+/// The default scene's shell at `n` (its mesh, a rainbow transfer function, a 64 x 48
+/// orbit view) and its layout: the CUDA backend's tests' scene.
+struct ShellFixture
+{
+  vfray::Scene s;
+  vfray::Layout layout;
+  explicit ShellFixture(int n = 8)
+  {
+    s.mesh = vfray::defaultSceneMesh(n);
+    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
+    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, 0.2f);
+    s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 64, 48);
+    layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  }
+};
+
 /// renderLayout on the scene's own layout, transfer function and camera.
 inline vfray::Image renderLibrary(
   const vfray::Scene& s, vfray::RenderOptions opt = {}, vfray::RenderStats* stats = nullptr)

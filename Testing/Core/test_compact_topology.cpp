@@ -42,6 +42,36 @@ uint64_t conTetNeighbour(const vfray::Layout& layout, std::size_t t, int i)
   return code < 0 ? vfray::kNoNeighbour : uint64_t(uint32_t(code) >> 2);
 }
 
+/// A case's layout and transfer function, the trace parameters over them (P), and the
+/// same with no tetList, conTet or extFaces in the view (PC), which the compact
+/// traversal must do without.
+struct Traced
+{
+  vfray::Layout layout;
+  vfray::TFTable tf;
+  vfray::TraceParams P, PC;
+
+  explicit Traced(const vfray::HostMesh& mesh)
+    : layout(vfray::buildLayout(vfray::arraysOf(mesh)))
+    , tf(rainbowOf(mesh))
+  {
+    P.mesh = layout.view();
+    P.tf = tf.view();
+    P.maxSteps = 1u << 20;
+    PC = P;
+    PC.mesh.tets = nullptr;
+    PC.mesh.conTet = nullptr;
+    PC.mesh.extFaces = nullptr;
+  }
+
+private:
+  static vfray::TransferFunction rainbowOf(const vfray::HostMesh& mesh)
+  {
+    const auto range = std::minmax_element(mesh.scalars.begin(), mesh.scalars.end());
+    return vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f);
+  }
+};
+
 bool sameBits(float a, float b)
 {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -133,25 +163,17 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
   using S = vfray::Unspecialised<vfray::IntegrationMode::Exact>;
   for (const Case& c : meshes())
   {
-    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
-    const auto range = std::minmax_element(c.mesh.scalars.begin(), c.mesh.scalars.end());
-    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
-    vfray::TraceParams P;
-    P.mesh = layout.view();
-    P.tf = tf.view();
-    P.maxSteps = 1u << 20;
+    const Traced traced(c.mesh);
+    const vfray::Layout& layout = traced.layout;
+    const vfray::TraceParams& P = traced.P;
+    const vfray::TraceParams& PC = traced.PC;
     const vfray::Camera cam = vfray::localCamera(layout.frame, vfray::orbitCamera(c.mesh, 35.0, 25.0, 30.0, 40, 40));
     for (int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
     {
       const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
       vfray::DirectFetch direct;
       vfray::CompactFetch compact{ topo.view() };
-      // The compact traversal sees no tetList, conTet or extFaces: its entries are the
-      // boundary faces' own records.
-      vfray::TraceParams PC = P;
-      PC.mesh.tets = nullptr;
-      PC.mesh.conTet = nullptr;
-      PC.mesh.extFaces = nullptr;
+      // Its entries are the boundary faces' own records.
       ASSERT_EQ(topo.boundary.size(), std::size_t(P.mesh.numExtFaces));
       std::size_t rays = 0, steps = 0;
       for (int j = 0; j < cam.height; ++j)
@@ -197,18 +219,11 @@ TEST(CompactTopology, StartsInsideAsTetListAndConTet)
   using S = vfray::Unspecialised<vfray::IntegrationMode::Exact>;
   for (const Case& c : meshes())
   {
-    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
-    const auto range = std::minmax_element(c.mesh.scalars.begin(), c.mesh.scalars.end());
-    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
-    vfray::TraceParams P;
-    P.mesh = layout.view();
-    P.tf = tf.view();
-    P.maxSteps = 1u << 20;
+    const Traced traced(c.mesh);
+    const vfray::Layout& layout = traced.layout;
+    const vfray::TraceParams& P = traced.P;
+    const vfray::TraceParams& PC = traced.PC;
     const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, 3);
-    vfray::TraceParams PC = P;
-    PC.mesh.tets = nullptr;
-    PC.mesh.conTet = nullptr;
-    PC.mesh.extFaces = nullptr;
     std::size_t rays = 0, steps = 0;
     for (std::size_t t = 0; t < layout.tetList.size(); t += layout.tetList.size() / 5 + 1)
     {

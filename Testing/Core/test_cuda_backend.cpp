@@ -10,19 +10,7 @@
 
 namespace
 {
-struct Fixture
-{
-  vfray::Scene s;
-  vfray::Layout layout;
-  Fixture()
-  {
-    s.mesh = vfray::defaultSceneMesh(8);
-    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
-    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, 0.2f);
-    s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 64, 48);
-    layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
-  }
-};
+using Fixture = vfray_test::ShellFixture;
 } // namespace
 
 // The mesh goes up once; camera changes move nothing; a new transfer function moves

@@ -18,19 +18,7 @@
 
 namespace
 {
-struct Fixture
-{
-  vfray::Scene s;
-  vfray::Layout layout;
-  explicit Fixture(int n = 8)
-  {
-    s.mesh = vfray::defaultSceneMesh(n);
-    const auto range = std::minmax_element(s.mesh.scalars.begin(), s.mesh.scalars.end());
-    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, 0.2f);
-    s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 64, 48);
-    layout = vfray::buildLayout(vfray::arraysOf(s.mesh));
-  }
-};
+using Fixture = vfray_test::ShellFixture;
 
 vfray::Image openmpImage(const Fixture& f, const vfray::TFTable& tf, const vfray::RenderOptions& opt = {})
 {

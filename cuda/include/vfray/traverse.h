@@ -118,12 +118,18 @@ VFRAY_HD_INLINE void faceOf(const MeshView& m, const RayFrame& r, int a, int b, 
   }
 }
 
+/// Face f of the tet of vertex ids tv wound outward, with the ray's sides along that
+/// winding.
+VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, const glm::ivec4& tv, int f, CrossFace& F)
+{
+  faceOf(m, r, component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
+    component(tv, outwardFaceVertex(f, 2)), F);
+}
+
 /// Face f of `tet` wound outward, with the ray's sides along that winding.
 VFRAY_HD_INLINE void outwardFace(const MeshView& m, const RayFrame& r, uint32_t tet, int f, CrossFace& F)
 {
-  const glm::ivec4 t = m.tets[tet];
-  faceOf(m, r, component(t, outwardFaceVertex(f, 0)), component(t, outwardFaceVertex(f, 1)),
-    component(t, outwardFaceVertex(f, 2)), F);
+  outwardFace(m, r, m.tets[tet], f, F);
 }
 
 /// Reverses a face's winding (the same face seen from the other tet).
@@ -340,8 +346,7 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
   for (int f = 0; f < 4; ++f)
   {
     CrossFace F;
-    faceOf(m, r, component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
-      component(tv, outwardFaceVertex(f, 2)), F);
+    outwardFace(m, r, tv, f, F);
     const float score = math::min(F.w[0], math::min(F.w[1], F.w[2]));
     if (bestFace < 0 || score > bestScore)
     {
