@@ -405,10 +405,11 @@ std::vector<vfray::HeldArray> meshArrays(
 {
   if (stats.backend == vfray::Backend::CUDA)
     return r.heldArrays();
+  const vfray::CompactTopology& C = L.compact;
   std::vector<vfray::HeldArray> all = { { "vertList", L.vertList.size() * sizeof(glm::vec4) },
-    { "tetList", L.tetList.size() * sizeof(glm::ivec4) }, { "conTet", L.conTet.size() * sizeof(glm::ivec4) },
-    { "extFaces", L.extFaces.size() * sizeof(uint32_t) },
-    { "zero-volume bits", L.zeroVolume.size() * sizeof(uint32_t) },
+    { "tet records", C.tets.size() * sizeof(glm::uvec4) },
+    { "escape table", (C.escapeSlots.size() + C.escapeTets.size()) * sizeof(uint64_t) },
+    { "boundary faces", C.boundary.size() * sizeof(vfray::BoundaryFace) },
     { "cell scalars", L.cellScalars.size() * sizeof(float) },
     { "transfer function", tf.storage().size() * sizeof(vfray::TFNode) },
     { "Psi table", psi ? vfray::psiTable().size() * sizeof(float) : 0 } };

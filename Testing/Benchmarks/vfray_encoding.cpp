@@ -3,9 +3,9 @@
 // tets along a Morton curve of their centroids and counts, for each encoding in its
 // table, the bytes per tet and the neighbour references that would need an escape.
 //
-// The encodings (Testing/Benchmarks/README.md#vfray-encoding); every one but the current
+// The encodings (Testing/Benchmarks/README.md#vfray-encoding); every one but conTet
 // stores a boundary face as (tet, its three vertex ids), 16 B:
-//   current   vertList (x, y, z, scalar: 16 B a point), tetList and conTet (16 B a tet
+//   conTet    vertList (x, y, z, scalar: 16 B a point), tetList and conTet (16 B a tet
 //             each), extFaces (4 B a boundary face), the zero-volume bitset
 //   xor32     a tet's four vertex ids as their XOR (4 B: a ray entering by a face has its
 //             three ids, the fourth is the XOR of the four with them) and four 32-bit
@@ -17,7 +17,8 @@
 //   delta16h  delta16 with 16-bit scalars (half floats, where the transfer function's
 //             resolution allows)
 //   delta24   the XOR and four 24-bit differences: 16 B a tet, one aligned load, and
-//             escapes only for neighbours 2^23 or more tets away
+//             escapes only for neighbours 2^23 or more tets away (what the layout holds
+//             for the backends, Layout::compact)
 // Each delta row takes the better of the two orders, as built and Morton.
 //   usage: vfray-encoding (--snapshot FILE | --scene default|grid [--n N]) [--refine K]
 #include "vfray/compact_topology.h"
@@ -196,7 +197,9 @@ int main(int argc, char** argv)
         100.0 * double(c.near16) / inner, 100.0 * double(c.far) / inner, 100.0 * double(c.far24) / inner);
     std::printf("Morton order of the tets: %.2f s (one thread)\n", orderSeconds);
 
-    // Bytes per tet, all in. The layout's boundary face is (tet << 2 | face), 4 B.
+    // Bytes per tet, all in. The layout's boundary face is (tet << 2 | face), 4 B. The
+    // XOR leaves a bit free for the zero-volume flag, which conTet's layout held in a
+    // bitset.
     const double bitset = layout.zeroVolume.empty() ? 0.0 : 4.0 * double((tets + 31) / 32);
     const double extBytes = 4.0 * double(ext);
     // Without tetList a boundary face must carry its three vertex ids (a ray starts there
@@ -212,11 +215,11 @@ int main(int argc, char** argv)
       double vertices, topology, boundary;
     };
     const Row rows[] = {
-      { "current", verts, 32.0 * double(tets) + bitset, extBytes },
-      { "xor32", verts, 20.0 * double(tets) + bitset, extXor },
-      { "delta16", verts, 12.0 * double(tets) + escapes + bitset, extXor },
-      { "delta16h", vertsHalf, 12.0 * double(tets) + escapes + bitset, extXor },
-      { "delta24", verts, 16.0 * double(tets) + escapes24 + bitset, extXor },
+      { "conTet", verts, 32.0 * double(tets) + bitset, extBytes },
+      { "xor32", verts, 20.0 * double(tets), extXor },
+      { "delta16", verts, 12.0 * double(tets) + escapes, extXor },
+      { "delta16h", vertsHalf, 12.0 * double(tets) + escapes, extXor },
+      { "delta24", verts, 16.0 * double(tets) + escapes24, extXor },
     };
     std::printf("%-10s %10s %10s %10s %10s\n", "encoding", "vertices", "topology", "boundary", "bytes/tet");
     for (const Row& r : rows)
@@ -231,12 +234,12 @@ int main(int argc, char** argv)
         built.escapeSlots.size(), asBuilt.far24);
       return 1;
     }
-    // The current row is counted as the others are; it must be what the layout holds.
-    const double current = perTet(rows[0].vertices + rows[0].topology + rows[0].boundary, tets);
+    // delta24 as built, counted as the rows are, must be what the layout holds.
+    const double held = perTet(verts + 16.0 * double(tets) + 16.0 * double(asBuilt.far24) + extXor, tets);
     std::printf("layout.bytesPerTet(): %.2f\n", layout.bytesPerTet());
-    if (std::abs(current - layout.bytesPerTet()) > 1e-9 * current)
+    if (std::abs(held - layout.bytesPerTet()) > 1e-9 * held)
     {
-      std::fprintf(stderr, "vfray-encoding: the current row (%.6f) is not the layout's bytes per tet (%.6f)\n", current,
+      std::fprintf(stderr, "vfray-encoding: delta24 as built (%.6f) is not the layout's bytes per tet (%.6f)\n", held,
         layout.bytesPerTet());
       return 1;
     }

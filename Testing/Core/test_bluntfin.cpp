@@ -31,7 +31,10 @@ TEST(BluntFin, LayoutCounts)
   // smallest are slivers of relative volume 1.7e-7, which are rendered.
   EXPECT_EQ(L.stats.numZeroVolume, 77u);
   std::printf("Blunt Fin: %.2f bytes/tet\n", L.bytesPerTet());
-  EXPECT_LT(L.bytesPerTet(), 38.0);
+  // What the backends hold (Layout::bytes): 16 B a point, 16 B a tet of compact
+  // topology (with the zero-volume flags) and 16 B a boundary face, 20.65 B a tet; the
+  // paper's layout held 38.
+  EXPECT_LT(L.bytesPerTet(), 21.0);
 }
 
 // Acceptance scene: camera reset to the bounds, azimuth 30, elevation 20, view angle 30;

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 namespace
 {
@@ -32,6 +33,14 @@ std::vector<Case> meshes()
   c.push_back({ "shell", vfray::defaultSceneMesh(6) });
   c.push_back({ "folded", vfray::structuredTets(8, 8, 8, vfray::HexSplit::Five, vfray::foldedCube, field) });
   c.push_back({ "refined", vfray::refine8(vfray::defaultSceneMesh(3)) });
+  // A grid with a point moved onto an edge's midpoint: tets of zero volume, whose flags
+  // the records hold.
+  vfray::HostMesh flat = vfray::structuredTets(6, 5, 4, vfray::HexSplit::Six, vfray::unitCube, field);
+  const int64_t* t = &flat.tets[4 * 40];
+  for (int d = 0; d < 3; ++d)
+    flat.points[3 * std::size_t(t[3]) + d] =
+      0.5f * (flat.points[3 * std::size_t(t[0]) + d] + flat.points[3 * std::size_t(t[1]) + d]);
+  c.push_back({ "flattened", std::move(flat) });
   return c;
 }
 
@@ -59,9 +68,7 @@ struct Traced
     P.tf = tf.view();
     P.maxSteps = 1u << 20;
     PC = P;
-    PC.mesh.tets = nullptr;
-    PC.mesh.conTet = nullptr;
-    PC.mesh.extFaces = nullptr;
+    PC.mesh = layout.frameView();
   }
 
 private:
@@ -142,7 +149,8 @@ TEST(CompactTopology, EveryNeighbourDecodes)
         const int ids[4] = { tv.x, tv.y, tv.z, tv.w };
         int rank[4];
         vfray::vertexRanks(ids, rank);
-        ASSERT_EQ(int(topo.tets[t].x), tv.x ^ tv.y ^ tv.z ^ tv.w);
+        ASSERT_EQ(vfray::xorOfIds(topo.tets[t]), tv.x ^ tv.y ^ tv.z ^ tv.w);
+        ASSERT_EQ((topo.tets[t].x & vfray::kZeroVolumeBit) != 0, layout.view().isZeroVolume(uint32_t(t)));
         for (int i = 0; i < 4; ++i, ++checked)
           ASSERT_EQ(v.neighbour(t, rank[i]), conTetNeighbour(layout, t, i))
             << c.name << " tet " << t << " vertex " << i;
@@ -150,6 +158,10 @@ TEST(CompactTopology, EveryNeighbourDecodes)
       std::printf("%s, differences to %lld: %zu tets, %zu neighbours checked, %zu escaped, %.2f bytes/tet\n", c.name,
         (long long)maxDelta, layout.tetList.size(), checked, topo.escapeSlots.size(),
         double(topo.bytes()) / double(layout.tetList.size()));
+      if (std::string(c.name) == "flattened")
+      {
+        EXPECT_GT(layout.stats.numZeroVolume, 0u);
+      }
       if (maxDelta == vfray::kMaxDelta)
         EXPECT_EQ(topo.escapeSlots.size(), 0u) << c.name;
       else
@@ -172,7 +184,9 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
     {
       const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
       vfray::DirectFetch direct;
-      vfray::CompactFetch compact{ topo.view() };
+      vfray::CompactFetch compact;
+      vfray::TraceParams PT = PC;
+      PT.mesh.topo = topo.view();
       // Its entries are the boundary faces' own records.
       ASSERT_EQ(topo.boundary.size(), std::size_t(P.mesh.numExtFaces));
       std::size_t rays = 0, steps = 0;
@@ -188,14 +202,14 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
               continue;
             vfray::CrossFace faceC;
             float tc, sc;
-            ASSERT_TRUE(vfray::compactBoundaryEntry(PC.mesh, r, topo.boundary[k], faceC, tc, sc)) << c.name;
+            ASSERT_TRUE(vfray::compactBoundaryEntry(PT.mesh, r, topo.boundary[k], faceC, tc, sc)) << c.name;
             ASSERT_TRUE(sameBits(t, tc) && sameBits(s, sc)) << c.name << " entry " << k;
             ASSERT_EQ(std::memcmp(&face, &faceC, sizeof face), 0) << c.name << " entry " << k;
             ASSERT_EQ(topo.boundary[k].tet, P.mesh.extFaces[k] >> 2);
             vfray::RayState a, b;
             a.tFar = b.tFar = INFINITY;
             vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, a, direct);
-            vfray::traceFrom<S>(PC, r, topo.boundary[k].tet, faceC, tc, sc, b, compact);
+            vfray::traceFrom<S>(PT, r, topo.boundary[k].tet, faceC, tc, sc, b, compact);
             ++rays;
             steps += a.steps;
             ASSERT_EQ(a.steps, b.steps) << c.name << " pixel " << i << ", " << j;
@@ -224,6 +238,8 @@ TEST(CompactTopology, StartsInsideAsTetListAndConTet)
     const vfray::TraceParams& P = traced.P;
     const vfray::TraceParams& PC = traced.PC;
     const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, 3);
+    vfray::TraceParams PT = PC;
+    PT.mesh.topo = topo.view();
     std::size_t rays = 0, steps = 0;
     for (std::size_t t = 0; t < layout.tetList.size(); t += layout.tetList.size() / 5 + 1)
     {
@@ -246,8 +262,8 @@ TEST(CompactTopology, StartsInsideAsTetListAndConTet)
           vfray::RayState a, b;
           a.tFar = b.tFar = INFINITY;
           vfray::traceFromInside<S>(P, r, uint32_t(t), 0.0f, 0.5f, a);
-          vfray::CompactFetch compact{ topo.view() };
-          vfray::traceFromInside<S>(PC, r, uint32_t(t), tv, 0.0f, 0.5f, b, compact);
+          vfray::CompactFetch compact;
+          vfray::traceFromInside<S>(PT, r, uint32_t(t), tv, 0.0f, 0.5f, b, compact);
           ++rays;
           steps += a.steps;
           ASSERT_EQ(a.steps, b.steps) << c.name << " tet " << t;

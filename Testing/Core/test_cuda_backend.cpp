@@ -295,15 +295,19 @@ TEST(CudaMemory, HoldsOnlyWhatTheSceneRenders)
   const vfray::TFTable tf(f.s.tf);
   const vfray::Camera cam = vfray::Camera::fromDesc(f.s.camera);
   const std::size_t tfBytes = tf.storage().size() * sizeof(vfray::TFNode);
-  const std::size_t need = f.layout.vertList.size() * sizeof(glm::vec4) + f.layout.tetList.size() * sizeof(glm::ivec4) +
-    f.layout.conTet.size() * sizeof(glm::ivec4) + f.layout.extFaces.size() * sizeof(uint32_t) + tfBytes;
+  // The vertices, the compact topology's tet records and boundary faces (no escapes in
+  // a mesh this small), and the transfer function.
+  ASSERT_TRUE(f.layout.compact.escapeSlots.empty());
+  const std::size_t need = f.layout.vertList.size() * sizeof(glm::vec4) +
+    f.layout.compact.tets.size() * sizeof(glm::uvec4) + f.layout.compact.boundary.size() * sizeof(vfray::BoundaryFace) +
+    tfBytes;
   vfray::CudaRenderer r;
   vfray::Image img;
   vfray::RenderStats stats;
   r.render(f.layout, tf, cam, {}, img, &stats);
   EXPECT_EQ(stats.meshBytes, need);
   EXPECT_EQ(r.deviceBytes(), stats.meshBytes + stats.frameBytes);
-  EXPECT_EQ(r.heldArrays().size(), 5u);
+  EXPECT_EQ(r.heldArrays().size(), 4u);
 
   vfray::RenderOptions psi;
   psi.integration = vfray::IntegrationMode::PsiTable;

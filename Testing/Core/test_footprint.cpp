@@ -265,12 +265,15 @@ TEST(Footprint, BoxesHoldEveryUsedEntry)
     const vfray::Camera c = vfray::Camera::fromDesc(d);
     for (uint32_t k = 0; k < m.numExtFaces; ++k)
     {
+      // The entries come from the layout's own extFaces, the culling and bounds from
+      // the compact topology's boundary faces.
       const uint32_t ext = m.extFaces[k];
-      const bool visible = vfray::faceMayBeVisible(m, c, ext, true);
-      const glm::ivec4 box = vfray::faceBounds(m, c, ext, true);
-      if (vfray::faceMayBeVisible(m, c, ext, false))
+      const vfray::BoundaryFace& bf = m.topo.boundary[k];
+      const bool visible = vfray::faceMayBeVisible(m, c, bf, true);
+      const glm::ivec4 box = vfray::faceBounds(m, c, bf, true);
+      if (vfray::faceMayBeVisible(m, c, bf, false))
       {
-        const glm::ivec4 old = vfray::faceBounds(m, c, ext, false);
+        const glm::ivec4 old = vfray::faceBounds(m, c, bf, false);
         testedOff += std::size_t(std::max(0, old.z - old.x) * std::max(0, old.w - old.y));
       }
       if (visible)

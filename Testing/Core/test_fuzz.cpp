@@ -8,7 +8,8 @@
 // folded face), is within the reference's bound at every pixel. Never a crash or a hang.
 //
 // The seeds are fixed: VFRAY_FUZZ_CASES cases (default 300) from VFRAY_FUZZ_SEED (default
-// 1); a long run on demand, e.g. VFRAY_FUZZ_CASES=100000 test_fuzz.
+// 1), and the seeds of faults that longer runs found; a long run on demand, e.g.
+// VFRAY_FUZZ_CASES=100000 test_fuzz.
 #include "render_test_util.h"
 
 #include "vfray/error.h"
@@ -207,9 +208,17 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
   std::map<std::string, std::size_t> kinds;                                       // errors by message, numbers left out
   double worst = 0.0;
   std::string worstCase;
+  // And the seeds of faults found by longer runs, fixed since: 34 and 267 (a parallel
+  // ray's pieces behind the view plane, face schedule), 747 (an eye on a tet's face
+  // inside another tet of a soup took the first tet's scalar).
+  std::vector<uint64_t> seeds;
   for (std::size_t k = 0; k < cases; ++k)
+    seeds.push_back(first + k);
+  for (uint64_t found : { 34, 267, 747 })
+    if (found < first || found >= first + cases)
+      seeds.push_back(found);
+  for (const uint64_t seed : seeds)
   {
-    const uint64_t seed = first + k;
     const Case c = makeCase(seed);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + c.what);
     vfray::Image img;
@@ -268,7 +277,7 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
   }
   std::printf("%zu cases from seed %zu: %zu errors, %zu images (%zu of tangled meshes); %zu pixels against the "
               "reference, %zu where cells overlap left out; largest difference %.3g (%s)\n",
-    cases, first, errors, images, tangled, compared, overlapping, worst, worstCase.c_str());
+    seeds.size(), first, errors, images, tangled, compared, overlapping, worst, worstCase.c_str());
   for (const auto& k : kinds)
     std::printf("  %5zu x %s\n", k.second, k.first.c_str());
   EXPECT_GT(images, cases / 2) << "most cases should draw";

@@ -140,7 +140,12 @@ TEST(Layout, BytesPerTetCountsEveryArray)
   EXPECT_TRUE(L.zeroVolume.empty());
   EXPECT_EQ(L.view().zeroVolume, nullptr);
   const double nt = double(L.stats.numTets);
-  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 32.0 * nt + 4.0 * L.stats.numBoundaryFaces) / nt);
+  // What the backends hold: vertices, 16 B a tet of compact topology (no escapes in a
+  // mesh this small), 16 B a boundary face. The host keeps tetList, conTet and extFaces
+  // beside them.
+  ASSERT_TRUE(L.compact.escapeSlots.empty());
+  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 16.0 * nt + 16.0 * L.stats.numBoundaryFaces) / nt);
+  EXPECT_EQ(L.hostBytes(), L.bytes() + std::size_t(32.0 * nt + 4.0 * double(L.stats.numBoundaryFaces)));
 
   // One flattened tet: the bitset, one bit per tet in 32-bit words.
   vfray::HostMesh m = grid(4, vfray::HexSplit::Six);
@@ -150,8 +155,20 @@ TEST(Layout, BytesPerTetCountsEveryArray)
       (m.points[3 * std::size_t(t[1]) + d] - m.points[3 * std::size_t(t[0]) + d]) * 0.5f;
   const vfray::Layout Z = vfray::buildLayout(vfray::arraysOf(m));
   ASSERT_GT(Z.stats.numZeroVolume, 0u);
-  EXPECT_DOUBLE_EQ(Z.bytesPerTet(),
-    (16.0 * Z.stats.numPoints + 32.0 * nt + 4.0 * Z.stats.numBoundaryFaces + 4.0 * std::ceil(nt / 32.0)) / nt);
+  // The records hold the flags, in the bit their XOR leaves free: no bitset on the
+  // device, which the host keeps for itself.
+  EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 16.0 * nt + 16.0 * Z.stats.numBoundaryFaces) / nt);
+  EXPECT_EQ(Z.hostBytes(),
+    Z.bytes() + std::size_t(32.0 * nt + 4.0 * double(Z.stats.numBoundaryFaces) + 4.0 * std::ceil(nt / 32.0)));
+  const vfray::MeshView host = Z.view(), frame = Z.frameView();
+  ASSERT_EQ(frame.zeroVolume, nullptr);
+  std::size_t flagged = 0;
+  for (uint32_t k = 0; k < uint32_t(nt); ++k)
+  {
+    ASSERT_EQ(frame.isZeroVolume(k), host.isZeroVolume(k)) << "tet " << k;
+    flagged += frame.isZeroVolume(k) ? 1 : 0;
+  }
+  EXPECT_EQ(flagged, Z.stats.numZeroVolume);
 }
 
 TEST(LayoutErrors, EmptyMesh)

@@ -8,6 +8,7 @@
 #include "vfray/generate.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace
 {
@@ -404,4 +405,51 @@ TEST(Render, StepBoundStopsRays)
   EXPECT_GT(stats.raysHit, 0u);
   EXPECT_GT(stats.truncatedRays, 0u);
   EXPECT_LE(stats.tetSteps, std::size_t(3) * stats.raysHit);
+}
+
+// The compact topology with nearly every neighbour in its escape table (differences of
+// at most 3) draws the image it draws with none, bit for bit: from outside and from an
+// eye inside, on a non-convex shell and a tangled mesh, with each schedule.
+TEST(Render, EscapedNeighboursDrawTheSameImage)
+{
+  auto field = [](const glm::dvec3& p) { return std::sin(3.0 * p.x) + p.y * p.z; };
+  const vfray::HostMesh meshes[] = { vfray::defaultSceneMesh(6),
+    vfray::structuredTets(8, 8, 8, vfray::HexSplit::Five, vfray::foldedCube, field) };
+  for (const vfray::HostMesh& mesh : meshes)
+  {
+    const vfray::Layout plain = vfray::buildLayout(vfray::arraysOf(mesh));
+    vfray::Layout escaped = vfray::buildLayout(vfray::arraysOf(mesh)); // its own id: uploaded anew
+    escaped.compact = vfray::buildCompactTopology(escaped, 3);
+    ASSERT_TRUE(plain.compact.escapeSlots.empty());
+    ASSERT_GT(escaped.compact.escapeSlots.size(), plain.stats.numTets);
+    const auto range = std::minmax_element(mesh.scalars.begin(), mesh.scalars.end());
+    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
+    vfray::CameraDesc inside = vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40);
+    // The eye at a tet's centroid, looking at the middle of the mesh.
+    const glm::ivec4 tv = plain.tetList[plain.tetList.size() / 3];
+    glm::vec3 centroid(0.0f);
+    for (int k = 0; k < 4; ++k)
+      centroid += 0.25f * glm::vec3(plain.vertList[std::size_t(vfray::component(tv, k))]);
+    inside.position = plain.frame.toWorld(centroid);
+    inside.focalPoint = plain.frame.toWorld(0.5f * (plain.frame.boundsMin + plain.frame.boundsMax));
+    inside.viewAngle = 100.0;
+    const vfray::CameraDesc cams[2] = { vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40), inside };
+    for (int view = 0; view < 2; ++view)
+      for (vfray::Schedule schedule : { vfray::Schedule::Pixel, vfray::Schedule::Face })
+      {
+        const vfray::CameraDesc& cam = cams[view];
+        vfray::RenderOptions opt;
+        opt.schedule = schedule;
+        vfray::RenderStats a, b;
+        const vfray::Image ia = vfray_test::renderLayout(plain, tf, cam, opt, &a);
+        const vfray::Image ib = vfray_test::renderLayout(escaped, tf, cam, opt, &b);
+        ASSERT_GT(a.raysHit, 100u);
+        ASSERT_EQ(a.eyeInside, view == 1);
+        EXPECT_EQ(a.tetSteps, b.tetSteps);
+        ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+        EXPECT_EQ(std::memcmp(ia.rgba.data(), ib.rgba.data(), ia.rgba.size() * sizeof(glm::vec4)), 0)
+          << vfray::scheduleName(schedule) << (view == 1 ? ", eye inside" : "");
+        EXPECT_EQ(std::memcmp(ia.depth.data(), ib.depth.data(), ia.depth.size() * sizeof(float)), 0);
+      }
+  }
 }

@@ -70,19 +70,21 @@ struct CudaRenderer::Impl
   Resident Held; // what the buffers below hold
   std::size_t LayoutUploads = 0, ScalarUploads = 0, BytesUploaded = 0;
 
-  // The mesh on the device: only the arrays the layout has (zero-volume bits and cell
-  // scalars are empty buffers where it has none).
+  // The mesh on the device: the vertices and the compact topology (its records hold the
+  // zero-volume flags), and only the other arrays the layout has (cell scalars and the
+  // escape table are empty buffers where it has none).
   struct MeshBuffers
   {
     DeviceBuffer<glm::vec4> Verts;
-    DeviceBuffer<glm::ivec4> Tets, ConTet;
-    DeviceBuffer<uint32_t> ExtFaces, ZeroVolume;
+    DeviceBuffer<glm::uvec4> Tets;
+    DeviceBuffer<uint64_t> EscapeSlots, EscapeTets;
+    DeviceBuffer<BoundaryFace> Boundary;
     DeviceBuffer<float> CellScalars;
     DeviceBuffer<TFNode> Nodes;
 
     std::size_t bytes() const
     {
-      return Verts.bytes() + Tets.bytes() + ConTet.bytes() + ExtFaces.bytes() + ZeroVolume.bytes() +
+      return Verts.bytes() + Tets.bytes() + EscapeSlots.bytes() + EscapeTets.bytes() + Boundary.bytes() +
         CellScalars.bytes() + Nodes.bytes();
     }
   } M;
@@ -145,11 +147,12 @@ struct CudaRenderer::Impl
         freed += capacity * size;
       }
     };
+    const CompactTopology& C = L.compact;
     count(M.Verts.capacity(), L.vertList.size(), sizeof(glm::vec4));
-    count(M.Tets.capacity(), L.tetList.size(), sizeof(glm::ivec4));
-    count(M.ConTet.capacity(), L.conTet.size(), sizeof(glm::ivec4));
-    count(M.ExtFaces.capacity(), L.extFaces.size(), sizeof(uint32_t));
-    count(M.ZeroVolume.capacity(), L.zeroVolume.size(), sizeof(uint32_t));
+    count(M.Tets.capacity(), C.tets.size(), sizeof(glm::uvec4));
+    count(M.EscapeSlots.capacity(), C.escapeSlots.size(), sizeof(uint64_t));
+    count(M.EscapeTets.capacity(), C.escapeTets.size(), sizeof(uint64_t));
+    count(M.Boundary.capacity(), C.boundary.size(), sizeof(BoundaryFace));
     count(M.CellScalars.capacity(), L.cellScalars.size(), sizeof(float));
     std::size_t freeBytes = 0, total = 0;
     VFRAY_CUDA_CHECK(cudaMemGetInfo(&freeBytes, &total));
@@ -158,17 +161,16 @@ struct CudaRenderer::Impl
         " free of " + mebibytes(total));
     cudaStream_t s = Stream.get();
     M.Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
-    M.Tets.upload(L.tetList.data(), L.tetList.size(), Budget, "tetList", s);
-    M.ConTet.upload(L.conTet.data(), L.conTet.size(), Budget, "conTet", s);
-    M.ExtFaces.upload(L.extFaces.data(), L.extFaces.size(), Budget, "extFaces", s);
-    M.ZeroVolume.upload(L.zeroVolume.data(), L.zeroVolume.size(), Budget, "zero-volume bits", s);
+    M.Tets.upload(C.tets.data(), C.tets.size(), Budget, "tet records", s);
+    M.EscapeSlots.upload(C.escapeSlots.data(), C.escapeSlots.size(), Budget, "escape slots", s);
+    M.EscapeTets.upload(C.escapeTets.data(), C.escapeTets.size(), Budget, "escape neighbours", s);
+    M.Boundary.upload(C.boundary.data(), C.boundary.size(), Budget, "boundary faces", s);
     M.CellScalars.upload(L.cellScalars.data(), L.cellScalars.size(), Budget, "cell scalars", s);
-    Mesh = L.view();
+    Mesh = L.frameView();
     Mesh.verts = M.Verts.data();
-    Mesh.tets = M.Tets.data();
-    Mesh.conTet = M.ConTet.data();
-    Mesh.extFaces = M.ExtFaces.data();
-    Mesh.zeroVolume = L.zeroVolume.empty() ? nullptr : M.ZeroVolume.data();
+    Mesh.topo.tets = M.Tets.data();
+    Mesh.topo.escapes = { M.EscapeSlots.data(), M.EscapeTets.data(), C.escapeSlots.size() };
+    Mesh.topo.boundary = M.Boundary.data();
     Mesh.cellScalars = L.cellScalars.empty() ? nullptr : M.CellScalars.data();
     const glm::vec3 lo = L.frame.boundsMin, hi = L.frame.boundsMax;
     Centre = 0.5f * (lo + hi);
@@ -262,8 +264,8 @@ std::size_t CudaRenderer::deviceBytes() const
 std::vector<HeldArray> CudaRenderer::heldArrays() const
 {
   const Impl::MeshBuffers& m = P->M;
-  std::vector<HeldArray> all = { { "vertList", m.Verts.bytes() }, { "tetList", m.Tets.bytes() },
-    { "conTet", m.ConTet.bytes() }, { "extFaces", m.ExtFaces.bytes() }, { "zero-volume bits", m.ZeroVolume.bytes() },
+  std::vector<HeldArray> all = { { "vertList", m.Verts.bytes() }, { "tet records", m.Tets.bytes() },
+    { "escape table", m.EscapeSlots.bytes() + m.EscapeTets.bytes() }, { "boundary faces", m.Boundary.bytes() },
     { "cell scalars", m.CellScalars.bytes() }, { "transfer function", m.Nodes.bytes() },
     { "Psi table", P->Psi.bytes() } };
   all.erase(std::remove_if(all.begin(), all.end(), [](const HeldArray& a) { return a.bytes == 0; }), all.end());
@@ -326,7 +328,7 @@ void CudaRenderer::beginFrame(const Layout& layout, const TFTable& tf, const Ren
   if (need.psi)
     F.trace.psi = PsiTableView{ d.Psi.data(), kPsiTableCells };
 
-  const std::size_t numExt = layout.extFaces.size();
+  const std::size_t numExt = layout.compact.boundary.size();
   d.Tiled = kernels::tiledPixels(F.camera.width, F.camera.height);
   b.Visible.reserve(numExt, d.Budget, "visible faces");
   b.Bounds.reserve(numExt, d.Budget, "face bounds");

@@ -140,11 +140,11 @@ std::size_t OpenMPRenderer::selectVisible(const FrameParams& F, bool cullFootpri
 {
   Buffers& b = *B;
   const MeshView& m = F.trace.mesh;
-  const std::ptrdiff_t numExt = std::ptrdiff_t(m.numExtFaces);
+  const std::ptrdiff_t numExt = std::ptrdiff_t(m.topo.numBoundary);
   b.visibleFlag.resize(std::size_t(numExt));
 #pragma omp parallel for num_threads(b.threads) schedule(static)
   for (std::ptrdiff_t k = 0; k < numExt; ++k)
-    b.visibleFlag[k] = faceMayBeVisible(m, F.camera, m.extFaces[k], cullFootprint) ? 1 : 0;
+    b.visibleFlag[k] = faceMayBeVisible(m, F.camera, m.topo.boundary[k], cullFootprint) ? 1 : 0;
   b.visible.clear();
   for (std::ptrdiff_t k = 0; k < numExt; ++k)
     if (b.visibleFlag[k])
@@ -162,7 +162,7 @@ void OpenMPRenderer::boundFaces(const FrameParams& F, bool cullFootprint)
 #pragma omp parallel for num_threads(b.threads) schedule(static) reduction(+ : boxPixels)
   for (std::ptrdiff_t k = 0; k < numVisible; ++k)
   {
-    const glm::ivec4 box = faceBounds(m, F.camera, m.extFaces[b.visible[k]], cullFootprint);
+    const glm::ivec4 box = faceBounds(m, F.camera, m.topo.boundary[b.visible[k]], cullFootprint);
     b.bounds[k] = box;
     boxPixels += box.z > box.x && box.w > box.y ? std::size_t(box.z - box.x) * std::size_t(box.w - box.y) : 0;
   }
@@ -185,14 +185,14 @@ EntryCounts OpenMPRenderer::countEntries(const FrameParams& F)
   for (std::ptrdiff_t k = 0; k < numVisible; ++k)
     errors.run([&] {
       auto& out = b.perThread[std::size_t(omp_get_thread_num())];
-      const uint32_t ext = m.extFaces[b.visible[k]];
+      const BoundaryFace& face0 = m.topo.boundary[b.visible[k]];
       const glm::ivec4 box = b.bounds[k];
       for (int j = box.y; j < box.w; ++j)
         for (int i = box.x; i < box.z; ++i)
         {
           CrossFace face;
           float t, s;
-          if (boundaryEntry(m, rayFrame(F.camera, i, j), ext, face, t, s))
+          if (compactBoundaryEntry(m, rayFrame(F.camera, i, j), face0, face, t, s))
             out.push_back({ uint32_t(j) * uint32_t(W) + uint32_t(i), Entry{ t, b.visible[k] } });
         }
     });
@@ -257,7 +257,7 @@ void OpenMPRenderer::traceSegments(const FrameParams& F)
 #pragma omp parallel for num_threads(b.threads) schedule(dynamic, 1) reduction(+ : steps, truncated)
       for (std::ptrdiff_t k = 0; k < numVisible; ++k)
       {
-        const uint32_t ext = m.extFaces[b.visible[k]];
+        const BoundaryFace& face0 = m.topo.boundary[b.visible[k]];
         const glm::ivec4 box = b.bounds[k];
         auto cache = emptyCache;
         cache.clear();
@@ -267,7 +267,7 @@ void OpenMPRenderer::traceSegments(const FrameParams& F)
             const RayFrame r = rayFrame(F.camera, i, j);
             CrossFace face;
             float t, s;
-            if (!boundaryEntry(m, r, ext, face, t, s))
+            if (!compactBoundaryEntry(m, r, face0, face, t, s))
               continue;
             cache.setRange(r, b.centre, b.radius);
             const int p = j * F.camera.width + i;

@@ -1,6 +1,9 @@
 #include "vfray/compact_topology.h"
-
+#include "parallel_errors.h"
 #include "vfray/error.h"
+#include "vfray/layout.h"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <string>
@@ -16,16 +19,21 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
       std::to_string(maxDelta));
   const std::size_t n = layout.tetList.size();
   CompactTopology c;
-  c.tets.assign(n, glm::uvec4(0u));
-  std::vector<std::pair<uint64_t, uint64_t>> escapes; // (tet * 4 + slot, neighbour)
-  for (std::size_t t = 0; t < n; ++t)
+  c.tets.resize(n);
+  // Escapes are rare: each thread lists its own, and they are merged and sorted after.
+  std::vector<std::vector<std::pair<uint64_t, uint64_t>>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+  ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
+  const MeshView host = layout.view();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(n); ++ti)
   {
+    const std::size_t t = std::size_t(ti);
     const glm::ivec4 tv = layout.tetList[t];
     const int ids[4] = { tv.x, tv.y, tv.z, tv.w };
     int rank[4];
     vertexRanks(ids, rank);
-    glm::uvec4& out = c.tets[t];
-    out.x = uint32_t(tv.x ^ tv.y ^ tv.z ^ tv.w);
+    glm::uvec4 out(
+      uint32_t(tv.x ^ tv.y ^ tv.z ^ tv.w) | (host.isZeroVolume(uint32_t(t)) ? kZeroVolumeBit : 0u), 0u, 0u, 0u);
     for (int i = 0; i < 4; ++i)
     {
       // The face opposite local vertex i is local face (i + 1) & 3 (traverse.h).
@@ -40,12 +48,19 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
         else
         {
           field = kDeltaFar;
-          escapes.emplace_back(uint64_t(t) * 4 + uint64_t(rank[i]), neighbour);
+          errors.run([&] {
+            perThread[std::size_t(omp_get_thread_num())].emplace_back(uint64_t(t) * 4 + uint64_t(rank[i]), neighbour);
+          });
         }
       }
       setDeltaField(out, rank[i], field);
     }
+    c.tets[t] = out;
   }
+  errors.rethrow();
+  std::vector<std::pair<uint64_t, uint64_t>> escapes; // (tet * 4 + slot, neighbour)
+  for (const auto& list : perThread)
+    escapes.insert(escapes.end(), list.begin(), list.end());
   c.boundary.reserve(layout.extFaces.size());
   for (const uint32_t ext : layout.extFaces)
   {
@@ -55,7 +70,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
                              component(tv, outwardFaceVertex(f, 2)) },
       ext >> 2 });
   }
-  // Appended tet by tet, each tet's in the order of its local vertices, not its slots.
+  // Listed in no set order: sorted by slot, for the bisection.
   std::sort(escapes.begin(), escapes.end());
   c.escapeSlots.reserve(escapes.size());
   c.escapeTets.reserve(escapes.size());

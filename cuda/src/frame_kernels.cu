@@ -30,7 +30,7 @@ struct VisibleFace
   MeshView m;
   Camera c;
   bool cullFootprint;
-  __device__ bool operator()(uint32_t k) const { return faceMayBeVisible(m, c, m.extFaces[k], cullFootprint); }
+  __device__ bool operator()(uint32_t k) const { return faceMayBeVisible(m, c, m.topo.boundary[k], cullFootprint); }
 };
 
 /// Tile-order index -> pixel index (or ~0 outside the image).
@@ -62,7 +62,7 @@ __global__ void boundsKernel(MeshView m, Camera c, bool cullFootprint, const uin
   const uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < n)
   {
-    const glm::ivec4 box = vfray::faceBounds(m, c, m.extFaces[visible[k]], cullFootprint);
+    const glm::ivec4 box = vfray::faceBounds(m, c, m.topo.boundary[visible[k]], cullFootprint);
     bounds[k] = box;
     const int w = box.z - box.x, h = box.w - box.y;
     areas[k] = w > 0 && h > 0 ? (unsigned long long)w * (unsigned long long)h : 0ull;
@@ -98,7 +98,7 @@ __device__ void forEntries(const MeshView& m, const Camera& c, const uint32_t* v
     const int i = box.x + int(q % w), j = box.y + int(q / w);
     CrossFace face;
     float t, s;
-    if (boundaryEntry(m, rayFrame(c, i, j), m.extFaces[visible[lo]], face, t, s))
+    if (compactBoundaryEntry(m, rayFrame(c, i, j), m.topo.boundary[visible[lo]], face, t, s))
       op(uint32_t(j) * uint32_t(c.width) + uint32_t(i), lo, t);
   }
 }
@@ -152,7 +152,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock)
   const uint32_t chunk = (area + blockDim.x - 1) / blockDim.x;
   const uint32_t begin = threadIdx.x * chunk, end = min(area, begin + chunk);
   const MeshView& m = F.trace.mesh;
-  const uint32_t ext = m.extFaces[visible[k]];
+  const BoundaryFace b = m.topo.boundary[visible[k]];
   Cache cache;
   cache.clear();
   unsigned long long steps = 0, truncated = 0;
@@ -162,7 +162,7 @@ __global__ void __launch_bounds__(kFaceScheduleBlock)
     const RayFrame r = rayFrame(F.camera, i, j);
     CrossFace face;
     float t, s;
-    if (!boundaryEntry(m, r, ext, face, t, s))
+    if (!compactBoundaryEntry(m, r, b, face, t, s))
       continue;
     cache.setRange(r, centre, radius);
     const int p = j * F.camera.width + i;
@@ -223,7 +223,7 @@ void selectVisible(const MeshView& m, const Camera& c, bool cullFootprint, uint3
   void* scratch, std::size_t bytes, cudaStream_t stream)
 {
   VFRAY_CUDA_CHECK(cub::DeviceSelect::If(scratch, bytes, thrust::counting_iterator<uint32_t>(0), visible, count,
-    m.numExtFaces, VisibleFace{ m, c, cullFootprint }, stream));
+    m.topo.numBoundary, VisibleFace{ m, c, cullFootprint }, stream));
 }
 
 void faceBounds(const MeshView& m, const Camera& c, bool cullFootprint, const uint32_t* visible, uint32_t n,

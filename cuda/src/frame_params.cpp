@@ -36,6 +36,20 @@ double leastBarycentric(const Layout& layout, std::ptrdiff_t t, const glm::dvec3
                    : -std::numeric_limits<double>::infinity();
 }
 
+/// The scalar at point p in tet t: its cell's, or the vertices' interpolated.
+float scalarAt(const Layout& layout, std::ptrdiff_t t, const glm::dvec3& p)
+{
+  if (layout.stats.cellScalars)
+    return layout.cellScalars[std::size_t(t)];
+  double d[4];
+  subVolumes(layout, t, p, d);
+  const double sum = d[0] + d[1] + d[2] + d[3];
+  const glm::ivec4 ids = layout.tetList[t];
+  return float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w + d[2] * layout.vertList[ids.z].w +
+                 d[3] * layout.vertList[ids.w].w) /
+    sum);
+}
+
 /// The tets an eye on their boundary lies in (to 1e-5 of their barycentric
 /// coordinates), for rays to choose from by the point `step` along them.
 void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams& F)
@@ -53,6 +67,12 @@ void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams
   }
   F.eyeStarCount = int(star.size());
   std::copy(star.begin(), star.end(), F.eyeStar);
+  for (std::size_t k = 0; k < star.size(); ++k)
+  {
+    F.eyeStarIds[k] = layout.tetList[std::size_t(star[k])];
+    // Overlapping tets (a soup) need not agree there.
+    F.eyeStarScalars[k] = scalarAt(layout, star[k], p);
+  }
   F.eyeStep = step;
 }
 } // namespace
@@ -130,15 +150,7 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, dou
   const double sum = d[0] + d[1] + d[2] + d[3];
   if (margin)
     *margin = std::min(std::min(d[0], d[1]), std::min(d[2], d[3])) / sum;
-  if (layout.stats.cellScalars)
-  {
-    scalar = layout.cellScalars[std::size_t(found)];
-    return found;
-  }
-  const glm::ivec4 ids = layout.tetList[found];
-  scalar = float((d[0] * layout.vertList[ids.x].w + d[1] * layout.vertList[ids.y].w + d[2] * layout.vertList[ids.z].w +
-                   d[3] * layout.vertList[ids.w].w) /
-    sum);
+  scalar = scalarAt(layout, found, p);
   return found;
 }
 
@@ -147,7 +159,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
   if (!(opt.earlyTermination > 0.0f && opt.earlyTermination <= 1.0f))
     throw Error("render: early termination threshold must be in (0, 1]");
   FrameParams F;
-  F.trace.mesh = layout.view();
+  F.trace.mesh = layout.frameView();
   F.trace.tf = tf.view();
   // A threshold of 1 is no early termination: rays go on through opaque layers, as with
   // the feature compiled out (FrameSpec::stop).
@@ -173,6 +185,8 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
     {
       double margin = 1.0;
       F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar, &margin);
+      if (F.eyeTet >= 0)
+        F.eyeIds = layout.tetList[std::size_t(F.eyeTet)];
       if (F.eyeTet >= 0 && margin < 1e-6)
         eyeStar(layout, camera.eye, 1e-5f * glm::length(hi - lo), F);
     }

@@ -297,19 +297,35 @@ Identity::Identity()
 
 std::size_t Layout::bytes() const
 {
-  return vertList.size() * sizeof(glm::vec4) + tetList.size() * sizeof(glm::ivec4) +
-    conTet.size() * sizeof(glm::ivec4) + extFaces.size() * sizeof(uint32_t) + zeroVolume.size() * sizeof(uint32_t) +
-    cellScalars.size() * sizeof(float);
+  return vertList.size() * sizeof(glm::vec4) + compact.bytes() + cellScalars.size() * sizeof(float);
+}
+
+std::size_t Layout::hostBytes() const
+{
+  return bytes() + tetList.size() * sizeof(glm::ivec4) + conTet.size() * sizeof(glm::ivec4) +
+    extFaces.size() * sizeof(uint32_t) + zeroVolume.size() * sizeof(uint32_t);
+}
+
+MeshView Layout::frameView() const
+{
+  MeshView v = view();
+  v.tets = nullptr;
+  v.conTet = nullptr;
+  v.extFaces = nullptr;
+  v.zeroVolume = nullptr;
+  return v;
 }
 
 MeshView Layout::view() const
 {
   MeshView v;
   v.verts = vertList.data();
+  v.topo = compact.view();
   v.tets = tetList.data();
   v.conTet = conTet.data();
   v.extFaces = extFaces.data();
   v.zeroVolume = zeroVolume.empty() ? nullptr : zeroVolume.data();
+  v.anyZeroVolume = !zeroVolume.empty();
   v.cellScalars = cellScalars.empty() ? nullptr : cellScalars.data();
   v.numTets = uint32_t(tetList.size());
   v.numExtFaces = uint32_t(extFaces.size());
@@ -461,14 +477,15 @@ Layout build(const MeshArrays& m)
   L.stats.numFaces = faces;
   L.stats.numFoldedFaces = cutFoldedFaces(L);
   L.stats.numBoundaryFaces = L.extFaces.size();
+  L.compact = buildCompactTopology(L);
   return L;
 }
 } // namespace
 
 Layout buildLayout(const MeshArrays& m)
 {
-  // The layout's arrays (16 bytes a point, 32 a tet) and, while it is built, the face
-  // keys (64 bytes a tet).
+  // The layout's arrays (16 bytes a point, 32 a tet) and, while they are built, the face
+  // keys (64 bytes a tet), freed before the compact topology's 16 bytes a tet are made.
   const double bytes = 16.0 * double(m.numPoints) + 96.0 * double(m.numTets);
   const std::string what = "mesh: out of host memory building the layout of " + std::to_string(m.numTets) +
     " tets and " + std::to_string(m.numPoints) + " points";

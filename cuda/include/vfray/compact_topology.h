@@ -1,17 +1,22 @@
 // A compact encoding of the layout's topology, 16 B a tet instead of tetList's and
-// conTet's 32: the XOR of the tet's four vertex ids and four 24-bit differences
+// conTet's 32: the XOR of the tet's four vertex ids (and its zero-volume flag, in the
+// bit the XOR never uses) and four 24-bit differences
 // between each neighbour's index and the tet's own, with an escape table for the
 // neighbours farther away. A ray entering a tet carries its entry face's three vertex
 // ids, so the fourth is the XOR with them; the slot of a face is the rank of its
 // opposite vertex among the tet's four ids. Measured sizes: vfray-encoding
-// (Testing/Benchmarks/README.md#vfray-encoding). Here it is built beside a layout and read by
-// CompactFetch, which gives traversal what DirectFetch gives it from tetList and conTet.
+// (Testing/Benchmarks/README.md#vfray-encoding). buildLayout builds it beside tetList and
+// conTet (Layout::compact), the backends hold it on the device in their place, and
+// CompactFetch (traverse.h) reads it for traversal.
 #pragma once
 
-#include "vfray/layout.h"
-#include "vfray/traverse.h"
+#include "vfray/config.h"
 
+#include <glm/glm.hpp>
+
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace vfray
@@ -25,6 +30,15 @@ constexpr int32_t kDeltaFar = -(1 << 23) + 1;  ///< in the escape table
 constexpr int64_t kMaxDelta = (int64_t(1) << 23) - 2;
 /// Returned by CompactView::neighbour for a boundary face.
 constexpr uint64_t kNoNeighbour = ~uint64_t(0);
+/// Set in a record's x where the tet has zero volume: vertex ids are below 2^31, so
+/// their XOR never has this bit, and the flag costs no bitset.
+constexpr uint32_t kZeroVolumeBit = 0x80000000u;
+
+/// The XOR of the tet's four vertex ids, from its record.
+VFRAY_HD_INLINE int xorOfIds(const glm::uvec4& record)
+{
+  return int(record.x & ~kZeroVolumeBit);
+}
 
 /// Field `slot` (0 to 3) of a tet's three words of differences, sign-extended.
 VFRAY_HD_INLINE int32_t deltaField(const glm::uvec4& c, int slot)
@@ -118,7 +132,7 @@ static_assert(sizeof(BoundaryFace) == 16);
 /// Trivially copyable view of a CompactTopology (host or device pointers).
 struct CompactView
 {
-  const glm::uvec4* tets = nullptr; ///< x: XOR of the vertex ids; y, z, w: the fields
+  const glm::uvec4* tets = nullptr; ///< x: XOR of the vertex ids and kZeroVolumeBit; y, z, w: the fields
   EscapeTable escapes;
   const BoundaryFace* boundary = nullptr; ///< in extFaces' order
   uint32_t numBoundary = 0;
@@ -129,15 +143,6 @@ struct CompactView
   }
 };
 static_assert(std::is_trivially_copyable_v<CompactView>);
-
-/// Does the ray enter the mesh through boundary face `b`? As boundaryEntry (traverse.h),
-/// from the face's own vertex ids: the same face, distance and scalar, bit for bit.
-VFRAY_HD_INLINE bool compactBoundaryEntry(
-  const MeshView& m, const RayFrame& r, const BoundaryFace& b, CrossFace& F, float& t, float& s)
-{
-  faceOf(m, r, b.v[0], b.v[1], b.v[2], F);
-  return allNegative(F.w) && F.hit(t, s);
-}
 
 /// The encoded topology on the host.
 struct CompactTopology
@@ -159,54 +164,10 @@ struct CompactTopology
   }
 };
 
+struct Layout;
+
 /// Encodes the layout's tetList, conTet and extFaces. Differences beyond maxDelta (at most
 /// kMaxDelta; smaller in tests, to fill the escape table) are escaped.
 CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta = kMaxDelta);
-
-/// What a traversal step reads, from the compact topology: the fourth vertex by the XOR,
-/// and then the one neighbour across the exit, whose slot is the rank of the vertex the
-/// exit leaves out among the tet's four ids.
-struct CompactFetch
-{
-  CompactView topology;
-  glm::uvec4 record{ 0u }; ///< the tet read last: its record, index and vertex ids
-  uint32_t tet = 0;
-  int ids[4] = { 0, 0, 0, 0 };
-
-  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t t, const CrossFace& F, int& d, glm::vec4& vd)
-  {
-    record = topology.tets[t];
-    tet = t;
-    d = int(record.x) ^ F.id[0] ^ F.id[1] ^ F.id[2];
-    vd = m.verts[d];
-    ids[0] = F.id[0];
-    ids[1] = F.id[1];
-    ids[2] = F.id[2];
-    ids[3] = d;
-  }
-
-  /// As DirectFetch::enter: the eye's tet, its ids from the host's tetList.
-  VFRAY_HD_INLINE void enter(const MeshView&, uint32_t t, const glm::ivec4& tv)
-  {
-    record = topology.tets[t];
-    tet = t;
-    ids[0] = tv.x;
-    ids[1] = tv.y;
-    ids[2] = tv.z;
-    ids[3] = tv.w;
-  }
-
-  /// As DirectFetch::next: (tet << 2), or -1 at the boundary. The face number in the low
-  /// bits, which traversal does not read, is 0.
-  VFRAY_HD_INLINE int next(int omitted) const
-  {
-    int slot = 0;
-    VFRAY_UNROLL
-    for (int k = 0; k < 4; ++k)
-      slot += ids[k] < omitted ? 1 : 0;
-    const uint64_t n = neighbourOf(record, tet, slot, topology.escapes);
-    return n == kNoNeighbour ? -1 : int(n << 2);
-  }
-};
 
 } // namespace vfray

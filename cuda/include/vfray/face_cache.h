@@ -1,7 +1,7 @@
 // The paper's computedFaces buffer (§4.4), for its face schedule: a small per-thread
 // table of what traversal steps read of the tets they enter. A thread traces nearby
 // pixels of one visible face one after the other; their rays cross mostly the same
-// tets, so the second ray reads them from the table rather than from the layout. The
+// tets, so the second ray reads them from the table rather than from the topology. The
 // slot is the entry face's centroid depth along the ray, mapped linearly over the
 // volume's depth range, as in the paper; the tet id and the entry face's opposite
 // vertex in the slot tell a hit from a collision.
@@ -20,13 +20,12 @@ struct FaceCache
 {
   static_assert(N > 0);
   uint32_t key[N];
-  int vertex[N]; ///< id of the cached vertex not on the entry face
-  glm::ivec4 tv[N];
-  glm::ivec4 nb[N];
+  int vertex[N];        ///< id of the cached vertex not on the entry face
+  glm::uvec4 record[N]; ///< the tet's compact record
   glm::vec4 vd[N];
   float tLo = 0.0f;
   float scale = 0.0f;
-  DirectFetch read; ///< the tet of the current step, from the table or the layout
+  CompactFetch read; ///< the tet of the current step, from the table or the topology
 
   VFRAY_HD void clear()
   {
@@ -48,33 +47,32 @@ struct FaceCache
     const int slot = !(u > 0.0f) ? 0 : u >= float(N - 1) ? N - 1 : int(u);
     if (key[slot] == tet)
     {
-      read.tv = tv[slot];
-      read.nb = nb[slot];
-      d = read.tv.x ^ read.tv.y ^ read.tv.z ^ read.tv.w ^ F.id[0] ^ F.id[1] ^ F.id[2];
+      d = xorOfIds(record[slot]) ^ F.id[0] ^ F.id[1] ^ F.id[2];
       if (vertex[slot] == d)
       {
+        read.set(tet, record[slot], F, d); // the vertex as cached
         vdOut = vd[slot];
         return;
       }
-      vdOut = m.verts[d];
+      read.read(m, tet, record[slot], F, d, vdOut);
     }
     else
     {
       read(m, tet, F, d, vdOut);
       key[slot] = tet;
-      tv[slot] = read.tv;
-      nb[slot] = read.nb;
+      record[slot] = read.record;
     }
     vertex[slot] = d;
     vd[slot] = vdOut;
   }
 
-  VFRAY_HD_INLINE int next(int omitted) const { return read.next(omitted); }
+  VFRAY_HD_INLINE void enter(const MeshView& m, uint32_t tet, const glm::ivec4& tv) { read.enter(m, tet, tv); }
+  VFRAY_HD_INLINE uint32_t next(const MeshView& m, int omitted) const { return read.next(m, omitted); }
 };
 
-/// The layout read directly, with the cache's interface: the face schedule without
-/// the computedFaces cache.
-struct NoFaceCache : DirectFetch
+/// The compact topology read directly, with the cache's interface: the face schedule
+/// without the computedFaces cache.
+struct NoFaceCache : CompactFetch
 {
   VFRAY_HD void clear() {}
   VFRAY_HD void setRange(const RayFrame&, const glm::vec3&, float) {}

@@ -22,7 +22,7 @@ namespace vfray
 struct Entry
 {
   float t;
-  uint32_t face; ///< index into extFaces
+  uint32_t face; ///< index into the boundary faces (MeshView::topo)
 
   VFRAY_HD bool before(const Entry& o) const { return t < o.t || (t == o.t && face < o.face); }
 };
@@ -40,48 +40,41 @@ VFRAY_HD inline RayFrame rayFrame(const Camera& c, int i, int j)
   return { ray.origin, ray.dir, c.right, c.up };
 }
 
-/// Stage 1: may rays enter through boundary face `ext`? Culls faces that are clearly
+/// Stage 1: may rays enter through boundary face `b`? Culls faces that are clearly
 /// back-facing and, with cullFootprint, faces wholly outside the view (outsideView);
 /// the watertight per-pixel test decides the rest.
-VFRAY_HD inline bool faceMayBeVisible(const MeshView& m, const Camera& c, uint32_t ext, bool cullFootprint = true)
+VFRAY_HD inline bool faceMayBeVisible(
+  const MeshView& m, const Camera& c, const BoundaryFace& b, bool cullFootprint = true)
 {
-  const uint32_t tet = ext >> 2;
-  const int f = int(ext & 3);
-  const glm::ivec4 ids = m.tets[tet];
-  const glm::vec3 a(m.verts[component(ids, faceVertex(f, 0))]), b(m.verts[component(ids, faceVertex(f, 1))]),
-    cc(m.verts[component(ids, faceVertex(f, 2))]);
-  if (cullFootprint && outsideView(c, a, b, cc))
+  const glm::vec3 a(m.verts[b.v[0]]), bb(m.verts[b.v[1]]), cc(m.verts[b.v[2]]);
+  if (cullFootprint && outsideView(c, a, bb, cc))
     return false;
-  if (m.isZeroVolume(tet))
+  if (m.isZeroVolume(b.tet))
     return true;
-  const glm::vec3 n = faceOutwardSign(f) * glm::cross(b - a, cc - a);
-  const glm::vec3 view = c.parallel ? c.forward : (a + b + cc) * (1.0f / 3.0f) - c.eye;
+  const glm::vec3 n = glm::cross(bb - a, cc - a); // wound outward
+  const glm::vec3 view = c.parallel ? c.forward : (a + bb + cc) * (1.0f / 3.0f) - c.eye;
   const float d = glm::dot(n, view);
   return d < 1e-4f * glm::length(n) * glm::length(view);
 }
 
-/// Stage 2: pixel range [x0, x1) x [y0, y1) that may hold centres inside the face;
-/// empty when the face is off screen. A face reaching behind a perspective eye gets the
-/// pixels whose rays may cross it (enteringPixels) with cullFootprint, else the whole
+/// Stage 2: pixel range [x0, x1) x [y0, y1) that may hold centres inside boundary face
+/// `b`; empty when the face is off screen. A face reaching behind a perspective eye gets
+/// the pixels whose rays may cross it (enteringPixels) with cullFootprint, else the whole
 /// screen.
-VFRAY_HD inline glm::ivec4 faceBounds(const MeshView& m, const Camera& c, uint32_t ext, bool cullFootprint = true)
+VFRAY_HD inline glm::ivec4 faceBounds(
+  const MeshView& m, const Camera& c, const BoundaryFace& b, bool cullFootprint = true)
 {
-  const uint32_t tet = ext >> 2;
-  const int f = int(ext & 3);
-  const glm::ivec4 ids = m.tets[tet];
   glm::vec2 lo(1e30f), hi(-1e30f);
   for (int k = 0; k < 3; ++k)
   {
     glm::vec2 q;
-    if (!c.project(glm::vec3(m.verts[component(ids, faceVertex(f, k))]), q))
+    if (!c.project(glm::vec3(m.verts[b.v[k]]), q))
     {
       if (!cullFootprint)
         return { 0, 0, c.width, c.height };
-      // In boundaryEntry's winding (outwardFace).
-      const glm::vec3 a(m.verts[component(ids, outwardFaceVertex(f, 0))]);
-      const glm::vec3 b(m.verts[component(ids, outwardFaceVertex(f, 1))]);
-      const glm::vec3 cc(m.verts[component(ids, outwardFaceVertex(f, 2))]);
-      if (!enteringPixels(c, a, b, cc, lo, hi))
+      // In compactBoundaryEntry's winding.
+      if (!enteringPixels(
+            c, glm::vec3(m.verts[b.v[0]]), glm::vec3(m.verts[b.v[1]]), glm::vec3(m.verts[b.v[2]]), lo, hi))
         return { 0, 0, 0, 0 };
       break;
     }
@@ -118,12 +111,11 @@ VFRAY_HD inline void sortByDepth(T* items, int count)
   }
 }
 
-/// How far inside tet t (positively oriented) point q lies, in float: the least of the
-/// four signed volumes with q in place of each vertex, over the tet's (its least
-/// barycentric coordinate; negative outside).
-VFRAY_HD inline float tetMargin(const MeshView& m, uint32_t t, const glm::vec3& q)
+/// How far inside the tet of vertex ids `ids` (positively oriented) point q lies, in
+/// float: the least of the four signed volumes with q in place of each vertex, over the
+/// tet's (its least barycentric coordinate; negative outside).
+VFRAY_HD inline float tetMargin(const MeshView& m, const glm::ivec4& ids, const glm::vec3& q)
 {
-  const glm::ivec4 ids = m.tets[t];
   const glm::vec3 a = glm::vec3(m.verts[ids.x]) - q, b = glm::vec3(m.verts[ids.y]) - q,
                   c = glm::vec3(m.verts[ids.z]) - q, d = glm::vec3(m.verts[ids.w]) - q;
   const float v0 = glm::dot(b, glm::cross(c, d)), v1 = glm::dot(a, glm::cross(d, c)),
@@ -136,9 +128,12 @@ VFRAY_HD inline float tetMargin(const MeshView& m, uint32_t t, const glm::vec3& 
 /// eye on a vertex, edge or face, the tet of its star holding the point eyeStep along the
 /// ray (to rounding: a ray grazing a face of the star takes the tet it is nearest inside
 /// of, within 1e-3 of its barycentric coordinates); -1 where none does (the ray leaves
-/// the mesh there).
-VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r)
+/// the mesh there). Gives the tet's vertex ids in `ids` and the scalar at the eye in it
+/// in `scalar`.
+VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r, glm::ivec4& ids, float& scalar)
 {
+  ids = F.eyeIds;
+  scalar = F.eyeScalar;
   if (F.eyeStarCount == 0)
     return F.eyeTet;
   const glm::vec3 q = r.origin + F.eyeStep * r.dir;
@@ -146,16 +141,39 @@ VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r)
   float bestMargin = -1e-3f;
   for (int k = 0; k < F.eyeStarCount; ++k)
   {
-    const float margin = tetMargin(F.trace.mesh, uint32_t(F.eyeStar[k]), q);
+    const float margin = tetMargin(F.trace.mesh, F.eyeStarIds[k], q);
     if (margin >= 0.0f)
+    {
+      ids = F.eyeStarIds[k];
+      scalar = F.eyeStarScalars[k];
       return F.eyeStar[k];
+    }
     if (margin > bestMargin)
     {
       bestMargin = margin;
-      best = F.eyeStar[k];
+      best = k;
     }
   }
-  return best;
+  if (best < 0)
+    return -1;
+  ids = F.eyeStarIds[best];
+  scalar = F.eyeStarScalars[best];
+  return F.eyeStar[best];
+}
+
+/// The eye's own piece of ray r: from the tet it starts in (eyeTetOf) to where it
+/// leaves the mesh or stops. Returns false where the ray starts in no tet.
+template <class S>
+VFRAY_HD inline bool traceEyePiece(const FrameParams& F, const RayFrame& r, RayState& st)
+{
+  glm::ivec4 ids;
+  float scalar;
+  const int eyeTet = eyeTetOf(F, r, ids, scalar);
+  if (eyeTet < 0)
+    return false;
+  CompactFetch fetch;
+  traceFromInside<S>(F.trace, r, uint32_t(eyeTet), ids, 0.0f, scalar, st, fetch);
+  return true;
 }
 
 /// Stage 3 for one pixel: sorts its entries (in place) and traces them as the frame's
@@ -170,26 +188,23 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   RayState st;
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
-  const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
-  if (eyeTet >= 0)
-  {
+  if (F.eyeTet >= 0 && traceEyePiece<S>(F, r, st))
     depth = 0.0f;
-    traceFromInside<S>(F.trace, r, uint32_t(eyeTet), 0.0f, F.eyeScalar, st);
-  }
   for (int k = 0; k < count && !st.done; ++k)
   {
-    const uint32_t ext = F.trace.mesh.extFaces[entries[k].face];
+    const BoundaryFace& b = F.trace.mesh.topo.boundary[entries[k].face];
     CrossFace face;
     float t, s;
     // Behind a perspective eye is not in view; a parallel ray starting inside the mesh
     // is integrated from t = 0 on (st.tCursor).
-    if (!boundaryEntry(F.trace.mesh, r, ext, face, t, s) || (t < 0.0f && !S::parallel(F.camera)))
+    if (!compactBoundaryEntry(F.trace.mesh, r, b, face, t, s) || (t < 0.0f && !S::parallel(F.camera)))
       continue;
     if (depth == INFINITY)
       depth = math::max(t, 0.0f);
     if (S::depth(F.trace.depth) && t >= st.tFar)
       break;
-    traceFrom<S>(F.trace, r, ext >> 2, face, t, s, st);
+    CompactFetch fetch;
+    traceFrom<S>(F.trace, r, b.tet, face, t, s, st, fetch);
   }
   rgba = st.acc.rgba();
   depth *= F.trace.lengthScale;
@@ -209,14 +224,14 @@ struct Segment
 {
   float t;       ///< entry distance; +infinity for an entry the ray does not use
   float tEnd;    ///< where the piece's integration ended (its exit, or where it stopped)
-  uint32_t face; ///< index into extFaces, which orders equal distances as Entry does
+  uint32_t face; ///< index into the boundary faces, which orders equal distances as Entry does
   glm::vec4 rgba;
 
   VFRAY_HD bool before(const Segment& o) const { return t < o.t || (t == o.t && face < o.face); }
 };
 
-/// Traces pixel `pixel`'s ray from its entry (face, t, s) through boundary face `ext`
-/// (index k into extFaces) on its own, as tracePixel<S> would from there.
+/// Traces pixel `pixel`'s ray from its entry (face, t, s) through boundary face k on its
+/// own, as tracePixel<S> would from there.
 template <class S, class Fetch>
 VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, int pixel, uint32_t k,
   const CrossFace& face, float t, float s, Fetch& fetch, uint32_t& steps, bool& truncated)
@@ -233,7 +248,7 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   if (S::depth(F.trace.depth) && t >= st.tFar)
     return seg; // counts for the depth, adds nothing
-  traceFrom<S>(F.trace, r, F.trace.mesh.extFaces[k] >> 2, face, t, s, st, fetch);
+  traceFrom<S>(F.trace, r, F.trace.mesh.topo.boundary[k].tet, face, t, s, st, fetch);
   seg.rgba = st.acc.rgba();
   seg.tEnd = math::max(t, st.tCursor);
   steps = st.steps;
@@ -260,13 +275,10 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
   const RayFrame r = rayFrame<S>(F.camera, i, j);
-  const int eyeTet = F.eyeTet >= 0 ? eyeTetOf(F, r) : -1;
-  if (eyeTet >= 0)
-  {
+  const bool fromEye = F.eyeTet >= 0 && traceEyePiece<S>(F, r, st);
+  if (fromEye)
     depth = 0.0f;
-    traceFromInside<S>(F.trace, r, uint32_t(eyeTet), 0.0f, F.eyeScalar, st);
-  }
-  float cursor = eyeTet >= 0 ? st.tCursor : -INFINITY;
+  float cursor = fromEye ? st.tCursor : -INFINITY;
   for (int k = 0; k < count && !st.done; ++k)
   {
     const Segment& seg = segs[k];

@@ -23,11 +23,14 @@ struct FrameParams
   Camera camera;                   ///< in the layout's frame (localCamera)
   const float* farDepth = nullptr; ///< per pixel t of opaque geometry (world lengths), or null
   int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
+  glm::ivec4 eyeIds{ 0 };          ///< its vertex ids (the host's tetList), which rays start from
   float eyeScalar = 0.0f;
   /// An eye on a vertex, edge or face lies in every tet of its star: each ray starts in
   /// the one it goes into, the one holding the point eyeStep along it (eyeTetOf). Empty
   /// for an eye inside one tet.
   int eyeStar[kEyeStar] = {};
+  glm::ivec4 eyeStarIds[kEyeStar] = {}; ///< their vertex ids
+  float eyeStarScalars[kEyeStar] = {};  ///< the scalar at the eye in each
   int eyeStarCount = 0;
   float eyeStep = 0.0f;
   bool specialise = true; ///< launchers: the frame's FrameSpec, or else the Unspecialised one

@@ -1,7 +1,9 @@
 // Input mesh (host arrays the caller owns) and the compact layout of the paper (§4.1):
-// vertList, tetList, conTet and extFaces, plus a bitset of zero-volume tets.
+// vertList, tetList, conTet and extFaces, plus a bitset of zero-volume tets, and the
+// compact topology that replaces tetList, conTet and extFaces where rays are traced.
 #pragma once
 
+#include "vfray/compact_topology.h"
 #include "vfray/config.h"
 
 #include <glm/glm.hpp>
@@ -107,19 +109,31 @@ struct LayoutFrame
   glm::dvec3 toWorld(const glm::vec3& local) const { return origin + double(scale) * glm::dvec3(local); }
 };
 
-/// Trivially copyable view that per-ray code reads (host or device pointers).
+/// Trivially copyable view that per-ray code reads (host or device pointers). A frame's
+/// stages read the vertices, the compact topology and the bits; tets, conTet and extFaces
+/// are the host layout's, for the host's own searches and for tests, and null in a
+/// backend's frame.
 struct MeshView
 {
-  const glm::vec4* verts = nullptr;     ///< x, y, z, scalar
+  const glm::vec4* verts = nullptr; ///< x, y, z, scalar
+  CompactView topo;
   const glm::ivec4* tets = nullptr;     ///< 4 vertex ids, positively oriented
   const glm::ivec4* conTet = nullptr;   ///< per face: (neighbour << 2 | its face), -1 at the boundary
   const uint32_t* extFaces = nullptr;   ///< (tet << 2 | face) of each boundary face
-  const uint32_t* zeroVolume = nullptr; ///< bit t set when tet t has zero volume; null: none has
+  const uint32_t* zeroVolume = nullptr; ///< the host's bitset: bit t set when tet t has zero volume
   const float* cellScalars = nullptr;   ///< per tet, or null: the scalars are vertex w
   uint32_t numTets = 0;
   uint32_t numExtFaces = 0;
+  bool anyZeroVolume = false; ///< some tet has zero volume (else none is looked up)
 
-  VFRAY_HD bool isZeroVolume(uint32_t t) const { return zeroVolume && ((zeroVolume[t >> 5] >> (t & 31)) & 1u); }
+  /// From the host's bitset where the view has it, else from the tet's record
+  /// (kZeroVolumeBit), as a frame reads it.
+  VFRAY_HD bool isZeroVolume(uint32_t t) const
+  {
+    if (!anyZeroVolume)
+      return false;
+    return zeroVolume ? ((zeroVolume[t >> 5] >> (t & 31)) & 1u) != 0 : (topo.tets[t].x & kZeroVolumeBit) != 0;
+  }
 };
 static_assert(std::is_trivially_copyable_v<MeshView>);
 
@@ -156,8 +170,11 @@ struct Layout
   std::vector<glm::ivec4> tetList;
   std::vector<glm::ivec4> conTet;
   std::vector<uint32_t> extFaces;
-  std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume
+  std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume; the host's (the records hold it too)
   std::vector<float> cellScalars;   ///< per tet with cell scalars, else empty
+  /// tetList, conTet and extFaces encoded (buildCompactTopology): what the backends hold
+  /// and the rays read in their place.
+  CompactTopology compact;
   LayoutStats stats;
   LayoutFrame frame;
   Identity id;        ///< new for every layout built: geometry and connectivity
@@ -169,10 +186,17 @@ struct Layout
   Layout(const Layout&) = delete;
   Layout& operator=(const Layout&) = delete;
 
-  /// Bytes of every array above (what a backend holds on the device for the mesh).
+  /// Bytes of what a backend holds on the device for the mesh: vertList, the compact
+  /// topology and the cell scalars.
   std::size_t bytes() const;
   double bytesPerTet() const { return stats.numTets ? double(bytes()) / double(stats.numTets) : 0.0; }
+  /// Bytes of every array above, tetList, conTet and extFaces included (the host's).
+  std::size_t hostBytes() const;
+  /// Every array, for the host.
   MeshView view() const;
+  /// What a frame's stages read (MeshView): the host's arrays less tetList, conTet,
+  /// extFaces and the zero-volume bitset, as a backend's device view.
+  MeshView frameView() const;
 };
 
 /// Largest tet count the 32-bit encodings of conTet and extFaces address.

@@ -159,11 +159,20 @@ VFRAY_HD_INLINE bool allNegative(const float w[3])
   return !positive(w[0]) && !positive(w[1]) && !positive(w[2]);
 }
 
-/// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face)? On entry
-/// gives the face, the distance and the scalar there.
+/// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face), read from
+/// the host's tetList? On entry gives the face, the distance and the scalar there.
 VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, CrossFace& F, float& t, float& s)
 {
   outwardFace(m, r, ext >> 2, int(ext & 3), F);
+  return allNegative(F.w) && F.hit(t, s);
+}
+
+/// The same through boundary face `b` of the compact topology, from the face's own
+/// vertex ids: the same face, distance and scalar, bit for bit.
+VFRAY_HD_INLINE bool compactBoundaryEntry(
+  const MeshView& m, const RayFrame& r, const BoundaryFace& b, CrossFace& F, float& t, float& s)
+{
+  faceOf(m, r, b.v[0], b.v[1], b.v[2], F);
   return allNegative(F.w) && F.hit(t, s);
 }
 
@@ -212,9 +221,13 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
   return k;
 }
 
+/// What fetch.next gives at the boundary.
+constexpr uint32_t kNoTet = 0xffffffffu;
+
 /// What a step reads of the tet `tet` it enters through F: its vertex d not on F (id
 /// and x, y, z, scalar); then, once the step knows its exit, the one neighbour across it.
-/// DirectFetch reads tetList and conTet.
+/// DirectFetch reads the host's tetList and conTet (the reference of tests);
+/// CompactFetch, the compact topology, which a frame reads.
 struct DirectFetch
 {
   glm::ivec4 tv; ///< the tet read last: its vertex ids
@@ -239,11 +252,69 @@ struct DirectFetch
   }
 
   /// The neighbour of the tet read last across the face opposite its vertex `omitted`
-  /// (local face (i + 1) & 3 for vertex i), as conTet holds it: (tet << 2 | its face), or
-  /// negative at the boundary.
-  VFRAY_HD_INLINE int next(int omitted) const
+  /// (local face (i + 1) & 3 for vertex i), or kNoTet at the boundary.
+  VFRAY_HD_INLINE uint32_t next(const MeshView&, int omitted) const
   {
-    return tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
+    const int code = tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
+    return code < 0 ? kNoTet : uint32_t(code) >> 2;
+  }
+};
+
+/// What a step reads, from the compact topology: the fourth vertex by the XOR, and then
+/// the one neighbour across the exit, whose slot is the rank of the vertex the exit
+/// leaves out among the tet's four ids.
+struct CompactFetch
+{
+  glm::uvec4 record{ 0u }; ///< the tet read last: its record, index and vertex ids
+  uint32_t tet = 0;
+  int ids[4] = { 0, 0, 0, 0 };
+
+  /// Makes tet t, of record `rec`, entered through F with d its fourth vertex, the tet
+  /// read last.
+  VFRAY_HD_INLINE void set(uint32_t t, const glm::uvec4& rec, const CrossFace& F, int d)
+  {
+    record = rec;
+    tet = t;
+    ids[0] = F.id[0];
+    ids[1] = F.id[1];
+    ids[2] = F.id[2];
+    ids[3] = d;
+  }
+
+  /// From the tet's record (read by the caller: the face cache keeps records).
+  VFRAY_HD_INLINE void read(
+    const MeshView& m, uint32_t t, const glm::uvec4& rec, const CrossFace& F, int& d, glm::vec4& vd)
+  {
+    d = xorOfIds(rec) ^ F.id[0] ^ F.id[1] ^ F.id[2];
+    vd = m.verts[d];
+    set(t, rec, F, d);
+  }
+
+  VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t t, const CrossFace& F, int& d, glm::vec4& vd)
+  {
+    read(m, t, m.topo.tets[t], F, d, vd);
+  }
+
+  /// As DirectFetch::enter: the eye's tet, its ids from the host's tetList.
+  VFRAY_HD_INLINE void enter(const MeshView& m, uint32_t t, const glm::ivec4& tv)
+  {
+    record = m.topo.tets[t];
+    tet = t;
+    ids[0] = tv.x;
+    ids[1] = tv.y;
+    ids[2] = tv.z;
+    ids[3] = tv.w;
+  }
+
+  /// As DirectFetch::next, through the escape table where the field says so.
+  VFRAY_HD_INLINE uint32_t next(const MeshView& m, int omitted) const
+  {
+    int slot = 0;
+    VFRAY_UNROLL
+    for (int k = 0; k < 4; ++k)
+      slot += ids[k] < omitted ? 1 : 0;
+    const uint64_t n = neighbourOf(record, tet, slot, m.topo.escapes);
+    return n == kNoNeighbour ? kNoTet : uint32_t(n);
   }
 };
 
@@ -314,10 +385,10 @@ VFRAY_HD inline void traceFrom(
       return;
 
     // The exit face is the one opposite the omitted vertex.
-    const int next = fetch.next(omitted);
-    if (next < 0)
+    const uint32_t next = fetch.next(m, omitted);
+    if (next == kNoTet)
       return; // left the mesh
-    tet = uint32_t(next) >> 2;
+    tet = next;
     t0 = t1;
     s0 = s1;
   }
@@ -363,11 +434,11 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
     return;
   // Face f leaves out local vertex (f + 3) & 3.
   fetch.enter(m, tet, tv);
-  const int next = fetch.next(component(tv, (bestFace + 3) & 3));
-  if (next < 0)
+  const uint32_t next = fetch.next(m, component(tv, (bestFace + 3) & 3));
+  if (next == kNoTet)
     return;
   reverseFace(best);
-  traceFrom<S>(P, r, uint32_t(next) >> 2, best, t1, s1, st, fetch);
+  traceFrom<S>(P, r, next, best, t1, s1, st, fetch);
 }
 
 /// The same through the layout (tetList and conTet).
