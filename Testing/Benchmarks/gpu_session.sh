@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
-#          large sanitize modes transparent cache savings uploads copyback profile)
+#          large sanitize modes transparent cache savings uploads copyback profile ablation)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
 # `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
@@ -104,6 +104,23 @@ for step in "$@"; do
         bench default1024-$s --scene default --size 1024x1024 --schedule $s --compare-openmp
       done
       bench bf512-pixel-reference --snapshot "$D/bf512.vfs" --frames 5 --reference
+      ;;
+    ablation)
+      # The layout against another build's (VFRAY_OLD_BENCH: its vfray-bench, e.g. the
+      # commit before the compact topology, built with VFRAY_CORE_ONLY), in turns,
+      # ROUNDS rounds each (3): ms/frame and what each holds on the device.
+      phase ablation
+      OLD=${VFRAY_OLD_BENCH:?VFRAY_OLD_BENCH: the other build's vfray-bench}
+      for round in $(seq "${ROUNDS:-3}"); do
+        for case in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
+          "bfx64 --snapshot $D/bf512.vfs --refine 2 --size 1024x1024"; do
+          name=${case%% *}
+          # shellcheck disable=SC2086
+          BENCH=$OLD bench $name-old-$round ${case#* }
+          # shellcheck disable=SC2086
+          bench $name-new-$round ${case#* }
+        done
+      done
       ;;
     gputest)
       phase gputest
