@@ -21,6 +21,7 @@ add_library(vfray_core STATIC
   src/frame_params.cpp
   src/frame_pipeline.cpp
   src/generate.cpp
+  src/grid_layout.cpp
   src/host_memory.cpp
   src/layout.cpp
   src/psi_table.cpp

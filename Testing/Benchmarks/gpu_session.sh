@@ -5,7 +5,7 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
-#          large sanitize modes transparent cache savings uploads copyback profile ablation)
+#          large sanitize modes transparent cache savings uploads copyback profile ablation billion)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
 # `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
@@ -36,7 +36,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|layout build|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|time to first|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 # The carried VTK build's environment and an X server, once per call (after the step vtk
@@ -120,6 +120,18 @@ for step in "$@"; do
           # shellcheck disable=SC2086
           bench $name-new-$round ${case#* }
         done
+      done
+      ;;
+    billion)
+      # Billions of tets: the default scene's grid made by gridLayout (--direct, no face
+      # sort, 16 B a tet on the host), 1.0e9 tets (n 347: 24 n^3) and the largest the card
+      # holds (n from its free memory at about 448 B per n^3, at most 562: 2^32 - 1 tets),
+      # at 1024^2 with Exact integration. The host needs about as much memory as the card.
+      phase billion
+      free=$(nvidia-smi --query-gpu=memory.free --format=csv,noheader,nounits | head -1) # MiB
+      big=$(python3 -c "print(min(562, int(($free * 1048576 * 0.93 / 448) ** (1 / 3))))")
+      for n in ${BILLION_N:-347 $big}; do
+        bench billion-n$n --scene default --direct --n "$n" --size 1024x1024 --frames 20 --warmup 3
       done
       ;;
     gputest)

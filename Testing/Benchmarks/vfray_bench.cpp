@@ -11,6 +11,7 @@
 #include "vfray/enum_table.h"
 #include "vfray/error.h"
 #include "vfray/generate.h"
+#include "vfray/grid_layout.h"
 #include "vfray/integration_mode.h"
 #include "vfray/renderer.h"
 #include "vfray/scene.h"
@@ -37,6 +38,12 @@ const char* kUsageHead = R"(usage: vfray-bench [options]
   --scene NAME          generated scene: default (non-convex C shell), grid (unit cube)
   --n N                 cells per axis of a generated scene (default 16)
   --refine K            split every tet into 8, K times
+  --direct              build a generated scene's layout from its grid (gridLayout: 16 B
+                        a tet and a point on the host as on the device, no face sort),
+                        for meshes of billions of tets; --scene and --n pick the grid
+                        (default: n x 4n x n cells, 24 n^3 tets); not with --snapshot,
+                        --mesh, --refine, --eye-inside, --cell-scalars, --split-cells,
+                        --reference, --uploads or --save-snapshot
   --size WxH            image size (default: the scene's, 512x512 for generated)
 )";
 const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all)
@@ -132,7 +139,8 @@ struct Args
   double rotate = 0.5, early = 0.999, zoom = 1.0;
   std::string interleave; ///< a saving timed on and off, frame by frame
   bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
-       depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false, uploads = false;
+       depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false, uploads = false,
+       direct = false;
 };
 
 /// opt with the saving `name` turned off.
@@ -178,6 +186,8 @@ Args parse(int argc, char** argv)
       a.n = std::stoi(value());
     else if (k == "--refine")
       a.refine = std::stoi(value());
+    else if (k == "--direct")
+      a.direct = true;
     else if (k == "--size")
     {
       const std::string v = value();
@@ -270,6 +280,99 @@ glm::dvec3 tetCentroidNearest(const vfray::HostMesh& m, const glm::dvec3& p)
   return best;
 }
 
+double gridField(const glm::dvec3& p)
+{
+  return std::sin(6.0 * p.x) * std::cos(5.0 * p.y) + p.z;
+}
+
+/// The grid of a generated scene (--scene, --n), for structuredTets or gridLayout.
+struct GeneratedGrid
+{
+  vfray::GridCells cells;
+  vfray::GridMap map;
+  vfray::ScalarField field;
+};
+
+GeneratedGrid generatedGrid(const Args& a)
+{
+  if (a.scene == "default")
+    return { { a.n, 4 * a.n, a.n }, vfray::cShell, vfray::defaultSceneField };
+  if (a.scene == "grid")
+    return { { a.n, a.n, a.n }, vfray::unitCube, gridField };
+  throw vfray::Error("unknown scene '" + a.scene + "' (default, grid)");
+}
+
+/// A generated scene's transfer function and camera, for its scalar range and bounds.
+void generatedView(const Args& a, float lo, float hi, const double bounds[6], vfray::Scene& s)
+{
+  s.tf = vfray::rainbowTF(lo, hi, 0.6f, a.scene == "default" && a.mesh.empty() ? 0.2f : 0.5f);
+  s.camera = vfray::orbitCamera(bounds, 30.0, 20.0, 30.0, 512, 512);
+}
+
+/// --tf over the scalar range [lo, hi].
+void chooseTF(const Args& a, float lo, float hi, vfray::Scene& s, std::string& description)
+{
+  if (a.tf.empty())
+    return;
+  const float w = hi - lo;
+  const float unit = s.tf.unitDistance;
+  if (a.tf == "rainbow")
+    s.tf = vfray::rainbowTF(lo, hi, 0.6f, unit);
+  else if (a.tf == "band")
+    s.tf = vfray::bandTF(lo, hi, lo + 0.475f * w, lo + 0.525f * w, 1.0f, unit);
+  else
+    throw vfray::Error("unknown transfer function '" + a.tf + "' (rainbow, band)");
+  description += ", tf " + a.tf;
+}
+
+/// --size and --zoom.
+void sizeAndZoom(const Args& a, vfray::Scene& s, std::string& description)
+{
+  if (a.width > 0)
+  {
+    s.camera.width = a.width;
+    s.camera.height = a.height;
+  }
+  if (a.zoom != 1.0)
+  {
+    s.camera.position = s.camera.focalPoint + (s.camera.position - s.camera.focalPoint) / a.zoom;
+    description += ", zoom " + std::to_string(a.zoom).substr(0, 4);
+  }
+}
+
+/// --parallel.
+void parallelProjection(const Args& a, vfray::Scene& s, std::string& description)
+{
+  if (!a.parallel)
+    return;
+  s.camera.parallel = true;
+  s.camera.parallelScale =
+    glm::length(s.camera.focalPoint - s.camera.position) * std::tan(glm::radians(0.5 * s.camera.viewAngle));
+  description += ", parallel";
+}
+
+/// --direct: the layout straight from the generated scene's grid, and the scene's view
+/// of it (the scene holds no mesh).
+vfray::Layout directLayout(const Args& a, vfray::Scene& s, std::string& description)
+{
+  if (!a.snapshot.empty() || !a.mesh.empty() || a.refine || a.eyeInside || a.cellScalars || a.splitCells ||
+    a.reference || a.uploads || !a.saveSnapshot.empty())
+    throw vfray::Error("--direct makes a generated scene's layout from its grid: not with --snapshot, --mesh, "
+                       "--refine, --eye-inside, --cell-scalars, --split-cells, --reference, --uploads or "
+                       "--save-snapshot");
+  const GeneratedGrid g = generatedGrid(a);
+  vfray::Layout layout = vfray::gridLayout(g.cells, g.map, g.field);
+  const vfray::LayoutStats& st = layout.stats;
+  const double b[6] = { st.boundsMin.x, st.boundsMax.x, st.boundsMin.y, st.boundsMax.y, st.boundsMin.z,
+    st.boundsMax.z };
+  generatedView(a, st.scalarMin, st.scalarMax, b, s);
+  description = "generated " + a.scene + " n=" + std::to_string(a.n) + ", direct grid layout";
+  chooseTF(a, st.scalarMin, st.scalarMax, s, description);
+  sizeAndZoom(a, s, description);
+  parallelProjection(a, s, description);
+  return layout;
+}
+
 vfray::Scene makeScene(const Args& a, std::string& description)
 {
   vfray::Scene s;
@@ -282,18 +385,17 @@ vfray::Scene makeScene(const Args& a, std::string& description)
   {
     if (!a.mesh.empty())
       s.mesh = vfray::readSnapshot(a.mesh).mesh;
-    else if (a.scene == "default")
-      s.mesh = vfray::defaultSceneMesh(a.n);
-    else if (a.scene == "grid")
-      s.mesh = vfray::structuredTets(a.n, a.n, a.n, vfray::HexSplit::Six, vfray::unitCube,
-        [](const glm::dvec3& p) { return std::sin(6.0 * p.x) * std::cos(5.0 * p.y) + p.z; });
     else
-      throw vfray::Error("unknown scene '" + a.scene + "' (default, grid)");
+    {
+      const GeneratedGrid g = generatedGrid(a);
+      s.mesh = vfray::structuredTets(g.cells.nx, g.cells.ny, g.cells.nz, vfray::HexSplit::Six, g.map, g.field);
+    }
     description = a.mesh.empty() ? "generated " + a.scene + " n=" + std::to_string(a.n) : "mesh of " + a.mesh;
     const std::vector<float>& values = s.mesh.cellScalars.empty() ? s.mesh.scalars : s.mesh.cellScalars;
     const auto range = std::minmax_element(values.begin(), values.end());
-    s.tf = vfray::rainbowTF(*range.first, *range.second, 0.6f, a.scene == "default" && a.mesh.empty() ? 0.2f : 0.5f);
-    s.camera = vfray::orbitCamera(s.mesh, 30.0, 20.0, 30.0, 512, 512);
+    double b[6];
+    vfray::meshBounds(s.mesh, b);
+    generatedView(a, *range.first, *range.second, b, s);
   }
   // A snapshot may hold cell scalars (vfray-convert writes them as version 2).
   const bool snapshotCells = !s.mesh.cellScalars.empty();
@@ -305,30 +407,13 @@ vfray::Scene makeScene(const Args& a, std::string& description)
   {
     const std::vector<float>& values = snapshotCells ? s.mesh.cellScalars : s.mesh.scalars;
     const auto range = std::minmax_element(values.begin(), values.end());
-    const float lo = *range.first, hi = *range.second, w = hi - lo;
-    const float unit = s.tf.unitDistance;
-    if (a.tf == "rainbow")
-      s.tf = vfray::rainbowTF(lo, hi, 0.6f, unit);
-    else if (a.tf == "band")
-      s.tf = vfray::bandTF(lo, hi, lo + 0.475f * w, lo + 0.525f * w, 1.0f, unit);
-    else
-      throw vfray::Error("unknown transfer function '" + a.tf + "' (rainbow, band)");
-    description += ", tf " + a.tf;
+    chooseTF(a, *range.first, *range.second, s, description);
   }
   for (int r = 0; r < a.refine; ++r)
     s.mesh = vfray::refine8(s.mesh);
   if (a.refine)
     description += ", refined x8^" + std::to_string(a.refine);
-  if (a.width > 0)
-  {
-    s.camera.width = a.width;
-    s.camera.height = a.height;
-  }
-  if (a.zoom != 1.0)
-  {
-    s.camera.position = s.camera.focalPoint + (s.camera.position - s.camera.focalPoint) / a.zoom;
-    description += ", zoom " + std::to_string(a.zoom).substr(0, 4);
-  }
+  sizeAndZoom(a, s, description);
   if (a.eyeInside)
   {
     // The focal point just ahead of the eye, so that --rotate turns the view about the
@@ -343,13 +428,7 @@ vfray::Scene makeScene(const Args& a, std::string& description)
     std::snprintf(where, sizeof where, ", eye inside at (%.3g, %.3g, %.3g)", eye.x, eye.y, eye.z);
     description += where;
   }
-  if (a.parallel)
-  {
-    s.camera.parallel = true;
-    s.camera.parallelScale =
-      glm::length(s.camera.focalPoint - s.camera.position) * std::tan(glm::radians(0.5 * s.camera.viewAngle));
-    description += ", parallel";
-  }
+  parallelProjection(a, s, description);
   if (a.cellScalars || a.splitCells)
   {
     std::vector<float> cells(s.mesh.numTets());
@@ -507,12 +586,15 @@ int main(int argc, char** argv)
     const Args a = parse(argc, argv);
     const vfray::Backend backend = a.backend;
     std::string description;
-    vfray::Scene scene = makeScene(a, description);
+    vfray::Scene scene;
+    if (!a.direct)
+      scene = makeScene(a, description);
     if (!a.saveSnapshot.empty())
       vfray::writeSnapshot(a.saveSnapshot, scene);
 
     const auto t0 = std::chrono::steady_clock::now();
-    const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(scene.mesh));
+    const vfray::Layout layout =
+      a.direct ? directLayout(a, scene, description) : vfray::buildLayout(vfray::arraysOf(scene.mesh));
     const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const vfray::TFTable tf(scene.tf);
     const auto& st = layout.stats;
@@ -549,6 +631,7 @@ int main(int argc, char** argv)
     vfray::RenderStats stats, firstStats;
     std::vector<double> times, hostTimes, copyTimes, timesOff, ratios;
     std::size_t steps = 0;
+    double toFirstFrameMs = 0.0;
     const vfray::RenderOptions optOff = interleave ? without(opt, a.interleave) : opt;
     vfray::Image imageOff;
     vfray::RenderStats statsOff, firstStatsOff;
@@ -571,6 +654,7 @@ int main(int argc, char** argv)
         renderer.render(layout, tf, cam, optOff, imageOff, &statsOff);
       if (f == 0)
       {
+        toFirstFrameMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         // An 8-bit frame's float image, which the error and the image written are of.
         if (eightBit)
           renderer.floatImage(first);
@@ -664,6 +748,10 @@ int main(int argc, char** argv)
         same ? "identical, RGBA and depth" : "different", worst);
     }
     std::printf("tet steps/s: %.3g\n", double(steps) / (double(a.frames) * ms * 1e-3));
+    // From the host's arrays (with --direct, from nothing) to the first image on the host:
+    // the layout build, the uploads and the first frame.
+    std::printf(
+      "time to first frame: %.1f ms (layout build %.1f ms, then uploads and the frame)\n", toFirstFrameMs, buildMs);
 
     if (a.compareOpenMP)
     {

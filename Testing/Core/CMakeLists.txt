@@ -31,7 +31,7 @@ function(vfray_image_test_executable name)
 endfunction()
 
 # Image tests, on OpenMP and again on the device with each schedule.
-set(VFRAY_IMAGE_TESTS test_render test_scale test_tangled test_fuzz test_stiff test_transparent test_cell_scalars test_specialise test_footprint)
+set(VFRAY_IMAGE_TESTS test_render test_scale test_tangled test_fuzz test_stiff test_transparent test_cell_scalars test_specialise test_footprint test_grid_layout)
 foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   vfray_image_test_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)

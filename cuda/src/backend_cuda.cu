@@ -278,7 +278,7 @@ void CudaRenderer::checkFrame(const Layout& layout, const Camera& camera) const
   const std::size_t numPixels = std::size_t(W) * std::size_t(H);
   if (W <= 0 || H <= 0 || numPixels >= std::numeric_limits<uint32_t>::max() / 2)
     throw Error("render: image size out of range");
-  if (layout.tetList.empty())
+  if (layout.stats.numTets == 0)
     throw Error("render: empty layout");
 }
 

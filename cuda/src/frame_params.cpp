@@ -173,7 +173,7 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
     F.trace.psi = psiTableView();
   F.trace.maxSteps = opt.maxStepsPerRay
     ? opt.maxStepsPerRay
-    : uint32_t(std::min<std::size_t>(2 * layout.tetList.size() + 64, std::numeric_limits<uint32_t>::max()));
+    : uint32_t(std::min<std::size_t>(2 * layout.stats.numTets + 64, std::numeric_limits<uint32_t>::max()));
   F.camera = camera;
   F.farDepth = opt.farDepth;
   F.specialise = opt.specialise;
@@ -183,6 +183,9 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
     const glm::vec3 lo = layout.frame.boundsMin, hi = layout.frame.boundsMax;
     if (glm::all(glm::greaterThanEqual(camera.eye, lo)) && glm::all(glm::lessThanEqual(camera.eye, hi)))
     {
+      if (layout.tetList.empty())
+        throw Error("render: the eye is inside the bounds of a layout made without a tet list (gridLayout), "
+                    "where its tet cannot be found; place the eye outside the mesh's bounds");
       double margin = 1.0;
       F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar, &margin);
       if (F.eyeTet >= 0)

@@ -86,11 +86,14 @@ glm::dvec3 foldedCube(const glm::dvec3& p)
   return { p.x + 0.3 * std::sin(2.0 * kPi * p.x) * sy * sy * sz * sz, p.y, p.z + 0.45 * sz * sx * sx * sy * sy };
 }
 
+double defaultSceneField(const glm::dvec3& p)
+{
+  return std::sin(4.0 * p.x + 1.0) * std::cos(3.0 * p.y) * std::cos(2.5 * p.z) + 0.6 * p.z;
+}
+
 HostMesh defaultSceneMesh(int n)
 {
-  return structuredTets(n, 4 * n, n, HexSplit::Six, cShell, [](const glm::dvec3& p) {
-    return std::sin(4.0 * p.x + 1.0) * std::cos(3.0 * p.y) * std::cos(2.5 * p.z) + 0.6 * p.z;
-  });
+  return structuredTets(n, 4 * n, n, HexSplit::Six, cShell, defaultSceneField);
 }
 
 namespace

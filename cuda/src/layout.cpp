@@ -5,6 +5,7 @@
 #include "vfray/host_memory.h"
 #include "vfray/layout.h"
 #include "parallel_errors.h"
+#include "tet_orientation.h"
 
 #include <algorithm>
 #include <atomic>
@@ -70,17 +71,6 @@ std::string tetString(const MeshArrays& m, std::size_t t)
   s << "tet " << t << " (points " << m.tets[4 * t] << ", " << m.tets[4 * t + 1] << ", " << m.tets[4 * t + 2] << ", "
     << m.tets[4 * t + 3] << ")";
   return s.str();
-}
-
-/// Six times the signed volume, in double, and the tet's longest squared edge.
-double orientation(const glm::vec4* v, const glm::ivec4& t, double& longest2)
-{
-  const glm::dvec3 a(v[t.x]), b(v[t.y]), c(v[t.z]), d(v[t.w]);
-  const glm::dvec3 e[6] = { b - a, c - a, d - a, c - b, d - b, d - c };
-  longest2 = 0.0;
-  for (const auto& x : e)
-    longest2 = std::max(longest2, glm::dot(x, x));
-  return glm::dot(e[0], glm::cross(e[1], e[2]));
 }
 
 /// conTet and extFaces from the tets' face keys, sorted so that the two tets of an
@@ -256,7 +246,7 @@ void setScalarRange(Layout& L)
 void updateScalars(Layout& L, const float* values, std::size_t count)
 {
   const bool perTet = L.stats.cellScalars;
-  const std::size_t want = perTet ? L.tetList.size() : L.vertList.size();
+  const std::size_t want = perTet ? L.stats.numTets : L.vertList.size();
   if (!values || count != want)
     throw Error("mesh: updateScalars got " + std::to_string(values ? count : 0) + " values for a layout of " +
       std::to_string(want) + (perTet ? " tets (cell scalars)" : " points (point scalars)"));
@@ -327,7 +317,7 @@ MeshView Layout::view() const
   v.zeroVolume = zeroVolume.empty() ? nullptr : zeroVolume.data();
   v.anyZeroVolume = !zeroVolume.empty();
   v.cellScalars = cellScalars.empty() ? nullptr : cellScalars.data();
-  v.numTets = uint32_t(tetList.size());
+  v.numTets = uint32_t(stats.numTets);
   v.numExtFaces = uint32_t(extFaces.size());
   return v;
 }
@@ -353,12 +343,17 @@ void boundsOf(const float* p, std::size_t n, std::size_t stride, glm::dvec3& lo,
   hi = { hx, hy, hz };
 }
 
-/// The layout's frame for the input's points (LayoutFrame); its bounds are set once the
-/// points are in it. Throws Error for an extent beyond kMaxExtent.
+/// The layout's frame for the input's points (LayoutFrame).
 LayoutFrame frameOf(const MeshArrays& m)
 {
   glm::dvec3 lo, hi;
   boundsOf(m.points, m.numPoints, 3, lo, hi);
+  return layoutFrame(lo, hi, m.origin);
+}
+} // namespace
+
+LayoutFrame layoutFrame(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& origin)
+{
   const glm::dvec3 size = hi - lo;
   const double extent = std::max(std::max(size.x, size.y), size.z);
   if (!(extent <= kMaxExtent))
@@ -378,10 +373,12 @@ LayoutFrame frameOf(const MeshArrays& m)
     e = std::min(127, std::max(-126, e - 1));
   }
   f.scale = std::ldexp(1.0f, e);
-  f.origin = m.origin;
+  f.origin = origin;
   return f;
 }
 
+namespace
+{
 Layout build(const MeshArrays& m)
 {
   if (m.numPoints == 0 || m.numTets == 0)
@@ -453,7 +450,7 @@ Layout build(const MeshArrays& m)
     glm::ivec4 tet{ int(v[0]), int(v[1]), int(v[2]), int(v[3]) };
     double longest2 = 0.0;
     const double det = orientation(L.vertList.data(), tet, longest2);
-    if (std::fabs(det) <= 1e-10 * longest2 * std::sqrt(longest2))
+    if (hasZeroVolume(det, longest2))
     {
       ++zero;
 #pragma omp atomic

@@ -199,10 +199,16 @@ CameraDesc orbitCamera(
 {
   double b[6];
   meshBounds(mesh, b);
+  return orbitCamera(b, azimuthDeg, elevationDeg, viewAngle, width, height);
+}
+
+CameraDesc orbitCamera(
+  const double bounds[6], double azimuthDeg, double elevationDeg, double viewAngle, int width, int height)
+{
   CameraDesc cam;
   cam.width = width;
   cam.height = height;
-  cam = resetCamera(cam, b);
+  cam = resetCamera(cam, bounds);
   cam.viewAngle = viewAngle;
   cam = azimuth(cam, azimuthDeg);
   return elevation(cam, elevationDeg);

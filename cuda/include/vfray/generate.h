@@ -36,7 +36,10 @@ glm::dvec3 cShell(const glm::dvec3& p);
 /// (a tangled mesh, as a crash simulation's folded region). The boundary stays put.
 glm::dvec3 foldedCube(const glm::dvec3& p);
 
-/// The embedded default scene's mesh: the C shell with a smooth analytic field.
+/// The embedded default scene's field.
+double defaultSceneField(const glm::dvec3& p);
+/// The embedded default scene's mesh: an n x 4n x n grid over the C shell with
+/// defaultSceneField.
 HostMesh defaultSceneMesh(int n);
 
 /// Splits every tet into 8 (edge midpoints; the inner octahedron along its shortest

@@ -205,6 +205,11 @@ constexpr std::size_t kMaxTets = std::size_t(1) << 29;
 /// the transfer function's unit distance measures them) stay below float's maximum.
 constexpr double kMaxExtent = 1e38;
 
+/// The frame of a layout whose points (world coordinates less `origin`) lie within
+/// [lo, hi]: the scale as LayoutFrame says, its bounds left for the caller to set once
+/// the points are in it. Throws vfray::Error for an extent beyond kMaxExtent.
+LayoutFrame layoutFrame(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& origin);
+
 /// Validates the input and builds the layout in O(n log n), in parallel. Throws
 /// vfray::Error naming the problem (and the first offending point or cell) for NaN or
 /// infinite coordinates or scalars, out-of-range ids, a vertex repeated in a tet, a face

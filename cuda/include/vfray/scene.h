@@ -45,6 +45,9 @@ void meshBounds(const HostMesh& mesh, double bounds[6]);
 /// then the view angle set, then azimuth and elevation about the focal point.
 CameraDesc orbitCamera(
   const HostMesh& mesh, double azimuthDeg, double elevationDeg, double viewAngle, int width, int height);
+/// The same for a mesh of these bounds (xmin, xmax, ymin, ymax, zmin, zmax).
+CameraDesc orbitCamera(
+  const double bounds[6], double azimuthDeg, double elevationDeg, double viewAngle, int width, int height);
 
 /// Blue (0.2, 0.2, 1) -> green (0.2, 1, 0.2) -> red (1, 0.2, 0.2) at min, mid, max of
 /// [smin, smax]; opacity linear 0 -> maxOpacity.
