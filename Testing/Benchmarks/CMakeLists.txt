@@ -16,7 +16,9 @@ add_executable(vfray-encoding vfray_encoding.cpp)
 target_link_libraries(vfray-encoding PRIVATE vfray_core)
 target_compile_options(vfray-encoding PRIVATE ${VFRAY_WARNINGS})
 add_test(NAME vfray-encoding.default COMMAND vfray-encoding --scene default --n 8)
-set_tests_properties(vfray-encoding.default PROPERTIES LABELS core)
+# A layer of 6,400 cells: neighbours 38,400 tets apart, so wide records.
+add_test(NAME vfray-encoding.wide COMMAND vfray-encoding --scene default --n 40)
+set_tests_properties(vfray-encoding.default vfray-encoding.wide PROPERTIES LABELS core)
 
 # Out of memory (a virtual-memory limit): an error naming what ran out, never an abort,
 # for the frame's image, the layout build and mesh refinement.

@@ -36,7 +36,7 @@ bench() {
   "$BENCH" --backend cuda --frames 60 --warmup 5 "$@" > "$OUT/bench-$name.log" 2>&1
   local rc=$?
   say "-- $name (rc $rc): $*"
-  grep -E "^(mesh|layout build|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|time to first|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
+  grep -E "^(mesh|layout build|records|image|features|bytes|ms/frame|skip|with/without|rays|tet steps|time to first|difference|error|CUDA not|uploads)" "$OUT/bench-$name.log" | tee -a "$SUMMARY"
 }
 
 # The carried VTK build's environment and an X server, once per call (after the step vtk

@@ -38,13 +38,16 @@ const char* kUsageHead = R"(usage: vfray-bench [options]
   --scene NAME          generated scene: default (non-convex C shell), grid (unit cube)
   --n N                 cells per axis of a generated scene (default 16)
   --refine K            split every tet into 8, K times
-  --direct              build a generated scene's layout from its grid (gridLayout: 16 B
-                        a tet and a point on the host as on the device, no face sort),
+  --direct              build a generated scene's layout from its grid (gridLayout: what
+                        the device holds is all the host holds, no face sort),
                         for meshes of billions of tets; --scene and --n pick the grid
                         (default: n x 4n x n cells, 24 n^3 tets); not with --snapshot,
                         --mesh, --refine, --eye-inside, --cell-scalars, --split-cells,
                         --reference, --uploads or --save-snapshot
   --size WxH            image size (default: the scene's, 512x512 for generated)
+  --records WIDTH       the compact topology's records: auto (the layout's choice),
+                        narrow (12 B, 16-bit differences) or wide (16 B, 24-bit), for
+                        ablations; not with --direct
 )";
 const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all)
   --frames N            timed frames (default 10)
@@ -130,7 +133,7 @@ void printNames(const vfray::EnumTable<E, N>& table)
 
 struct Args
 {
-  std::string snapshot, mesh, scene = "default", image, saveSnapshot, tf;
+  std::string snapshot, mesh, scene = "default", image, saveSnapshot, tf, records = "auto";
   vfray::Backend backend = vfray::Backend::Auto;
   vfray::Schedule schedule = vfray::Schedule::Pixel;
   vfray::IntegrationMode integration = vfray::IntegrationMode::Exact;
@@ -188,6 +191,8 @@ Args parse(int argc, char** argv)
       a.refine = std::stoi(value());
     else if (k == "--direct")
       a.direct = true;
+    else if (k == "--records")
+      a.records = value();
     else if (k == "--size")
     {
       const std::string v = value();
@@ -486,7 +491,7 @@ std::vector<vfray::HeldArray> meshArrays(
     return r.heldArrays();
   const vfray::CompactTopology& C = L.compact;
   std::vector<vfray::HeldArray> all = { { "vertList", L.vertList.size() * sizeof(glm::vec4) },
-    { "tet records", C.tets.size() * sizeof(glm::uvec4) },
+    { "tet records", C.words.size() * sizeof(uint32_t) },
     { "escape table", (C.escapeSlots.size() + C.escapeTets.size()) * sizeof(uint64_t) },
     { "boundary faces", C.boundary.size() * sizeof(vfray::BoundaryFace) },
     { "cell scalars", L.cellScalars.size() * sizeof(float) },
@@ -593,8 +598,18 @@ int main(int argc, char** argv)
       vfray::writeSnapshot(a.saveSnapshot, scene);
 
     const auto t0 = std::chrono::steady_clock::now();
-    const vfray::Layout layout =
+    vfray::Layout built =
       a.direct ? directLayout(a, scene, description) : vfray::buildLayout(vfray::arraysOf(scene.mesh));
+    if (a.records != "auto")
+    {
+      if (a.records != "narrow" && a.records != "wide")
+        throw vfray::Error("--records takes auto, narrow or wide, not '" + a.records + "'");
+      if (a.direct)
+        throw vfray::Error("--records takes a layout built from a mesh: not with --direct");
+      built.compact = vfray::buildCompactTopology(
+        built, vfray::kMaxDelta, a.records == "narrow" ? vfray::RecordWidth::Narrow : vfray::RecordWidth::Wide);
+    }
+    const vfray::Layout& layout = built;
     const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const vfray::TFTable tf(scene.tf);
     const auto& st = layout.stats;
@@ -602,6 +617,9 @@ int main(int argc, char** argv)
     std::printf("mesh: %zu points, %zu tets, %zu faces, %zu boundary faces, %zu zero-volume, %zu reoriented\n",
       st.numPoints, st.numTets, st.numFaces, st.numBoundaryFaces, st.numZeroVolume, st.numReoriented);
     std::printf("layout build: %.1f ms\n", buildMs);
+    std::printf("records: %s, %zu neighbours escaped\n",
+      layout.compact.narrow ? "narrow (12 B, 16-bit differences)" : "wide (16 B, 24-bit differences)",
+      layout.compact.escapeSlots.size());
 
     vfray::RenderOptions opt;
     opt.numThreads = a.threads > 0 ? a.threads : omp_get_max_threads();

@@ -101,7 +101,7 @@ NeighbourCounts neighbourDistances(const vfray::Layout& layout, const std::vecto
       if (d >= -127 && d <= 127)
         ++c.near8;
       // Two values of each width are taken by the boundary and far markers.
-      if (d >= -32766 && d <= 32766)
+      if (d >= -vfray::kMaxNarrowDelta && d <= vfray::kMaxNarrowDelta)
         ++c.near16;
       else
         ++c.far;
@@ -225,21 +225,23 @@ int main(int argc, char** argv)
     for (const Row& r : rows)
       std::printf("%-10s %10.2f %10.2f %10.2f %10.2f\n", r.name, perTet(r.vertices, tets), perTet(r.topology, tets),
         perTet(r.boundary, tets), perTet(r.vertices + r.topology + r.boundary, tets));
-    // delta24 in the order as built is what buildCompactTopology makes: its escapes
-    // must be the ones counted here.
-    const vfray::CompactTopology built = vfray::buildCompactTopology(layout);
-    if (built.escapeSlots.size() != asBuilt.far24)
+    // The layout's records are delta16's (narrow) or delta24's in the order as built
+    // (RecordWidth): their escapes must be the ones counted here, and their bytes, counted
+    // as the rows are, what the layout holds.
+    const bool narrow = layout.compact.narrow;
+    const std::size_t far = narrow ? asBuilt.far : asBuilt.far24;
+    const char* name = narrow ? "delta16" : "delta24";
+    if (layout.compact.escapeSlots.size() != far)
     {
-      std::fprintf(stderr, "vfray-encoding: buildCompactTopology escapes %zu references, the count here %zu\n",
-        built.escapeSlots.size(), asBuilt.far24);
+      std::fprintf(stderr, "vfray-encoding: the layout's records (%s) escape %zu references, the count here %zu\n",
+        name, layout.compact.escapeSlots.size(), far);
       return 1;
     }
-    // delta24 as built, counted as the rows are, must be what the layout holds.
-    const double held = perTet(verts + 16.0 * double(tets) + 16.0 * double(asBuilt.far24) + extXor, tets);
-    std::printf("layout.bytesPerTet(): %.2f\n", layout.bytesPerTet());
+    const double held = perTet(verts + (narrow ? 12.0 : 16.0) * double(tets) + 16.0 * double(far) + extXor, tets);
+    std::printf("layout.bytesPerTet(): %.2f (%s records)\n", layout.bytesPerTet(), name);
     if (std::abs(held - layout.bytesPerTet()) > 1e-9 * held)
     {
-      std::fprintf(stderr, "vfray-encoding: delta24 as built (%.6f) is not the layout's bytes per tet (%.6f)\n", held,
+      std::fprintf(stderr, "vfray-encoding: %s as built (%.6f) is not the layout's bytes per tet (%.6f)\n", name, held,
         layout.bytesPerTet());
       return 1;
     }

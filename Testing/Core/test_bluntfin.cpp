@@ -31,10 +31,13 @@ TEST(BluntFin, LayoutCounts)
   // smallest are slivers of relative volume 1.7e-7, which are rendered.
   EXPECT_EQ(L.stats.numZeroVolume, 77u);
   std::printf("Blunt Fin: %.2f bytes/tet\n", L.bytesPerTet());
-  // What the backends hold (Layout::bytes): 16 B a point, 16 B a tet of compact
-  // topology (with the zero-volume flags) and 16 B a boundary face, 20.65 B a tet; the
-  // paper's layout held 38.
-  EXPECT_LT(L.bytesPerTet(), 21.0);
+  // What the backends hold (Layout::bytes): 16 B a point, 12 B a tet of compact topology
+  // (narrow records, no neighbour 2^15 tets away; with the zero-volume flags) and 16 B a
+  // boundary face: 16.65 B a tet, the target's 20 with room; the paper's layout held 38.
+  EXPECT_TRUE(L.compact.narrow);
+  EXPECT_TRUE(L.compact.escapeSlots.empty());
+  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * 40960 + 12.0 * 187395 + 16.0 * 13516) / 187395.0);
+  EXPECT_LE(L.bytesPerTet(), 20.0);
 }
 
 // Acceptance scene: camera reset to the bounds, azimuth 30, elevation 20, view angle 30;

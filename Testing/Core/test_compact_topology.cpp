@@ -51,6 +51,13 @@ uint64_t conTetNeighbour(const vfray::Layout& layout, std::size_t t, int i)
   return code < 0 ? vfray::kNoNeighbour : uint64_t(uint32_t(code) >> 2);
 }
 
+/// Each record width with no escapes and with differences capped at 3, which escapes most.
+std::vector<std::pair<int64_t, vfray::RecordWidth>> widths()
+{
+  return { { vfray::kMaxDelta, vfray::RecordWidth::Wide }, { vfray::kMaxDelta, vfray::RecordWidth::Narrow },
+    { int64_t(3), vfray::RecordWidth::Wide }, { int64_t(3), vfray::RecordWidth::Narrow } };
+}
+
 /// A case's layout and transfer function, the trace parameters over them (P), and the
 /// same with no tetList, conTet or extFaces in the view (PC), which the compact
 /// traversal must do without.
@@ -88,49 +95,61 @@ bool sameBits(float a, float b)
 
 TEST(CompactTopology, FieldsHoldEveryDifference)
 {
-  // The extremes are neither marker.
-  EXPECT_NE(-vfray::kMaxDelta, int64_t(vfray::kDeltaFar));
-  EXPECT_NE(-vfray::kMaxDelta, int64_t(vfray::kDeltaBoundary));
-  for (int slot = 0; slot < 4; ++slot)
-    for (int32_t v : { int32_t(0), int32_t(1), int32_t(-1), int32_t(vfray::kMaxDelta), int32_t(-vfray::kMaxDelta),
-           vfray::kDeltaBoundary, vfray::kDeltaFar, int32_t(123456), int32_t(-654321) })
-    {
-      // The other fields hold something else, which must survive.
-      glm::uvec4 c(0x12345678u, 0xffffffffu, 0xffffffffu, 0xffffffffu);
-      for (int other = 0; other < 4; ++other)
-        vfray::setDeltaField(c, other, other == slot ? v : int32_t(-7 - other));
-      EXPECT_EQ(vfray::deltaField(c, slot), v) << "slot " << slot;
-      for (int other = 0; other < 4; ++other)
+  for (bool narrow : { false, true })
+  {
+    const int64_t most = narrow ? vfray::kMaxNarrowDelta : vfray::kMaxDelta;
+    // The extremes are neither marker.
+    EXPECT_NE(-most, int64_t(vfray::kDeltaFar));
+    EXPECT_NE(-most, int64_t(vfray::kDeltaBoundary));
+    for (int slot = 0; slot < 4; ++slot)
+      for (int32_t v : { int32_t(0), int32_t(1), int32_t(-1), int32_t(most), int32_t(-most), vfray::kDeltaBoundary,
+             vfray::kDeltaFar, int32_t(most / 3), int32_t(-most / 5) })
       {
-        if (other != slot)
+        // The other fields hold something else, which must survive.
+        glm::uvec4 c(0x12345678u, 0xffffffffu, 0xffffffffu, 0xffffffffu);
+        for (int other = 0; other < 4; ++other)
+          vfray::setDeltaField(c, other, other == slot ? v : int32_t(-7 - other), narrow);
+        EXPECT_EQ(vfray::deltaField(c, slot, narrow), v) << "slot " << slot << (narrow ? " narrow" : " wide");
+        for (int other = 0; other < 4; ++other)
         {
-          EXPECT_EQ(vfray::deltaField(c, other), -7 - other) << "slot " << other << " beside " << slot;
+          if (other != slot)
+          {
+            EXPECT_EQ(vfray::deltaField(c, other, narrow), -7 - other) << "slot " << other << " beside " << slot;
+          }
+        }
+        EXPECT_EQ(c.x, 0x12345678u);
+        if (narrow)
+        {
+          EXPECT_EQ(c.w, 0xffffffffu); // not a narrow record's
         }
       }
-      EXPECT_EQ(c.x, 0x12345678u);
-    }
+  }
 }
 
 // Tet indices past 2^32, as a mesh of billions of tets has: differences from them, and
-// escaped neighbours, come back whole.
+// escaped neighbours, come back whole, in records of either width.
 TEST(CompactTopology, NeighboursPastTwoToTheThirtyTwo)
 {
   const uint64_t tet = (uint64_t(1) << 32) + 12345;
-  glm::uvec4 record(0u);
-  vfray::setDeltaField(record, 0, int32_t(vfray::kMaxDelta));
-  vfray::setDeltaField(record, 1, int32_t(-vfray::kMaxDelta));
-  vfray::setDeltaField(record, 2, vfray::kDeltaBoundary);
-  vfray::setDeltaField(record, 3, vfray::kDeltaFar);
-  // Other tets' escapes around this one's, as a sorted table has them.
-  const std::vector<uint64_t> slots = { 17, tet * 4 + 1, tet * 4 + 3, (tet + 1) * 4, uint64_t(9) << 34 };
-  const std::vector<uint64_t> far = { 1, 2, uint64_t(5) << 32, 4, 5 };
-  const vfray::EscapeTable escapes{ slots.data(), far.data(), slots.size() };
-  EXPECT_EQ(vfray::neighbourOf(record, tet, 0, escapes), tet + uint64_t(vfray::kMaxDelta));
-  EXPECT_EQ(vfray::neighbourOf(record, tet, 1, escapes), tet - uint64_t(vfray::kMaxDelta));
-  EXPECT_EQ(vfray::neighbourOf(record, tet, 2, escapes), vfray::kNoNeighbour);
-  EXPECT_EQ(vfray::neighbourOf(record, tet, 3, escapes), uint64_t(5) << 32);
-  for (std::size_t k = 0; k < slots.size(); ++k)
-    EXPECT_EQ(escapes.find(slots[k]), far[k]);
+  for (bool narrow : { false, true })
+  {
+    const int64_t most = narrow ? vfray::kMaxNarrowDelta : vfray::kMaxDelta;
+    glm::uvec4 record(0u);
+    vfray::setDeltaField(record, 0, int32_t(most), narrow);
+    vfray::setDeltaField(record, 1, int32_t(-most), narrow);
+    vfray::setDeltaField(record, 2, vfray::kDeltaBoundary, narrow);
+    vfray::setDeltaField(record, 3, vfray::kDeltaFar, narrow);
+    // Other tets' escapes around this one's, as a sorted table has them.
+    const std::vector<uint64_t> slots = { 17, tet * 4 + 1, tet * 4 + 3, (tet + 1) * 4, uint64_t(9) << 34 };
+    const std::vector<uint64_t> far = { 1, 2, uint64_t(5) << 32, 4, 5 };
+    const vfray::EscapeTable escapes{ slots.data(), far.data(), slots.size() };
+    EXPECT_EQ(vfray::neighbourOf(record, tet, 0, escapes, narrow), tet + uint64_t(most));
+    EXPECT_EQ(vfray::neighbourOf(record, tet, 1, escapes, narrow), tet - uint64_t(most));
+    EXPECT_EQ(vfray::neighbourOf(record, tet, 2, escapes, narrow), vfray::kNoNeighbour);
+    EXPECT_EQ(vfray::neighbourOf(record, tet, 3, escapes, narrow), uint64_t(5) << 32);
+    for (std::size_t k = 0; k < slots.size(); ++k)
+      EXPECT_EQ(escapes.find(slots[k]), far[k]);
+  }
 }
 
 TEST(CompactTopology, EveryNeighbourDecodes)
@@ -138,9 +157,12 @@ TEST(CompactTopology, EveryNeighbourDecodes)
   for (const Case& c : meshes())
   {
     const vfray::Layout layout = vfray::buildLayout(vfray::arraysOf(c.mesh));
-    for (int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
+    // The layout's own choice of width for these small meshes is narrow.
+    EXPECT_TRUE(layout.compact.narrow) << c.name;
+    for (const auto& [maxDelta, width] : widths())
     {
-      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
+      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta, width);
+      EXPECT_EQ(topo.narrow, width == vfray::RecordWidth::Narrow);
       const vfray::CompactView v = topo.view();
       std::size_t checked = 0;
       for (std::size_t t = 0; t < layout.tetList.size(); ++t)
@@ -149,21 +171,22 @@ TEST(CompactTopology, EveryNeighbourDecodes)
         const int ids[4] = { tv.x, tv.y, tv.z, tv.w };
         int rank[4];
         vfray::vertexRanks(ids, rank);
-        ASSERT_EQ(vfray::xorOfIds(topo.tets[t]), tv.x ^ tv.y ^ tv.z ^ tv.w);
-        ASSERT_EQ((topo.tets[t].x & vfray::kZeroVolumeBit) != 0, layout.view().isZeroVolume(uint32_t(t)));
+        ASSERT_EQ(vfray::xorOfIds(topo.record(t)), tv.x ^ tv.y ^ tv.z ^ tv.w);
+        ASSERT_EQ(v.zeroVolume(t), layout.view().isZeroVolume(uint32_t(t)));
         for (int i = 0; i < 4; ++i, ++checked)
           ASSERT_EQ(v.neighbour(t, rank[i]), conTetNeighbour(layout, t, i))
             << c.name << " tet " << t << " vertex " << i;
       }
-      std::printf("%s, differences to %lld: %zu tets, %zu neighbours checked, %zu escaped, %.2f bytes/tet\n", c.name,
-        (long long)maxDelta, layout.tetList.size(), checked, topo.escapeSlots.size(),
-        double(topo.bytes()) / double(layout.tetList.size()));
+      std::printf("%s, %s records, differences to %lld: %zu tets, %zu neighbours checked, %zu escaped, %.2f "
+                  "bytes/tet\n",
+        c.name, topo.narrow ? "narrow" : "wide", (long long)maxDelta, layout.tetList.size(), checked,
+        topo.escapeSlots.size(), double(topo.bytes()) / double(layout.tetList.size()));
       if (std::string(c.name) == "flattened")
       {
         EXPECT_GT(layout.stats.numZeroVolume, 0u);
       }
       if (maxDelta == vfray::kMaxDelta)
-        EXPECT_EQ(topo.escapeSlots.size(), 0u) << c.name;
+        EXPECT_EQ(topo.escapeSlots.size(), 0u) << c.name; // both widths: no neighbour 2^15 away
       else
         EXPECT_GT(topo.escapeSlots.size(), layout.tetList.size()) << c.name;
     }
@@ -180,9 +203,9 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
     const vfray::TraceParams& P = traced.P;
     const vfray::TraceParams& PC = traced.PC;
     const vfray::Camera cam = vfray::localCamera(layout.frame, vfray::orbitCamera(c.mesh, 35.0, 25.0, 30.0, 40, 40));
-    for (int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
+    for (const auto& [maxDelta, width] : widths())
     {
-      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta);
+      const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, maxDelta, width);
       vfray::DirectFetch direct;
       vfray::CompactFetch compact;
       vfray::TraceParams PT = PC;
@@ -219,8 +242,8 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
             ASSERT_TRUE(sameBits(a.tCursor, b.tCursor)) << c.name;
           }
         }
-      std::printf("%s, differences to %lld: %zu entries traced, %zu steps, the same bit for bit\n", c.name,
-        (long long)maxDelta, rays, steps);
+      std::printf("%s, %s records, differences to %lld: %zu entries traced, %zu steps, the same bit for bit\n", c.name,
+        topo.narrow ? "narrow" : "wide", (long long)maxDelta, rays, steps);
       EXPECT_GT(rays, 100u) << c.name;
     }
   }
@@ -237,7 +260,7 @@ TEST(CompactTopology, StartsInsideAsTetListAndConTet)
     const vfray::Layout& layout = traced.layout;
     const vfray::TraceParams& P = traced.P;
     const vfray::TraceParams& PC = traced.PC;
-    const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, 3);
+    const vfray::CompactTopology topo = vfray::buildCompactTopology(layout, 3, vfray::RecordWidth::Narrow);
     vfray::TraceParams PT = PC;
     PT.mesh.topo = topo.view();
     std::size_t rays = 0, steps = 0;

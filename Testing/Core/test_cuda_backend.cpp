@@ -299,7 +299,7 @@ TEST(CudaMemory, HoldsOnlyWhatTheSceneRenders)
   // a mesh this small), and the transfer function.
   ASSERT_TRUE(f.layout.compact.escapeSlots.empty());
   const std::size_t need = f.layout.vertList.size() * sizeof(glm::vec4) +
-    f.layout.compact.tets.size() * sizeof(glm::uvec4) + f.layout.compact.boundary.size() * sizeof(vfray::BoundaryFace) +
+    f.layout.compact.words.size() * sizeof(uint32_t) + f.layout.compact.boundary.size() * sizeof(vfray::BoundaryFace) +
     tfBytes;
   vfray::CudaRenderer r;
   vfray::Image img;

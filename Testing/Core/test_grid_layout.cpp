@@ -38,7 +38,9 @@ struct Case
 std::vector<Case> cases()
 {
   return { { "cube", { 5, 4, 3 }, vfray::unitCube }, { "shell", { 4, 16, 4 }, vfray::cShell },
-    { "mirrored", { 3, 5, 4 }, mirrored } };
+    { "mirrored", { 3, 5, 4 }, mirrored },
+    // 5,600 cells a layer: neighbours 33,600 tets apart, past 16 bits, so wide records.
+    { "wide", { 80, 70, 2 }, vfray::unitCube } };
 }
 
 bool sameFace(const vfray::BoundaryFace& a, const vfray::BoundaryFace& b)
@@ -64,9 +66,12 @@ TEST(GridLayout, BuildLayoutsArraysBitForBit)
     EXPECT_TRUE(grid.tetList.empty() && grid.conTet.empty() && grid.extFaces.empty());
     ASSERT_EQ(grid.vertList.size(), built.vertList.size());
     EXPECT_EQ(0, std::memcmp(grid.vertList.data(), built.vertList.data(), built.vertList.size() * sizeof(glm::vec4)));
-    ASSERT_EQ(grid.compact.tets.size(), built.compact.tets.size());
+    EXPECT_EQ(grid.compact.narrow, built.compact.narrow);
+    EXPECT_EQ(grid.compact.narrow, vfray::gridRecordsNarrow(c.cells));
+    ASSERT_EQ(grid.compact.words.size(), built.compact.words.size());
     EXPECT_EQ(0,
-      std::memcmp(grid.compact.tets.data(), built.compact.tets.data(), built.compact.tets.size() * sizeof(glm::uvec4)));
+      std::memcmp(
+        grid.compact.words.data(), built.compact.words.data(), built.compact.words.size() * sizeof(uint32_t)));
     EXPECT_TRUE(grid.compact.escapeSlots.empty() && built.compact.escapeSlots.empty());
     // The same faces, wound the same way; gridLayout lists them in tet order.
     std::vector<vfray::BoundaryFace> a = grid.compact.boundary, b = built.compact.boundary;
@@ -129,6 +134,7 @@ TEST(GridLayout, RecordsHoldPast2To31Tets)
 {
   const vfray::GridCells g{ 800, 800, 1100 };
   ASSERT_NO_THROW(vfray::checkGridCells(g));
+  ASSERT_FALSE(vfray::gridRecordsNarrow(g)); // a layer of 3.84M tets: 24-bit fields
   ASSERT_GT(g.numTets(), uint64_t(1) << 31);
   const uint64_t n = g.numTets();
   std::vector<uint64_t> probes;
@@ -146,7 +152,7 @@ TEST(GridLayout, RecordsHoldPast2To31Tets)
     ASSERT_TRUE(std::is_sorted(tv, tv + 4));
     for (int slot = 0; slot < 4; ++slot)
     {
-      const uint64_t nb = vfray::neighbourOf(rec, t, slot, {});
+      const uint64_t nb = vfray::neighbourOf(rec, t, slot, {}, false);
       if (nb == vfray::kNoNeighbour)
       {
         ++boundary;
@@ -165,7 +171,8 @@ TEST(GridLayout, RecordsHoldPast2To31Tets)
           back = k; // the neighbour's vertex off the shared face: its slot names t
       ASSERT_EQ(shared, 3) << "tet " << t << " slot " << slot;
       ASSERT_GE(back, 0);
-      ASSERT_EQ(vfray::neighbourOf(vfray::gridTetRecord(g, nb), nb, back, {}), t) << "tet " << t << " slot " << slot;
+      ASSERT_EQ(vfray::neighbourOf(vfray::gridTetRecord(g, nb), nb, back, {}, false), t)
+        << "tet " << t << " slot " << slot;
       // What traversal decodes: the fourth vertex from the XOR and three face ids.
       int face[3], f = 0;
       for (int k = 0; k < 4; ++k)

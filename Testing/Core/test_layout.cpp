@@ -140,11 +140,12 @@ TEST(Layout, BytesPerTetCountsEveryArray)
   EXPECT_TRUE(L.zeroVolume.empty());
   EXPECT_EQ(L.view().zeroVolume, nullptr);
   const double nt = double(L.stats.numTets);
-  // What the backends hold: vertices, 16 B a tet of compact topology (no escapes in a
-  // mesh this small), 16 B a boundary face. The host keeps tetList, conTet and extFaces
-  // beside them.
+  // What the backends hold: vertices, 12 B a tet of compact topology (narrow records, no
+  // escapes in a mesh this small), 16 B a boundary face. The host keeps tetList, conTet
+  // and extFaces beside them.
   ASSERT_TRUE(L.compact.escapeSlots.empty());
-  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 16.0 * nt + 16.0 * L.stats.numBoundaryFaces) / nt);
+  ASSERT_TRUE(L.compact.narrow);
+  EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 12.0 * nt + 16.0 * L.stats.numBoundaryFaces) / nt);
   EXPECT_EQ(L.hostBytes(), L.bytes() + std::size_t(32.0 * nt + 4.0 * double(L.stats.numBoundaryFaces)));
 
   // One flattened tet: the bitset, one bit per tet in 32-bit words.
@@ -157,7 +158,7 @@ TEST(Layout, BytesPerTetCountsEveryArray)
   ASSERT_GT(Z.stats.numZeroVolume, 0u);
   // The records hold the flags, in the bit their XOR leaves free: no bitset on the
   // device, which the host keeps for itself.
-  EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 16.0 * nt + 16.0 * Z.stats.numBoundaryFaces) / nt);
+  EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 12.0 * nt + 16.0 * Z.stats.numBoundaryFaces) / nt);
   EXPECT_EQ(Z.hostBytes(),
     Z.bytes() + std::size_t(32.0 * nt + 4.0 * double(Z.stats.numBoundaryFaces) + 4.0 * std::ceil(nt / 32.0)));
   const vfray::MeshView host = Z.view(), frame = Z.frameView();

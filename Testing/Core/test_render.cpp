@@ -407,21 +407,22 @@ TEST(Render, StepBoundStopsRays)
   EXPECT_LE(stats.tetSteps, std::size_t(3) * stats.raysHit);
 }
 
-// The compact topology with nearly every neighbour in its escape table (differences of
-// at most 3) draws the image it draws with none, bit for bit: from outside and from an
+// The compact topology in wide records and with nearly every neighbour in its escape
+// table (differences of at most 3), in records of each width, draws the image the
+// layout's own (narrow records, no escapes) draws, bit for bit: from outside and from an
 // eye inside, on a non-convex shell and a tangled mesh, with each schedule.
 TEST(Render, EscapedNeighboursDrawTheSameImage)
 {
   auto field = [](const glm::dvec3& p) { return std::sin(3.0 * p.x) + p.y * p.z; };
   const vfray::HostMesh meshes[] = { vfray::defaultSceneMesh(6),
     vfray::structuredTets(8, 8, 8, vfray::HexSplit::Five, vfray::foldedCube, field) };
+  const std::pair<int64_t, vfray::RecordWidth> variants[] = { { vfray::kMaxDelta, vfray::RecordWidth::Wide },
+    { int64_t(3), vfray::RecordWidth::Narrow }, { int64_t(3), vfray::RecordWidth::Wide } };
   for (const vfray::HostMesh& mesh : meshes)
   {
     const vfray::Layout plain = vfray::buildLayout(vfray::arraysOf(mesh));
-    vfray::Layout escaped = vfray::buildLayout(vfray::arraysOf(mesh)); // its own id: uploaded anew
-    escaped.compact = vfray::buildCompactTopology(escaped, 3);
     ASSERT_TRUE(plain.compact.escapeSlots.empty());
-    ASSERT_GT(escaped.compact.escapeSlots.size(), plain.stats.numTets);
+    ASSERT_TRUE(plain.compact.narrow);
     const auto range = std::minmax_element(mesh.scalars.begin(), mesh.scalars.end());
     const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
     vfray::CameraDesc inside = vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40);
@@ -434,22 +435,34 @@ TEST(Render, EscapedNeighboursDrawTheSameImage)
     inside.focalPoint = plain.frame.toWorld(0.5f * (plain.frame.boundsMin + plain.frame.boundsMax));
     inside.viewAngle = 100.0;
     const vfray::CameraDesc cams[2] = { vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40), inside };
-    for (int view = 0; view < 2; ++view)
-      for (vfray::Schedule schedule : { vfray::Schedule::Pixel, vfray::Schedule::Face })
+    for (const auto& [maxDelta, width] : variants)
+    {
+      vfray::Layout other = vfray::buildLayout(vfray::arraysOf(mesh)); // its own id: uploaded anew
+      other.compact = vfray::buildCompactTopology(other, maxDelta, width);
+      const std::string what =
+        std::string(width == vfray::RecordWidth::Narrow ? "narrow" : "wide") + (maxDelta == 3 ? ", escaped" : "");
+      ASSERT_EQ(other.compact.narrow, width == vfray::RecordWidth::Narrow);
+      if (maxDelta == 3)
       {
-        const vfray::CameraDesc& cam = cams[view];
-        vfray::RenderOptions opt;
-        opt.schedule = schedule;
-        vfray::RenderStats a, b;
-        const vfray::Image ia = vfray_test::renderLayout(plain, tf, cam, opt, &a);
-        const vfray::Image ib = vfray_test::renderLayout(escaped, tf, cam, opt, &b);
-        ASSERT_GT(a.raysHit, 100u);
-        ASSERT_EQ(a.eyeInside, view == 1);
-        EXPECT_EQ(a.tetSteps, b.tetSteps);
-        ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
-        EXPECT_EQ(std::memcmp(ia.rgba.data(), ib.rgba.data(), ia.rgba.size() * sizeof(glm::vec4)), 0)
-          << vfray::scheduleName(schedule) << (view == 1 ? ", eye inside" : "");
-        EXPECT_EQ(std::memcmp(ia.depth.data(), ib.depth.data(), ia.depth.size() * sizeof(float)), 0);
+        ASSERT_GT(other.compact.escapeSlots.size(), plain.stats.numTets);
       }
+      for (int view = 0; view < 2; ++view)
+        for (vfray::Schedule schedule : { vfray::Schedule::Pixel, vfray::Schedule::Face })
+        {
+          const vfray::CameraDesc& cam = cams[view];
+          vfray::RenderOptions opt;
+          opt.schedule = schedule;
+          vfray::RenderStats a, b;
+          const vfray::Image ia = vfray_test::renderLayout(plain, tf, cam, opt, &a);
+          const vfray::Image ib = vfray_test::renderLayout(other, tf, cam, opt, &b);
+          ASSERT_GT(a.raysHit, 100u);
+          ASSERT_EQ(a.eyeInside, view == 1);
+          EXPECT_EQ(a.tetSteps, b.tetSteps) << what;
+          ASSERT_EQ(ia.rgba.size(), ib.rgba.size());
+          EXPECT_EQ(std::memcmp(ia.rgba.data(), ib.rgba.data(), ia.rgba.size() * sizeof(glm::vec4)), 0)
+            << what << ", " << vfray::scheduleName(schedule) << (view == 1 ? ", eye inside" : "");
+          EXPECT_EQ(std::memcmp(ia.depth.data(), ib.depth.data(), ia.depth.size() * sizeof(float)), 0) << what;
+        }
+    }
   }
 }

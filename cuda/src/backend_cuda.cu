@@ -76,7 +76,7 @@ struct CudaRenderer::Impl
   struct MeshBuffers
   {
     DeviceBuffer<glm::vec4> Verts;
-    DeviceBuffer<glm::uvec4> Tets;
+    DeviceBuffer<uint32_t> Tets; ///< the records' words
     DeviceBuffer<uint64_t> EscapeSlots, EscapeTets;
     DeviceBuffer<BoundaryFace> Boundary;
     DeviceBuffer<float> CellScalars;
@@ -149,7 +149,7 @@ struct CudaRenderer::Impl
     };
     const CompactTopology& C = L.compact;
     count(M.Verts.capacity(), L.vertList.size(), sizeof(glm::vec4));
-    count(M.Tets.capacity(), C.tets.size(), sizeof(glm::uvec4));
+    count(M.Tets.capacity(), C.words.size(), sizeof(uint32_t));
     count(M.EscapeSlots.capacity(), C.escapeSlots.size(), sizeof(uint64_t));
     count(M.EscapeTets.capacity(), C.escapeTets.size(), sizeof(uint64_t));
     count(M.Boundary.capacity(), C.boundary.size(), sizeof(BoundaryFace));
@@ -161,14 +161,14 @@ struct CudaRenderer::Impl
         " free of " + mebibytes(total));
     cudaStream_t s = Stream.get();
     M.Verts.upload(L.vertList.data(), L.vertList.size(), Budget, "vertList", s);
-    M.Tets.upload(C.tets.data(), C.tets.size(), Budget, "tet records", s);
+    M.Tets.upload(C.words.data(), C.words.size(), Budget, "tet records", s);
     M.EscapeSlots.upload(C.escapeSlots.data(), C.escapeSlots.size(), Budget, "escape slots", s);
     M.EscapeTets.upload(C.escapeTets.data(), C.escapeTets.size(), Budget, "escape neighbours", s);
     M.Boundary.upload(C.boundary.data(), C.boundary.size(), Budget, "boundary faces", s);
     M.CellScalars.upload(L.cellScalars.data(), L.cellScalars.size(), Budget, "cell scalars", s);
     Mesh = L.frameView();
     Mesh.verts = M.Verts.data();
-    Mesh.topo.tets = M.Tets.data();
+    Mesh.topo.words = M.Tets.data();
     Mesh.topo.escapes = { M.EscapeSlots.data(), M.EscapeTets.data(), C.escapeSlots.size() };
     Mesh.topo.boundary = M.Boundary.data();
     Mesh.cellScalars = L.cellScalars.empty() ? nullptr : M.CellScalars.data();

@@ -12,14 +12,51 @@
 namespace vfray
 {
 
-CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
+namespace
+{
+/// The neighbour across the face opposite local vertex i of tet t, or -1.
+int64_t neighbourAcross(const Layout& layout, std::size_t t, int i)
+{
+  // The face opposite local vertex i is local face (i + 1) & 3 (traverse.h).
+  const int code = component(layout.conTet[t], (i + 1) & 3);
+  return code < 0 ? -1 : int64_t(uint32_t(code) >> 2);
+}
+
+/// Auto's choice: narrow where its escapes are few enough and it comes out smaller.
+bool narrowRecords(const Layout& layout, int64_t maxDelta)
+{
+  const std::size_t n = layout.tetList.size();
+  const int64_t narrowMax = std::min(maxDelta, kMaxNarrowDelta), wideMax = std::min(maxDelta, kMaxDelta);
+  std::size_t refs = 0, narrowFar = 0, wideFar = 0;
+#pragma omp parallel for reduction(+ : refs, narrowFar, wideFar) schedule(static)
+  for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(n); ++ti)
+    for (int i = 0; i < 4; ++i)
+    {
+      const int64_t nb = neighbourAcross(layout, std::size_t(ti), i);
+      if (nb < 0)
+        continue;
+      const int64_t d = nb - int64_t(ti);
+      ++refs;
+      narrowFar += d < -narrowMax || d > narrowMax ? 1 : 0;
+      wideFar += d < -wideMax || d > wideMax ? 1 : 0;
+    }
+  const double escapeBytes = 2.0 * sizeof(uint64_t);
+  return narrowFar * kNarrowEscapeShare <= refs &&
+    12.0 * double(n) + escapeBytes * double(narrowFar) < 16.0 * double(n) + escapeBytes * double(wideFar);
+}
+} // namespace
+
+CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, RecordWidth width)
 {
   if (maxDelta < 1 || maxDelta > kMaxDelta)
     throw Error("buildCompactTopology: the largest difference must be 1 to " + std::to_string(kMaxDelta) + ", not " +
       std::to_string(maxDelta));
   const std::size_t n = layout.tetList.size();
+  const bool narrow = width == RecordWidth::Auto ? narrowRecords(layout, maxDelta) : width == RecordWidth::Narrow;
+  if (narrow)
+    maxDelta = std::min(maxDelta, kMaxNarrowDelta);
   CompactTopology c;
-  c.tets.resize(n);
+  c.resize(n, narrow);
   // Escapes are rare: each thread lists its own, and they are merged and sorted after.
   std::vector<std::vector<std::pair<uint64_t, uint64_t>>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
   ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
@@ -36,13 +73,12 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
       uint32_t(tv.x ^ tv.y ^ tv.z ^ tv.w) | (host.isZeroVolume(uint32_t(t)) ? kZeroVolumeBit : 0u), 0u, 0u, 0u);
     for (int i = 0; i < 4; ++i)
     {
-      // The face opposite local vertex i is local face (i + 1) & 3 (traverse.h).
-      const int code = component(layout.conTet[t], (i + 1) & 3);
+      const int64_t across = neighbourAcross(layout, t, i);
       int32_t field = kDeltaBoundary;
-      if (code >= 0)
+      if (across >= 0)
       {
-        const uint64_t neighbour = uint32_t(code) >> 2;
-        const int64_t delta = int64_t(neighbour) - int64_t(t);
+        const uint64_t neighbour = uint64_t(across);
+        const int64_t delta = across - int64_t(t);
         if (delta >= -maxDelta && delta <= maxDelta)
           field = int32_t(delta);
         else
@@ -53,9 +89,9 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta)
           });
         }
       }
-      setDeltaField(out, rank[i], field);
+      setDeltaField(out, rank[i], field, narrow);
     }
-    c.tets[t] = out;
+    c.setRecord(t, out);
   }
   errors.rethrow();
   std::vector<std::pair<uint64_t, uint64_t>> escapes; // (tet * 4 + slot, neighbour)

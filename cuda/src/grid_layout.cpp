@@ -138,8 +138,15 @@ glm::ivec4 gridTetIds(const GridCells& g, uint64_t t)
   return { ids[0], ids[1], ids[2], ids[3] };
 }
 
+bool gridRecordsNarrow(const GridCells& g)
+{
+  // The farthest neighbour is a layer away: 6 nx ny tets, give or take the 5 of a cell.
+  return 6 * int64_t(g.nx) * int64_t(g.ny) + 5 <= kMaxNarrowDelta;
+}
+
 glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t)
 {
+  const bool narrow = gridRecordsNarrow(g);
   const SplitTable& table = splitTable();
   const CellOf c = cellOf(g, t);
   const glm::ivec4 ids = gridTetIds(g, t);
@@ -151,7 +158,7 @@ glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t)
     int32_t field = kDeltaBoundary;
     if (ni >= 0 && ni < g.nx && nj >= 0 && nj < g.ny && nk >= 0 && nk < g.nz)
       field = int32_t(6 * (a.cell.x + int64_t(g.nx) * (a.cell.y + int64_t(g.ny) * a.cell.z)) + a.tet - c.tet);
-    setDeltaField(record, i, field); // local vertex i has rank i (kSix)
+    setDeltaField(record, i, field, narrow); // local vertex i has rank i (kSix)
   }
   return record;
 }
@@ -162,7 +169,8 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
   const std::size_t np = std::size_t(g.numPoints()), nt = std::size_t(g.numTets());
   const std::size_t nb =
     4 * (std::size_t(g.nx) * g.ny + std::size_t(g.ny) * g.nz + std::size_t(g.nz) * g.nx); // 2 per cell face
-  const double bytes = 16.0 * double(np) + 16.0 * double(nt) + double(sizeof(BoundaryFace)) * double(nb);
+  const double bytes =
+    16.0 * double(np) + (gridRecordsNarrow(g) ? 12.0 : 16.0) * double(nt) + double(sizeof(BoundaryFace)) * double(nb);
   const std::string what = "grid: out of host memory for the layout of " + std::to_string(nt) + " tets";
   checkHostMemory(bytes, what, "take fewer cells");
   try
@@ -224,7 +232,8 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
     // map's), else the map folds the grid.
     const SplitTable& table = splitTable();
     CompactTopology& C = L.compact;
-    C.tets.resize(nt);
+    const bool narrow = gridRecordsNarrow(g);
+    C.resize(nt, narrow);
     std::vector<std::vector<BoundaryFace>> boundary(static_cast<std::size_t>(omp_get_max_threads()));
     const double det0 = [&] {
       double longest2 = 0.0;
@@ -251,7 +260,7 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
         else if ((det > 0.0 ? 1 : -1) != table.sign[k] * mapSign)
           folded = std::min(folded, t);
         const glm::uvec4 record = gridTetRecord(g, t);
-        C.tets[t] = record;
+        C.setRecord(t, record);
         const bool swap = det < 0.0; // as buildLayout: z and w swapped
         if (swap)
         {
@@ -260,7 +269,7 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
         }
         for (int i = 0; i < 4; ++i)
         {
-          if (deltaField(record, i) != kDeltaBoundary)
+          if (deltaField(record, i, narrow) != kDeltaBoundary)
             continue;
           // Local vertex i of the split's order stands at q of the oriented tet; the face
           // opposite q is face (q + 1) & 3.

@@ -1,6 +1,6 @@
 // A structured grid's layout made straight from the grid: its topology is known from
 // the cell indices, so no tetList, conTet or face sort is made, and the host holds what
-// a backend holds (16 B a point and 16 a tet, plus the boundary faces). This is how
+// a backend holds (16 B a point and 12 or 16 a tet, plus the boundary faces). This is how
 // meshes of billions of tets are made where buildLayout's 96 B a tet of host memory
 // would not fit; structuredTets(HexSplit::Six) and buildLayout give the same arrays.
 #pragma once
@@ -36,7 +36,11 @@ void checkGridCells(const GridCells& g);
 
 /// Vertex ids of tet t (ascending, as structuredTets lists them).
 glm::ivec4 gridTetIds(const GridCells& g, uint64_t t);
-/// Tet t's record in the compact topology (CompactView::tets), without kZeroVolumeBit.
+/// Are the grid's records narrow (RecordWidth)? Where a layer of cells holds few enough
+/// tets for every neighbour to be within 16 bits, as buildLayout would choose them.
+bool gridRecordsNarrow(const GridCells& g);
+/// Tet t's record in the compact topology (CompactView::record), of gridRecordsNarrow's
+/// width, without kZeroVolumeBit.
 glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t);
 
 /// The layout of the grid over the unit cube mapped through `map`, with `field` at its

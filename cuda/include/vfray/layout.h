@@ -132,7 +132,7 @@ struct MeshView
   {
     if (!anyZeroVolume)
       return false;
-    return zeroVolume ? ((zeroVolume[t >> 5] >> (t & 31)) & 1u) != 0 : (topo.tets[t].x & kZeroVolumeBit) != 0;
+    return zeroVolume ? ((zeroVolume[t >> 5] >> (t & 31)) & 1u) != 0 : topo.zeroVolume(t);
   }
 };
 static_assert(std::is_trivially_copyable_v<MeshView>);

@@ -292,13 +292,13 @@ struct CompactFetch
 
   VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t t, const CrossFace& F, int& d, glm::vec4& vd)
   {
-    read(m, t, m.topo.tets[t], F, d, vd);
+    read(m, t, m.topo.record(t), F, d, vd);
   }
 
   /// As DirectFetch::enter: the eye's tet, its ids from the host's tetList.
   VFRAY_HD_INLINE void enter(const MeshView& m, uint32_t t, const glm::ivec4& tv)
   {
-    record = m.topo.tets[t];
+    record = m.topo.record(t);
     tet = t;
     ids[0] = tv.x;
     ids[1] = tv.y;
@@ -313,7 +313,7 @@ struct CompactFetch
     VFRAY_UNROLL
     for (int k = 0; k < 4; ++k)
       slot += ids[k] < omitted ? 1 : 0;
-    const uint64_t n = neighbourOf(record, tet, slot, m.topo.escapes);
+    const uint64_t n = neighbourOf(record, tet, slot, m.topo.escapes, m.topo.narrow);
     return n == kNoNeighbour ? kNoTet : uint32_t(n);
   }
 };
