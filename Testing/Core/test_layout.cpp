@@ -10,11 +10,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <string>
 
 namespace
@@ -79,6 +82,64 @@ TEST(Layout, ConnectivityIsSymmetricAndTetsPositive)
     }
   }
   EXPECT_EQ(boundary, L.extFaces.size());
+}
+
+// conTet and extFaces against an independent match of every face: each face's sorted
+// ids keyed in a map, its tets in order, the boundary faces in the order of their keys.
+// Meshes with no folded face but one: a refined grid, the shell, a flat tet that is
+// reoriented, and a tet given twice, whose four shared faces are all folds and cut (a
+// wrong face number in a code would leave a side uncut).
+TEST(Layout, ConTetIsEveryFaceMatched)
+{
+  std::vector<vfray::HostMesh> meshes = { vfray::refine8(grid(3, vfray::HexSplit::Five)), vfray::defaultSceneMesh(5) };
+  vfray::HostMesh flat;
+  flat.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 };
+  flat.scalars = { 0, 1, 2, 3, 4 };
+  flat.tets = { 0, 1, 2, 3, 4, 2, 1, 0 };
+  meshes.push_back(flat);
+  vfray::HostMesh twice;
+  twice.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  twice.scalars = { 0, 1, 2, 3 };
+  twice.tets = { 0, 1, 2, 3, 3, 2, 1, 0 };
+  {
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(twice));
+    EXPECT_EQ(L.stats.numFoldedFaces, 4u);
+    EXPECT_EQ(L.conTet, std::vector<glm::ivec4>(2, glm::ivec4(-1)));
+    std::vector<uint32_t> sides = L.extFaces;
+    std::sort(sides.begin(), sides.end());
+    EXPECT_EQ(sides, (std::vector<uint32_t>{ 0, 1, 2, 3, 4, 5, 6, 7 }));
+  }
+  for (const vfray::HostMesh& m : meshes)
+  {
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
+    ASSERT_EQ(L.stats.numFoldedFaces, 0u);
+    std::map<std::array<int, 3>, std::vector<int>> faces;
+    for (std::size_t t = 0; t < L.tetList.size(); ++t)
+      for (int f = 0; f < 4; ++f)
+      {
+        std::array<int, 3> key;
+        for (int k = 0; k < 3; ++k)
+          key[std::size_t(k)] = L.tetList[t][vfray::faceVertex(f, k)];
+        std::sort(key.begin(), key.end());
+        faces[key].push_back(int(t << 2 | std::size_t(f)));
+      }
+    std::vector<glm::ivec4> conTet(L.tetList.size(), glm::ivec4(-1));
+    std::vector<uint32_t> ext;
+    for (const auto& [key, sides] : faces)
+    {
+      ASSERT_LE(sides.size(), 2u);
+      if (sides.size() == 1)
+        ext.push_back(uint32_t(sides[0]));
+      else
+      {
+        conTet[std::size_t(sides[0] >> 2)][sides[0] & 3] = sides[1];
+        conTet[std::size_t(sides[1] >> 2)][sides[1] & 3] = sides[0];
+      }
+    }
+    EXPECT_EQ(L.conTet, conTet);
+    EXPECT_EQ(L.extFaces, ext);
+    EXPECT_EQ(L.stats.numFaces, faces.size());
+  }
 }
 
 TEST(Layout, RefineSplitsEveryTetIntoEight)

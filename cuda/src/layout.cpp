@@ -1,6 +1,6 @@
 // Validates an input mesh and builds the compact layout: vertList, positively oriented
-// tetList, conTet through a parallel sort of face keys (cut at folded faces), extFaces,
-// zero-volume bits.
+// tetList, conTet by matching each face among the tets of its smallest vertex (cut at
+// folded faces), extFaces, zero-volume bits.
 #include "vfray/error.h"
 #include "vfray/host_memory.h"
 #include "vfray/layout.h"
@@ -73,59 +73,218 @@ std::string tetString(const MeshArrays& m, std::size_t t)
   return s.str();
 }
 
-/// conTet and extFaces from the tets' face keys, sorted so that the two tets of an
-/// interior face are adjacent. Returns the number of distinct faces.
-std::size_t connectFaces(Layout& L)
+/// Face f's vertex ids, ascending.
+void sortedFace(const glm::ivec4& tet, int f, uint32_t v[3])
+{
+  uint32_t a = uint32_t(tet[faceVertex(f, 0)]), b = uint32_t(tet[faceVertex(f, 1)]),
+           c = uint32_t(tet[faceVertex(f, 2)]);
+  if (a > b)
+    std::swap(a, b);
+  if (b > c)
+    std::swap(b, c);
+  if (a > b)
+    std::swap(a, b);
+  v[0] = a;
+  v[1] = b;
+  v[2] = c;
+}
+
+/// Does the tet hold vertex id v? Gives its local index.
+int localIndex(const glm::ivec4& tet, int v)
+{
+  return tet.x == v ? 0 : tet.y == v ? 1 : tet.z == v ? 2 : tet.w == v ? 3 : -1;
+}
+
+/// A tet listed under one of its vertices: the tet and that vertex's local index
+/// (tet << 2 | local), and its other three ids in local order, so that a face is matched
+/// from the list alone.
+struct Incidence
+{
+  uint32_t tetLocal;
+  int other[3];
+};
+
+/// The tets listed under each vertex that is the smallest of one of their faces (a tet's
+/// two smallest ids), in tet order: 32 B a tet and 4 a point, where a sort of every
+/// face's key took 64 B a tet. A face's other tet is among those of its smallest vertex.
+struct SmallestVertexTets
+{
+  std::vector<uint32_t> offsets; ///< per point, and one past the last
+  std::vector<Incidence> tets;
+
+  explicit SmallestVertexTets(const Layout& L)
+  {
+    const std::size_t nt = L.tetList.size(), np = L.vertList.size();
+    std::vector<std::atomic<uint32_t>> count(np + 1);
+    auto twoSmallest = [&](std::size_t t, int& a, int& b) {
+      const glm::ivec4& v = L.tetList[t];
+      a = 0;
+      for (int k = 1; k < 4; ++k)
+        a = v[k] < v[a] ? k : a;
+      b = a == 0 ? 1 : 0;
+      for (int k = 0; k < 4; ++k)
+        b = k != a && v[k] < v[b] ? k : b;
+    };
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+    {
+      int a, b;
+      twoSmallest(std::size_t(t), a, b);
+      count[std::size_t(L.tetList[std::size_t(t)][a])].fetch_add(1, std::memory_order_relaxed);
+      count[std::size_t(L.tetList[std::size_t(t)][b])].fetch_add(1, std::memory_order_relaxed);
+    }
+    offsets.resize(np + 1);
+    uint32_t sum = 0;
+    for (std::size_t i = 0; i < np; ++i)
+    {
+      offsets[i] = sum;
+      sum += count[i].load(std::memory_order_relaxed);
+      count[i].store(offsets[i], std::memory_order_relaxed); // now each list's cursor
+    }
+    offsets[np] = sum;
+    tets.resize(sum);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(nt); ++ti)
+    {
+      const std::size_t t = std::size_t(ti);
+      const glm::ivec4& v = L.tetList[t];
+      int a, b;
+      twoSmallest(t, a, b);
+      for (int local : { a, b })
+      {
+        Incidence e;
+        e.tetLocal = uint32_t(t) << 2 | uint32_t(local);
+        for (int k = 0, o = 0; k < 4; ++k)
+          if (k != local)
+            e.other[o++] = v[k];
+        tets[count[std::size_t(v[local])].fetch_add(1, std::memory_order_relaxed)] = e;
+      }
+    }
+    // The threads filled each list in no set order: in tet order, so that the layout is
+    // the same for any thread count.
+#pragma omp parallel for schedule(dynamic, 4096)
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
+      std::sort(tets.begin() + offsets[std::size_t(i)], tets.begin() + offsets[std::size_t(i) + 1],
+        [](const Incidence& x, const Incidence& y) { return x.tetLocal < y.tetLocal; });
+  }
+};
+
+/// conTet: each face's other tet, found among the tets of the face's smallest vertex (for
+/// the three faces through the tet's smallest vertex, one scan of its list; for the face
+/// opposite it, of its second smallest's). Throws for a face of more than two tets.
+void connectFaces(Layout& L)
 {
   const std::size_t nt = L.tetList.size();
-  std::vector<FaceKey> keys(4 * nt);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+  const SmallestVertexTets incident(L);
+  L.conTet.assign(nt, glm::ivec4(-1));
+  std::size_t crowded = nt; // the first tet with a face of three or more
+#pragma omp parallel for reduction(min : crowded) schedule(static)
+  for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(nt); ++ti)
   {
-    const glm::ivec4& tet = L.tetList[t];
+    const std::size_t t = std::size_t(ti);
+    const glm::ivec4 tet = L.tetList[t];
+    int lo = 0;
+    for (int k = 1; k < 4; ++k)
+      lo = tet[k] < tet[lo] ? k : lo;
+    int second = lo == 0 ? 1 : 0;
+    for (int k = 0; k < 4; ++k)
+      second = k != lo && tet[k] < tet[second] ? k : second;
+    int found[4] = { 0, 0, 0, 0 };
+    glm::ivec4 code(-1);
+    for (int scan = 0; scan < 2; ++scan)
+    {
+      const int x = scan == 0 ? lo : second; // the list's vertex, local to t
+      const uint32_t a = uint32_t(tet[x]);
+      for (uint32_t k = incident.offsets[a]; k < incident.offsets[a + 1]; ++k)
+      {
+        const Incidence& e = incident.tets[k];
+        const uint32_t u = e.tetLocal >> 2;
+        if (u == uint32_t(t))
+          continue;
+        int mask = 1 << x, where[4] = { -1, -1, -1, -1 }; // t's vertices u holds, and at which of e.other
+        for (int q = 0; q < 4; ++q)
+          for (int o = 0; o < 3; ++o)
+            if (q != x && e.other[o] == tet[q])
+            {
+              mask |= 1 << q;
+              where[q] = o;
+            }
+        for (int f = 0; f < 4; ++f)
+        {
+          // Face f leaves out local vertex (f + 3) & 3; the first scan takes the faces
+          // through `lo`, the second the one without it.
+          const int out = (f + 3) & 3;
+          if ((out == lo) != (scan == 1))
+            continue;
+          const int face = 0xf & ~(1 << out);
+          if ((mask & face) != face)
+            continue;
+          // u's vertex off the face: the one of e.other that none of the face's two
+          // besides x is at (for a duplicated tet, t's own `out`). Its local index in u
+          // gives u's face, (i + 1) & 3.
+          bool taken[3] = { false, false, false };
+          for (int q = 0; q < 4; ++q)
+            if (q != out && q != x)
+              taken[where[q]] = true;
+          const int off = !taken[0] ? 0 : !taken[1] ? 1 : 2;
+          const int ux = int(e.tetLocal & 3u);
+          const int i = off < ux ? off : off + 1;
+          code[f] = int(u << 2 | uint32_t((i + 1) & 3));
+          ++found[f];
+        }
+      }
+    }
+    for (int f = 0; f < 4; ++f)
+      if (found[f] == 1)
+        L.conTet[t][f] = code[f];
+      else if (found[f] > 1)
+        crowded = std::min(crowded, t);
+  }
+  if (crowded < nt)
+  {
+    // The first such face of the first such tet, with its tets in order.
     for (int f = 0; f < 4; ++f)
     {
-      uint32_t a = uint32_t(tet[faceVertex(f, 0)]), b = uint32_t(tet[faceVertex(f, 1)]),
-               c = uint32_t(tet[faceVertex(f, 2)]);
-      if (a > b)
-        std::swap(a, b);
-      if (b > c)
-        std::swap(b, c);
-      if (a > b)
-        std::swap(a, b);
-      keys[4 * t + f] = { { a, b, c }, uint32_t(t) << 2 | uint32_t(f) };
-    }
-  }
-  parallelSort(keys.begin(), keys.end());
-
-  L.conTet.assign(nt, glm::ivec4(-1));
-  L.extFaces.clear();
-  std::size_t faces = 0;
-  for (std::size_t i = 0; i < keys.size();)
-  {
-    std::size_t j = i + 1;
-    while (j < keys.size() && keys[j].sameFace(keys[i]))
-      ++j;
-    ++faces;
-    if (j - i == 1)
-      L.extFaces.push_back(keys[i].tetFace);
-    else if (j - i == 2)
-    {
-      const uint32_t p = keys[i].tetFace, q = keys[i + 1].tetFace;
-      L.conTet[p >> 2][int(p & 3)] = int(q);
-      L.conTet[q >> 2][int(q & 3)] = int(p);
-    }
-    else
-    {
+      uint32_t v[3];
+      sortedFace(L.tetList[crowded], f, v);
+      std::vector<uint32_t> sharing;
+      for (uint32_t k = incident.offsets[v[0]]; k < incident.offsets[v[0] + 1]; ++k)
+      {
+        const glm::ivec4& other = L.tetList[incident.tets[k].tetLocal >> 2];
+        if (localIndex(other, int(v[1])) >= 0 && localIndex(other, int(v[2])) >= 0)
+          sharing.push_back(incident.tets[k].tetLocal >> 2);
+      }
+      if (sharing.size() < 3)
+        continue;
       std::ostringstream s;
-      s << "mesh: the face with points " << keys[i].v[0] << ", " << keys[i].v[1] << ", " << keys[i].v[2]
-        << " is shared by " << (j - i) << " tets (first: tets " << (keys[i].tetFace >> 2) << " and "
-        << (keys[i + 1].tetFace >> 2) << "); a valid mesh shares a face between at most two";
+      s << "mesh: the face with points " << v[0] << ", " << v[1] << ", " << v[2] << " is shared by " << sharing.size()
+        << " tets (first: tets " << sharing[0] << " and " << sharing[1]
+        << "); a valid mesh shares a face between at most two";
       throw Error(s.str());
     }
-    i = j;
   }
-  return faces;
+}
+
+/// extFaces: the faces of one tet, by their sorted vertex ids (as a sort of every
+/// face's key lists them). Returns the number of distinct faces.
+std::size_t listBoundaryFaces(Layout& L)
+{
+  const std::size_t nt = L.tetList.size();
+  std::vector<FaceKey> keys;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int f = 0; f < 4; ++f)
+      if (L.conTet[t][f] < 0)
+      {
+        FaceKey k;
+        sortedFace(L.tetList[t], f, k.v);
+        k.tetFace = uint32_t(t) << 2 | uint32_t(f);
+        keys.push_back(k);
+      }
+  parallelSort(keys.begin(), keys.end());
+  L.extFaces.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    L.extFaces[i] = keys[i].tetFace;
+  return (4 * nt + keys.size()) / 2;
 }
 
 /// Outward normal (unnormalised) of face f of a positively oriented tet.
@@ -156,7 +315,16 @@ std::size_t orientZeroVolumeTets(Layout& L)
       // Lifted away from the neighbour, the shared face's outward normals are opposite.
       if (glm::dot(outwardNormal(L, uint32_t(t), f), outwardNormal(L, uint32_t(nb) >> 2, nb & 3)) > 0.0)
       {
+        // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in
+        // the tet's conTet and in its neighbours' codes for it.
         std::swap(L.tetList[t].z, L.tetList[t].w);
+        std::swap(L.conTet[t].x, L.conTet[t].w);
+        for (int g : { 0, 3 })
+        {
+          const int across = L.conTet[t][g];
+          if (across >= 0)
+            L.conTet[uint32_t(across) >> 2][across & 3] = int(uint32_t(t) << 2 | uint32_t(g));
+        }
         ++flipped;
       }
       break;
@@ -468,10 +636,9 @@ Layout build(const MeshArrays& m)
   if (zero == 0)
     L.zeroVolume = {}; // the bitset is held (and read) only where a tet needs it
 
-  std::size_t faces = connectFaces(L);
-  if (orientZeroVolumeTets(L) > 0)
-    faces = connectFaces(L); // face indices of the flipped tets changed
-  L.stats.numFaces = faces;
+  connectFaces(L);
+  orientZeroVolumeTets(L);
+  L.stats.numFaces = listBoundaryFaces(L);
   L.stats.numFoldedFaces = cutFoldedFaces(L);
   L.stats.numBoundaryFaces = L.extFaces.size();
   L.compact = buildCompactTopology(L);
@@ -481,9 +648,10 @@ Layout build(const MeshArrays& m)
 
 Layout buildLayout(const MeshArrays& m)
 {
-  // The layout's arrays (16 bytes a point, 32 a tet) and, while they are built, the face
-  // keys (64 bytes a tet), freed before the compact topology's 16 bytes a tet are made.
-  const double bytes = 16.0 * double(m.numPoints) + 96.0 * double(m.numTets);
+  // The layout's arrays (16 bytes a point, 32 a tet) and, while they are built, the
+  // lists of tets by smallest vertex (32 bytes a tet, 8 a point), freed before the
+  // compact topology's 12 or 16 bytes a tet are made.
+  const double bytes = 24.0 * double(m.numPoints) + 64.0 * double(m.numTets);
   const std::string what = "mesh: out of host memory building the layout of " + std::to_string(m.numTets) +
     " tets and " + std::to_string(m.numPoints) + " points";
   const char* advice = "free memory, or draw a smaller mesh";

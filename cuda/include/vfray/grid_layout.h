@@ -1,8 +1,9 @@
 // A structured grid's layout made straight from the grid: its topology is known from
-// the cell indices, so no tetList, conTet or face sort is made, and the host holds what
-// a backend holds (16 B a point and 12 or 16 a tet, plus the boundary faces). This is how
-// meshes of billions of tets are made where buildLayout's 96 B a tet of host memory
-// would not fit; structuredTets(HexSplit::Six) and buildLayout give the same arrays.
+// the cell indices, so no tetList or conTet is made nor any face matched, and the host
+// holds what a backend holds (16 B a point and 12 or 16 a tet, plus the boundary faces).
+// This is how meshes of billions of tets are made where buildLayout's 64 B a tet more of
+// host memory would not fit; structuredTets(HexSplit::Six) and buildLayout give the same
+// arrays.
 #pragma once
 
 #include "vfray/generate.h"

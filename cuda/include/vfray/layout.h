@@ -210,11 +210,12 @@ constexpr double kMaxExtent = 1e38;
 /// the points are in it. Throws vfray::Error for an extent beyond kMaxExtent.
 LayoutFrame layoutFrame(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& origin);
 
-/// Validates the input and builds the layout in O(n log n), in parallel. Throws
-/// vfray::Error naming the problem (and the first offending point or cell) for NaN or
-/// infinite coordinates or scalars, out-of-range ids, a vertex repeated in a tet, a face
-/// shared by more than two tets, an empty mesh, neither or both of scalars and
-/// cellScalars, or an extent beyond kMaxExtent.
+/// Validates the input and builds the layout in parallel, in time about linear in the
+/// tets (only the boundary faces are sorted). Throws vfray::Error naming the problem (and
+/// the first offending point or cell) for NaN or infinite coordinates or scalars,
+/// out-of-range ids, a vertex repeated in a tet, a face shared by more than two tets, an
+/// empty mesh, neither or both of scalars and cellScalars, or an extent beyond
+/// kMaxExtent.
 Layout buildLayout(const MeshArrays& mesh);
 
 /// Replaces the scalars of a layout (same geometry, another array or component): `count`
