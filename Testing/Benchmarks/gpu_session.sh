@@ -5,7 +5,8 @@
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
 # wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
-#          large sanitize modes transparent cache savings uploads copyback profile ablation billion)
+#          large sanitize modes transparent cache savings uploads copyback profile ablation billion
+#          records)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
 # `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
@@ -123,15 +124,34 @@ for step in "$@"; do
       done
       ;;
     billion)
-      # Billions of tets: the default scene's grid made by gridLayout (--direct, no face
-      # sort, 16 B a tet on the host), 1.0e9 tets (n 347: 24 n^3) and the largest the card
-      # holds (n from its free memory at about 448 B per n^3, at most 562: 2^32 - 1 tets),
-      # at 1024^2 with Exact integration. The host needs about as much memory as the card.
+      # Time to first frame for about 1e8 tets, built from a mesh (Blunt Fin x512, 96M)
+      # and as a grid layout (n 161: 1.0e8); then billions of tets: the default scene's
+      # grid made by gridLayout (--direct: what the device holds is all the host holds),
+      # 1.0e9 tets (n 347: 24 n^3) and the largest the card holds (n from its free memory
+      # at about 448 B per n^3, at most 562: 2^32 - 1 tets), at 1024^2 with Exact
+      # integration. The host needs about as much memory as the card.
       phase billion
+      bench bfx512-first --snapshot "$D/bf512.vfs" --refine 3 --size 1024x1024 --frames 5 --warmup 1
+      bench grid100m-first --scene default --direct --n 161 --size 1024x1024 --frames 5 --warmup 1
       free=$(nvidia-smi --query-gpu=memory.free --format=csv,noheader,nounits | head -1) # MiB
       big=$(python3 -c "print(min(562, int(($free * 1048576 * 0.93 / 448) ** (1 / 3))))")
       for n in ${BILLION_N:-347 $big}; do
         bench billion-n$n --scene default --direct --n "$n" --size 1024x1024 --frames 20 --warmup 3
+      done
+      ;;
+    records)
+      # Narrow (12 B) against wide (16 B) records in one build, in turns, ROUNDS rounds
+      # (3): Blunt Fin at 512^2 and 1024^2 (narrow, no escapes, as the layout chooses) and
+      # Blunt Fin x64 at 1024^2 (wide as chosen; narrow escapes 4.8% of its references).
+      phase records
+      for round in $(seq "${ROUNDS:-3}"); do
+        for case in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
+          "bfx64 --snapshot $D/bf512.vfs --refine 2 --size 1024x1024"; do
+          for width in narrow wide; do
+            # shellcheck disable=SC2086
+            bench ${case%% *}-$width-$round ${case#* } --records $width
+          done
+        done
       done
       ;;
     gputest)

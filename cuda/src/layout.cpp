@@ -271,16 +271,25 @@ std::size_t listBoundaryFaces(Layout& L)
 {
   const std::size_t nt = L.tetList.size();
   std::vector<FaceKey> keys;
-  for (std::size_t t = 0; t < nt; ++t)
-    for (int f = 0; f < 4; ++f)
-      if (L.conTet[t][f] < 0)
-      {
-        FaceKey k;
-        sortedFace(L.tetList[t], f, k.v);
-        k.tetFace = uint32_t(t) << 2 | uint32_t(f);
-        keys.push_back(k);
-      }
-  parallelSort(keys.begin(), keys.end());
+  ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
+#pragma omp parallel
+  {
+    std::vector<FaceKey> mine;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+      for (int f = 0; f < 4; ++f)
+        if (L.conTet[std::size_t(t)][f] < 0)
+        {
+          FaceKey k;
+          sortedFace(L.tetList[std::size_t(t)], f, k.v);
+          k.tetFace = uint32_t(t) << 2 | uint32_t(f);
+          errors.run([&] { mine.push_back(k); });
+        }
+#pragma omp critical
+    errors.run([&] { keys.insert(keys.end(), mine.begin(), mine.end()); });
+  }
+  errors.rethrow();
+  parallelSort(keys.begin(), keys.end()); // the keys are distinct: one order for any thread count
   L.extFaces.resize(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
     L.extFaces[i] = keys[i].tetFace;
