@@ -169,76 +169,68 @@ struct SmallestVertexTets
   }
 };
 
-/// conTet: each face's other tet, found among the tets of the face's smallest vertex (for
-/// the three faces through the tet's smallest vertex, one scan of its list; for the face
-/// opposite it, of its second smallest's). Throws for a face of more than two tets.
+/// conTet: each face's other tet, found among the tets listed under the face's smallest
+/// vertex, each pair of a list tried once (a face is met in one list only, so each
+/// entry of conTet is written by one thread). Throws for a face of more than two tets.
 void connectFaces(Layout& L)
 {
-  const std::size_t nt = L.tetList.size();
+  const std::size_t nt = L.tetList.size(), np = L.vertList.size();
   const SmallestVertexTets incident(L);
   L.conTet.assign(nt, glm::ivec4(-1));
   std::size_t crowded = nt; // the first tet with a face of three or more
-#pragma omp parallel for reduction(min : crowded) schedule(static)
-  for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(nt); ++ti)
+#pragma omp parallel for reduction(min : crowded) schedule(dynamic, 1024)
+  for (std::ptrdiff_t ai = 0; ai < std::ptrdiff_t(np); ++ai)
   {
-    const std::size_t t = std::size_t(ti);
-    const glm::ivec4 tet = L.tetList[t];
-    int lo = 0;
-    for (int k = 1; k < 4; ++k)
-      lo = tet[k] < tet[lo] ? k : lo;
-    int second = lo == 0 ? 1 : 0;
-    for (int k = 0; k < 4; ++k)
-      second = k != lo && tet[k] < tet[second] ? k : second;
-    int found[4] = { 0, 0, 0, 0 };
-    glm::ivec4 code(-1);
-    for (int scan = 0; scan < 2; ++scan)
+    const int a = int(ai);
+    const uint32_t begin = incident.offsets[std::size_t(a)], end = incident.offsets[std::size_t(a) + 1];
+    for (uint32_t k = begin; k < end; ++k)
     {
-      const int x = scan == 0 ? lo : second; // the list's vertex, local to t
-      const uint32_t a = uint32_t(tet[x]);
-      for (uint32_t k = incident.offsets[a]; k < incident.offsets[a + 1]; ++k)
+      const Incidence& e = incident.tets[k];
+      const uint32_t t = e.tetLocal >> 2;
+      const int tx = int(e.tetLocal & 3u);
+      // The faces of t through a whose smallest vertex is a: those that leave out the
+      // one of t's other ids below a, if there is one, else all three. Face "without
+      // other[j]" leaves out t's local vertex j (or j + 1, past a's), face (i + 1) & 3.
+      int below = -1;
+      for (int j = 0; j < 3; ++j)
+        below = e.other[j] < a ? j : below;
+      for (int j = 0; j < 3; ++j)
       {
-        const Incidence& e = incident.tets[k];
-        const uint32_t u = e.tetLocal >> 2;
-        if (u == uint32_t(t))
+        if (below >= 0 && j != below)
           continue;
-        int mask = 1 << x, where[4] = { -1, -1, -1, -1 }; // t's vertices u holds, and at which of e.other
-        for (int q = 0; q < 4; ++q)
-          for (int o = 0; o < 3; ++o)
-            if (q != x && e.other[o] == tet[q])
-            {
-              mask |= 1 << q;
-              where[q] = o;
-            }
-        for (int f = 0; f < 4; ++f)
+        const int p = e.other[(j + 1) % 3], q = e.other[(j + 2) % 3];
+        const int f = ((j < tx ? j : j + 1) + 1) & 3;
+        for (uint32_t m = k + 1; m < end; ++m)
         {
-          // Face f leaves out local vertex (f + 3) & 3; the first scan takes the faces
-          // through `lo`, the second the one without it.
-          const int out = (f + 3) & 3;
-          if ((out == lo) != (scan == 1))
+          const Incidence& o = incident.tets[m];
+          int off = -1, held = 0; // o's other id off the face
+          for (int r = 0; r < 3; ++r)
+          {
+            const bool on = o.other[r] == p || o.other[r] == q;
+            held += on ? 1 : 0;
+            off = on ? off : r;
+          }
+          if (held != 2)
             continue;
-          const int face = 0xf & ~(1 << out);
-          if ((mask & face) != face)
+          const uint32_t u = o.tetLocal >> 2;
+          const int ux = int(o.tetLocal & 3u);
+          const int g = ((off < ux ? off : off + 1) + 1) & 3;
+          int& mine = L.conTet[t][f];
+          int& theirs = L.conTet[u][g];
+          if (mine >= 0 || theirs >= 0)
+          {
+            // A third tet on the face: the first of them all is reported.
+            crowded = std::min(crowded, std::size_t(std::min(t, u)));
+            for (const int c : { mine, theirs })
+              if (c >= 0)
+                crowded = std::min(crowded, std::size_t(uint32_t(c) >> 2));
             continue;
-          // u's vertex off the face: the one of e.other that none of the face's two
-          // besides x is at (for a duplicated tet, t's own `out`). Its local index in u
-          // gives u's face, (i + 1) & 3.
-          bool taken[3] = { false, false, false };
-          for (int q = 0; q < 4; ++q)
-            if (q != out && q != x)
-              taken[where[q]] = true;
-          const int off = !taken[0] ? 0 : !taken[1] ? 1 : 2;
-          const int ux = int(e.tetLocal & 3u);
-          const int i = off < ux ? off : off + 1;
-          code[f] = int(u << 2 | uint32_t((i + 1) & 3));
-          ++found[f];
+          }
+          mine = int(u << 2 | uint32_t(g));
+          theirs = int(t << 2 | uint32_t(f));
         }
       }
     }
-    for (int f = 0; f < 4; ++f)
-      if (found[f] == 1)
-        L.conTet[t][f] = code[f];
-      else if (found[f] > 1)
-        crowded = std::min(crowded, t);
   }
   if (crowded < nt)
   {
