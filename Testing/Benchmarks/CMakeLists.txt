@@ -20,6 +20,17 @@ add_test(NAME vfray-encoding.default COMMAND vfray-encoding --scene default --n 
 add_test(NAME vfray-encoding.wide COMMAND vfray-encoding --scene default --n 40)
 set_tests_properties(vfray-encoding.default vfray-encoding.wide PROPERTIES LABELS core)
 
+# --direct (a grid layout) draws the image that the same grid's mesh through buildLayout
+# draws, byte for byte; a grid past 32-bit tet ids is refused before anything is made.
+set(_vfray_direct_args --backend openmp --scene default --n 6 --size 48x40 --frames 1 --warmup 0)
+add_test(NAME vfray-bench.direct COMMAND sh -c
+  "b=$1; shift; \"$b\" \"$@\" --image direct-mesh.pfm && \"$b\" \"$@\" --direct --image direct-grid.pfm && cmp direct-mesh.pfm direct-grid.pfm"
+  sh $<TARGET_FILE:vfray-bench> ${_vfray_direct_args})
+add_test(NAME vfray-bench.direct.refused COMMAND vfray-bench --scene default --direct --n 600)
+set_tests_properties(vfray-bench.direct vfray-bench.direct.refused PROPERTIES LABELS core)
+set_tests_properties(vfray-bench.direct.refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "5184000000 tets exceed the compact topology's 4294967295")
+
 # Out of memory (a virtual-memory limit): an error naming what ran out, never an abort,
 # for the frame's image, the layout build and mesh refinement.
 set(_vfray_oom ${CMAKE_CURRENT_SOURCE_DIR}/under_memory_limit.sh)
