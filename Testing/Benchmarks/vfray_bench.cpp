@@ -300,6 +300,8 @@ struct GeneratedGrid
 
 GeneratedGrid generatedGrid(const Args& a)
 {
+  if (a.n < 1 || a.n > (1 << 20))
+    throw vfray::Error("--n takes 1 to 1048576 cells, not " + std::to_string(a.n));
   if (a.scene == "default")
     return { { a.n, 4 * a.n, a.n }, vfray::cShell, vfray::defaultSceneField };
   if (a.scene == "grid")

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <new>
 #include <sstream>
@@ -114,9 +115,14 @@ void checkGridCells(const GridCells& g)
   if (g.nx < 1 || g.ny < 1 || g.nz < 1)
     throw Error("grid: every dimension needs at least one cell, not " + std::to_string(g.nx) + " x " +
       std::to_string(g.ny) + " x " + std::to_string(g.nz));
-  if (g.numTets() > kMaxCompactTets)
-    throw Error("grid: " + std::to_string(g.numTets()) + " tets exceed the compact topology's " +
-      std::to_string(kMaxCompactTets) + " (32-bit tet indices); take fewer cells");
+  // In double first: 64-bit products of three dimensions could wrap.
+  if (6.0 * double(g.nx) * double(g.ny) * double(g.nz) > double(kMaxCompactTets) || g.numTets() > kMaxCompactTets)
+  {
+    std::ostringstream msg;
+    msg << "grid: " << std::fixed << std::setprecision(0) << 6.0 * double(g.nx) * double(g.ny) * double(g.nz)
+        << " tets exceed the compact topology's " << kMaxCompactTets << " (32-bit tet indices); take fewer cells";
+    throw Error(msg.str());
+  }
   if (g.numPoints() > uint64_t(std::numeric_limits<int32_t>::max()))
     throw Error("grid: " + std::to_string(g.numPoints()) + " points exceed 32-bit vertex ids; take fewer cells");
   const int64_t layer = 6 * int64_t(g.nx) * int64_t(g.ny) + 5;

@@ -22,7 +22,8 @@ struct GridCells
   int ny = 1;
   int nz = 1;
 
-  uint64_t numPoints() const { return uint64_t(nx + 1) * uint64_t(ny + 1) * uint64_t(nz + 1); }
+  /// Exact for the grids checkGridCells passes.
+  uint64_t numPoints() const { return (uint64_t(nx) + 1) * (uint64_t(ny) + 1) * (uint64_t(nz) + 1); }
   uint64_t numTets() const { return 6 * uint64_t(nx) * uint64_t(ny) * uint64_t(nz); }
 };
 
