@@ -43,6 +43,20 @@ std::vector<Case> cases()
     { "wide", { 80, 70, 2 }, vfray::unitCube } };
 }
 
+/// A case's mesh, its layout through buildLayout and its grid layout.
+struct Both
+{
+  vfray::HostMesh mesh;
+  vfray::Layout built, grid;
+
+  explicit Both(const Case& c)
+    : mesh(vfray::structuredTets(c.cells.nx, c.cells.ny, c.cells.nz, vfray::HexSplit::Six, c.map, field))
+    , built(vfray::buildLayout(vfray::arraysOf(mesh)))
+    , grid(vfray::gridLayout(c.cells, c.map, field))
+  {
+  }
+};
+
 bool sameFace(const vfray::BoundaryFace& a, const vfray::BoundaryFace& b)
 {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -58,10 +72,8 @@ TEST(GridLayout, BuildLayoutsArraysBitForBit)
   for (const Case& c : cases())
   {
     SCOPED_TRACE(c.name);
-    const vfray::HostMesh mesh =
-      vfray::structuredTets(c.cells.nx, c.cells.ny, c.cells.nz, vfray::HexSplit::Six, c.map, field);
-    const vfray::Layout built = vfray::buildLayout(vfray::arraysOf(mesh));
-    const vfray::Layout grid = vfray::gridLayout(c.cells, c.map, field);
+    const Both both(c);
+    const vfray::Layout &built = both.built, &grid = both.grid;
 
     EXPECT_TRUE(grid.tetList.empty() && grid.conTet.empty() && grid.extFaces.empty());
     ASSERT_EQ(grid.vertList.size(), built.vertList.size());
@@ -106,14 +118,12 @@ TEST(GridLayout, DrawsBuildLayoutsImage)
   for (const Case& c : cases())
   {
     SCOPED_TRACE(c.name);
-    const vfray::HostMesh mesh =
-      vfray::structuredTets(c.cells.nx, c.cells.ny, c.cells.nz, vfray::HexSplit::Six, c.map, field);
-    const vfray::Layout built = vfray::buildLayout(vfray::arraysOf(mesh));
-    const vfray::Layout grid = vfray::gridLayout(c.cells, c.map, field);
+    const Both both(c);
+    const vfray::Layout &built = both.built, &grid = both.grid;
     const vfray::TFTable tf(vfray::rainbowTF(built.stats.scalarMin, built.stats.scalarMax, 0.8f, 0.3f));
     for (bool parallel : { false, true })
     {
-      vfray::CameraDesc cam = vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 64, 64);
+      vfray::CameraDesc cam = vfray::orbitCamera(both.mesh, 30.0, 20.0, 30.0, 64, 64);
       cam.parallel = parallel;
       cam.parallelScale = 0.8;
       const vfray::Image a = vfray_test::renderLayout(grid, tf, cam), b = vfray_test::renderLayout(built, tf, cam);

@@ -2,6 +2,7 @@
 // tet's record from a table of the 6-tet split's neighbours, the boundary faces wound
 // outward. Each tet is judged by the same orientation test as buildLayout's.
 #include "vfray/grid_layout.h"
+#include "layout_steps.h"
 #include "parallel_errors.h"
 #include "tet_orientation.h"
 #include "vfray/error.h"
@@ -132,9 +133,10 @@ void checkGridCells(const GridCells& g)
       "; take fewer cells along x or y and more along z");
 }
 
-glm::ivec4 gridTetIds(const GridCells& g, uint64_t t)
+namespace
 {
-  const CellOf c = cellOf(g, t);
+glm::ivec4 idsOf(const GridCells& g, const CellOf& c)
+{
   int ids[4];
   for (int v = 0; v < 4; ++v)
   {
@@ -143,6 +145,12 @@ glm::ivec4 gridTetIds(const GridCells& g, uint64_t t)
   }
   return { ids[0], ids[1], ids[2], ids[3] };
 }
+} // namespace
+
+glm::ivec4 gridTetIds(const GridCells& g, uint64_t t)
+{
+  return idsOf(g, cellOf(g, t));
+}
 
 bool gridRecordsNarrow(const GridCells& g)
 {
@@ -150,12 +158,12 @@ bool gridRecordsNarrow(const GridCells& g)
   return 6 * int64_t(g.nx) * int64_t(g.ny) + 5 <= kMaxNarrowDelta;
 }
 
-glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t)
+namespace
 {
-  const bool narrow = gridRecordsNarrow(g);
+/// The record of the tet of cell c with vertex ids `ids` (gridTetIds'), of width `narrow`.
+glm::uvec4 recordOf(const GridCells& g, const CellOf& c, const glm::ivec4& ids, bool narrow)
+{
   const SplitTable& table = splitTable();
-  const CellOf c = cellOf(g, t);
-  const glm::ivec4 ids = gridTetIds(g, t);
   glm::uvec4 record(uint32_t(ids.x ^ ids.y ^ ids.z ^ ids.w), 0u, 0u, 0u);
   for (int i = 0; i < 4; ++i)
   {
@@ -167,6 +175,13 @@ glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t)
     setDeltaField(record, i, field, narrow); // local vertex i has rank i (kSix)
   }
   return record;
+}
+} // namespace
+
+glm::uvec4 gridTetRecord(const GridCells& g, uint64_t t)
+{
+  const CellOf c = cellOf(g, t);
+  return recordOf(g, c, idsOf(g, c), gridRecordsNarrow(g));
 }
 
 Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& field)
@@ -199,29 +214,21 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
       });
     errors.rethrow();
 
-    float lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY, hz = -INFINITY;
-    float smin = std::numeric_limits<float>::max(), smax = -smin;
     std::size_t bad = np;
-#pragma omp parallel for reduction(min : lx, ly, lz, smin, bad) reduction(max : hx, hy, hz, smax) schedule(static)
+#pragma omp parallel for reduction(min : bad) schedule(static)
     for (std::ptrdiff_t id = 0; id < std::ptrdiff_t(np); ++id)
     {
       const glm::vec4 v = L.vertList[std::size_t(id)];
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || !std::isfinite(v.w))
         bad = std::min(bad, std::size_t(id));
-      lx = std::min(lx, v.x);
-      ly = std::min(ly, v.y);
-      lz = std::min(lz, v.z);
-      hx = std::max(hx, v.x);
-      hy = std::max(hy, v.y);
-      hz = std::max(hz, v.z);
-      smin = std::min(smin, v.w);
-      smax = std::max(smax, v.w);
     }
     if (bad < np)
       throw Error("grid: point " + std::to_string(bad) + " has a NaN or infinite coordinate or scalar");
-    L.stats.scalarMin = smin;
-    L.stats.scalarMax = smax;
-    L.frame = layoutFrame(glm::dvec3(lx, ly, lz), glm::dvec3(hx, hy, hz), glm::dvec3(0.0));
+    // As buildLayout: the frame from the points' bounds, the points brought into it, then
+    // the bounds and scalar range of the layout.
+    glm::dvec3 lo, hi;
+    boundsOf(&L.vertList[0].x, np, 4, lo, hi);
+    L.frame = layoutFrame(lo, hi, glm::dvec3(0.0));
     const float toLocal = 1.0f / L.frame.scale; // a power of two: exact
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t id = 0; id < std::ptrdiff_t(np); ++id)
@@ -229,10 +236,7 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
       glm::vec4& v = L.vertList[std::size_t(id)];
       v = { v.x * toLocal, v.y * toLocal, v.z * toLocal, v.w };
     }
-    L.frame.boundsMin = glm::vec3(lx, ly, lz) * toLocal;
-    L.frame.boundsMax = glm::vec3(hx, hy, hz) * toLocal;
-    L.stats.boundsMin = glm::vec3(L.frame.toWorld(L.frame.boundsMin));
-    L.stats.boundsMax = glm::vec3(L.frame.toWorld(L.frame.boundsMax));
+    setBoundsAndScalarRange(L);
 
     // Records, and each tet's orientation: all of one sign relative to the split's (the
     // map's), else the map folds the grid.
@@ -257,15 +261,15 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
       errors.run([&] { mine.reserve(nb / threads + 8); });
       for (std::size_t t = begin; t < end; ++t)
       {
-        glm::ivec4 tv = gridTetIds(g, t);
+        const CellOf c = cellOf(g, t);
+        glm::ivec4 tv = idsOf(g, c);
         double longest2 = 0.0;
         const double det = orientation(L.vertList.data(), tv, longest2);
-        const int k = int(t % 6);
         if (hasZeroVolume(det, longest2))
           zero = std::min(zero, t);
-        else if ((det > 0.0 ? 1 : -1) != table.sign[k] * mapSign)
+        else if ((det > 0.0 ? 1 : -1) != table.sign[c.tet] * mapSign)
           folded = std::min(folded, t);
-        const glm::uvec4 record = gridTetRecord(g, t);
+        const glm::uvec4 record = recordOf(g, c, tv, narrow);
         C.setRecord(t, record);
         const bool swap = det < 0.0; // as buildLayout: z and w swapped
         if (swap)

@@ -4,6 +4,7 @@
 #include "vfray/error.h"
 #include "vfray/host_memory.h"
 #include "vfray/layout.h"
+#include "layout_steps.h"
 #include "parallel_errors.h"
 #include "tet_orientation.h"
 
@@ -28,7 +29,6 @@ struct FaceKey
   uint32_t v[3];
   uint32_t tetFace; ///< tet << 2 | face
 
-  bool sameFace(const FaceKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
   bool operator<(const FaceKey& o) const
   {
     if (v[0] != o.v[0])
@@ -103,6 +103,13 @@ struct Incidence
   uint32_t tetLocal;
   int other[3];
 };
+
+/// The face of a listed tet that leaves out its other[j]: local vertex j, or j + 1 past
+/// that of the list's vertex (`local`); the face opposite local vertex i is (i + 1) & 3.
+int faceWithout(int j, int local)
+{
+  return ((j < local ? j : j + 1) + 1) & 3;
+}
 
 /// The tets listed under each vertex that is the smallest of one of their faces (a tet's
 /// two smallest ids), in tet order: 32 B a tet and 4 a point, where a sort of every
@@ -189,8 +196,7 @@ void connectFaces(Layout& L)
       const uint32_t t = e.tetLocal >> 2;
       const int tx = int(e.tetLocal & 3u);
       // The faces of t through a whose smallest vertex is a: those that leave out the
-      // one of t's other ids below a, if there is one, else all three. Face "without
-      // other[j]" leaves out t's local vertex j (or j + 1, past a's), face (i + 1) & 3.
+      // one of t's other ids below a, if there is one, else all three.
       int below = -1;
       for (int j = 0; j < 3; ++j)
         below = e.other[j] < a ? j : below;
@@ -199,7 +205,7 @@ void connectFaces(Layout& L)
         if (below >= 0 && j != below)
           continue;
         const int p = e.other[(j + 1) % 3], q = e.other[(j + 2) % 3];
-        const int f = ((j < tx ? j : j + 1) + 1) & 3;
+        const int f = faceWithout(j, tx);
         for (uint32_t m = k + 1; m < end; ++m)
         {
           const Incidence& o = incident.tets[m];
@@ -213,8 +219,7 @@ void connectFaces(Layout& L)
           if (held != 2)
             continue;
           const uint32_t u = o.tetLocal >> 2;
-          const int ux = int(o.tetLocal & 3u);
-          const int g = ((off < ux ? off : off + 1) + 1) & 3;
+          const int g = faceWithout(off, int(o.tetLocal & 3u));
           int& mine = L.conTet[t][f];
           int& theirs = L.conTet[u][g];
           if (mine >= 0 || theirs >= 0)
@@ -396,17 +401,25 @@ void setScalarRange(Layout& L)
 {
   float lo = std::numeric_limits<float>::max(), hi = -lo;
   if (L.stats.cellScalars)
-    for (float s : L.cellScalars)
+  {
+    const std::ptrdiff_t n = std::ptrdiff_t(L.cellScalars.size());
+#pragma omp parallel for reduction(min : lo) reduction(max : hi) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
     {
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
+      lo = std::min(lo, L.cellScalars[std::size_t(i)]);
+      hi = std::max(hi, L.cellScalars[std::size_t(i)]);
     }
+  }
   else
-    for (const glm::vec4& v : L.vertList)
+  {
+    const std::ptrdiff_t n = std::ptrdiff_t(L.vertList.size());
+#pragma omp parallel for reduction(min : lo) reduction(max : hi) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
     {
-      lo = std::min(lo, v.w);
-      hi = std::max(hi, v.w);
+      lo = std::min(lo, L.vertList[std::size_t(i)].w);
+      hi = std::max(hi, L.vertList[std::size_t(i)].w);
     }
+  }
   L.stats.scalarMin = lo;
   L.stats.scalarMax = hi;
 }
@@ -491,9 +504,6 @@ MeshView Layout::view() const
   return v;
 }
 
-namespace
-{
-/// Axis-aligned bounds of n points of `stride` floats, xyz first.
 void boundsOf(const float* p, std::size_t n, std::size_t stride, glm::dvec3& lo, glm::dvec3& hi)
 {
   float lx = INFINITY, ly = INFINITY, lz = INFINITY, hx = -INFINITY, hy = -INFINITY, hz = -INFINITY;
@@ -512,6 +522,19 @@ void boundsOf(const float* p, std::size_t n, std::size_t stride, glm::dvec3& lo,
   hi = { hx, hy, hz };
 }
 
+void setBoundsAndScalarRange(Layout& L)
+{
+  glm::dvec3 lo, hi;
+  boundsOf(&L.vertList[0].x, L.vertList.size(), 4, lo, hi);
+  L.frame.boundsMin = glm::vec3(lo);
+  L.frame.boundsMax = glm::vec3(hi);
+  L.stats.boundsMin = glm::vec3(L.frame.toWorld(glm::vec3(lo)));
+  L.stats.boundsMax = glm::vec3(L.frame.toWorld(glm::vec3(hi)));
+  setScalarRange(L);
+}
+
+namespace
+{
 /// The layout's frame for the input's points (LayoutFrame).
 LayoutFrame frameOf(const MeshArrays& m)
 {
@@ -599,13 +622,7 @@ Layout build(const MeshArrays& m)
       m.scalars ? m.scalars[i] : 0.0f };
   if (m.cellScalars)
     L.cellScalars.assign(m.cellScalars, m.cellScalars + nt);
-  glm::dvec3 lo, hi;
-  boundsOf(&L.vertList[0].x, np, 4, lo, hi);
-  L.frame.boundsMin = glm::vec3(lo);
-  L.frame.boundsMax = glm::vec3(hi);
-  L.stats.boundsMin = glm::vec3(L.frame.toWorld(glm::vec3(lo)));
-  L.stats.boundsMax = glm::vec3(L.frame.toWorld(glm::vec3(hi)));
-  setScalarRange(L);
+  setBoundsAndScalarRange(L);
 
   // Orientation: flip inverted tets; mark zero-volume ones (relative to the longest edge,
   // so the test does not depend on the mesh's units).
