@@ -40,8 +40,10 @@ add_test(NAME vfray-bench.out_of_memory.frame COMMAND ${_vfray_oom} 3000000
 add_test(NAME vfray-bench.out_of_memory.layout COMMAND ${_vfray_oom} 4500000
   "mesh: out of host memory building the layout of 50331648 tets"
   $<TARGET_FILE:vfray-bench> --backend openmp --size 64x64 --frames 1 --warmup 0 --n 16 --refine 3)
+# Which of the refinements is refused depends on how much of the limit the process maps
+# before it starts (more where a CUDA driver is loaded): any, with its own count.
 add_test(NAME vfray-bench.out_of_memory.refine COMMAND ${_vfray_oom} 3000000
-  "refine8: out of host memory for 402653184 tets"
+  "refine8: out of host memory for [0-9]* tets"
   $<TARGET_FILE:vfray-bench> --backend openmp --size 64x64 --frames 1 --warmup 0 --n 16 --refine 4)
 # They run alone for their memory (each up to its limit of 3 to 4.5 GB), not a display.
 set_tests_properties(vfray-bench.out_of_memory.frame vfray-bench.out_of_memory.layout

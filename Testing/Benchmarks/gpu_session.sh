@@ -3,7 +3,8 @@
 # runs the GPU tests, compute-sanitizer, the benchmarks of RESULTS.md and a profile, in
 # the order given. GLM comes from .glm/ and GoogleTest from .gtest/ where they are not
 # installed; the Blunt Fin snapshots (vfray-convert writes them) from .data/; scipy from
-# wheels in .whl/ where it is missing. Logs and a summary go to $OUT.
+# wheels in .whl/ where it is missing. Logs and a summary go to $OUT (at the end, all
+# but the summary in $OUT/logs.tgz).
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
 #          records)
@@ -111,15 +112,15 @@ for step in "$@"; do
       # commit before the compact topology, built with VFRAY_CORE_ONLY), in turns,
       # ROUNDS rounds each (3): ms/frame and what each holds on the device.
       phase ablation
-      OLD=${VFRAY_OLD_BENCH:?VFRAY_OLD_BENCH: the other build's vfray-bench}
+      OLD=${VFRAY_OLD_BENCH:?"VFRAY_OLD_BENCH: the vfray-bench of the other build"}
       for round in $(seq "${ROUNDS:-3}"); do
-        for case in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
+        for scene in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
           "bfx64 --snapshot $D/bf512.vfs --refine 2 --size 1024x1024"; do
-          name=${case%% *}
+          name=${scene%% *}
           # shellcheck disable=SC2086
-          BENCH=$OLD bench $name-old-$round ${case#* }
+          BENCH=$OLD bench $name-old-$round ${scene#* }
           # shellcheck disable=SC2086
-          bench $name-new-$round ${case#* }
+          bench $name-new-$round ${scene#* }
         done
       done
       ;;
@@ -145,11 +146,11 @@ for step in "$@"; do
       # Blunt Fin x64 at 1024^2 (wide as chosen; narrow escapes 4.8% of its references).
       phase records
       for round in $(seq "${ROUNDS:-3}"); do
-        for case in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
+        for scene in "bf512 --snapshot $D/bf512.vfs" "bf1024 --snapshot $D/bf512.vfs --size 1024x1024" \
           "bfx64 --snapshot $D/bf512.vfs --refine 2 --size 1024x1024"; do
           for width in narrow wide; do
             # shellcheck disable=SC2086
-            bench ${case%% *}-$width-$round ${case#* } --records $width
+            bench ${scene%% *}-$width-$round ${scene#* } --records $width
           done
         done
       done
@@ -269,8 +270,9 @@ for step in "$@"; do
       # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
       # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
       # modules do not travel; the Delaunay cube's mesh, which they make, is in part 2.
-      (cd $VB && timeout "${VTK_CTEST_LIMIT:-400}" ctest -j8 -L "vtk|gpu|core" -LE python -FS delaunay_vtu -E "HostBuild|MapperBuild|FormatCheck" \
-        --output-on-failure --timeout 200 \
+      # The fuzz tests take over 200 s each at -j8 (three ran into a 200 s limit on an H200).
+      (cd $VB && timeout "${VTK_CTEST_LIMIT:-540}" ctest -j8 -L "vtk|gpu|core" -LE python -FS delaunay_vtu -E "HostBuild|MapperBuild|FormatCheck" \
+        --output-on-failure --timeout 480 \
         > "$OUT/ctest-vtk.log" 2>&1)
       grep -E "tests passed|\(Failed\)|Not Run|Timeout|\*\*\*" "$OUT/ctest-vtk.log" | tee -a "$SUMMARY"
       say "skipped: $(grep -c '(Skipped)' "$OUT/ctest-vtk.log")"
@@ -279,7 +281,8 @@ for step in "$@"; do
     vtkdemo)
       phase vtkdemo
       vtk_ready
-      /work/main/build-gpupack/Testing/Benchmarks/vfray-demo --size 512 --out "$OUT/vfray-demo" > "$OUT/demo.log" 2>&1
+      # VTK's mappers on the card's OpenGL (NVIDIA's GLX); VTK_GLX=mesa for llvmpipe.
+      __GLX_VENDOR_LIBRARY_NAME=${VTK_GLX:-nvidia} /work/main/build-gpupack/Testing/Benchmarks/vfray-demo --size 512 --out "$OUT/vfray-demo" > "$OUT/demo.log" 2>&1
       say "vfray-demo rc $?"
       tee -a "$SUMMARY" < "$OUT/demo.log"
       ;;
@@ -287,7 +290,7 @@ for step in "$@"; do
       phase vtkbench
       vtk_ready
       mkdir -p "$OUT/report"
-      /work/main/build-gpupack/Testing/Benchmarks/vfray-mappers --size 256 --bluntfin /work/shared/data/bluntfin \
+      __GLX_VENDOR_LIBRARY_NAME=${VTK_GLX:-nvidia} /work/main/build-gpupack/Testing/Benchmarks/vfray-mappers --size 256 --bluntfin /work/shared/data/bluntfin \
         --out "$OUT/report" > "$OUT/mappers.log" 2>&1
       say "vfray-mappers rc $?"
       env -u LD_LIBRARY_PATH python3 Testing/Benchmarks/bench_report.py "$OUT/report" > "$OUT/report.log" 2>&1
@@ -311,3 +314,6 @@ for step in "$@"; do
 done
 wait
 phase done
+# The device tool brings back only a few files a call: all but the summary in one archive.
+(cd "$OUT" && find . -mindepth 1 -maxdepth 1 ! -name summary.txt ! -name logs.tgz -print0 |
+  tar --null -czf logs.tgz --remove-files -T -)

@@ -122,7 +122,8 @@ TEST(DeviceFaults, MemoryCapThenLifted)
 // draws on OpenMP, and once that process ends the same layout is drawn on the device.
 TEST(DeviceFaults, AnotherProcessHoldsTheMemory)
 {
-  Fixture f(32);
+  Fixture f(40); // 1.5M tets, 24 MB on the device: above what the hog leaves by the margin
+
   const vfray::TFTable tf(f.s.tf);
   const vfray::Image cpu = openmpImage(f, tf);
   const std::size_t keepMiB = std::max<std::size_t>((f.layout.bytes() / 2) >> 20, 1);

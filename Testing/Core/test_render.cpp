@@ -410,7 +410,9 @@ TEST(Render, StepBoundStopsRays)
 // The compact topology in wide records and with nearly every neighbour in its escape
 // table (differences of at most 3), in records of each width, draws the image the
 // layout's own (narrow records, no escapes) draws, bit for bit: from outside and from an
-// eye inside, on a non-convex shell and a tangled mesh, with each schedule.
+// eye inside, on a non-convex shell and a tangled mesh, with each schedule. Where cells
+// overlap along a ray (the reference's overlaps), CUDA and OpenMP may order tied entries
+// differently, and renderLayout's comparison of the two leaves those pixels out.
 TEST(Render, EscapedNeighboursDrawTheSameImage)
 {
   auto field = [](const glm::dvec3& p) { return std::sin(3.0 * p.x) + p.y * p.z; };
@@ -424,7 +426,8 @@ TEST(Render, EscapedNeighboursDrawTheSameImage)
     ASSERT_TRUE(plain.compact.escapeSlots.empty());
     ASSERT_TRUE(plain.compact.narrow);
     const auto range = std::minmax_element(mesh.scalars.begin(), mesh.scalars.end());
-    const vfray::TFTable tf(vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f));
+    const vfray::TransferFunction tfDesc = vfray::rainbowTF(*range.first, *range.second, 0.8f, 0.3f);
+    const vfray::TFTable tf(tfDesc);
     vfray::CameraDesc inside = vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40);
     // The eye at a tet's centroid, looking at the middle of the mesh.
     const glm::ivec4 tv = plain.tetList[plain.tetList.size() / 3];
@@ -435,6 +438,9 @@ TEST(Render, EscapedNeighboursDrawTheSameImage)
     inside.focalPoint = plain.frame.toWorld(0.5f * (plain.frame.boundsMin + plain.frame.boundsMax));
     inside.viewAngle = 100.0;
     const vfray::CameraDesc cams[2] = { vfray::orbitCamera(mesh, 30.0, 20.0, 30.0, 48, 40), inside };
+    std::vector<int> overlaps[2];
+    for (int view = 0; view < 2; ++view)
+      overlaps[view] = vfref::render(vfray::Scene{ mesh, tfDesc, cams[view] }).overlaps;
     for (const auto& [maxDelta, width] : variants)
     {
       vfray::Layout other = vfray::buildLayout(vfray::arraysOf(mesh)); // its own id: uploaded anew
@@ -453,8 +459,8 @@ TEST(Render, EscapedNeighboursDrawTheSameImage)
           vfray::RenderOptions opt;
           opt.schedule = schedule;
           vfray::RenderStats a, b;
-          const vfray::Image ia = vfray_test::renderLayout(plain, tf, cam, opt, &a);
-          const vfray::Image ib = vfray_test::renderLayout(other, tf, cam, opt, &b);
+          const vfray::Image ia = vfray_test::renderLayout(plain, tf, cam, opt, &a, &overlaps[view]);
+          const vfray::Image ib = vfray_test::renderLayout(other, tf, cam, opt, &b, &overlaps[view]);
           ASSERT_GT(a.raysHit, 100u);
           ASSERT_EQ(a.eyeInside, view == 1);
           EXPECT_EQ(a.tetSteps, b.tetSteps) << what;
