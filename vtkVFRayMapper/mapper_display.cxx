@@ -4,14 +4,18 @@
 
 #include "vfray/error.h"
 
+#include <vtkActor.h>
+#include <vtkActor2D.h>
 #include <vtkFloatArray.h>
 #include <vtkOpenGLQuadHelper.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkOpenGLShaderCache.h>
 #include <vtkOpenGLState.h>
+#include <vtkPropCollection.h>
 #include <vtkRenderer.h>
 #include <vtkShaderProgram.h>
 #include <vtkTextureObject.h>
+#include <vtkVolume.h>
 #include <vtk_glew.h>
 
 #include <string>
@@ -85,6 +89,23 @@ bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtk
   state->PopReadFramebufferBinding();
   state->vtkglPixelStorei(GL_PACK_ALIGNMENT, alignment);
   return ok;
+}
+
+bool mayDrawOpaqueGeometry(vtkRenderer* ren)
+{
+  vtkPropCollection* props = ren->GetViewProps();
+  vtkCollectionSimpleIterator it;
+  props->InitTraversal(it);
+  while (vtkProp* p = props->GetNextProp(it))
+  {
+    if (!p->GetVisibility() || vtkVolume::SafeDownCast(p) || vtkActor2D::SafeDownCast(p))
+      continue;
+    // Any other kind of prop (an assembly, a widget's representation) counts as opaque.
+    vtkActor* actor = vtkActor::SafeDownCast(p);
+    if (!actor || actor->HasOpaqueGeometry())
+      return true;
+  }
+  return false;
 }
 
 bool drawsToEightBits(vtkRenderer* ren)

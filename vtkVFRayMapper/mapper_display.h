@@ -27,6 +27,12 @@ struct View;
 /// cannot be read. A multisampled one is read, resolved, from the window.
 bool readDepth(vtkRenderer* ren, const int viewport[2], const int origin[2], vtkFloatArray* depth);
 
+/// Whether a prop of the renderer may have drawn opaque geometry into the depth buffer:
+/// one that is visible and not a volume, a 2D overlay or an actor without opaque
+/// geometry. Where none may, the depth buffer holds no surface to stop rays at, and its
+/// read back, the largest part of a GPU frame beside the rays, is left out.
+bool mayDrawOpaqueGeometry(vtkRenderer* ren);
+
 /// Whether the framebuffer being drawn to (its draw buffer 0) stores colour in at most 8
 /// unsigned normalized, linear bits a channel (RGBA8, RGB8, ...), where the image rounded
 /// to 8 bits shows as the float image does over black, exactly. False for float,

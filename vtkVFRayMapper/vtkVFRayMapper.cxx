@@ -395,7 +395,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     // compositing passes, vtkRenderStepsPass) that count is made after the frame.
     // Where nothing was drawn the depth is 1 and the rays go through; where nothing was
     // drawn at all the frame has no depth to copy or test.
-    if (this->IntermixIntersectingGeometry)
+    this->LastZBufferRead = this->IntermixIntersectingGeometry && vtkvfray::mayDrawOpaqueGeometry(ren) ? 1 : 0;
+    if (this->LastZBufferRead)
     {
       if (vtkvfray::readDepth(ren, viewport, origin, in.ZBuffer) &&
         vtkvfray::zbufferToDepth(view, in.ZBuffer->GetPointer(0), in.Depth))
@@ -781,6 +782,7 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "EightBitDisplay: " << (this->EightBitDisplay ? "On" : "Off") << "\n";
   os << indent << "LastDisplayEightBit: " << (this->LastDisplayEightBit ? "On" : "Off") << "\n";
+  os << indent << "LastZBufferRead: " << (this->LastZBufferRead ? "On" : "Off") << "\n";
   os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
   os << indent << "NumberOfScalarUpdates: " << this->NumberOfScalarUpdates << "\n";
   os << indent << "BytesUploaded: " << this->BytesUploaded << "\n";

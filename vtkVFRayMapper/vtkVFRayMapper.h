@@ -290,6 +290,13 @@ public:
   ///@}
 
   /**
+   * Whether the last render read the Z-buffer: with IntermixIntersectingGeometry on, where
+   * another prop of the renderer may have drawn opaque geometry (not volumes, 2D overlays
+   * or actors without opaque geometry, which leave no surface to stop rays at).
+   */
+  vtkGetMacro(LastZBufferRead, vtkTypeBool);
+
+  /**
    * Renders the volume. Called by vtkVolume.
    */
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
@@ -315,6 +322,7 @@ protected:
   int NumberOfThreads = 0;
   vtkTypeBool EightBitDisplay = 1;
   vtkTypeBool LastDisplayEightBit = 0;
+  vtkTypeBool LastZBufferRead = 0;
 
   vtkIdType NumberOfLayoutBuilds = 0;
   vtkIdType NumberOfScalarUpdates = 0;

@@ -184,11 +184,14 @@ int main(int argc, char** argv)
           bench::median(r.rest), render, fr, render / rc, fr / rc,
           eight && !r.eightBit ? "  (not 8-bit: the framebuffer holds more than 8 bits a channel)" : "");
       }
+      std::printf("Z-buffer read: %s\n",
+        mapper->GetLastZBufferRead() ? "yes" : "no (nothing beside the volume draws opaque geometry)");
       std::fflush(stdout);
     }
     std::printf("\nms: ray cast = GetLastRayCastTimeMs (device: of it, CUDA's kernels; 0 on OpenMP); copy back, "
                 "display, Render() = GetLastCopyBackTimeMs, GetLastDisplayTimeMs, GetLastRenderTimeMs; rest = Render() "
-                "less the three (the Z-buffer's read and conversion, the set-up); frame = window Render and glFinish; "
+                "less the three (the Z-buffer's read and conversion where it is read, the set-up); frame = window "
+                "Render and glFinish; "
                 "rc = ray cast\n");
     return 0;
   }

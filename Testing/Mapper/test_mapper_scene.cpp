@@ -3,7 +3,10 @@
 // backend under test (VFRAY_TEST_BACKEND).
 #include "mapper_test_util.h"
 
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkMatrix4x4.h>
+#include <vtkProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformFilter.h>
 
@@ -119,6 +122,7 @@ void checkIntermix(bool parallel)
   s.renderer->ResetCameraClippingRange();
   s.window->Render();
   EXPECT_DRAWN_BY(s.mapper);
+  EXPECT_TRUE(s.mapper->GetLastZBufferRead());
 
   const int w = s.mapper->GetLastImageSize()[0], h = s.mapper->GetLastImageSize()[1];
   vfray::Scene scene;
@@ -141,9 +145,26 @@ void checkIntermix(bool parallel)
   const vfref::Image open = vfref::render(scene);
   EXPECT_GT(rgbError(toFloat(open.rgba), mine).rmse, 1e-2);
 
+  // The plane hidden, then translucent: no opaque geometry, so the Z-buffer is not read
+  // and the rays go through.
+  vtkActor* plane = s.renderer->GetActors()->GetLastActor();
+  for (const bool translucent : { false, true })
+  {
+    plane->SetVisibility(translucent);
+    plane->GetProperty()->SetOpacity(translucent ? 0.5 : 1.0);
+    s.window->Render();
+    EXPECT_FALSE(s.mapper->GetLastZBufferRead()) << (translucent ? "translucent plane" : "hidden plane");
+    EXPECT_LT(rgbError(toFloat(open.rgba), lastImage(s.mapper)).rmse, 1e-5);
+  }
+  plane->GetProperty()->SetOpacity(1.0);
+  s.window->Render();
+  EXPECT_TRUE(s.mapper->GetLastZBufferRead());
+  EXPECT_LT(rgbError(toFloat(ref.rgba), lastImage(s.mapper)).rmse, 1e-4);
+
   // IntermixIntersectingGeometry off: the rays go through.
   s.mapper->IntermixIntersectingGeometryOff();
   s.window->Render();
+  EXPECT_FALSE(s.mapper->GetLastZBufferRead());
   EXPECT_LT(rgbError(toFloat(open.rgba), lastImage(s.mapper)).rmse, 1e-5);
 }
 

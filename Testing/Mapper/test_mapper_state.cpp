@@ -480,7 +480,7 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
          "NumberOfLayoutBuilds: 0", "NumberOfScalarUpdates: 0", "BytesUploaded: 0", "DeviceBytesUploaded: 0",
          "LastFrameUploadedBytes: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0", "NumberOfBoundaryFaces: 0",
          "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0", "NumberOfFoldedFaces: 0", "LastRenderTimeMs: 0",
-         "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0", "LastImageSize: 0 x 0" })
+         "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0", "LastImageSize: 0 x 0", "LastZBufferRead: Off" })
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   m->SetEarlyTerminationThreshold(2.0f);
   EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);
