@@ -88,13 +88,13 @@ NeighbourCounts neighbourDistances(const vfray::Layout& layout, const std::vecto
     for (int f = 0; f < 4; ++f)
     {
       ++c.slots;
-      const int code = vfray::component(layout.conTet[t], f);
-      if (code < 0)
+      const uint32_t nb = vfray::component(layout.conTet[t], f);
+      if (nb == vfray::kNoTet)
       {
         ++c.boundary;
         continue;
       }
-      const std::size_t n = std::size_t(code) >> 2;
+      const std::size_t n = nb;
       const int64_t self = rank ? (*rank)[t] : int64_t(t);
       const int64_t other = rank ? (*rank)[n] : int64_t(n);
       const int64_t d = other - self;
@@ -197,9 +197,9 @@ int main(int argc, char** argv)
         100.0 * double(c.near16) / inner, 100.0 * double(c.far) / inner, 100.0 * double(c.far24) / inner);
     std::printf("Morton order of the tets: %.2f s (one thread)\n", orderSeconds);
 
-    // Bytes per tet, all in. The layout's boundary face is (tet << 2 | face), 4 B. The
-    // XOR leaves a bit free for the zero-volume flag, which conTet's layout held in a
-    // bitset.
+    // Bytes per tet, all in. The paper's boundary face is (tet << 2 | face), 4 B (the
+    // host's extFaces takes 8, for tets past 2^30). The XOR leaves a bit free for the
+    // zero-volume flag, which conTet's layout held in a bitset.
     const double bitset = layout.zeroVolume.empty() ? 0.0 : 4.0 * double((tets + 31) / 32);
     const double extBytes = 4.0 * double(ext);
     // Without tetList a boundary face must carry its three vertex ids (a ray starts there

@@ -47,8 +47,8 @@ std::vector<Case> meshes()
 /// The neighbour across the face opposite local vertex i, from conTet (or kNoNeighbour).
 uint64_t conTetNeighbour(const vfray::Layout& layout, std::size_t t, int i)
 {
-  const int code = vfray::component(layout.conTet[t], (i + 1) & 3);
-  return code < 0 ? vfray::kNoNeighbour : uint64_t(uint32_t(code) >> 2);
+  const uint32_t nb = vfray::component(layout.conTet[t], (i + 1) & 3);
+  return nb == vfray::kNoTet ? vfray::kNoNeighbour : uint64_t(nb);
 }
 
 /// Each record width with no escapes and with differences capped at 3, which escapes most.
@@ -231,7 +231,7 @@ TEST(CompactTopology, TracesAsTetListAndConTet)
             ASSERT_EQ(topo.boundary[k].tet, P.mesh.extFaces[k] >> 2);
             vfray::RayState a, b;
             a.tFar = b.tFar = INFINITY;
-            vfray::traceFrom<S>(P, r, P.mesh.extFaces[k] >> 2, face, t, s, a, direct);
+            vfray::traceFrom<S>(P, r, uint32_t(P.mesh.extFaces[k] >> 2), face, t, s, a, direct);
             vfray::traceFrom<S>(PT, r, topo.boundary[k].tet, faceC, tc, sc, b, compact);
             ++rays;
             steps += a.steps;

@@ -267,7 +267,7 @@ TEST(Footprint, BoxesHoldEveryUsedEntry)
     {
       // The entries come from the layout's own extFaces, the culling and bounds from
       // the compact topology's boundary faces.
-      const uint32_t ext = m.extFaces[k];
+      const uint64_t ext = m.extFaces[k];
       const vfray::BoundaryFace& bf = m.topo.boundary[k];
       const bool visible = vfray::faceMayBeVisible(m, c, bf, true);
       const glm::ivec4 box = vfray::faceBounds(m, c, bf, true);

@@ -72,13 +72,13 @@ TEST(Layout, ConnectivityIsSymmetricAndTetsPositive)
     EXPECT_GT(signedVolume(L, int(t)), 0.0) << "tet " << t;
     for (int f = 0; f < 4; ++f)
     {
-      const int nb = L.conTet[t][f];
-      if (nb < 0)
+      const uint32_t nb = L.conTet[t][f];
+      if (nb == vfray::kNoTet)
       {
         ++boundary;
         continue;
       }
-      EXPECT_EQ(L.conTet[nb >> 2][nb & 3], int(t << 2 | f)) << "tet " << t << " face " << f;
+      EXPECT_EQ(L.conTet[nb][vfray::faceAcross(L.tetList[t], f, L.tetList[nb])], t) << "tet " << t << " face " << f;
     }
   }
   EXPECT_EQ(boundary, L.extFaces.size());
@@ -88,7 +88,7 @@ TEST(Layout, ConnectivityIsSymmetricAndTetsPositive)
 // ids keyed in a map, its tets in order, the boundary faces in the order of their keys.
 // Meshes with no folded face but one: a refined grid, the shell, a flat tet that is
 // reoriented, and a tet given twice, whose four shared faces are all folds and cut (a
-// wrong face number in a code would leave a side uncut).
+// wrong face across would leave a side uncut).
 TEST(Layout, ConTetIsEveryFaceMatched)
 {
   std::vector<vfray::HostMesh> meshes = { vfray::refine8(grid(3, vfray::HexSplit::Five)), vfray::defaultSceneMesh(5) };
@@ -104,16 +104,16 @@ TEST(Layout, ConTetIsEveryFaceMatched)
   {
     const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(twice));
     EXPECT_EQ(L.stats.numFoldedFaces, 4u);
-    EXPECT_EQ(L.conTet, std::vector<glm::ivec4>(2, glm::ivec4(-1)));
-    std::vector<uint32_t> sides = L.extFaces;
+    EXPECT_EQ(L.conTet, std::vector<glm::uvec4>(2, glm::uvec4(vfray::kNoTet)));
+    std::vector<uint64_t> sides = L.extFaces;
     std::sort(sides.begin(), sides.end());
-    EXPECT_EQ(sides, (std::vector<uint32_t>{ 0, 1, 2, 3, 4, 5, 6, 7 }));
+    EXPECT_EQ(sides, (std::vector<uint64_t>{ 0, 1, 2, 3, 4, 5, 6, 7 }));
   }
   for (const vfray::HostMesh& m : meshes)
   {
     const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
     ASSERT_EQ(L.stats.numFoldedFaces, 0u);
-    std::map<std::array<int, 3>, std::vector<int>> faces;
+    std::map<std::array<int, 3>, std::vector<uint64_t>> faces; // tet << 2 | face
     for (std::size_t t = 0; t < L.tetList.size(); ++t)
       for (int f = 0; f < 4; ++f)
       {
@@ -121,25 +121,73 @@ TEST(Layout, ConTetIsEveryFaceMatched)
         for (int k = 0; k < 3; ++k)
           key[std::size_t(k)] = L.tetList[t][vfray::faceVertex(f, k)];
         std::sort(key.begin(), key.end());
-        faces[key].push_back(int(t << 2 | std::size_t(f)));
+        faces[key].push_back(uint64_t(t) << 2 | uint64_t(f));
       }
-    std::vector<glm::ivec4> conTet(L.tetList.size(), glm::ivec4(-1));
-    std::vector<uint32_t> ext;
+    std::vector<glm::uvec4> conTet(L.tetList.size(), glm::uvec4(vfray::kNoTet));
+    std::vector<uint64_t> ext;
     for (const auto& [key, sides] : faces)
     {
       ASSERT_LE(sides.size(), 2u);
       if (sides.size() == 1)
-        ext.push_back(uint32_t(sides[0]));
+        ext.push_back(sides[0]);
       else
-      {
-        conTet[std::size_t(sides[0] >> 2)][sides[0] & 3] = sides[1];
-        conTet[std::size_t(sides[1] >> 2)][sides[1] & 3] = sides[0];
-      }
+        for (int k = 0; k < 2; ++k)
+        {
+          const uint64_t mine = sides[std::size_t(k)], theirs = sides[std::size_t(1 - k)];
+          conTet[std::size_t(mine >> 2)][int(mine & 3)] = uint32_t(theirs >> 2);
+          // The face across, from the ids, is the one this match gave.
+          ASSERT_EQ(vfray::faceAcross(L.tetList[mine >> 2], int(mine & 3), L.tetList[theirs >> 2]), int(theirs & 3));
+        }
     }
     EXPECT_EQ(L.conTet, conTet);
     EXPECT_EQ(L.extFaces, ext);
     EXPECT_EQ(L.stats.numFaces, faces.size());
   }
+}
+
+// faceAcross, which conTet's users take the neighbour's face from, on tets of every
+// orientation (each order of the ids of a tet and of its neighbour), on a neighbour
+// that is the same cell (duplicated: the same four ids, in any order), and on ids near
+// 2^31, the largest a layout holds.
+TEST(Layout, FaceAcrossByIds)
+{
+  const int big = std::numeric_limits<int32_t>::max() - 1;
+  const std::array<int, 5> ids = { 7, big, 3, big - 5, 1 << 30 }; // the tet's four, and the neighbour's fourth
+  std::array<int, 4> order = { 0, 1, 2, 3 };
+  auto faceIds = [](const glm::ivec4& tv, int f) {
+    std::array<int, 3> k = { tv[vfray::faceVertex(f, 0)], tv[vfray::faceVertex(f, 1)], tv[vfray::faceVertex(f, 2)] };
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::size_t checked = 0;
+  do
+  {
+    const glm::ivec4 tv(ids[order[0]], ids[order[1]], ids[order[2]], ids[order[3]]);
+    for (int f = 0; f < 4; ++f)
+    {
+      EXPECT_EQ(vfray::faceWithout(tv, vfray::component(tv, (f + 3) & 3)), f);
+      // The neighbour: the face's three ids and another, or the tet's own fourth (a
+      // duplicated cell), in every order.
+      for (const int fourth : { ids[4], vfray::component(tv, (f + 3) & 3) })
+      {
+        const std::array<int, 3> shared = faceIds(tv, f);
+        std::array<int, 4> nbIds = { shared[0], shared[1], shared[2], fourth };
+        std::sort(nbIds.begin(), nbIds.end());
+        do
+        {
+          const glm::ivec4 nb(nbIds[0], nbIds[1], nbIds[2], nbIds[3]);
+          const int g = vfray::faceAcross(tv, f, nb);
+          ASSERT_GE(g, 0);
+          ASSERT_LT(g, 4);
+          ASSERT_EQ(faceIds(nb, g), shared)
+            << "face " << f << " of (" << tv.x << ", " << tv.y << ", " << tv.z << ", " << tv.w << ") across to ("
+            << nb.x << ", " << nb.y << ", " << nb.z << ", " << nb.w << ")";
+          ++checked;
+        } while (std::next_permutation(nbIds.begin(), nbIds.end()));
+      }
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(checked, 24u * 4u * 2u * 24u);
 }
 
 TEST(Layout, RefineSplitsEveryTetIntoEight)
@@ -207,7 +255,7 @@ TEST(Layout, BytesPerTetCountsEveryArray)
   ASSERT_TRUE(L.compact.escapeSlots.empty());
   ASSERT_TRUE(L.compact.narrow);
   EXPECT_DOUBLE_EQ(L.bytesPerTet(), (16.0 * L.stats.numPoints + 12.0 * nt + 16.0 * L.stats.numBoundaryFaces) / nt);
-  EXPECT_EQ(L.hostBytes(), L.bytes() + std::size_t(32.0 * nt + 4.0 * double(L.stats.numBoundaryFaces)));
+  EXPECT_EQ(L.hostBytes(), L.bytes() + std::size_t(32.0 * nt + 8.0 * double(L.stats.numBoundaryFaces)));
 
   // One flattened tet: the bitset, one bit per tet in 32-bit words.
   vfray::HostMesh m = grid(4, vfray::HexSplit::Six);
@@ -221,7 +269,7 @@ TEST(Layout, BytesPerTetCountsEveryArray)
   // device, which the host keeps for itself.
   EXPECT_DOUBLE_EQ(Z.bytesPerTet(), (16.0 * Z.stats.numPoints + 12.0 * nt + 16.0 * Z.stats.numBoundaryFaces) / nt);
   EXPECT_EQ(Z.hostBytes(),
-    Z.bytes() + std::size_t(32.0 * nt + 4.0 * double(Z.stats.numBoundaryFaces) + 4.0 * std::ceil(nt / 32.0)));
+    Z.bytes() + std::size_t(32.0 * nt + 8.0 * double(Z.stats.numBoundaryFaces) + 4.0 * std::ceil(nt / 32.0)));
   const vfray::MeshView host = Z.view(), frame = Z.frameView();
   ASSERT_EQ(frame.zeroVolume, nullptr);
   std::size_t flagged = 0;

@@ -270,7 +270,7 @@ TEST(Render, ZeroVolumeAndInvertedTetsChangeNothing)
     // A flat tet glued onto a boundary face on z = 0 (its fourth point in that plane).
     vfray::Scene flat = s;
     const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
-    const uint32_t ext = L.extFaces[0];
+    const uint64_t ext = L.extFaces[0];
     const glm::ivec4 tet = L.tetList[ext >> 2];
     const int f = int(ext & 3);
     const int a = tet[vfray::faceVertex(f, 0)], b = tet[vfray::faceVertex(f, 1)], c = tet[vfray::faceVertex(f, 2)];

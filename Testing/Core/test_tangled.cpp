@@ -67,9 +67,9 @@ TEST(Tangled, FoldedFacesAreCut)
     EXPECT_EQ(L.stats.numFaces, straight.stats.numFaces);
     EXPECT_EQ(L.stats.numBoundaryFaces, straight.stats.numBoundaryFaces + 2 * L.stats.numFoldedFaces);
     std::size_t open = 0;
-    for (const glm::ivec4& nb : L.conTet)
+    for (const glm::uvec4& nb : L.conTet)
       for (int f = 0; f < 4; ++f)
-        open += nb[f] < 0 ? 1 : 0;
+        open += nb[f] == vfray::kNoTet ? 1 : 0;
     EXPECT_EQ(open, L.stats.numBoundaryFaces) << "every cut face is open on both sides";
   }
   // Neither a non-convex mesh nor an untangled one with inverted point order folds.
@@ -91,8 +91,8 @@ TEST(Tangled, TwoTetsOnOneSideOfTheirFace)
   const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
   EXPECT_EQ(L.stats.numFoldedFaces, 1u);
   EXPECT_EQ(L.stats.numBoundaryFaces, 8u);
-  for (const glm::ivec4& nb : L.conTet)
-    EXPECT_EQ(nb, glm::ivec4(-1));
+  for (const glm::uvec4& nb : L.conTet)
+    EXPECT_EQ(nb, glm::uvec4(vfray::kNoTet));
 }
 
 TEST(Tangled, FoldedGridAgainstReference)

@@ -18,8 +18,8 @@ namespace
 int64_t neighbourAcross(const Layout& layout, std::size_t t, int i)
 {
   // The face opposite local vertex i is local face (i + 1) & 3 (traverse.h).
-  const int code = component(layout.conTet[t], (i + 1) & 3);
-  return code < 0 ? -1 : int64_t(uint32_t(code) >> 2);
+  const uint32_t nb = component(layout.conTet[t], (i + 1) & 3);
+  return nb == kNoTet ? -1 : int64_t(nb);
 }
 
 /// Auto's choice: narrow where its escapes are few enough and it comes out smaller.
@@ -98,13 +98,14 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
   for (const auto& list : perThread)
     escapes.insert(escapes.end(), list.begin(), list.end());
   c.boundary.reserve(layout.extFaces.size());
-  for (const uint32_t ext : layout.extFaces)
+  for (const uint64_t ext : layout.extFaces)
   {
-    const glm::ivec4 tv = layout.tetList[ext >> 2];
+    const uint32_t t = uint32_t(ext >> 2);
+    const glm::ivec4 tv = layout.tetList[t];
     const int f = int(ext & 3);
     c.boundary.push_back({ { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
                              component(tv, outwardFaceVertex(f, 2)) },
-      ext >> 2 });
+      t });
   }
   // Listed in no set order: sorted by slot, for the bisection.
   std::sort(escapes.begin(), escapes.end());

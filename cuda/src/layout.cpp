@@ -23,11 +23,12 @@ namespace vfray
 {
 namespace
 {
-/// A tet face keyed by its sorted vertex ids.
+/// A tet face keyed by its sorted vertex ids, and its tet: 16 B. Its local face, which a
+/// 32-bit tet leaves no bits for, is the one that leaves out the tet's fourth id.
 struct FaceKey
 {
   uint32_t v[3];
-  uint32_t tetFace; ///< tet << 2 | face
+  uint32_t tet;
 
   bool operator<(const FaceKey& o) const
   {
@@ -37,7 +38,7 @@ struct FaceKey
       return v[1] < o.v[1];
     if (v[2] != o.v[2])
       return v[2] < o.v[2];
-    return tetFace < o.tetFace;
+    return tet < o.tet;
   }
 };
 
@@ -95,34 +96,29 @@ int localIndex(const glm::ivec4& tet, int v)
   return tet.x == v ? 0 : tet.y == v ? 1 : tet.z == v ? 2 : tet.w == v ? 3 : -1;
 }
 
-/// A tet listed under one of its vertices: the tet and that vertex's local index
-/// (tet << 2 | local), and its other three ids in local order, so that a face is matched
-/// from the list alone.
+/// A tet listed under one of its vertices, and its other three ids in local order, so
+/// that a face is matched from the list alone: 16 B. The local face of a match, which
+/// a 32-bit tet leaves no bits for, is found from the tet's ids (faceWithout).
 struct Incidence
 {
-  uint32_t tetLocal;
+  uint32_t tet;
   int other[3];
 };
 
-/// The face of a listed tet that leaves out its other[j]: local vertex j, or j + 1 past
-/// that of the list's vertex (`local`); the face opposite local vertex i is (i + 1) & 3.
-int faceWithout(int j, int local)
-{
-  return ((j < local ? j : j + 1) + 1) & 3;
-}
-
 /// The tets listed under each vertex that is the smallest of one of their faces (a tet's
-/// two smallest ids), in tet order: 32 B a tet and 4 a point, where a sort of every
+/// two smallest ids), in tet order: 32 B a tet and 8 a point, where a sort of every
 /// face's key took 64 B a tet. A face's other tet is among those of its smallest vertex.
 struct SmallestVertexTets
 {
-  std::vector<uint32_t> offsets; ///< per point, and one past the last
+  std::vector<uint64_t> offsets; ///< per point, and one past the last
   std::vector<Incidence> tets;
 
   explicit SmallestVertexTets(const Layout& L)
   {
     const std::size_t nt = L.tetList.size(), np = L.vertList.size();
-    std::vector<std::atomic<uint32_t>> count(np + 1);
+    // One array is the counts, each list's cursor while it is filled, and the offsets:
+    // 64-bit, since the lists hold two entries a tet.
+    offsets.assign(np + 1, 0);
     auto twoSmallest = [&](std::size_t t, int& a, int& b) {
       const glm::ivec4& v = L.tetList[t];
       a = 0;
@@ -137,16 +133,18 @@ struct SmallestVertexTets
     {
       int a, b;
       twoSmallest(std::size_t(t), a, b);
-      count[std::size_t(L.tetList[std::size_t(t)][a])].fetch_add(1, std::memory_order_relaxed);
-      count[std::size_t(L.tetList[std::size_t(t)][b])].fetch_add(1, std::memory_order_relaxed);
+      for (int local : { a, b })
+      {
+#pragma omp atomic
+        ++offsets[std::size_t(L.tetList[std::size_t(t)][local])];
+      }
     }
-    offsets.resize(np + 1);
-    uint32_t sum = 0;
+    uint64_t sum = 0;
     for (std::size_t i = 0; i < np; ++i)
     {
-      offsets[i] = sum;
-      sum += count[i].load(std::memory_order_relaxed);
-      count[i].store(offsets[i], std::memory_order_relaxed); // now each list's cursor
+      const uint64_t n = offsets[i];
+      offsets[i] = sum; // each list's start, its cursor while it is filled
+      sum += n;
     }
     offsets[np] = sum;
     tets.resize(sum);
@@ -160,19 +158,25 @@ struct SmallestVertexTets
       for (int local : { a, b })
       {
         Incidence e;
-        e.tetLocal = uint32_t(t) << 2 | uint32_t(local);
+        e.tet = uint32_t(t);
         for (int k = 0, o = 0; k < 4; ++k)
           if (k != local)
             e.other[o++] = v[k];
-        tets[count[std::size_t(v[local])].fetch_add(1, std::memory_order_relaxed)] = e;
+        uint64_t slot;
+#pragma omp atomic capture
+        slot = offsets[std::size_t(v[local])]++;
+        tets[slot] = e;
       }
     }
+    // Each cursor stopped at its list's end, the next list's start.
+    std::move_backward(offsets.begin(), offsets.end() - 1, offsets.end());
+    offsets[0] = 0;
     // The threads filled each list in no set order: in tet order, so that the layout is
     // the same for any thread count.
 #pragma omp parallel for schedule(dynamic, 4096)
     for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
       std::sort(tets.begin() + offsets[std::size_t(i)], tets.begin() + offsets[std::size_t(i) + 1],
-        [](const Incidence& x, const Incidence& y) { return x.tetLocal < y.tetLocal; });
+        [](const Incidence& x, const Incidence& y) { return x.tet < y.tet; });
   }
 };
 
@@ -183,18 +187,17 @@ void connectFaces(Layout& L)
 {
   const std::size_t nt = L.tetList.size(), np = L.vertList.size();
   const SmallestVertexTets incident(L);
-  L.conTet.assign(nt, glm::ivec4(-1));
+  L.conTet.assign(nt, glm::uvec4(kNoTet));
   std::size_t crowded = nt; // the first tet with a face of three or more
 #pragma omp parallel for reduction(min : crowded) schedule(dynamic, 1024)
   for (std::ptrdiff_t ai = 0; ai < std::ptrdiff_t(np); ++ai)
   {
     const int a = int(ai);
-    const uint32_t begin = incident.offsets[std::size_t(a)], end = incident.offsets[std::size_t(a) + 1];
-    for (uint32_t k = begin; k < end; ++k)
+    const uint64_t begin = incident.offsets[std::size_t(a)], end = incident.offsets[std::size_t(a) + 1];
+    for (uint64_t k = begin; k < end; ++k)
     {
       const Incidence& e = incident.tets[k];
-      const uint32_t t = e.tetLocal >> 2;
-      const int tx = int(e.tetLocal & 3u);
+      const uint32_t t = e.tet;
       // The faces of t through a whose smallest vertex is a: those that leave out the
       // one of t's other ids below a, if there is one, else all three.
       int below = -1;
@@ -205,8 +208,7 @@ void connectFaces(Layout& L)
         if (below >= 0 && j != below)
           continue;
         const int p = e.other[(j + 1) % 3], q = e.other[(j + 2) % 3];
-        const int f = faceWithout(j, tx);
-        for (uint32_t m = k + 1; m < end; ++m)
+        for (uint64_t m = k + 1; m < end; ++m)
         {
           const Incidence& o = incident.tets[m];
           int off = -1, held = 0; // o's other id off the face
@@ -218,21 +220,20 @@ void connectFaces(Layout& L)
           }
           if (held != 2)
             continue;
-          const uint32_t u = o.tetLocal >> 2;
-          const int g = faceWithout(off, int(o.tetLocal & 3u));
-          int& mine = L.conTet[t][f];
-          int& theirs = L.conTet[u][g];
-          if (mine >= 0 || theirs >= 0)
+          const uint32_t u = o.tet;
+          uint32_t& mine = L.conTet[t][faceWithout(L.tetList[t], e.other[j])];
+          uint32_t& theirs = L.conTet[u][faceWithout(L.tetList[u], o.other[off])];
+          if (mine != kNoTet || theirs != kNoTet)
           {
             // A third tet on the face: the first of them all is reported.
             crowded = std::min(crowded, std::size_t(std::min(t, u)));
-            for (const int c : { mine, theirs })
-              if (c >= 0)
-                crowded = std::min(crowded, std::size_t(uint32_t(c) >> 2));
+            for (const uint32_t c : { mine, theirs })
+              if (c != kNoTet)
+                crowded = std::min(crowded, std::size_t(c));
             continue;
           }
-          mine = int(u << 2 | uint32_t(g));
-          theirs = int(t << 2 | uint32_t(f));
+          mine = u;
+          theirs = t;
         }
       }
     }
@@ -245,11 +246,11 @@ void connectFaces(Layout& L)
       uint32_t v[3];
       sortedFace(L.tetList[crowded], f, v);
       std::vector<uint32_t> sharing;
-      for (uint32_t k = incident.offsets[v[0]]; k < incident.offsets[v[0] + 1]; ++k)
+      for (uint64_t k = incident.offsets[v[0]]; k < incident.offsets[v[0] + 1]; ++k)
       {
-        const glm::ivec4& other = L.tetList[incident.tets[k].tetLocal >> 2];
+        const glm::ivec4& other = L.tetList[incident.tets[k].tet];
         if (localIndex(other, int(v[1])) >= 0 && localIndex(other, int(v[2])) >= 0)
-          sharing.push_back(incident.tets[k].tetLocal >> 2);
+          sharing.push_back(incident.tets[k].tet);
       }
       if (sharing.size() < 3)
         continue;
@@ -275,11 +276,11 @@ std::size_t listBoundaryFaces(Layout& L)
 #pragma omp for schedule(static)
     for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
       for (int f = 0; f < 4; ++f)
-        if (L.conTet[std::size_t(t)][f] < 0)
+        if (L.conTet[std::size_t(t)][f] == kNoTet)
         {
           FaceKey k;
           sortedFace(L.tetList[std::size_t(t)], f, k.v);
-          k.tetFace = uint32_t(t) << 2 | uint32_t(f);
+          k.tet = uint32_t(t);
           errors.run([&] { mine.push_back(k); });
         }
 #pragma omp critical
@@ -289,7 +290,12 @@ std::size_t listBoundaryFaces(Layout& L)
   parallelSort(keys.begin(), keys.end()); // the keys are distinct: one order for any thread count
   L.extFaces.resize(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
-    L.extFaces[i] = keys[i].tetFace;
+  {
+    const FaceKey& k = keys[i];
+    const glm::ivec4& tv = L.tetList[k.tet];
+    const int f = faceWithout(tv, tv.x ^ tv.y ^ tv.z ^ tv.w ^ int(k.v[0] ^ k.v[1] ^ k.v[2]));
+    L.extFaces[i] = uint64_t(k.tet) << 2 | uint64_t(f);
+  }
   return (4 * nt + keys.size()) / 2;
 }
 
@@ -315,22 +321,17 @@ std::size_t orientZeroVolumeTets(Layout& L)
       continue;
     for (int f = 0; f < 4; ++f)
     {
-      const int nb = L.conTet[t][f];
-      if (nb < 0 || m.isZeroVolume(uint32_t(nb) >> 2))
+      const uint32_t nb = L.conTet[t][f];
+      if (nb == kNoTet || m.isZeroVolume(nb))
         continue;
       // Lifted away from the neighbour, the shared face's outward normals are opposite.
-      if (glm::dot(outwardNormal(L, uint32_t(t), f), outwardNormal(L, uint32_t(nb) >> 2, nb & 3)) > 0.0)
+      const int g = faceAcross(L.tetList[t], f, L.tetList[nb]);
+      if (glm::dot(outwardNormal(L, uint32_t(t), f), outwardNormal(L, nb, g)) > 0.0)
       {
-        // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in
-        // the tet's conTet and in its neighbours' codes for it.
+        // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
+        // tet's conTet; its neighbours' entries name the tet alone, and stay.
         std::swap(L.tetList[t].z, L.tetList[t].w);
         std::swap(L.conTet[t].x, L.conTet[t].w);
-        for (int g : { 0, 3 })
-        {
-          const int across = L.conTet[t][g];
-          if (across >= 0)
-            L.conTet[uint32_t(across) >> 2][across & 3] = int(uint32_t(t) << 2 | uint32_t(g));
-        }
         ++flipped;
       }
       break;
@@ -338,16 +339,16 @@ std::size_t orientZeroVolumeTets(Layout& L)
   }
   return flipped;
 }
-/// Whether the two tets of a face (tet << 2 | face each) lie on the same side of it: a
-/// fold, where a tangled mesh's cells overlap. Zero-volume tets have no side, and so
-/// never fold.
-bool folded(const Layout& L, uint32_t p, uint32_t q)
+/// Whether tet t and its neighbour u across its face f lie on the same side of that
+/// face: a fold, where a tangled mesh's cells overlap. Zero-volume tets have no side,
+/// and so never fold.
+bool folded(const Layout& L, uint32_t t, int f, uint32_t u)
 {
   const MeshView m = L.view();
-  if (m.isZeroVolume(p >> 2) || m.isZeroVolume(q >> 2))
+  if (m.isZeroVolume(t) || m.isZeroVolume(u))
     return false;
   // Outward normals of one triangle: opposite across a proper face, alike across a fold.
-  return glm::dot(outwardNormal(L, p >> 2, int(p & 3)), outwardNormal(L, q >> 2, int(q & 3))) > 0.0;
+  return glm::dot(outwardNormal(L, t, f), outwardNormal(L, u, faceAcross(L.tetList[t], f, L.tetList[u]))) > 0.0;
 }
 
 /// Cuts the connectivity at every folded face: both its sides become boundary faces, so
@@ -356,34 +357,34 @@ bool folded(const Layout& L, uint32_t p, uint32_t q)
 std::size_t cutFoldedFaces(Layout& L)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(L.tetList.size());
-  std::vector<uint32_t> cut; // the side of the lower tet of each folded face
+  std::vector<uint64_t> cut; // the side of the lower tet of each folded face, as extFaces lists it
   // Every thread meets the loop and the critical section whatever fails: only the
   // appends, which may run out of memory, run through `errors`.
   ParallelErrors errors;
 #pragma omp parallel
   {
-    std::vector<uint32_t> mine;
+    std::vector<uint64_t> mine;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t t = 0; t < nt; ++t)
       for (int f = 0; f < 4; ++f)
       {
-        const int nb = L.conTet[t][f];
-        const uint32_t side = uint32_t(t) << 2 | uint32_t(f);
-        if (nb >= 0 && std::ptrdiff_t(uint32_t(nb) >> 2) > t && folded(L, side, uint32_t(nb)))
-          errors.run([&] { mine.push_back(side); });
+        const uint32_t nb = L.conTet[t][f];
+        if (nb != kNoTet && std::ptrdiff_t(nb) > t && folded(L, uint32_t(t), f, nb))
+          errors.run([&] { mine.push_back(uint64_t(t) << 2 | uint64_t(f)); });
       }
 #pragma omp critical
     errors.run([&] { cut.insert(cut.end(), mine.begin(), mine.end()); });
   }
   errors.rethrow();
   std::sort(cut.begin(), cut.end()); // the same extFaces for any thread count
-  for (const uint32_t p : cut)
+  for (const uint64_t p : cut)
   {
-    const uint32_t q = uint32_t(L.conTet[p >> 2][int(p & 3)]);
-    L.conTet[p >> 2][int(p & 3)] = -1;
-    L.conTet[q >> 2][int(q & 3)] = -1;
+    const uint32_t t = uint32_t(p >> 2), u = L.conTet[t][int(p & 3)];
+    const int f = int(p & 3), g = faceAcross(L.tetList[t], f, L.tetList[u]);
+    L.conTet[t][f] = kNoTet;
+    L.conTet[u][g] = kNoTet;
     L.extFaces.push_back(p);
-    L.extFaces.push_back(q);
+    L.extFaces.push_back(uint64_t(u) << 2 | uint64_t(g));
   }
   return cut.size();
 }
@@ -474,8 +475,8 @@ std::size_t Layout::bytes() const
 
 std::size_t Layout::hostBytes() const
 {
-  return bytes() + tetList.size() * sizeof(glm::ivec4) + conTet.size() * sizeof(glm::ivec4) +
-    extFaces.size() * sizeof(uint32_t) + zeroVolume.size() * sizeof(uint32_t);
+  return bytes() + tetList.size() * sizeof(glm::ivec4) + conTet.size() * sizeof(glm::uvec4) +
+    extFaces.size() * sizeof(uint64_t) + zeroVolume.size() * sizeof(uint32_t);
 }
 
 MeshView Layout::frameView() const

@@ -154,7 +154,7 @@ VFRAY_HD_INLINE uint64_t neighbourOf(
 }
 
 /// A boundary face as a ray's entry needs it without tetList: its vertex ids wound
-/// outward, and its tet (16 B, where extFaces' 4 B needed the tet's 16 B record).
+/// outward, and its tet (16 B, where extFaces' 8 B need the tet's 16 B record).
 struct BoundaryFace
 {
   int v[3];

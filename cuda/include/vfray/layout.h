@@ -40,6 +40,32 @@ VFRAY_HD_INLINE int component(const glm::ivec4& v, int i)
 {
   return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
 }
+VFRAY_HD_INLINE uint32_t component(const glm::uvec4& v, int i)
+{
+  return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
+}
+
+/// A tet index that names no tet: the neighbour across a boundary face (conTet), and
+/// what a step's fetch gives there.
+constexpr uint32_t kNoTet = 0xffffffffu;
+
+/// The local face of the tet of vertex ids tv that leaves out vertex id v, one of its
+/// four: the face opposite local vertex i is (i + 1) & 3.
+VFRAY_HD_INLINE int faceWithout(const glm::ivec4& tv, int v)
+{
+  return tv.x == v ? 1 : tv.y == v ? 2 : tv.z == v ? 3 : 0;
+}
+
+/// The local face of a neighbour (vertex ids nb) across face f of the tet of ids tv: the
+/// face that leaves out the neighbour's one vertex off the shared face (the XOR of its
+/// ids with the face's three). conTet holds tet indices only, and the face is found by
+/// the ids, not by looking for the tet among the neighbour's entries: duplicated cells
+/// (two tets of the same four vertices) are each other's neighbour across every face.
+VFRAY_HD_INLINE int faceAcross(const glm::ivec4& tv, int f, const glm::ivec4& nb)
+{
+  const int off = nb.x ^ nb.y ^ nb.z ^ nb.w ^ tv.x ^ tv.y ^ tv.z ^ tv.w ^ component(tv, (f + 3) & 3);
+  return faceWithout(nb, off);
+}
 
 /// A tetrahedral mesh as flat host arrays: xyz per point, four point ids per tet, and
 /// one scalar per point or (cellScalars, with scalars empty) one per tet. Owned by
@@ -118,8 +144,8 @@ struct MeshView
   const glm::vec4* verts = nullptr; ///< x, y, z, scalar
   CompactView topo;
   const glm::ivec4* tets = nullptr;     ///< 4 vertex ids, positively oriented
-  const glm::ivec4* conTet = nullptr;   ///< per face: (neighbour << 2 | its face), -1 at the boundary
-  const uint32_t* extFaces = nullptr;   ///< (tet << 2 | face) of each boundary face
+  const glm::uvec4* conTet = nullptr;   ///< per face: the neighbour, kNoTet at the boundary (its face: faceAcross)
+  const uint64_t* extFaces = nullptr;   ///< (tet << 2 | face) of each boundary face
   const uint32_t* zeroVolume = nullptr; ///< the host's bitset: bit t set when tet t has zero volume
   const float* cellScalars = nullptr;   ///< per tet, or null: the scalars are vertex w
   uint32_t numTets = 0;
@@ -168,8 +194,8 @@ struct Layout
 {
   std::vector<glm::vec4> vertList; ///< x, y, z (in `frame`) and the point's scalar (0 with cell scalars)
   std::vector<glm::ivec4> tetList;
-  std::vector<glm::ivec4> conTet;
-  std::vector<uint32_t> extFaces;
+  std::vector<glm::uvec4> conTet;   ///< per face, the neighbour: kNoTet at the boundary (MeshView)
+  std::vector<uint64_t> extFaces;   ///< (tet << 2 | face), 64-bit: tets past 2^30 take more than 32
   std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume; the host's (the records hold it too)
   std::vector<float> cellScalars;   ///< per tet with cell scalars, else empty
   /// tetList, conTet and extFaces encoded (buildCompactTopology): what the backends hold

@@ -159,11 +159,12 @@ VFRAY_HD_INLINE bool allNegative(const float w[3])
   return !positive(w[0]) && !positive(w[1]) && !positive(w[2]);
 }
 
-/// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face), read from
-/// the host's tetList? On entry gives the face, the distance and the scalar there.
-VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint32_t ext, CrossFace& F, float& t, float& s)
+/// Does the ray enter the mesh through boundary face `ext` (tet << 2 | face, as extFaces
+/// lists it), read from the host's tetList? On entry gives the face, the distance and
+/// the scalar there.
+VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint64_t ext, CrossFace& F, float& t, float& s)
 {
-  outwardFace(m, r, ext >> 2, int(ext & 3), F);
+  outwardFace(m, r, uint32_t(ext >> 2), int(ext & 3), F);
   return allNegative(F.w) && F.hit(t, s);
 }
 
@@ -221,9 +222,6 @@ VFRAY_HD inline int closestExit(const float x[3], const float w[3])
   return k;
 }
 
-/// What fetch.next gives at the boundary.
-constexpr uint32_t kNoTet = 0xffffffffu;
-
 /// What a step reads of the tet `tet` it enters through F: its vertex d not on F (id
 /// and x, y, z, scalar); then, once the step knows its exit, the one neighbour across it.
 /// DirectFetch reads the host's tetList and conTet (the reference of tests);
@@ -231,7 +229,7 @@ constexpr uint32_t kNoTet = 0xffffffffu;
 struct DirectFetch
 {
   glm::ivec4 tv; ///< the tet read last: its vertex ids
-  glm::ivec4 nb; ///< and its neighbours (conTet)
+  glm::uvec4 nb; ///< and its neighbours (conTet)
 
   VFRAY_HD_INLINE void operator()(const MeshView& m, uint32_t tet, const CrossFace& F, int& d, glm::vec4& vd)
   {
@@ -255,8 +253,7 @@ struct DirectFetch
   /// (local face (i + 1) & 3 for vertex i), or kNoTet at the boundary.
   VFRAY_HD_INLINE uint32_t next(const MeshView&, int omitted) const
   {
-    const int code = tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
-    return code < 0 ? kNoTet : uint32_t(code) >> 2;
+    return tv.x == omitted ? nb.y : tv.y == omitted ? nb.z : tv.z == omitted ? nb.w : nb.x;
   }
 };
 
