@@ -336,6 +336,40 @@ TEST(LayoutErrors, ArrayLengthsThatDisagree)
   expectThrowWith(m, "7 cell scalars for 6 tets");
 }
 
+// Tet indices are 32-bit: 2^32 - 1 tets at most, and a mesh of more is refused from its
+// count alone, before its arrays (here four points' worth) are read or its memory asked
+// for.
+TEST(LayoutErrors, TetsPastTheLimit)
+{
+  static_assert(vfray::kMaxTets == (uint64_t(1) << 32) - 1 && vfray::kMaxTets == vfray::kNoTet);
+  const float points[12] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, scalars[4] = { 0, 1, 2, 3 };
+  const int64_t tets[4] = { 0, 1, 2, 3 };
+  for (const uint64_t n : { uint64_t(vfray::kMaxTets) + 1, uint64_t(1) << 40 })
+  {
+    vfray::MeshArrays m;
+    m.points = points;
+    m.scalars = scalars;
+    m.tets = tets;
+    m.numPoints = 4;
+    m.numTets = std::size_t(n);
+    try
+    {
+      vfray::buildLayout(m);
+      ADD_FAILURE() << "no error for " << n << " tets";
+    }
+    catch (const vfray::HostMemoryError& e)
+    {
+      ADD_FAILURE() << "its memory was asked for: " << e.what();
+    }
+    catch (const vfray::Error& e)
+    {
+      EXPECT_EQ(std::string(e.what()),
+        "mesh: " + std::to_string(n) +
+          " tets exceed the layout's limit of 4294967295 (2^32 - 1: tet indices are 32-bit)");
+    }
+  }
+}
+
 TEST(LayoutErrors, FaceSharedByThreeTets)
 {
   vfray::HostMesh m;

@@ -117,11 +117,11 @@ void checkGridCells(const GridCells& g)
     throw Error("grid: every dimension needs at least one cell, not " + std::to_string(g.nx) + " x " +
       std::to_string(g.ny) + " x " + std::to_string(g.nz));
   // In double first: 64-bit products of three dimensions could wrap.
-  if (6.0 * double(g.nx) * double(g.ny) * double(g.nz) > double(kMaxCompactTets) || g.numTets() > kMaxCompactTets)
+  if (6.0 * double(g.nx) * double(g.ny) * double(g.nz) > double(kMaxTets) || g.numTets() > kMaxTets)
   {
     std::ostringstream msg;
     msg << "grid: " << std::fixed << std::setprecision(0) << 6.0 * double(g.nx) * double(g.ny) * double(g.nz)
-        << " tets exceed the compact topology's " << kMaxCompactTets << " (32-bit tet indices); take fewer cells";
+        << " tets exceed the compact topology's " << kMaxTets << " (32-bit tet indices); take fewer cells";
     throw Error(msg.str());
   }
   if (g.numPoints() > uint64_t(std::numeric_limits<int32_t>::max()))

@@ -572,7 +572,9 @@ LayoutFrame layoutFrame(const glm::dvec3& lo, const glm::dvec3& hi, const glm::d
 
 namespace
 {
-Layout build(const MeshArrays& m)
+/// What is refused from the counts and pointers alone, before anything is read or
+/// allocated.
+void checkCounts(const MeshArrays& m)
 {
   if (m.numPoints == 0 || m.numTets == 0)
     throw Error("mesh: empty (" + std::to_string(m.numPoints) + " points, " + std::to_string(m.numTets) + " tets)");
@@ -582,11 +584,14 @@ Layout build(const MeshArrays& m)
     throw Error(m.scalars ? "mesh: both point and cell scalars given; a layout takes one"
                           : "mesh: missing scalars (neither point nor cell scalars given)");
   if (m.numTets > kMaxTets)
-    throw Error(
-      "mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " + std::to_string(kMaxTets));
+    throw Error("mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " +
+      std::to_string(kMaxTets) + " (2^32 - 1: tet indices are 32-bit)");
   if (m.numPoints > std::size_t(std::numeric_limits<int32_t>::max()))
     throw Error("mesh: too many points for 32-bit vertex ids");
+}
 
+Layout build(const MeshArrays& m)
+{
   const std::size_t np = m.numPoints, nt = m.numTets;
   std::size_t bad = firstBad(np, [&](std::size_t i) {
     return !std::isfinite(m.points[3 * i]) || !std::isfinite(m.points[3 * i + 1]) ||
@@ -660,6 +665,9 @@ Layout build(const MeshArrays& m)
   L.stats.numFaces = listBoundaryFaces(L);
   L.stats.numFoldedFaces = cutFoldedFaces(L);
   L.stats.numBoundaryFaces = L.extFaces.size();
+  if (L.extFaces.size() > kMaxBoundaryFaces)
+    throw Error("mesh: " + std::to_string(L.extFaces.size()) + " boundary faces exceed the layout's limit of " +
+      std::to_string(kMaxBoundaryFaces) + " (32-bit counts)");
   L.compact = buildCompactTopology(L);
   return L;
 }
@@ -667,6 +675,7 @@ Layout build(const MeshArrays& m)
 
 Layout buildLayout(const MeshArrays& m)
 {
+  checkCounts(m);
   // The layout's arrays (16 bytes a point, 32 a tet) and, while they are built, the
   // lists of tets by smallest vertex (32 bytes a tet, 8 a point), freed before the
   // compact topology's 12 or 16 bytes a tet are made.

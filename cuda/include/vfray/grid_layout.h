@@ -27,12 +27,8 @@ struct GridCells
   uint64_t numTets() const { return 6 * uint64_t(nx) * uint64_t(ny) * uint64_t(nz); }
 };
 
-/// Largest tet count the compact topology addresses: tet indices are 32-bit, and the
-/// last value means "no tet" (kNoTet).
-constexpr uint64_t kMaxCompactTets = 0xffffffffu;
-
 /// Throws vfray::Error where the grid cannot be made: fewer than one cell along an axis,
-/// more than kMaxCompactTets tets, more points than 32-bit vertex ids address, or a
+/// more than kMaxTets tets (layout.h), more points than 32-bit vertex ids address, or a
 /// layer of more tets than a record's 24-bit differences reach (nx * ny too large).
 void checkGridCells(const GridCells& g);
 

@@ -46,8 +46,14 @@ VFRAY_HD_INLINE uint32_t component(const glm::uvec4& v, int i)
 }
 
 /// A tet index that names no tet: the neighbour across a boundary face (conTet), and
-/// what a step's fetch gives there.
+/// what a step's fetch gives there. Tet indices are 32-bit, so a layout holds at most
+/// kMaxTets = kNoTet tets (indices 0 to kNoTet - 1).
 constexpr uint32_t kNoTet = 0xffffffffu;
+/// Largest tet count of a layout (buildLayout's and gridLayout's).
+constexpr std::size_t kMaxTets = kNoTet;
+/// Largest boundary face count of a layout: MeshView and CompactView count them in 32
+/// bits.
+constexpr std::size_t kMaxBoundaryFaces = 0xffffffffu;
 
 /// The local face of the tet of vertex ids tv that leaves out vertex id v, one of its
 /// four: the face opposite local vertex i is (i + 1) & 3.
@@ -149,7 +155,7 @@ struct MeshView
   const uint32_t* zeroVolume = nullptr; ///< the host's bitset: bit t set when tet t has zero volume
   const float* cellScalars = nullptr;   ///< per tet, or null: the scalars are vertex w
   uint32_t numTets = 0;
-  uint32_t numExtFaces = 0;
+  uint32_t numExtFaces = 0;   ///< at most kMaxBoundaryFaces
   bool anyZeroVolume = false; ///< some tet has zero volume (else none is looked up)
 
   /// From the host's bitset where the view has it, else from the tet's record
@@ -225,8 +231,6 @@ struct Layout
   MeshView frameView() const;
 };
 
-/// Largest tet count the 32-bit encodings of conTet and extFaces address.
-constexpr std::size_t kMaxTets = std::size_t(1) << 29;
 /// Largest extent of a mesh along an axis: lengths along its rays (in world units, as
 /// the transfer function's unit distance measures them) stay below float's maximum.
 constexpr double kMaxExtent = 1e38;
@@ -240,8 +244,9 @@ LayoutFrame layoutFrame(const glm::dvec3& lo, const glm::dvec3& hi, const glm::d
 /// tets (only the boundary faces are sorted). Throws vfray::Error naming the problem (and
 /// the first offending point or cell) for NaN or infinite coordinates or scalars,
 /// out-of-range ids, a vertex repeated in a tet, a face shared by more than two tets, an
-/// empty mesh, neither or both of scalars and cellScalars, or an extent beyond
-/// kMaxExtent.
+/// empty mesh, neither or both of scalars and cellScalars, an extent beyond kMaxExtent,
+/// or more boundary faces than 32-bit counts hold; before anything is read or allocated,
+/// for more than kMaxTets tets or more points than 32-bit vertex ids address.
 Layout buildLayout(const MeshArrays& mesh);
 
 /// Replaces the scalars of a layout (same geometry, another array or component): `count`
