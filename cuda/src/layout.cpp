@@ -96,14 +96,37 @@ int localIndex(const glm::ivec4& tet, int v)
   return tet.x == v ? 0 : tet.y == v ? 1 : tet.z == v ? 2 : tet.w == v ? 3 : -1;
 }
 
-/// A tet listed under one of its vertices, and its other three ids in local order, so
-/// that a face is matched from the list alone: 16 B. The local face of a match, which
-/// a 32-bit tet leaves no bits for, is found from the tet's ids (faceWithout).
+/// A tet listed under one of its vertices: the tet, and its other three ids in local
+/// order, so that a face is matched from the list alone, in 16 B. A 32-bit tet leaves no
+/// bits for the local index of the list's vertex, and reading it from tetList at each
+/// match slows the matching; vertex ids are below 2^31 (checkCounts; the records'
+/// kZeroVolumeBit takes the same bit), so the top bits of the first two ids hold it.
 struct Incidence
 {
   uint32_t tet;
-  int other[3];
+  uint32_t bits[3];
+
+  Incidence() = default;
+  Incidence(uint32_t t, const glm::ivec4& v, int local)
+    : tet(t)
+  {
+    for (int k = 0, o = 0; k < 4; ++k)
+      if (k != local)
+        bits[o++] = uint32_t(v[k]);
+    bits[0] |= uint32_t(local & 1) << 31;
+    bits[1] |= uint32_t(local >> 1) << 31;
+  }
+  int other(int j) const { return int(bits[j] & 0x7fffffffu); }
+  int local() const { return int(bits[0] >> 31 | (bits[1] >> 31) << 1); }
 };
+static_assert(sizeof(Incidence) == 16);
+
+/// The face of a listed tet that leaves out its other(j): local vertex j, or j + 1 past
+/// that of the list's vertex (`local`); the face opposite local vertex i is (i + 1) & 3.
+int listedFaceWithout(int j, int local)
+{
+  return ((j < local ? j : j + 1) + 1) & 3;
+}
 
 /// The tets listed under each vertex that is the smallest of one of their faces (a tet's
 /// two smallest ids), in tet order: 32 B a tet and 8 a point, where a sort of every
@@ -157,11 +180,7 @@ struct SmallestVertexTets
       twoSmallest(t, a, b);
       for (int local : { a, b })
       {
-        Incidence e;
-        e.tet = uint32_t(t);
-        for (int k = 0, o = 0; k < 4; ++k)
-          if (k != local)
-            e.other[o++] = v[k];
+        const Incidence e(uint32_t(t), v, local);
         uint64_t slot;
 #pragma omp atomic capture
         slot = offsets[std::size_t(v[local])]++;
@@ -198,31 +217,33 @@ void connectFaces(Layout& L)
     {
       const Incidence& e = incident.tets[k];
       const uint32_t t = e.tet;
+      const int tx = e.local();
+      const int other[3] = { e.other(0), e.other(1), e.other(2) };
       // The faces of t through a whose smallest vertex is a: those that leave out the
       // one of t's other ids below a, if there is one, else all three.
       int below = -1;
       for (int j = 0; j < 3; ++j)
-        below = e.other[j] < a ? j : below;
+        below = other[j] < a ? j : below;
       for (int j = 0; j < 3; ++j)
       {
         if (below >= 0 && j != below)
           continue;
-        const int p = e.other[(j + 1) % 3], q = e.other[(j + 2) % 3];
+        const int p = other[(j + 1) % 3], q = other[(j + 2) % 3];
         for (uint64_t m = k + 1; m < end; ++m)
         {
           const Incidence& o = incident.tets[m];
           int off = -1, held = 0; // o's other id off the face
           for (int r = 0; r < 3; ++r)
           {
-            const bool on = o.other[r] == p || o.other[r] == q;
+            const bool on = o.other(r) == p || o.other(r) == q;
             held += on ? 1 : 0;
             off = on ? off : r;
           }
           if (held != 2)
             continue;
           const uint32_t u = o.tet;
-          uint32_t& mine = L.conTet[t][faceWithout(L.tetList[t], e.other[j])];
-          uint32_t& theirs = L.conTet[u][faceWithout(L.tetList[u], o.other[off])];
+          uint32_t& mine = L.conTet[t][listedFaceWithout(j, tx)];
+          uint32_t& theirs = L.conTet[u][listedFaceWithout(off, o.local())];
           if (mine != kNoTet || theirs != kNoTet)
           {
             // A third tet on the face: the first of them all is reported.
