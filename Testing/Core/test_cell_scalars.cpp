@@ -114,7 +114,7 @@ TEST(CellScalars, SameImageAsSplitCells)
   (void)cam0;
   const vfray::Camera cam = vfray::Camera::fromDesc(inside);
   float eyeScalar = 0.0f;
-  ASSERT_EQ(vfray::locatePoint(cell, cam.eye, eyeScalar), 0);
+  ASSERT_EQ(vfray::locatePoint(cell, cam.eye, eyeScalar), 0u);
   EXPECT_EQ(eyeScalar, s.cell.cellScalars[0]);
   EXPECT_LE(maxDifference(renderLayout(cell, tf, cam), renderLayout(split, tf, cam)), kTolerance);
 }

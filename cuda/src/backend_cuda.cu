@@ -414,7 +414,7 @@ void CudaRenderer::tracePixels(const FrameParams& F)
   Impl::FrameBuffers& b = d.Frame;
   cudaStream_t s = d.Stream.get();
   kernels::clearImage(b.Rgba.data(), b.Depth.data(), d.NumPixels, s);
-  kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet >= 0, b.Active.data(),
+  kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet != kNoTet, b.Active.data(),
     b.Numbers.data() + 1, b.Scratch.data(), b.Scratch.bytes(), s);
   const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
   kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(), b.Depth.data(),

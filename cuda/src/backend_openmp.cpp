@@ -76,7 +76,7 @@ TraceCounts eachPixel(
     {
       const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
       const int count = int(offsets[p + 1] - offsets[p]);
-      if (count == 0 && F.eyeTet < 0)
+      if (count == 0 && F.eyeTet == kNoTet)
       {
         rgba[p] = glm::vec4(0.0f);
         depth[p] = INFINITY;

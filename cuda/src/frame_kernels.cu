@@ -187,7 +187,7 @@ __global__ void __launch_bounds__(kPixelBlock) compositeKernel(
   if (p < numPixels)
   {
     const int count = int(offsets[p + 1] - offsets[p]);
-    if (count == 0 && F.eyeTet < 0)
+    if (count == 0 && F.eyeTet == kNoTet)
     {
       rgba[p] = glm::vec4(0.0f);
       depth[p] = INFINITY;

@@ -57,13 +57,13 @@ void eyeStar(const Layout& layout, const glm::vec3& eye, float step, FrameParams
   const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
   const glm::dvec3 p(eye);
   const MeshView m = layout.view();
-  std::vector<int> star;
+  std::vector<uint32_t> star;
   for (std::ptrdiff_t t = 0; t < nt && star.size() < std::size_t(kEyeStar); ++t)
   {
     if (m.isZeroVolume(uint32_t(t)))
       continue;
     if (leastBarycentric(layout, t, p) >= -1e-5)
-      star.push_back(int(t));
+      star.push_back(uint32_t(t));
   }
   F.eyeStarCount = int(star.size());
   std::copy(star.begin(), star.end(), F.eyeStar);
@@ -96,11 +96,11 @@ Camera localCamera(const LayoutFrame& frame, const CameraDesc& world)
   return Camera::fromDesc(d);
 }
 
-int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, double* margin)
+uint32_t locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, double* margin)
 {
   const std::ptrdiff_t nt = std::ptrdiff_t(layout.tetList.size());
   const glm::dvec3 p(point);
-  int found = std::numeric_limits<int>::max();
+  uint32_t found = kNoTet; // above every tet: the least found wins
   const MeshView m = layout.view();
 #pragma omp parallel for reduction(min : found) schedule(static)
   for (std::ptrdiff_t t = 0; t < nt; ++t)
@@ -110,9 +110,9 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, dou
     double d[4];
     subVolumes(layout, t, p, d);
     if (d[0] >= 0.0 && d[1] >= 0.0 && d[2] >= 0.0 && d[3] >= 0.0)
-      found = std::min(found, int(t));
+      found = std::min(found, uint32_t(t));
   }
-  if (found == std::numeric_limits<int>::max())
+  if (found == kNoTet)
   {
     // None holds it exactly: an eye on a face (a boundary face of a soup of tets, say)
     // rounds to either side of it. The tet it is nearest inside of, to 1e-5 of its
@@ -122,7 +122,7 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, dou
 #pragma omp parallel
     {
       double mineBest = best;
-      int mine = -1;
+      uint32_t mine = kNoTet;
 #pragma omp for schedule(static) nowait
       for (std::ptrdiff_t t = 0; t < nt; ++t)
       {
@@ -132,18 +132,18 @@ int locatePoint(const Layout& layout, const glm::vec3& point, float& scalar, dou
         if (least > mineBest)
         {
           mineBest = least;
-          mine = int(t);
+          mine = uint32_t(t);
         }
       }
 #pragma omp critical
-      if (mine >= 0 && (mineBest > best || (mineBest == best && mine < found)))
+      if (mine != kNoTet && (mineBest > best || (mineBest == best && mine < found)))
       {
         best = mineBest;
         found = mine;
       }
     }
-    if (found == std::numeric_limits<int>::max())
-      return -1;
+    if (found == kNoTet)
+      return kNoTet;
   }
   double d[4];
   subVolumes(layout, found, p, d);
@@ -188,9 +188,9 @@ FrameParams frameParams(const Layout& layout, const TFTable& tf, const Camera& c
                     "where its tet cannot be found; place the eye outside the mesh's bounds");
       double margin = 1.0;
       F.eyeTet = locatePoint(layout, camera.eye, F.eyeScalar, &margin);
-      if (F.eyeTet >= 0)
-        F.eyeIds = layout.tetList[std::size_t(F.eyeTet)];
-      if (F.eyeTet >= 0 && margin < 1e-6)
+      if (F.eyeTet != kNoTet)
+        F.eyeIds = layout.tetList[F.eyeTet];
+      if (F.eyeTet != kNoTet && margin < 1e-6)
         eyeStar(layout, camera.eye, 1e-5f * glm::length(hi - lo), F);
     }
   }

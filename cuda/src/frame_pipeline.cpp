@@ -54,7 +54,7 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     stats->raysHit = traced.raysHit;
     stats->tetSteps = traced.tetSteps;
     stats->truncatedRays = traced.truncatedRays;
-    stats->eyeInside = F.eyeTet >= 0;
+    stats->eyeInside = F.eyeTet != kNoTet;
     stats->backend = b.kind();
     stats->frameBytes = costs.frameBytes;
     stats->meshBytes = costs.meshBytes;

@@ -127,10 +127,10 @@ VFRAY_HD inline float tetMargin(const MeshView& m, const glm::ivec4& ids, const 
 /// The tet a ray from a perspective eye inside the mesh starts in: the eye's, or for an
 /// eye on a vertex, edge or face, the tet of its star holding the point eyeStep along the
 /// ray (to rounding: a ray grazing a face of the star takes the tet it is nearest inside
-/// of, within 1e-3 of its barycentric coordinates); -1 where none does (the ray leaves
-/// the mesh there). Gives the tet's vertex ids in `ids` and the scalar at the eye in it
+/// of, within 1e-3 of its barycentric coordinates); kNoTet where none does (the ray
+/// leaves the mesh there). Gives the tet's vertex ids in `ids` and the scalar at the eye in it
 /// in `scalar`.
-VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r, glm::ivec4& ids, float& scalar)
+VFRAY_HD inline uint32_t eyeTetOf(const FrameParams& F, const RayFrame& r, glm::ivec4& ids, float& scalar)
 {
   ids = F.eyeIds;
   scalar = F.eyeScalar;
@@ -155,7 +155,7 @@ VFRAY_HD inline int eyeTetOf(const FrameParams& F, const RayFrame& r, glm::ivec4
     }
   }
   if (best < 0)
-    return -1;
+    return kNoTet;
   ids = F.eyeStarIds[best];
   scalar = F.eyeStarScalars[best];
   return F.eyeStar[best];
@@ -168,11 +168,11 @@ VFRAY_HD inline bool traceEyePiece(const FrameParams& F, const RayFrame& r, RayS
 {
   glm::ivec4 ids;
   float scalar;
-  const int eyeTet = eyeTetOf(F, r, ids, scalar);
-  if (eyeTet < 0)
+  const uint32_t eyeTet = eyeTetOf(F, r, ids, scalar);
+  if (eyeTet == kNoTet)
     return false;
   CompactFetch fetch;
-  traceFromInside<S>(F.trace, r, uint32_t(eyeTet), ids, 0.0f, scalar, st, fetch);
+  traceFromInside<S>(F.trace, r, eyeTet, ids, 0.0f, scalar, st, fetch);
   return true;
 }
 
@@ -188,7 +188,7 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   RayState st;
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
-  if (F.eyeTet >= 0 && traceEyePiece<S>(F, r, st))
+  if (F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st))
     depth = 0.0f;
   for (int k = 0; k < count && !st.done; ++k)
   {
@@ -275,7 +275,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
   const RayFrame r = rayFrame<S>(F.camera, i, j);
-  const bool fromEye = F.eyeTet >= 0 && traceEyePiece<S>(F, r, st);
+  const bool fromEye = F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st);
   if (fromEye)
     depth = 0.0f;
   float cursor = fromEye ? st.tCursor : -INFINITY;

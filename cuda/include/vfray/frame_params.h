@@ -22,13 +22,13 @@ struct FrameParams
   TraceParams trace;
   Camera camera;                   ///< in the layout's frame (localCamera)
   const float* farDepth = nullptr; ///< per pixel t of opaque geometry (world lengths), or null
-  int eyeTet = -1;                 ///< perspective camera inside the mesh: the tet holding the eye
+  uint32_t eyeTet = kNoTet;        ///< perspective camera inside the mesh: the tet holding the eye
   glm::ivec4 eyeIds{ 0 };          ///< its vertex ids (the host's tetList), which rays start from
   float eyeScalar = 0.0f;
   /// An eye on a vertex, edge or face lies in every tet of its star: each ray starts in
   /// the one it goes into, the one holding the point eyeStep along it (eyeTetOf). Empty
   /// for an eye inside one tet.
-  int eyeStar[kEyeStar] = {};
+  uint32_t eyeStar[kEyeStar] = {};
   glm::ivec4 eyeStarIds[kEyeStar] = {}; ///< their vertex ids
   float eyeStarScalars[kEyeStar] = {};  ///< the scalar at the eye in each
   int eyeStarCount = 0;
@@ -62,10 +62,10 @@ Camera localCamera(const LayoutFrame& frame, const Camera& world);
 Camera localCamera(const LayoutFrame& frame, const CameraDesc& world);
 
 /// Locates the tet holding a point, in the layout's frame (the smallest id if several share it; else the one
-/// it is inside of to 1e-5 of the barycentric coordinates), or -1; gives the
+/// it is inside of to 1e-5 of the barycentric coordinates), or kNoTet; gives the
 /// interpolated scalar there, and in `margin` the point's least barycentric coordinate
 /// in that tet (0 on its boundary).
-int locatePoint(const Layout& layout, const glm::vec3& p, float& scalar, double* margin = nullptr);
+uint32_t locatePoint(const Layout& layout, const glm::vec3& p, float& scalar, double* margin = nullptr);
 
 /// What every backend's frame starts from: the options checked (Error for a bad early
 /// termination threshold), the per-ray parameters over the host layout and table, and
