@@ -370,6 +370,39 @@ TEST(LayoutErrors, TetsPastTheLimit)
   }
 }
 
+// Point counts past 31-bit ids, claimed over a four-point array: refused by their count
+// before anything is read or asked for.
+TEST(LayoutErrors, PointsPastTheLimit)
+{
+  static_assert(vfray::kMaxPoints == (uint64_t(1) << 31) - 1);
+  const float points[12] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, scalars[4] = { 0, 1, 2, 3 };
+  const int64_t tets[4] = { 0, 1, 2, 3 };
+  for (const uint64_t n : { uint64_t(vfray::kMaxPoints) + 1, uint64_t(1) << 40 })
+  {
+    vfray::MeshArrays m;
+    m.points = points;
+    m.scalars = scalars;
+    m.tets = tets;
+    m.numPoints = std::size_t(n);
+    m.numTets = 1;
+    try
+    {
+      vfray::buildLayout(m);
+      ADD_FAILURE() << "no error for " << n << " points";
+    }
+    catch (const vfray::HostMemoryError& e)
+    {
+      ADD_FAILURE() << "its memory was asked for: " << e.what();
+    }
+    catch (const vfray::Error& e)
+    {
+      EXPECT_EQ(std::string(e.what()),
+        "mesh: " + std::to_string(n) +
+          " points exceed the layout's limit of 2147483647 (2^31 - 1: vertex ids are 31-bit)");
+    }
+  }
+}
+
 TEST(LayoutErrors, FaceSharedByThreeTets)
 {
   vfray::HostMesh m;

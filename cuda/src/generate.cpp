@@ -112,8 +112,9 @@ std::string refineOutOfMemory(std::size_t nt)
 HostMesh refine(const HostMesh& in)
 {
   const std::size_t np = in.numPoints(), nt = in.numTets();
-  if (np >= (std::size_t(1) << 32))
-    throw Error("refine8: too many points");
+  if (np > kMaxPoints)
+    throw Error(
+      "refine8: " + std::to_string(np) + " points exceed the layout's limit of " + std::to_string(kMaxPoints));
   // Refused before anything is allocated: the result could not be drawn.
   if (nt > kMaxTets / 8)
     throw Error("refine8: 8 x " + std::to_string(nt) + " tets exceed the layout's limit of " +
@@ -134,6 +135,10 @@ HostMesh refine(const HostMesh& in)
   std::sort(edges.begin(), edges.end());
 #endif
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // A point a new edge: refused before the refined mesh is made, which no layout could take.
+  if (np + edges.size() > kMaxPoints)
+    throw Error("refine8: " + std::to_string(np + edges.size()) + " points exceed the layout's limit of " +
+      std::to_string(kMaxPoints) + "; refine fewer times");
 
   HostMesh out;
   const std::size_t ne = edges.size();

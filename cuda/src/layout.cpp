@@ -607,8 +607,9 @@ void checkCounts(const MeshArrays& m)
   if (m.numTets > kMaxTets)
     throw Error("mesh: " + std::to_string(m.numTets) + " tets exceed the layout's limit of " +
       std::to_string(kMaxTets) + " (2^32 - 1: tet indices are 32-bit)");
-  if (m.numPoints > std::size_t(std::numeric_limits<int32_t>::max()))
-    throw Error("mesh: too many points for 32-bit vertex ids");
+  if (m.numPoints > kMaxPoints)
+    throw Error("mesh: " + std::to_string(m.numPoints) + " points exceed the layout's limit of " +
+      std::to_string(kMaxPoints) + " (2^31 - 1: vertex ids are 31-bit)");
 }
 
 Layout build(const MeshArrays& m)

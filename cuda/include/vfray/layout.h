@@ -51,6 +51,9 @@ VFRAY_HD_INLINE uint32_t component(const glm::uvec4& v, int i)
 constexpr uint32_t kNoTet = 0xffffffffu;
 /// Largest tet count of a layout (buildLayout's and gridLayout's).
 constexpr std::size_t kMaxTets = kNoTet;
+/// Largest point count of a layout: vertex ids are 32-bit and signed (tetList), and bit
+/// 31 of a record's XOR is the zero-volume flag.
+constexpr std::size_t kMaxPoints = 0x7fffffffu;
 /// Largest boundary face count of a layout: MeshView and CompactView count them in 32
 /// bits.
 constexpr std::size_t kMaxBoundaryFaces = 0xffffffffu;
