@@ -277,6 +277,10 @@ for step in "$@"; do
       grep -E "tests passed|\(Failed\)|Not Run|Timeout|\*\*\*" "$OUT/ctest-vtk.log" | tee -a "$SUMMARY"
       say "skipped: $(grep -c '(Skipped)' "$OUT/ctest-vtk.log")"
       grep -hE "^drawn by:" -r $VB/Testing/Temporary/LastTest.log 2>/dev/null | sort | uniq -c | tee -a "$SUMMARY"
+      # The whole log (each test's output, passed or not) and the CUDA-against-OpenMP
+      # differences that test_mapper_backends prints.
+      cp $VB/Testing/Temporary/LastTest.log "$OUT/ctest-vtk-all.log" 2>/dev/null
+      grep -hE "CUDA vs OpenMP RMSE" $VB/Testing/Temporary/LastTest.log 2>/dev/null | tee -a "$SUMMARY"
       ;;
     vtkdemo)
       phase vtkdemo
