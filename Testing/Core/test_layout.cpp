@@ -18,6 +18,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 
 namespace
@@ -142,6 +143,57 @@ TEST(Layout, ConTetIsEveryFaceMatched)
     EXPECT_EQ(L.conTet, conTet);
     EXPECT_EQ(L.extFaces, ext);
     EXPECT_EQ(L.stats.numFaces, faces.size());
+  }
+}
+
+// The folded faces cut are those whose two tets lie on one side of them, found here
+// from the points: the two vertices off the face on the same side of its plane (the
+// layout tells them from how its tets wind the face's ids).
+TEST(Layout, FoldedFacesAreThoseWithBothTetsOnOneSide)
+{
+  for (vfray::HexSplit split : { vfray::HexSplit::Five, vfray::HexSplit::Six })
+  {
+    const vfray::HostMesh m =
+      vfray::structuredTets(6, 6, 6, split, vfray::foldedCube, [](const glm::dvec3& p) { return p.x + p.y * p.z; });
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
+    auto point = [&](int v) { return glm::dvec3(L.vertList[std::size_t(v)]); };
+    std::map<std::array<int, 3>, std::vector<int>> faces; // the tets' vertices off the face
+    for (const glm::ivec4& tv : L.tetList)
+      for (int f = 0; f < 4; ++f)
+      {
+        std::array<int, 3> key;
+        for (int k = 0; k < 3; ++k)
+          key[std::size_t(k)] = vfray::component(tv, vfray::faceVertex(f, k));
+        std::sort(key.begin(), key.end());
+        faces[key].push_back(tv.x ^ tv.y ^ tv.z ^ tv.w ^ key[0] ^ key[1] ^ key[2]);
+      }
+    std::set<std::array<int, 3>> folds;
+    for (const auto& [key, off] : faces)
+    {
+      if (off.size() != 2)
+        continue;
+      const glm::dvec3 a = point(key[0]), n = glm::cross(point(key[1]) - a, point(key[2]) - a);
+      const double sd = glm::dot(n, point(off[0]) - a), se = glm::dot(n, point(off[1]) - a);
+      if (sd != 0.0 && se != 0.0 && (sd > 0.0) == (se > 0.0))
+        folds.insert(key);
+    }
+    // The faces the layout cut: both sides listed among the boundary faces.
+    std::map<std::array<int, 3>, int> sides;
+    for (const uint64_t ext : L.extFaces)
+    {
+      std::array<int, 3> key;
+      for (int k = 0; k < 3; ++k)
+        key[std::size_t(k)] = vfray::component(L.tetList[ext >> 2], vfray::faceVertex(int(ext & 3), k));
+      std::sort(key.begin(), key.end());
+      ++sides[key];
+    }
+    std::set<std::array<int, 3>> cut;
+    for (const auto& [key, count] : sides)
+      if (count == 2)
+        cut.insert(key);
+    EXPECT_GT(folds.size(), 10u);
+    EXPECT_EQ(cut, folds);
+    EXPECT_EQ(L.stats.numFoldedFaces, folds.size());
   }
 }
 

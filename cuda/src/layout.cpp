@@ -320,13 +320,20 @@ std::size_t listBoundaryFaces(Layout& L)
   return (4 * nt + keys.size()) / 2;
 }
 
-/// Outward normal (unnormalised) of face f of a positively oriented tet.
-glm::dvec3 outwardNormal(const Layout& L, uint32_t tet, int f)
+/// Whether tet t's face f and its neighbour u's side of it are wound outward the same way
+/// round (one a rotation of the other), where across a proper face they run opposite.
+/// Two outward normals of the triangle, in positively oriented tets, say the same: alike
+/// across a fold, opposite across a proper face; this asks the ids alone, exactly.
+bool windsAlike(const Layout& L, uint32_t t, int f, uint32_t u)
 {
-  const glm::ivec4& v = L.tetList[tet];
-  const glm::dvec3 a(L.vertList[v[faceVertex(f, 0)]]), b(L.vertList[v[faceVertex(f, 1)]]),
-    c(L.vertList[v[faceVertex(f, 2)]]);
-  return double(faceOutwardSign(f)) * glm::cross(b - a, c - a);
+  const glm::ivec4& tv = L.tetList[t];
+  const glm::ivec4& uv = L.tetList[u];
+  const int g = faceAcross(tv, f, uv);
+  const int a[3] = { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
+    component(tv, outwardFaceVertex(f, 2)) };
+  const int b0 = component(uv, outwardFaceVertex(g, 0)), b1 = component(uv, outwardFaceVertex(g, 1));
+  const int k = b0 == a[0] ? 0 : b0 == a[1] ? 1 : 2;
+  return b1 == a[(k + 1) % 3];
 }
 
 /// A zero-volume tet has no orientation of its own. Orient it as the limit of a tet
@@ -345,9 +352,8 @@ std::size_t orientZeroVolumeTets(Layout& L)
       const uint32_t nb = L.conTet[t][f];
       if (nb == kNoTet || m.isZeroVolume(nb))
         continue;
-      // Lifted away from the neighbour, the shared face's outward normals are opposite.
-      const int g = faceAcross(L.tetList[t], f, L.tetList[nb]);
-      if (glm::dot(outwardNormal(L, uint32_t(t), f), outwardNormal(L, nb, g)) > 0.0)
+      // Lifted away from the neighbour, the shared face is wound one way in each.
+      if (windsAlike(L, uint32_t(t), f, nb))
       {
         // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
         // tet's conTet; its neighbours' entries name the tet alone, and stay.
@@ -368,8 +374,7 @@ bool folded(const Layout& L, uint32_t t, int f, uint32_t u)
   const MeshView m = L.view();
   if (m.isZeroVolume(t) || m.isZeroVolume(u))
     return false;
-  // Outward normals of one triangle: opposite across a proper face, alike across a fold.
-  return glm::dot(outwardNormal(L, t, f), outwardNormal(L, u, faceAcross(L.tetList[t], f, L.tetList[u]))) > 0.0;
+  return windsAlike(L, t, f, u);
 }
 
 /// Cuts the connectivity at every folded face: both its sides become boundary faces, so
