@@ -388,71 +388,56 @@ TEST(LayoutErrors, ArrayLengthsThatDisagree)
   expectThrowWith(m, "7 cell scalars for 6 tets");
 }
 
+namespace
+{
+/// A mesh that claims numPoints points and numTets tets over arrays of one tet's worth:
+/// refused from its counts alone with `message`, before anything is read or its memory
+/// asked for.
+void expectRefusedByCount(std::size_t numPoints, std::size_t numTets, const std::string& message)
+{
+  const float points[12] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, scalars[4] = { 0, 1, 2, 3 };
+  const int64_t tets[4] = { 0, 1, 2, 3 };
+  vfray::MeshArrays m;
+  m.points = points;
+  m.scalars = scalars;
+  m.tets = tets;
+  m.numPoints = numPoints;
+  m.numTets = numTets;
+  try
+  {
+    vfray::buildLayout(m);
+    ADD_FAILURE() << "no error for " << numPoints << " points, " << numTets << " tets";
+  }
+  catch (const vfray::HostMemoryError& e)
+  {
+    ADD_FAILURE() << "its memory was asked for: " << e.what();
+  }
+  catch (const vfray::Error& e)
+  {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+} // namespace
+
 // Tet indices are 32-bit: 2^32 - 1 tets at most, and a mesh of more is refused from its
-// count alone, before its arrays (here four points' worth) are read or its memory asked
-// for.
+// count alone.
 TEST(LayoutErrors, TetsPastTheLimit)
 {
   static_assert(vfray::kMaxTets == (uint64_t(1) << 32) - 1 && vfray::kMaxTets == vfray::kNoTet);
-  const float points[12] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, scalars[4] = { 0, 1, 2, 3 };
-  const int64_t tets[4] = { 0, 1, 2, 3 };
   for (const uint64_t n : { uint64_t(vfray::kMaxTets) + 1, uint64_t(1) << 40 })
-  {
-    vfray::MeshArrays m;
-    m.points = points;
-    m.scalars = scalars;
-    m.tets = tets;
-    m.numPoints = 4;
-    m.numTets = std::size_t(n);
-    try
-    {
-      vfray::buildLayout(m);
-      ADD_FAILURE() << "no error for " << n << " tets";
-    }
-    catch (const vfray::HostMemoryError& e)
-    {
-      ADD_FAILURE() << "its memory was asked for: " << e.what();
-    }
-    catch (const vfray::Error& e)
-    {
-      EXPECT_EQ(std::string(e.what()),
-        "mesh: " + std::to_string(n) +
-          " tets exceed the layout's limit of 4294967295 (2^32 - 1: tet indices are 32-bit)");
-    }
-  }
+    expectRefusedByCount(4, std::size_t(n),
+      "mesh: " + std::to_string(n) +
+        " tets exceed the layout's limit of 4294967295 (2^32 - 1: tet indices are 32-bit)");
 }
 
-// Point counts past 31-bit ids, claimed over a four-point array: refused by their count
-// before anything is read or asked for.
+// Point counts past 31-bit ids: refused from the count alone.
 TEST(LayoutErrors, PointsPastTheLimit)
 {
   static_assert(vfray::kMaxPoints == (uint64_t(1) << 31) - 1);
-  const float points[12] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, scalars[4] = { 0, 1, 2, 3 };
-  const int64_t tets[4] = { 0, 1, 2, 3 };
   for (const uint64_t n : { uint64_t(vfray::kMaxPoints) + 1, uint64_t(1) << 40 })
-  {
-    vfray::MeshArrays m;
-    m.points = points;
-    m.scalars = scalars;
-    m.tets = tets;
-    m.numPoints = std::size_t(n);
-    m.numTets = 1;
-    try
-    {
-      vfray::buildLayout(m);
-      ADD_FAILURE() << "no error for " << n << " points";
-    }
-    catch (const vfray::HostMemoryError& e)
-    {
-      ADD_FAILURE() << "its memory was asked for: " << e.what();
-    }
-    catch (const vfray::Error& e)
-    {
-      EXPECT_EQ(std::string(e.what()),
-        "mesh: " + std::to_string(n) +
-          " points exceed the layout's limit of 2147483647 (2^31 - 1: vertex ids are 31-bit)");
-    }
-  }
+    expectRefusedByCount(std::size_t(n), 1,
+      "mesh: " + std::to_string(n) +
+        " points exceed the layout's limit of 2147483647 (2^31 - 1: vertex ids are 31-bit)");
 }
 
 TEST(LayoutErrors, FaceSharedByThreeTets)

@@ -101,11 +101,8 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
   for (const uint64_t ext : layout.extFaces)
   {
     const uint32_t t = uint32_t(ext >> 2);
-    const glm::ivec4 tv = layout.tetList[t];
-    const int f = int(ext & 3);
-    c.boundary.push_back({ { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
-                             component(tv, outwardFaceVertex(f, 2)) },
-      t });
+    const glm::ivec3 v = outwardFaceIds(layout.tetList[t], int(ext & 3));
+    c.boundary.push_back({ { v.x, v.y, v.z }, t });
   }
   // Listed in no set order: sorted by slot, for the bisection.
   std::sort(escapes.begin(), escapes.end());

@@ -14,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <iomanip>
-#include <limits>
 #include <new>
 #include <sstream>
 #include <string>
@@ -124,7 +123,7 @@ void checkGridCells(const GridCells& g)
         << " tets exceed the compact topology's " << kMaxTets << " (32-bit tet indices); take fewer cells";
     throw Error(msg.str());
   }
-  if (g.numPoints() > uint64_t(std::numeric_limits<int32_t>::max()))
+  if (g.numPoints() > kMaxPoints)
     throw Error("grid: " + std::to_string(g.numPoints()) + " points exceed 32-bit vertex ids; take fewer cells");
   const int64_t layer = 6 * int64_t(g.nx) * int64_t(g.ny) + 5;
   if (layer > kMaxDelta)

@@ -328,12 +328,9 @@ bool windsAlike(const Layout& L, uint32_t t, int f, uint32_t u)
 {
   const glm::ivec4& tv = L.tetList[t];
   const glm::ivec4& uv = L.tetList[u];
-  const int g = faceAcross(tv, f, uv);
-  const int a[3] = { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
-    component(tv, outwardFaceVertex(f, 2)) };
-  const int b0 = component(uv, outwardFaceVertex(g, 0)), b1 = component(uv, outwardFaceVertex(g, 1));
-  const int k = b0 == a[0] ? 0 : b0 == a[1] ? 1 : 2;
-  return b1 == a[(k + 1) % 3];
+  const glm::ivec3 a = outwardFaceIds(tv, f), b = outwardFaceIds(uv, faceAcross(tv, f, uv));
+  const int k = b.x == a.x ? 0 : b.x == a.y ? 1 : 2;
+  return b.y == a[(k + 1) % 3];
 }
 
 /// A zero-volume tet has no orientation of its own. Orient it as the limit of a tet
@@ -427,25 +424,16 @@ void checkScalars(const float* values, std::size_t n, bool perTet)
 void setScalarRange(Layout& L)
 {
   float lo = std::numeric_limits<float>::max(), hi = -lo;
-  if (L.stats.cellScalars)
-  {
-    const std::ptrdiff_t n = std::ptrdiff_t(L.cellScalars.size());
+  // Per tet, or each point's w.
+  const bool cells = L.stats.cellScalars;
+  const float* s = cells ? L.cellScalars.data() : &L.vertList[0].w;
+  const std::size_t stride = cells ? 1 : 4;
+  const std::ptrdiff_t n = std::ptrdiff_t(cells ? L.cellScalars.size() : L.vertList.size());
 #pragma omp parallel for reduction(min : lo) reduction(max : hi) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-    {
-      lo = std::min(lo, L.cellScalars[std::size_t(i)]);
-      hi = std::max(hi, L.cellScalars[std::size_t(i)]);
-    }
-  }
-  else
+  for (std::ptrdiff_t i = 0; i < n; ++i)
   {
-    const std::ptrdiff_t n = std::ptrdiff_t(L.vertList.size());
-#pragma omp parallel for reduction(min : lo) reduction(max : hi) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-    {
-      lo = std::min(lo, L.vertList[std::size_t(i)].w);
-      hi = std::max(hi, L.vertList[std::size_t(i)].w);
-    }
+    lo = std::min(lo, s[std::size_t(i) * stride]);
+    hi = std::max(hi, s[std::size_t(i) * stride]);
   }
   L.stats.scalarMin = lo;
   L.stats.scalarMax = hi;

@@ -44,6 +44,12 @@ VFRAY_HD_INLINE uint32_t component(const glm::uvec4& v, int i)
 {
   return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
 }
+/// The vertex ids of face f of the tet of ids tv, wound outward (outwardFaceVertex).
+inline glm::ivec3 outwardFaceIds(const glm::ivec4& tv, int f)
+{
+  return { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
+    component(tv, outwardFaceVertex(f, 2)) };
+}
 
 /// A tet index that names no tet: the neighbour across a boundary face (conTet), and
 /// what a step's fetch gives there. Tet indices are 32-bit, so a layout holds at most
