@@ -89,6 +89,7 @@ if(VFRAY_HAVE_CUDA)
     RUN_SERIAL TRUE ENVIRONMENT "VFRAY_TEST_BACKEND=cuda")
 
   vfray_image_test_executable(test_cuda_backend)
+  target_link_libraries(test_cuda_backend PRIVATE CUDA::cudart_static) # device memory of its own
   gtest_discover_tests(test_cuda_backend DISCOVERY_TIMEOUT 30 PROPERTIES LABELS gpu SKIP_RETURN_CODE 77
     ENVIRONMENT "VFRAY_TEST_BACKEND=cuda")
 endif()

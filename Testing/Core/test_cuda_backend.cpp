@@ -1,12 +1,17 @@
 // The CUDA backend's own behaviour on a device: what it uploads when (each rule of
-// residency.h with real bytes), what it holds, its memory cap
-// and Auto's fallback when the cap is too small. Skips (code 77) without a device.
+// residency.h with real bytes), what it holds, its memory cap,
+// Auto's fallback when the cap is too small, and an 8-bit image written into the caller's
+// device memory. Skips (code 77) without a device.
 #include "render_test_util.h"
 
 #include "vfray/generate.h"
 #include "vfray/renderer.h"
 
+#include <cuda_runtime_api.h>
+
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 namespace
 {
@@ -121,6 +126,83 @@ TEST(CudaBackend, FrameBuffersAreReused)
   const std::size_t held = r.deviceBytes();
   r.render(f.layout, tf, vfray::Camera::fromDesc(vfray::azimuth(f.s.camera, 1.0)), {}, img);
   EXPECT_EQ(r.deviceBytes(), held);
+}
+
+namespace
+{
+/// Device memory of the test, freed however the test ends.
+struct DeviceBytes
+{
+  std::uint8_t* p = nullptr;
+  explicit DeviceBytes(std::size_t n)
+  {
+    if (cudaMalloc(reinterpret_cast<void**>(&p), n) != cudaSuccess)
+      p = nullptr;
+  }
+  ~DeviceBytes() { cudaFree(p); }
+  DeviceBytes(const DeviceBytes&) = delete;
+  DeviceBytes& operator=(const DeviceBytes&) = delete;
+};
+} // namespace
+
+// An 8-bit frame written into the caller's device memory (RenderOptions::deviceRgba8,
+// as a display's mapped buffer takes it) holds the bytes a frame copied to the host
+// gets, and nothing comes to the host; memory that is not the device's is refused.
+TEST(CudaBackend, EightBitImageIntoDeviceMemory)
+{
+  Fixture f;
+  const vfray::TFTable tf(f.s.tf);
+  const vfray::Camera cam = vfray::Camera::fromDesc(f.s.camera);
+  const std::size_t n = 4 * std::size_t(cam.width) * std::size_t(cam.height);
+  vfray::CudaRenderer r;
+  vfray::RenderOptions opt;
+  opt.image = vfray::ImageFormat::Rgba8;
+  vfray::Image host;
+  r.render(f.layout, tf, cam, opt, host);
+  ASSERT_NE(host.rgba8, nullptr);
+  EXPECT_FALSE(host.rgba8OnDevice);
+  const std::vector<std::uint8_t> expected(host.rgba8, host.rgba8 + n);
+  EXPECT_GT(std::count_if(expected.begin(), expected.end(), [](std::uint8_t b) { return b > 0 && b < 255; }), 100);
+
+  DeviceBytes target(n);
+  ASSERT_NE(target.p, nullptr);
+  ASSERT_EQ(cudaMemset(target.p, 0x5a, n), cudaSuccess);
+  opt.deviceRgba8 = target.p;
+  vfray::Image onDevice;
+  vfray::RenderStats stats;
+  r.render(f.layout, tf, cam, opt, onDevice, &stats);
+  EXPECT_TRUE(onDevice.rgba8OnDevice);
+  EXPECT_EQ(onDevice.rgba8, nullptr);
+  EXPECT_TRUE(onDevice.rgba.empty());
+  std::vector<std::uint8_t> got(n);
+  ASSERT_EQ(cudaMemcpy(got.data(), target.p, n, cudaMemcpyDeviceToHost), cudaSuccess);
+  EXPECT_EQ(got, expected) << "the device's bytes are not those of the frame brought to the host";
+  vfray::Image kept;
+  r.floatImage(kept);
+  EXPECT_EQ(kept.rgba.size(), n / 4) << "the float image stays on the device as after any 8-bit frame";
+
+  // A Float frame leaves the memory alone.
+  ASSERT_EQ(cudaMemset(target.p, 0x5a, n), cudaSuccess);
+  opt.image = vfray::ImageFormat::Float;
+  vfray::Image floats;
+  r.render(f.layout, tf, cam, opt, floats);
+  EXPECT_FALSE(floats.rgba8OnDevice);
+  ASSERT_EQ(cudaMemcpy(got.data(), target.p, n, cudaMemcpyDeviceToHost), cudaSuccess);
+  EXPECT_EQ(std::count(got.begin(), got.end(), std::uint8_t(0x5a)), std::ptrdiff_t(n));
+
+  opt.image = vfray::ImageFormat::Rgba8;
+  std::vector<std::uint8_t> hostMemory(n);
+  opt.deviceRgba8 = hostMemory.data();
+  vfray::Image refused;
+  EXPECT_THROW(r.render(f.layout, tf, cam, opt, refused), vfray::Error) << "host memory";
+  opt.deviceRgba8 = target.p + 1;
+  EXPECT_THROW(r.render(f.layout, tf, cam, opt, refused), vfray::Error) << "misaligned";
+  // The renderer goes on: the next frame draws.
+  opt.deviceRgba8 = nullptr;
+  vfray::Image again;
+  r.render(f.layout, tf, cam, opt, again);
+  ASSERT_NE(again.rgba8, nullptr);
+  EXPECT_EQ(std::vector<std::uint8_t>(again.rgba8, again.rgba8 + n), expected);
 }
 
 namespace

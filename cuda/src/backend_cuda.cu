@@ -9,6 +9,7 @@
 #include "vfray/residency.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,29 @@ bool cudaUsable(int device, std::string* reason, std::string* name)
       std::to_string(prop.minor) + "; this build needs 7.5 or newer");
   return true;
 }
+
+namespace
+{
+
+/// RenderOptions::deviceRgba8 is device memory of `device` (mapped OpenGL buffers
+/// included), aligned for the 4-byte pixels the conversion writes.
+void checkDeviceRgba8(const std::uint8_t* p, int device)
+{
+  cudaPointerAttributes a{};
+  const cudaError_t e = cudaPointerGetAttributes(&a, p);
+  if (e != cudaSuccess)
+  {
+    cudaGetLastError();
+    throw Error(std::string("RenderOptions::deviceRgba8 is not CUDA memory: ") + cudaGetErrorString(e));
+  }
+  if (a.type != cudaMemoryTypeDevice || a.device != device)
+    throw Error("RenderOptions::deviceRgba8 is not device memory of CUDA device " + std::to_string(device) +
+      "; pass memory of that device, or null for an image on the host");
+  if (reinterpret_cast<std::uintptr_t>(p) % 4 != 0)
+    throw Error("RenderOptions::deviceRgba8 is not aligned to 4 bytes");
+}
+
+} // namespace
 
 struct CudaRenderer::Impl
 {
@@ -339,7 +363,14 @@ void CudaRenderer::beginFrame(const Layout& layout, const TFTable& tf, const Ren
   b.Cursor.reserve(numPixels, d.Budget, "entry cursors");
   b.Rgba.reserve(numPixels, d.Budget, "image");
   b.Depth.reserve(numPixels, d.Budget, "depth image");
-  if (opt.image == ImageFormat::Rgba8)
+  if (opt.image == ImageFormat::Rgba8 && opt.deviceRgba8)
+  {
+    // The caller's device memory takes the bytes: no 8-bit buffer of our own, no copy.
+    checkDeviceRgba8(opt.deviceRgba8, d.Device);
+    b.Rgba8.release();
+    d.HostRgba8.release();
+  }
+  else if (opt.image == ImageFormat::Rgba8)
   {
     b.Rgba8.reserve(numPixels, d.Budget, "8-bit image");
     d.HostRgba8.reserve(4 * numPixels);
@@ -462,9 +493,14 @@ TraceCounts CudaRenderer::finishFrame(const RenderOptions& opt, Image& image)
   {
     image.rgba.clear();
     image.depth.clear();
-    kernels::convertRgba8(b.Rgba.data(), b.Rgba8.data(), numPixels, s);
-    VFRAY_CUDA_CHECK(
-      cudaMemcpyAsync(d.HostRgba8.data(), b.Rgba8.data(), numPixels * sizeof(uchar4), cudaMemcpyDeviceToHost, s));
+    if (opt.deviceRgba8)
+      kernels::convertRgba8(b.Rgba.data(), reinterpret_cast<uchar4*>(opt.deviceRgba8), numPixels, s);
+    else
+    {
+      kernels::convertRgba8(b.Rgba.data(), b.Rgba8.data(), numPixels, s);
+      VFRAY_CUDA_CHECK(
+        cudaMemcpyAsync(d.HostRgba8.data(), b.Rgba8.data(), numPixels * sizeof(uchar4), cudaMemcpyDeviceToHost, s));
+    }
   }
   else
   {
@@ -482,7 +518,9 @@ TraceCounts CudaRenderer::finishFrame(const RenderOptions& opt, Image& image)
   }
   VFRAY_CUDA_CHECK(cudaMemcpyAsync(&counters, b.Counters.data(), sizeof counters, cudaMemcpyDeviceToHost, s));
   VFRAY_CUDA_CHECK(cudaStreamSynchronize(s));
-  if (eightBit)
+  if (eightBit && opt.deviceRgba8)
+    image.rgba8OnDevice = true;
+  else if (eightBit)
     image.rgba8 = d.HostRgba8.data();
   d.BytesUploaded += d.Plan.totalBytes();
   return { std::size_t(counters.raysHit), std::size_t(counters.tetSteps), std::size_t(counters.truncated) };

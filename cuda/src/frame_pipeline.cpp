@@ -37,6 +37,7 @@ void runFrame(FrameBackend& b, const Layout& layout, const TFTable& tf, const Ca
     image.width = camera.width;
     image.height = camera.height;
     image.rgba8 = nullptr;
+    image.rgba8OnDevice = false;
     const TraceCounts traced = b.finishFrame(opt, image);
     const auto end = Clock::now();
     if (opt.image == ImageFormat::Rgba8)
@@ -93,6 +94,7 @@ void FrameBackend::floatImage(Image& image)
   image.width = KeptWidth;
   image.height = KeptHeight;
   image.rgba8 = nullptr;
+  image.rgba8OnDevice = false;
   image.rgba.resize(numPixels);
   image.depth.resize(numPixels);
   keptFloatImage(image);

@@ -73,6 +73,12 @@ struct RenderOptions
   /// Float frames: Image::depth filled too; off, it is left empty (and the CUDA backend
   /// copies back 16 bytes a pixel instead of 20).
   bool depthImage = true;
+  /// CUDA backend, Rgba8 frames: memory of the device cudaDevice names, 4 * width *
+  /// height bytes aligned to 4, that the 8-bit image is written to instead of being
+  /// copied to the host (a display's buffer mapped for CUDA, say); Image::rgba8 is then
+  /// null and Image::rgba8OnDevice true. Other backends, and Float frames, leave it
+  /// unused. Anything but such device memory is refused with an Error.
+  std::uint8_t* deviceRgba8 = nullptr;
 };
 
 /// A frame's image, row 0 at the bottom, in the format RenderOptions::image asked for.
@@ -89,6 +95,9 @@ struct Image
   /// image's rounded to 8 bits (toUnorm8, rgba8.h); null otherwise. The memory is the
   /// backend's (pinned host memory on CUDA), valid until the backend's next frame.
   const std::uint8_t* rgba8 = nullptr;
+  /// Rgba8 frames: the bytes went to RenderOptions::deviceRgba8 (the CUDA backend ran),
+  /// not to rgba8.
+  bool rgba8OnDevice = false;
 };
 
 struct RenderStats
