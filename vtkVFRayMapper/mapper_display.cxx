@@ -161,7 +161,14 @@ void ImageDisplay::draw(vtkRenderer* ren, const View& view, const std::uint8_t* 
   this->drawPixels(ren, view, rgba8, VTK_UNSIGNED_CHAR, depth);
 }
 
-void ImageDisplay::drawPixels(vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth)
+void ImageDisplay::drawFromPixelBuffer(vtkRenderer* ren, const View& view, unsigned int pixelBuffer, double depth)
+{
+  // The texels are read from the buffer, from its start, on the GPU.
+  this->drawPixels(ren, view, nullptr, VTK_UNSIGNED_CHAR, depth, pixelBuffer);
+}
+
+void ImageDisplay::drawPixels(
+  vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth, unsigned int pixelBuffer)
 {
   vtkOpenGLRenderWindow* win = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   if (!win)
@@ -187,6 +194,9 @@ void ImageDisplay::drawPixels(vtkRenderer* ren, const View& view, const void* pi
   this->Texture->SetMagnificationFilter(filter);
   vtkOpenGLState* state = win->GetState();
   vtkTextureObject* t = this->Texture;
+  // Bound while the texels are read: they then come from the buffer, `pixels` their
+  // offset in it.
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, pixelBuffer);
   if (t->GetHandle() && t->GetWidth() == unsigned(w) && t->GetHeight() == unsigned(h) && t->GetComponents() == 4 &&
     t->GetVTKDataType() == vtkType)
   {
@@ -205,9 +215,13 @@ void ImageDisplay::drawPixels(vtkRenderer* ren, const View& view, const void* pi
     // the image may change between float and 8 bits (another framebuffer).
     t->ResetFormatAndType();
     if (!t->Create2DFromRaw(unsigned(w), unsigned(h), 4, vtkType, const_cast<void*>(pixels)))
+    {
+      glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
       throw vfray::Error(
         std::string("the image could not be made ") + (vtkType == VTK_FLOAT ? "a float texture" : "an 8-bit texture"));
+    }
   }
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
 
   vtkOpenGLState::ScopedglEnableDisable blendSaved(state, GL_BLEND);
   vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaved(state);

@@ -1,8 +1,8 @@
 // What vtkVFRayMapper exchanges with the current framebuffer (the window's, or that of a
 // render pass such as ParaView's compositing): the depth it reads, the precision of its
 // colour, and its premultiplied image (float, or 8-bit where the framebuffer holds no
-// more), drawn as a quad over the renderer's viewport with texel centres where their rays
-// were cast (mapper_view.h). Not part of the public API.
+// more; on the host, or in a pixel buffer of the window's context), drawn as a quad over the renderer's viewport with
+// texel centres where their rays were cast (mapper_view.h). Not part of the public API.
 #pragma once
 
 #include <vtkSmartPointer.h>
@@ -58,12 +58,17 @@ public:
   /// The same from the image in 8 bits a channel (4 bytes R, G, B, A a pixel), an RGBA8
   /// texture.
   void draw(vtkRenderer* ren, const View& view, const std::uint8_t* rgba8, double depth);
+  /// The same from 8-bit pixels in an OpenGL pixel buffer of the window's context (the
+  /// image kept on the GPU, mapper_interop.h): the texture is made from it on the GPU.
+  void drawFromPixelBuffer(vtkRenderer* ren, const View& view, unsigned int pixelBuffer, double depth);
 
   void releaseGraphicsResources(vtkWindow* win);
 
 private:
-  /// `pixels`: 4 values of `vtkType` (VTK_FLOAT or VTK_UNSIGNED_CHAR) a texel.
-  void drawPixels(vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth);
+  /// `pixels`: 4 values of `vtkType` (VTK_FLOAT or VTK_UNSIGNED_CHAR) a texel; with a
+  /// `pixelBuffer`, their offset in it.
+  void drawPixels(
+    vtkRenderer* ren, const View& view, const void* pixels, int vtkType, double depth, unsigned int pixelBuffer = 0);
 
   vtkOpenGLRenderWindow* Context = nullptr; ///< where Quad was made
   vtkSmartPointer<vtkTextureObject> Texture;

@@ -2,6 +2,7 @@
 
 #include "mapper_display.h"
 #include "mapper_input.h"
+#include "mapper_interop.h"
 #include "mapper_view.h"
 
 #include "vfray/backend.h"
@@ -21,6 +22,7 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLRenderWindow.h>
 #include <vtkPlaneCollection.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkRenderWindow.h>
@@ -164,6 +166,10 @@ public:
   std::vector<float> Depth;
   vtkvfray::View View; ///< of the last image
   vtkvfray::ImageDisplay ImageDisplay;
+  /// Where an 8-bit image stays on the device for the display (CudaOpenGLInterop), and
+  /// why the last render's did not.
+  vtkvfray::DeviceImageBuffer DeviceImage;
+  std::string InteropReason = "nothing rendered yet";
   vtkNew<vtkFloatArray> ZBuffer;
 
   /// Render time (s) per renderer and volume, for AutoAdjustSampleDistances.
@@ -317,6 +323,12 @@ void vtkVFRayMapper::GetLastImage(vtkFloatArray* rgba)
 void vtkVFRayMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
   this->Internals->ImageDisplay.releaseGraphicsResources(win);
+  this->Internals->DeviceImage.releaseGraphicsResources(win);
+}
+
+const char* vtkVFRayMapper::GetCudaOpenGLInteropReason()
+{
+  return this->Internals->InteropReason.c_str();
 }
 
 void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -326,9 +338,11 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->ActiveBackend = -1;
   this->LastImageSize[0] = this->LastImageSize[1] = 0;
   this->LastDisplayEightBit = 0;
+  this->LastCudaOpenGLInterop = 0;
   // The image's buffers are kept for the frame to fill (LastImageSize says whether it
   // did): clearing them would have each frame zero its image first.
   in.Image.rgba8 = nullptr;
+  in.Image.rgba8OnDevice = false;
   in.FloatImageFetched = false;
 
   try
@@ -403,20 +417,56 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         options.farDepth = in.Depth.data();
     }
 
+    // An 8-bit image that CUDA may draw goes into OpenGL's buffer on the device where the
+    // window's OpenGL runs there; the buffer is given back to OpenGL however the frame
+    // ends.
+    double interopMs = 0.0;
+    struct Unmap
+    {
+      vtkvfray::DeviceImageBuffer& buffer;
+      ~Unmap() { buffer.unmap(); }
+    } unmapOnExit{ in.DeviceImage };
+    vtkOpenGLRenderWindow* glWindow = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+    if (!this->CudaOpenGLInterop)
+      in.InteropReason = "CudaOpenGLInterop is off";
+    else if (!eightBit)
+      in.InteropReason = "the image is not 8-bit (EightBitDisplay, the framebuffer or the sample distance)";
+    else if (this->Backend == OpenMP)
+      in.InteropReason = "the backend is OpenMP";
+    else if (!glWindow)
+      in.InteropReason = "the render window is not an OpenGL render window";
+    else
+    {
+      const auto mapStart = std::chrono::steady_clock::now();
+      options.deviceRgba8 = in.DeviceImage.map(glWindow, options.cudaDevice, w, h);
+      interopMs += msSince(mapStart);
+      in.InteropReason = in.DeviceImage.reason();
+    }
+
     const auto castStart = std::chrono::steady_clock::now();
     vfray::RenderStats stats;
     this->LastFrameUploadedBytes = 0;
     in.Renderer.render(this->Backend, *in.Layout, *in.TF, view.camera, options, in.Image, &stats);
+    const auto unmapStart = std::chrono::steady_clock::now();
+    if (options.deviceRgba8)
+    {
+      in.DeviceImage.unmap();
+      if (!in.Image.rgba8OnDevice)
+        in.InteropReason = "the frame was drawn by " + std::string(vfray::backendName(stats.backend));
+    }
+    const double unmapMs = msSince(unmapStart);
     this->LastFrameUploadedBytes = vtkTypeUInt64(stats.uploadedBytes);
     this->DeviceBytesUploaded += vtkTypeUInt64(stats.uploadedBytes);
     // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
     if (!in.Renderer.fallbackReason().empty())
       vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
-    const double castMs = msSince(castStart);
+    const double castMs = msSince(castStart) - unmapMs;
+    interopMs += unmapMs;
     this->LastCopyBackTimeMs = std::min(stats.copyBackMilliseconds, castMs);
     this->LastRayCastTimeMs = castMs - this->LastCopyBackTimeMs;
     this->LastDeviceTimeMs = stats.deviceMilliseconds;
     this->LastDisplayEightBit = eightBit;
+    this->LastCudaOpenGLInterop = in.Image.rgba8OnDevice ? 1 : 0;
     this->ActiveBackend = in.Renderer.activeBackend();
     this->LastImageSize[0] = w;
     this->LastImageSize[1] = h;
@@ -430,7 +480,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
     const auto displayStart = std::chrono::steady_clock::now();
     this->Display(ren, vol);
-    this->LastDisplayTimeMs = msSince(displayStart);
+    // The buffer's map and unmap count as display: they are what the texture costs.
+    this->LastDisplayTimeMs = msSince(displayStart) + interopMs;
 
     const double ms = msSince(start) - buildMs;
     this->LastRenderTimeMs = ms;
@@ -440,8 +491,10 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     this->ActiveBackend = -1;
     this->LastDisplayEightBit = 0;
+    this->LastCudaOpenGLInterop = 0;
     in.Image.rgba.clear();
     in.Image.rgba8 = nullptr;
+    in.Image.rgba8OnDevice = false;
     this->LastImageSize[0] = this->LastImageSize[1] = 0;
     // Once per change: the same error of the same input (and property) is not repeated
     // every frame (a camera move redraws the scene many times a second).
@@ -738,7 +791,9 @@ void vtkVFRayMapper::Display(vtkRenderer* ren, vtkVolume* vol)
   }
   vtkInternals& in = *this->Internals;
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "the image is w x h x 4 floats");
-  if (this->LastDisplayEightBit)
+  if (in.Image.rgba8OnDevice)
+    in.ImageDisplay.drawFromPixelBuffer(ren, in.View, in.DeviceImage.handle(), depth);
+  else if (this->LastDisplayEightBit)
     in.ImageDisplay.draw(ren, in.View, in.Image.rgba8, depth);
   else
     in.ImageDisplay.draw(ren, in.View, &in.Image.rgba[0][0], depth);
@@ -782,6 +837,9 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "EightBitDisplay: " << (this->EightBitDisplay ? "On" : "Off") << "\n";
   os << indent << "LastDisplayEightBit: " << (this->LastDisplayEightBit ? "On" : "Off") << "\n";
+  os << indent << "CudaOpenGLInterop: " << (this->CudaOpenGLInterop ? "On" : "Off") << "\n";
+  os << indent << "LastCudaOpenGLInterop: " << (this->LastCudaOpenGLInterop ? "On" : "Off") << "\n";
+  os << indent << "CudaOpenGLInteropReason: " << this->Internals->InteropReason << "\n";
   os << indent << "LastZBufferRead: " << (this->LastZBufferRead ? "On" : "Off") << "\n";
   os << indent << "NumberOfLayoutBuilds: " << this->NumberOfLayoutBuilds << "\n";
   os << indent << "NumberOfScalarUpdates: " << this->NumberOfScalarUpdates << "\n";

@@ -221,6 +221,24 @@ public:
 
   ///@{
   /**
+   * On (default): where the image is 8-bit (LastDisplayEightBit), the CUDA backend draws
+   * it and the window's OpenGL runs on the same device (NVIDIA's OpenGL on that card),
+   * the backend writes the image into an OpenGL pixel buffer that CUDA maps, and the
+   * texture is made from it on the GPU: nothing goes to the host and back, and the window
+   * is the same, byte for byte. Elsewhere (Mesa's OpenGL, another GPU, the OpenMP
+   * backend), or Off, the image is copied to the host and uploaded.
+   * LastCudaOpenGLInterop says whether the last render shared its image;
+   * GetCudaOpenGLInteropReason says why not (empty where it did).
+   */
+  vtkSetClampMacro(CudaOpenGLInterop, vtkTypeBool, 0, 1);
+  vtkGetMacro(CudaOpenGLInterop, vtkTypeBool);
+  vtkBooleanMacro(CudaOpenGLInterop, vtkTypeBool);
+  vtkGetMacro(LastCudaOpenGLInterop, vtkTypeBool);
+  const char* GetCudaOpenGLInteropReason();
+  ///@}
+
+  ///@{
+  /**
    * Counters. NumberOfLayoutBuilds: layouts built (once per input change, or a switch
    * between point and cell scalars). NumberOfScalarUpdates: scalars replaced in the
    * layout without a rebuild (another array of the same kind). BytesUploaded: bytes of
@@ -264,7 +282,8 @@ public:
    * it), the copy back (LastCopyBackTimeMs: that image in the format drawn, on the host:
    * on CUDA the copy from the device, and the 8-bit conversion; on OpenMP the 8-bit
    * conversion, 0 for a float image), and the display (LastDisplayTimeMs: the texture's
-   * upload and the draw as OpenGL takes the calls, which may finish later); and the last
+   * upload, or with CudaOpenGLInterop the pixel buffer's map and unmap and the texture
+   * made from it, and the draw as OpenGL takes the calls, which may finish later); and the last
    * layout build. LastDeviceTimeMs: on CUDA the ray casting's kernels on the device, as
    * CUDA events time them (part of LastRayCastTimeMs); 0 on OpenMP.
    */
@@ -322,6 +341,8 @@ protected:
   int NumberOfThreads = 0;
   vtkTypeBool EightBitDisplay = 1;
   vtkTypeBool LastDisplayEightBit = 0;
+  vtkTypeBool CudaOpenGLInterop = 1;
+  vtkTypeBool LastCudaOpenGLInterop = 0;
   vtkTypeBool LastZBufferRead = 0;
 
   vtkIdType NumberOfLayoutBuilds = 0;

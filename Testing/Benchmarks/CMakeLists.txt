@@ -67,8 +67,8 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     ${_vfray_demo_vtk} VTK::FiltersCore)
   target_compile_options(vfray-mappers PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS vfray-mappers MODULES ${_vfray_demo_vtk} VTK::FiltersCore)
-  # vfray-window: the window frame beyond the ray casting, with the float and the 8-bit
-  # display side by side.
+  # vfray-window: the window frame beyond the ray casting, with the float display and the
+  # 8-bit one through the host and kept on the GPU, side by side.
   add_executable(vfray-window vfray_window.cxx)
   target_include_directories(vfray-window PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
   target_link_libraries(vfray-window PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
@@ -88,7 +88,7 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     # It runs and prints both displays' rows, the 8-bit one drawn in 8 bits.
     vfray_add_x_test(vfray-window.small COMMAND vfray-window --scene default --sizes 24,32 --frames 2 --warmup 1)
     set_tests_properties(vfray-window.small PROPERTIES LABELS vtk
-      PASS_REGULAR_EXPRESSION "\nfloat( +[0-9.]+)+\n8-bit( +[0-9.]+)+\n"
+      PASS_REGULAR_EXPRESSION "\nfloat( +[0-9.]+)+\n8-bit host( +[0-9.]+)+\n8-bit GPU( +[0-9.]+)+"
       FAIL_REGULAR_EXPRESSION "not 8-bit")
   endif()
 endif()

@@ -303,6 +303,14 @@ for step in "$@"; do
     vtkwindow)
       phase vtkwindow
       vtk_ready
+      # The 8-bit image kept on the GPU (CudaOpenGLInterop) needs OpenGL on the card:
+      # its tests under NVIDIA's GLX (under Mesa's, in the step vtk, they skip).
+      (cd /work/main/build-gpupack && __GLX_VENDOR_LIBRARY_NAME=nvidia ctest -R "eight_bit|CudaBackend[.]" \
+        --output-on-failure --timeout 300 > "$OUT/ctest-interop.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest-interop.log" | tee -a "$SUMMARY"
+      grep -hE "shared with OpenGL|not shared with OpenGL|drawn by:" /work/main/build-gpupack/Testing/Temporary/LastTest.log |
+        sort | uniq -c | tee -a "$SUMMARY"
+      cp /work/main/build-gpupack/Testing/Temporary/LastTest.log "$OUT/ctest-interop-all.log" 2>/dev/null
       for vendor in mesa nvidia; do
         __GLX_VENDOR_LIBRARY_NAME=$vendor /work/main/build-gpupack/Testing/Benchmarks/vfray-window \
           --bluntfin /work/shared/data/bluntfin --frames 50 --warmup 5 > "$OUT/window-$vendor.log" 2>&1

@@ -1,9 +1,10 @@
 // vfray-window: what a window frame of vtkVFRayMapper costs beyond its ray casting, with
-// the float display and with the 8-bit one (EightBitDisplay), side by side in one run.
+// the float display, the 8-bit one (EightBitDisplay) through the host, and the 8-bit one
+// kept on the GPU (CudaOpenGLInterop), side by side in one run.
 //   vfray-window [--bluntfin DIR] [--scene bluntfin|default] [--sizes 512,1024]
 //     [--frames N] [--warmup N] [--block N] [--rotate DEG] [--backend auto|cuda|openmp]
 //     [--threads N]
-// For each size: --warmup frames of each display, then the two displays in turns of
+// For each size: --warmup frames of each display, then the three displays in turns of
 // --block frames (the first of each turn untimed) until each has --frames timed ones,
 // each frame a new view (the camera turns by --rotate degrees about the view up) and each
 // window Render followed by glFinish (WaitForCompletion) so that the OpenGL work is
@@ -68,7 +69,9 @@ Args parse(int argc, char** argv)
 struct Samples
 {
   std::vector<double> rayCast, device, copyBack, display, rest, render, frame;
-  bool eightBit = true; ///< every timed frame drew in 8 bits
+  bool eightBit = true;  ///< every timed frame drew in 8 bits
+  bool shared = true;    ///< every timed frame's image stayed on the GPU
+  std::string notShared; ///< why one did not
   int backend = -1;
 };
 
@@ -94,27 +97,40 @@ void frame(vtkRenderWindow* win, vtkRenderer* ren, vtkVFRayMapper* mapper, doubl
   out->render.push_back(mapper->GetLastRenderTimeMs());
   out->frame.push_back(ms);
   out->eightBit = out->eightBit && mapper->GetLastDisplayEightBit();
+  out->shared = out->shared && mapper->GetLastCudaOpenGLInterop();
+  if (!mapper->GetLastCudaOpenGLInterop())
+    out->notShared = mapper->GetCudaOpenGLInteropReason();
   out->backend = mapper->GetActiveBackend();
 }
 
-/// The float (0) and 8-bit (1) displays in turn, in blocks of --block frames, the first
-/// frame of each block untimed (a switch makes or frees the 8-bit buffers), until each
-/// has --frames timed frames; --warmup untimed frames of each first.
-void timeDisplays(vtkRenderWindow* win, vtkRenderer* ren, vtkVFRayMapper* mapper, const Args& a, Samples out[2])
+/// The displays: float, 8-bit through the host, 8-bit kept on the GPU.
+constexpr int kDisplays = 3;
+const char* const kDisplayNames[kDisplays] = { "float", "8-bit host", "8-bit GPU" };
+
+void setDisplay(vtkVFRayMapper* mapper, int display)
 {
-  for (int eight = 0; eight < 2; ++eight)
+  mapper->SetEightBitDisplay(display > 0);
+  mapper->SetCudaOpenGLInterop(display == 2);
+}
+
+/// The displays in turn, in blocks of --block frames, the first frame of each block
+/// untimed (a switch makes or frees the 8-bit buffers), until each has --frames timed
+/// frames; --warmup untimed frames of each first.
+void timeDisplays(vtkRenderWindow* win, vtkRenderer* ren, vtkVFRayMapper* mapper, const Args& a, Samples out[kDisplays])
+{
+  for (int d = 0; d < kDisplays; ++d)
   {
-    mapper->SetEightBitDisplay(eight);
+    setDisplay(mapper, d);
     for (int f = 0; f < a.warmup; ++f)
       frame(win, ren, mapper, a.rotate, nullptr);
   }
-  while (int(out[1].frame.size()) < a.frames)
-    for (int eight = 0; eight < 2; ++eight)
+  while (int(out[kDisplays - 1].frame.size()) < a.frames)
+    for (int d = 0; d < kDisplays; ++d)
     {
-      mapper->SetEightBitDisplay(eight);
+      setDisplay(mapper, d);
       frame(win, ren, mapper, a.rotate, nullptr);
-      for (int f = 0; f < a.block && int(out[eight].frame.size()) < a.frames; ++f)
-        frame(win, ren, mapper, a.rotate, &out[eight]);
+      for (int f = 0; f < a.block && int(out[d].frame.size()) < a.frames; ++f)
+        frame(win, ren, mapper, a.rotate, &out[d]);
     }
 }
 
@@ -168,21 +184,25 @@ int main(int argc, char** argv)
         std::printf("OpenGL renderer: %s\n", bench::glRenderer(win).c_str());
         glShown = true;
       }
-      Samples rows[2];
+      Samples rows[kDisplays];
       timeDisplays(win, ren, mapper, a, rows);
       std::printf("\n%d x %d, backend %s: median of %d frames of each display after %d warm-up, in turns of %d, "
                   "the camera turning %g degrees a frame\n",
         size, size, vtkVFRayMapper::GetBackendAsString(rows[0].backend), a.frames, a.warmup, a.block, a.rotate);
-      std::printf("%-8s %10s %10s %10s %10s %10s %10s %10s %11s %10s\n", "display", "ray cast", "device", "copy back",
+      std::printf("%-10s %10s %10s %10s %10s %10s %10s %10s %11s %10s\n", "display", "ray cast", "device", "copy back",
         "display", "rest", "Render()", "frame", "Render()/rc", "frame/rc");
-      for (int eight = 0; eight < 2; ++eight)
+      for (int d = 0; d < kDisplays; ++d)
       {
-        const Samples& r = rows[eight];
+        const Samples& r = rows[d];
         const double rc = bench::median(r.rayCast), render = bench::median(r.render), fr = bench::median(r.frame);
-        std::printf("%-8s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %11.3f %10.3f%s\n",
-          eight ? "8-bit" : "float", rc, bench::median(r.device), bench::median(r.copyBack), bench::median(r.display),
-          bench::median(r.rest), render, fr, render / rc, fr / rc,
-          eight && !r.eightBit ? "  (not 8-bit: the framebuffer holds more than 8 bits a channel)" : "");
+        std::string note;
+        if (d > 0 && !r.eightBit)
+          note = "  (not 8-bit: the framebuffer holds more than 8 bits a channel)";
+        else if (d == 2 && !r.shared)
+          note = "  (not kept on the GPU: " + r.notShared + ")";
+        std::printf("%-10s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %11.3f %10.3f%s\n", kDisplayNames[d], rc,
+          bench::median(r.device), bench::median(r.copyBack), bench::median(r.display), bench::median(r.rest), render,
+          fr, render / rc, fr / rc, note.c_str());
       }
       std::printf("Z-buffer read: %s\n",
         mapper->GetLastZBufferRead() ? "yes" : "no (nothing beside the volume draws opaque geometry)");

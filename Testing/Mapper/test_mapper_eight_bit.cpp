@@ -3,7 +3,8 @@
 // black the window is exactly the float rays rounded to nearest; GetLastImage still gives
 // the float image, the library's own; a float framebuffer, a magnified image or the
 // property off keep the float texture; over other content a pixel moves by at most one
-// 8-bit step.
+// 8-bit step; where CUDA draws and OpenGL runs on its device the 8-bit image may stay there
+// (CudaOpenGLInterop) and the window is the same.
 #include "regression_scenes.h"
 
 #include "vfray/renderer.h"
@@ -207,16 +208,92 @@ TEST(MapperEightBit, OverOtherContentAtMostOneStep)
   EXPECT_LE(steps, 1);
 }
 
+// CudaOpenGLInterop: where the CUDA backend draws and the window's OpenGL runs on its
+// device, the 8-bit image goes to the texture through OpenGL's pixel buffer without
+// leaving the device, and the window is byte for byte the one the image brought to the
+// host gives: over other content, after the window changes size (a new buffer) and
+// after the camera moves (a buffer left stale would show the last frame). Skipped
+// elsewhere (the OpenMP backend, Mesa's OpenGL), with the mapper's reason.
+TEST(MapperEightBit, ImageKeptOnTheDeviceShowsTheSameWindow)
+{
+  RegressionScene scene = regressionScene("Default");
+  scene.sphere = Sphere{ { 0.2, 0.0, 0.0 }, 0.7, { 0.8, 0.8, 0.8 } };
+  auto property = propertyOf(scene.tf);
+  Stage st(scene.grid, property, 160, 120);
+  st.renderer->SetBackground(0.2, 0.3, 0.45);
+  setUp(st, scene);
+  st.window->Render();
+  ASSERT_TRUE(st.mapper->GetLastDisplayEightBit());
+  if (!st.mapper->GetLastCudaOpenGLInterop())
+    GTEST_SKIP() << "the image was not shared with OpenGL: " << st.mapper->GetCudaOpenGLInteropReason();
+  EXPECT_STREQ(st.mapper->GetCudaOpenGLInteropReason(), "");
+  EXPECT_EQ(st.mapper->GetActiveBackend(), vtkVFRayMapper::CUDA);
+  std::vector<std::vector<int>> shared;
+  for (int view = 0; view < 3; ++view)
+  {
+    if (view == 1)
+      st.window->SetSize(100, 90);
+    if (view == 2)
+      st.renderer->GetActiveCamera()->Azimuth(25.0);
+    st.mapper->CudaOpenGLInteropOn();
+    st.window->Render();
+    EXPECT_TRUE(st.mapper->GetLastCudaOpenGLInterop()) << view;
+    shared.push_back(windowBytes(st.window));
+    const std::vector<float> rays = lastImage(st.mapper);
+    st.mapper->CudaOpenGLInteropOff();
+    st.window->Render();
+    EXPECT_FALSE(st.mapper->GetLastCudaOpenGLInterop());
+    EXPECT_TRUE(st.mapper->GetLastDisplayEightBit());
+    EXPECT_EQ(windowBytes(st.window), shared.back()) << "view " << view << ": the shared image shows otherwise";
+    EXPECT_EQ(lastImage(st.mapper), rays) << "GetLastImage";
+  }
+  EXPECT_NE(shared[0].size(), shared[1].size());
+  EXPECT_GT(maxStep(shared[1], shared[2], 3), 8) << "the camera moved: the window must change";
+}
+
+// Where the image is not shared, the mapper says why, and draws it the host's way.
+TEST(MapperEightBit, SaysWhyTheImageIsNotShared)
+{
+  ShellStage s(80, 60);
+  Stage& st = s.stage;
+  const int backend = st.mapper->GetBackend();
+  st.mapper->SetBackend(vtkVFRayMapper::OpenMP);
+  st.window->Render();
+  EXPECT_TRUE(st.mapper->GetLastDisplayEightBit());
+  EXPECT_FALSE(st.mapper->GetLastCudaOpenGLInterop());
+  EXPECT_STREQ(st.mapper->GetCudaOpenGLInteropReason(), "the backend is OpenMP");
+  st.mapper->SetBackend(backend);
+  st.mapper->CudaOpenGLInteropOff();
+  st.window->Render();
+  EXPECT_FALSE(st.mapper->GetLastCudaOpenGLInterop());
+  EXPECT_STREQ(st.mapper->GetCudaOpenGLInteropReason(), "CudaOpenGLInterop is off");
+  st.mapper->CudaOpenGLInteropOn();
+  st.mapper->EightBitDisplayOff();
+  st.window->Render();
+  EXPECT_FALSE(st.mapper->GetLastCudaOpenGLInterop());
+  EXPECT_NE(std::string(st.mapper->GetCudaOpenGLInteropReason()).find("not 8-bit"), std::string::npos)
+    << st.mapper->GetCudaOpenGLInteropReason();
+  st.mapper->EightBitDisplayOn();
+  st.window->Render();
+  // Shared, or not with a reason (no device, or OpenGL elsewhere than on it).
+  EXPECT_EQ(std::string(st.mapper->GetCudaOpenGLInteropReason()).empty(), bool(st.mapper->GetLastCudaOpenGLInterop()))
+    << st.mapper->GetCudaOpenGLInteropReason();
+  std::printf("8-bit image shared with OpenGL: %s%s\n",
+    st.mapper->GetLastCudaOpenGLInterop() ? "yes" : "no: ", st.mapper->GetCudaOpenGLInteropReason());
+}
+
 TEST(MapperEightBit, PrintSelf)
 {
   vtkNew<vtkVFRayMapper> m;
   std::ostringstream os;
   m->Print(os);
-  for (const char* name : { "EightBitDisplay: On", "LastDisplayEightBit: Off", "LastDeviceTimeMs: 0",
-         "LastCopyBackTimeMs: 0", "LastDisplayTimeMs: 0" })
+  for (const char* name : { "EightBitDisplay: On", "LastDisplayEightBit: Off", "CudaOpenGLInterop: On",
+         "LastCudaOpenGLInterop: Off", "LastDeviceTimeMs: 0", "LastCopyBackTimeMs: 0", "LastDisplayTimeMs: 0" })
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   m->EightBitDisplayOff();
   EXPECT_EQ(m->GetEightBitDisplay(), 0);
   m->SetEightBitDisplay(5);
   EXPECT_EQ(m->GetEightBitDisplay(), 1);
+  m->CudaOpenGLInteropOff();
+  EXPECT_EQ(m->GetCudaOpenGLInterop(), 0);
 }
