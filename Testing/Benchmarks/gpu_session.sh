@@ -9,9 +9,9 @@
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
 #          records)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
-# calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried) and any of
-# `vtkdemo vtkbench vtkwindow`, which run the programs of make demo and make bench and
-# vfray-window from build-gpupack/ under the carried Xvfb.
+# calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried; `unpack`
+# without its tests) and any of `vtkdemo vtkbench vtkwindow`, which run the programs of
+# make demo and make bench and vfray-window from build-gpupack/ under the carried Xvfb.
 set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
@@ -281,6 +281,15 @@ for step in "$@"; do
       # differences that test_mapper_backends prints.
       cp $VB/Testing/Temporary/LastTest.log "$OUT/ctest-vtk-all.log" 2>/dev/null
       grep -hE "CUDA vs OpenMP RMSE" $VB/Testing/Temporary/LastTest.log 2>/dev/null | tee -a "$SUMMARY"
+      ;;
+    unpack)
+      # Part 2 alone, over an earlier one on this machine, without the tests (a rebuilt
+      # pack for vtkdemo, vtkbench or vtkwindow).
+      phase unpack
+      . Testing/Benchmarks/gpu_env.sh
+      [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
+      vfray_unpack 2 / || exit 1
+      vtk_ready
       ;;
     vtkdemo)
       phase vtkdemo
