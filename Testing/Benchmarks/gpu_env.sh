@@ -7,7 +7,8 @@
 #   vfray_unpack PART ROOT   unpacks part 1 or 2 under ROOT (/ on the GPU machine)
 #   vfray_env ROOT           exports the environment that finds everything in the packs
 #                            (and the carried Xvfb's keymaps for own_xvfb.sh)
-#   vfray_xvfb ROOT          starts Xvfb on a free display and exports DISPLAY
+#   vfray_xvfb ROOT          starts Xvfb on a free display and exports DISPLAY (and
+#                            VFRAY_XVFB_PID, to stop it)
 # The packs go to ROOT/opt/vfray/{gl,vtk} (never over the machine's own libraries), the
 # build tree to build-gpupack/ in the checkout, which must be seen as /work/main, where it
 # was configured (a link is made if it is elsewhere).
@@ -73,6 +74,7 @@ vfray_xvfb() {
   mkdir -p /tmp/.X11-unix
   "$p/gl/bin/Xvfb" ":$n" -screen 0 1280x1024x24 -noreset -nolisten tcp -xkbdir "$p/gl/xkb" \
     > "${OUT:-/tmp}/xvfb.log" 2>&1 &
+  export VFRAY_XVFB_PID=$! # for the caller to stop: a shell's `wait` would wait on it
   export DISPLAY=:$n
 
   for _ in $(seq 50); do

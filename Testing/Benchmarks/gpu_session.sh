@@ -333,6 +333,9 @@ for step in "$@"; do
       ;;
   esac
 done
+# The X server runs until stopped; then the background work (the Delaunay mesh) is
+# waited for.
+[ -n "${VFRAY_XVFB_PID:-}" ] && kill "$VFRAY_XVFB_PID" 2>/dev/null
 wait
 phase done
 # The device tool brings back only a few files a call: all but the summary in one archive.
