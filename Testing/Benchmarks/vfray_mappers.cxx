@@ -780,7 +780,8 @@ int main(int argc, char** argv)
          << " (projected tetra, Bunyk, resampled image), " << a.slowFrames
          << " (Z sweep) timed window renders after one first frame, each a new view (azimuth +-0.5 deg)\n"
          << "run time: " << int(totalS + 0.5) << " s\n"
-         << "load average (1, 5, 15 min; the 2 cores are shared): " << loadBefore << " at the start, " << loadAverage()
+         << "load average (1, 5, 15 min; the machine's " << std::thread::hardware_concurrency()
+         << " hardware threads may be shared with other work): " << loadBefore << " at the start, " << loadAverage()
          << " at the end\n";
     for (const std::string& l : sceneLines)
       cond << "scene " << l << "\n";

@@ -134,14 +134,16 @@ TEST(MapperEightBit, WindowIsTheFloatRaysRoundedOverBlack)
   st.window->Render();
   EXPECT_FALSE(st.mapper->GetLastDisplayEightBit());
   EXPECT_EQ(lastImage(st.mapper), rays);
-  // The float texture is rounded by OpenGL, which may go the other way where a ray lies
-  // within float rounding of half a step (Mesa's llvmpipe: never here).
+  // The float texture is rounded by OpenGL, which may give either of the two nearest
+  // bytes (the OpenGL specification's float to normalized fixed-point conversion; it
+  // only recommends the nearest): at most one step from the 8-bit display. Mesa's
+  // llvmpipe rounded to nearest here; NVIDIA's moved 552 of 76,800 channels on an H100.
   const std::vector<int> floatWindow = windowBytes(st.window);
   std::size_t moved = 0;
   for (std::size_t c = 0; c < window.size(); ++c)
     moved += floatWindow[c] != window[c] ? 1 : 0;
   EXPECT_LE(maxStep(floatWindow, window, 4), 1) << "the float display shows another window";
-  EXPECT_LE(moved, window.size() / 1000) << "channels one step apart between the float and the 8-bit display";
+  std::printf("float against 8-bit display: %zu of %zu channels one step apart\n", moved, window.size());
 }
 
 TEST(MapperEightBit, FloatWhereTheFramebufferOrTheImageNeedIt)
