@@ -90,7 +90,13 @@ for step in "$@"; do
       # Device faults (test_device_faults, which runs alone), and the fuzz cases under
       # compute-sanitizer on each schedule.
       phase faults
-      (cd "$B" && ctest -R "^DeviceFaults" --output-on-failure > "$OUT/ctest-faults.log" 2>&1)
+      # With the VTK build, the mapper's device-fault test too (under the carried Xvfb).
+      faults="^DeviceFaults"
+      if [ -x "$B/Testing/Mapper/test_mapper_device_faults" ]; then
+        vtk_ready
+        faults="$faults|test_mapper_device_faults"
+      fi
+      (cd "$B" && ctest -R "$faults" --output-on-failure > "$OUT/ctest-faults.log" 2>&1)
       grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest-faults.log" | tee -a "$SUMMARY"
       for sched in pixel face; do
         VFRAY_TEST_BACKEND=cuda VFRAY_TEST_SCHEDULE=$sched VFRAY_FUZZ_CASES=${FUZZ_CASES:-300} compute-sanitizer \

@@ -3,14 +3,12 @@
 // DeviceError that says what failed; under Auto the frame is OpenMP's, the device keeps
 // nothing of it, and the device is used again once the cause is gone. Skips (code 77)
 // without a device; runs alone (the memory hog would starve other tests).
+#include "device_fault_util.h"
 #include "render_test_util.h"
 
 #include "vfray/backend_cuda.h"
 #include "vfray/generate.h"
 #include "vfray/renderer.h"
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -19,6 +17,8 @@
 namespace
 {
 using Fixture = vfray_test::ShellFixture;
+using vfray_test::InjectedFault;
+using vfray_test::MemoryHog;
 
 vfray::Image openmpImage(const Fixture& f, const vfray::TFTable& tf, const vfray::RenderOptions& opt = {})
 {
@@ -27,68 +27,6 @@ vfray::Image openmpImage(const Fixture& f, const vfray::TFTable& tf, const vfray
   return img;
 }
 
-/// device_memory_hog in a process of its own, holding all but `keepMiB` of the free
-/// device memory until release().
-class MemoryHog
-{
-public:
-  explicit MemoryHog(std::size_t keepMiB)
-  {
-    int in[2], out[2];
-    if (pipe(in) != 0 || pipe(out) != 0)
-      return;
-    Pid = fork();
-    if (Pid == 0)
-    {
-      dup2(in[0], 0);
-      dup2(out[1], 1);
-      close(in[1]);
-      close(out[0]);
-      const std::string keep = std::to_string(keepMiB);
-      execl(VFRAY_DEVICE_HOG, VFRAY_DEVICE_HOG, keep.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(in[0]);
-    close(out[1]);
-    Stdin = in[1];
-    FILE* said = fdopen(out[0], "r");
-    char line[64] = {};
-    if (said && std::fgets(line, sizeof line, said))
-      Said = line;
-    if (said)
-      std::fclose(said);
-  }
-  ~MemoryHog() { release(); }
-  MemoryHog(const MemoryHog&) = delete;
-  MemoryHog& operator=(const MemoryHog&) = delete;
-
-  /// What it said: "held N MiB" once it holds the memory.
-  const std::string& said() const { return Said; }
-  /// Ends it and waits for it: its memory is free again.
-  void release()
-  {
-    if (Stdin >= 0)
-      close(Stdin);
-    Stdin = -1;
-    if (Pid > 0)
-      waitpid(Pid, nullptr, 0);
-    Pid = -1;
-  }
-
-private:
-  pid_t Pid = -1;
-  int Stdin = -1;
-  std::string Said;
-};
-
-/// The fault injection of the CUDA backend's trace stage, on for a scope.
-struct InjectedFault
-{
-  InjectedFault() { setenv("VFRAY_CUDA_INJECT_FAULT", "trace", 1); }
-  ~InjectedFault() { unsetenv("VFRAY_CUDA_INJECT_FAULT"); }
-  InjectedFault(const InjectedFault&) = delete;
-  InjectedFault& operator=(const InjectedFault&) = delete;
-};
 } // namespace
 
 // A cap below the mesh's size, then lifted: the same layout goes back to the device on

@@ -146,6 +146,20 @@ if(VFRAY_HAVE_CUDA)
   set_tests_properties(vtkVFRayMapper.test_mapper_backends PROPERTIES LABELS "vtk;gpu" SKIP_RETURN_CODE 77
     ENVIRONMENT "${_vfray_bluntfin_env}")
 endif()
+# Where the build has CUDA: device faults through the mapper (a failed kernel launch,
+# another process holding the memory: Testing/Core's device_memory_hog); skipped where no
+# device is usable, and run alone.
+if(VFRAY_HAVE_CUDA)
+  vfray_mapper_executable(test_mapper_device_faults mapper_test_main.cpp)
+  target_link_libraries(test_mapper_device_faults PRIVATE GTest::gtest)
+  target_include_directories(test_mapper_device_faults PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Core)
+  target_compile_definitions(test_mapper_device_faults PRIVATE VFRAY_TEST_NEEDS_CUDA
+    VFRAY_DEVICE_HOG="$<TARGET_FILE:device_memory_hog>")
+  add_dependencies(test_mapper_device_faults device_memory_hog)
+  vfray_add_x_test(vtkVFRayMapper.test_mapper_device_faults COMMAND test_mapper_device_faults)
+  set_tests_properties(vtkVFRayMapper.test_mapper_device_faults PROPERTIES LABELS "vtk;gpu" SKIP_RETURN_CODE 77
+    RUN_SERIAL TRUE)
+endif()
 # Some of the same scenes from Python (vtkmodules.test.Testing), against the same baselines.
 if(VFRAY_WRAP_PYTHON)
   foreach(scene Wavelet WaveletSphere)
