@@ -17,6 +17,7 @@ add_library(vfray_core STATIC
   src/backend_openmp.cpp
   src/camera.cpp
   src/compact_topology.cpp
+  src/device_choice.cpp
   src/enum_table.cpp
   src/frame_params.cpp
   src/frame_pipeline.cpp

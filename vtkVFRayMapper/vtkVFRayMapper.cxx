@@ -6,6 +6,8 @@
 #include "mapper_view.h"
 
 #include "vfray/backend.h"
+#include "vfray/backend_cuda.h"
+#include "vfray/device_choice.h"
 #include "vfray/error.h"
 #include "vfray/integration_mode.h"
 #include "vfray/layout.h"
@@ -90,6 +92,8 @@ public:
   }
   /// A row of vfray::kBackends (the table is indexed by value).
   int activeBackend() const { return static_cast<int>(this->Impl.activeBackend()); }
+  /// The CUDA device of the last frame, -1 where CUDA did not draw it.
+  int activeDevice() const { return this->Impl.activeDevice(); }
   /// Why Auto rendered on OpenMP ("" when it did not need to).
   const std::string& fallbackReason() const { return this->Impl.fallbackReason(); }
   /// The float image of the last frame, an 8-bit one (vfray::Renderer::floatImage).
@@ -336,6 +340,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkInternals& in = *this->Internals;
   const auto start = std::chrono::steady_clock::now();
   this->ActiveBackend = -1;
+  this->ActiveDevice = -1;
   this->LastImageSize[0] = this->LastImageSize[1] = 0;
   this->LastDisplayEightBit = 0;
   this->LastCudaOpenGLInterop = 0;
@@ -405,6 +410,8 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     options.earlyTermination = this->EarlyTerminationThreshold;
     options.numThreads = this->NumberOfThreads;
     options.integration = valueOf(vfray::kIntegrationModes, this->IntegrationMode);
+    if (this->Backend != OpenMP)
+      options.cudaDevice = vfray::chooseDevice(this->DeviceIndex, vfray::cudaDeviceCount(), vfray::launcherLocalRank());
     // Not only when ren->GetNumberOfPropsRendered(): under a render pass (ParaView's
     // compositing passes, vtkRenderStepsPass) that count is made after the frame.
     // Where nothing was drawn the depth is 1 and the rays go through; where nothing was
@@ -459,7 +466,14 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->DeviceBytesUploaded += vtkTypeUInt64(stats.uploadedBytes);
     // Auto on a machine without a usable device is the normal OpenMP case, not a warning.
     if (!in.Renderer.fallbackReason().empty())
+    {
       vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
+      // A device named by the user that could not be used is worth a word.
+      const std::string warning = "DeviceIndex " + std::to_string(this->DeviceIndex) +
+        " cannot be used, the volume is drawn on OpenMP: " + in.Renderer.fallbackReason();
+      if (this->DeviceIndex >= 0 && in.Warned.insert(warning).second)
+        vtkWarningMacro(<< warning);
+    }
     const double castMs = msSince(castStart) - unmapMs;
     interopMs += unmapMs;
     this->LastCopyBackTimeMs = std::min(stats.copyBackMilliseconds, castMs);
@@ -468,6 +482,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->LastDisplayEightBit = eightBit;
     this->LastCudaOpenGLInterop = in.Image.rgba8OnDevice ? 1 : 0;
     this->ActiveBackend = in.Renderer.activeBackend();
+    this->ActiveDevice = in.Renderer.activeDevice();
     this->LastImageSize[0] = w;
     this->LastImageSize[1] = h;
 
@@ -490,6 +505,7 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   catch (const std::exception& e)
   {
     this->ActiveBackend = -1;
+    this->ActiveDevice = -1;
     this->LastDisplayEightBit = 0;
     this->LastCudaOpenGLInterop = 0;
     in.Image.rgba.clear();
@@ -827,6 +843,8 @@ void vtkVFRayMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Backend: " << GetBackendAsString(this->Backend) << "\n";
   os << indent << "ActiveBackend: " << GetBackendAsString(this->ActiveBackend) << "\n";
+  os << indent << "DeviceIndex: " << this->DeviceIndex << (this->DeviceIndex < 0 ? " (Auto)" : "") << "\n";
+  os << indent << "ActiveDevice: " << this->ActiveDevice << "\n";
   os << indent << "IntegrationMode: " << GetIntegrationModeAsString(this->IntegrationMode) << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";

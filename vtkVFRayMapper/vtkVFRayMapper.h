@@ -126,6 +126,22 @@ public:
   int GetActiveBackend() const { return this->ActiveBackend; }
   /// The backend's VTK name ("Auto", "CUDA", "OpenMP"), "none" for no backend.
   static const char* GetBackendAsString(int backend);
+
+  ///@{
+  /**
+   * The CUDA device to render on. -1 (default, Auto): the process's local rank on its
+   * node, as the MPI launcher sets it (OMPI_COMM_WORLD_LOCAL_RANK, MV2_COMM_WORLD_LOCAL_RANK,
+   * MPI_LOCALRANKID or SLURM_LOCALID), modulo the devices it sees, so each rank of
+   * `mpiexec -n N pvbatch` or `pvserver` on a node of several GPUs takes its own; device
+   * 0 without a launcher. A device that does not exist is an error under the CUDA
+   * backend (nothing drawn, the message names the devices found); under Auto the volume
+   * is drawn on OpenMP with a warning. GetActiveDevice: the device the last render drew
+   * on, -1 where it did not draw on CUDA.
+   */
+  vtkSetClampMacro(DeviceIndex, int, -1, VTK_INT_MAX);
+  vtkGetMacro(DeviceIndex, int);
+  int GetActiveDevice() const { return this->ActiveDevice; }
+  ///@}
   /// Backends there are: the values 0 to GetNumberOfBackends() - 1.
   static int GetNumberOfBackends();
 
@@ -331,6 +347,8 @@ protected:
 
   int Backend = Auto;
   int ActiveBackend = -1;
+  int DeviceIndex = -1;
+  int ActiveDevice = -1;
   int IntegrationMode = IntegrationExact;
   float ImageSampleDistance = 1.0f;
   float MinimumImageSampleDistance = 1.0f;

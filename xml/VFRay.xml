@@ -83,12 +83,37 @@
           CPU threads of the OpenMP backend in each process; 0 uses all of them.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="VFRayDeviceIndex"
+                         label="CUDA Device"
+                         command="SetDeviceIndex"
+                         number_of_elements="1"
+                         default_values="-1"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="-1" />
+        <Documentation>
+          The CUDA device each process renders on. -1 (Auto): the process's local rank
+          on its node, as mpiexec or srun set it, modulo the node's devices, so that the
+          ranks of pvbatch or pvserver on a node of several GPUs each use their own
+          (device 0 without a launcher). A device that does not exist is an error with
+          the CUDA backend; with Auto the volume is drawn on the CPU, with a warning.
+        </Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="VFRayActiveBackend"
                             command="GetActiveBackendAsString"
                             information_only="1"
                             number_of_elements="1">
         <Documentation>The backend that rendered the last frame.</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="VFRayActiveDevice"
+                         command="GetActiveDevice"
+                         information_only="1"
+                         number_of_elements="1"
+                         default_values="-1">
+        <Documentation>
+          The CUDA device this process drew the last frame on; -1 where it did not draw
+          on CUDA.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="VFRayLastRenderTime"
                             command="GetLastRenderTimeMs"
                             information_only="1"
@@ -134,6 +159,7 @@
             <Property name="VFRayEarlyTermination" />
             <Property name="VFRaySampleDistance" />
             <Property name="VFRayNumberOfThreads" />
+            <Property name="VFRayDeviceIndex" />
             <Property name="ScalarOpacityUnitDistance"
                       exposed_name="VFRayScalarOpacityUnitDistance" />
             <Hints>
@@ -144,6 +170,7 @@
             </Hints>
           </PropertyGroup>
           <Property name="VFRayActiveBackend" />
+          <Property name="VFRayActiveDevice" />
           <Property name="VFRayLastRenderTime" />
           <Property name="VFRayRegionBounds" />
         </ExposedProperties>
@@ -174,6 +201,7 @@
             <Property name="VFRayEarlyTermination" />
             <Property name="VFRaySampleDistance" />
             <Property name="VFRayNumberOfThreads" />
+            <Property name="VFRayDeviceIndex" />
             <Property name="ScalarOpacityUnitDistance"
                       exposed_name="VFRayScalarOpacityUnitDistance" />
             <Hints>
@@ -184,6 +212,7 @@
             </Hints>
           </PropertyGroup>
           <Property name="VFRayActiveBackend" />
+          <Property name="VFRayActiveDevice" />
           <Property name="VFRayLastRenderTime" />
           <Property name="VFRayRegionBounds" />
         </ExposedProperties>

@@ -16,6 +16,7 @@ vfray_core_test(test_face_schedule)
 vfray_core_test(test_backend)
 vfray_core_test(test_residency)
 vfray_core_test(test_compact_topology)
+vfray_core_test(test_device_choice)
 # The plugin XML's enumerations against the library's tables (no ParaView needed).
 vfray_core_test(test_plugin_xml)
 target_compile_definitions(test_plugin_xml PRIVATE VFRAY_PLUGIN_XML="${PROJECT_SOURCE_DIR}/xml/VFRay.xml")

@@ -3,6 +3,7 @@
 // On the backend under test (VFRAY_TEST_BACKEND), except where a test says otherwise.
 #include "vfray/backend.h"
 #include "vfray/backend_cuda.h"
+#include "vfray/device_choice.h"
 #include "vfray/integration_mode.h"
 #include "mapper_test_util.h"
 
@@ -374,6 +375,67 @@ TEST(MapperBackend, CUDAWithADeviceDrawsAndAutoTakesIt)
   EXPECT_GT(rgbError(grab(s.window), black).max, 0.1);
 }
 
+// DeviceIndex: Auto (-1) by default, clamped below; a device that exists draws there
+// and is reported, one that does not is an error naming the devices found under CUDA
+// and OpenMP's image with a warning under Auto. It sets each backend itself.
+TEST(MapperBackend, DeviceIndexPicksTheDeviceOrSaysWhyNot)
+{
+  vtkNew<vtkVFRayMapper> m;
+  EXPECT_EQ(m->GetDeviceIndex(), -1);
+  m->SetDeviceIndex(-5);
+  EXPECT_EQ(m->GetDeviceIndex(), -1);
+  EXPECT_EQ(m->GetActiveDevice(), -1);
+
+  auto grid = wavelet(4);
+  auto property = propertyOf(waveletTF());
+  Stage s(grid, property, 32, 32);
+  s.orbit(0.0, 0.0);
+  EventLog errors(s.mapper);
+  EventLog warnings(s.mapper, vtkCommand::WarningEvent);
+  const std::vector<float> black(4 * 32 * 32, 0.0f);
+  s.mapper->SetBackendToOpenMP();
+  s.window->Render();
+  const std::vector<float> openmp = lastImage(s.mapper);
+  EXPECT_EQ(s.mapper->GetActiveDevice(), -1) << "OpenMP draws on no device";
+
+  const int count = vfray::cudaDeviceCount();
+  std::printf("CUDA devices here: %d\n", count);
+  if (cudaHere())
+  {
+    s.mapper->SetBackendToCUDA();
+    s.mapper->SetDeviceIndex(0);
+    s.window->Render();
+    EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::CUDA);
+    EXPECT_EQ(s.mapper->GetActiveDevice(), 0);
+    EXPECT_TRUE(errors.messages.empty()) << errors.all();
+    s.mapper->SetDeviceIndex(-1);
+    s.window->Render();
+    EXPECT_EQ(s.mapper->GetActiveDevice(), vfray::chooseDevice(-1, count, vfray::launcherLocalRank()));
+  }
+  // A device past the last (or any, without one).
+  s.mapper->SetBackendToCUDA();
+  s.mapper->SetDeviceIndex(count);
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), -1);
+  EXPECT_EQ(s.mapper->GetActiveDevice(), -1);
+  EXPECT_EQ(rgbError(grab(s.window), black).max, 0.0) << "nothing is drawn";
+  const std::string expected = cudaHere()
+    ? "CUDA device " + std::to_string(count) + " does not exist (" + std::to_string(count) + " found)"
+    : "CUDA backend: ";
+  EXPECT_TRUE(errors.contains(expected)) << errors.all();
+  std::printf("CUDA, DeviceIndex %d: %s", count, errors.all().c_str());
+
+  s.mapper->SetBackendToAuto();
+  s.window->Render();
+  EXPECT_EQ(s.mapper->GetActiveBackend(), vtkVFRayMapper::OpenMP);
+  EXPECT_EQ(s.mapper->GetActiveDevice(), -1);
+  EXPECT_EQ(lastImage(s.mapper), openmp);
+  EXPECT_TRUE(warnings.contains("DeviceIndex " + std::to_string(count) + " cannot be used")) << warnings.all();
+  const std::size_t warned = warnings.messages.size();
+  s.window->Render();
+  EXPECT_EQ(warnings.messages.size(), warned) << "the warning is given once";
+}
+
 // The integration mode changes the image, not the layout; back to Exact gives the
 // first image again.
 TEST(MapperIntegration, ModeChangesTheImageNotTheLayout)
@@ -480,7 +542,8 @@ TEST(MapperPrint, PrintSelfPrintsEveryMember)
          "NumberOfLayoutBuilds: 0", "NumberOfScalarUpdates: 0", "BytesUploaded: 0", "DeviceBytesUploaded: 0",
          "LastFrameUploadedBytes: 0", "LayoutBytes: 0", "BytesPerTet: 0", "NumberOfTets: 0", "NumberOfBoundaryFaces: 0",
          "NumberOfZeroVolumeTets: 0", "NumberOfReorientedTets: 0", "NumberOfFoldedFaces: 0", "LastRenderTimeMs: 0",
-         "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0", "LastImageSize: 0 x 0", "LastZBufferRead: Off" })
+         "LastRayCastTimeMs: 0", "LastLayoutBuildTimeMs: 0", "LastImageSize: 0 x 0", "LastZBufferRead: Off",
+         "DeviceIndex: -1 (Auto)", "ActiveDevice: -1" })
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   m->SetEarlyTerminationThreshold(2.0f);
   EXPECT_EQ(m->GetEarlyTerminationThreshold(), 1.0f);

@@ -16,7 +16,7 @@ import vfray_pv  # noqa: E402
 
 SETTINGS = {'VFRayBackend': 'OpenMP', 'VFRayIntegration': 'Psi Table',
             'VFRayEarlyTermination': 0.95,
-            'VFRaySampleDistance': 2.0, 'VFRayNumberOfThreads': 1,
+            'VFRaySampleDistance': 2.0, 'VFRayNumberOfThreads': 1, 'VFRayDeviceIndex': 2,
             'ScalarOpacityUnitDistance': 3.0}
 
 mode, out = sys.argv[1], sys.argv[2]

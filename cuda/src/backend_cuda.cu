@@ -62,6 +62,17 @@ bool cudaUsable(int device, std::string* reason, std::string* name)
   return true;
 }
 
+int cudaDeviceCount()
+{
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess)
+  {
+    cudaGetLastError();
+    return 0;
+  }
+  return count;
+}
+
 namespace
 {
 

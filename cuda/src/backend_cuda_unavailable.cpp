@@ -23,6 +23,11 @@ bool cudaUsable(int, std::string* reason, std::string*)
   return false;
 }
 
+int cudaDeviceCount()
+{
+  return 0;
+}
+
 struct CudaRenderer::Impl
 {
 };

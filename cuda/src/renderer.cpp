@@ -101,10 +101,21 @@ void Renderer::renderLocal(const Layout& layout, const TFTable& tf, const Camera
       --RetryIn[i];
       continue;
     }
+    // A backend on another device than the one asked for is made again on that one.
+    if (maker.backend == Backend::CUDA && Backends[i] && MadeOnDevice != options.cudaDevice)
+    {
+      Backends[i].reset();
+      FailedLayout[i] = 0;
+      RetryIn[i] = 0;
+    }
     try
     {
       if (!Backends[i])
+      {
         Backends[i] = maker.make(options);
+        if (maker.backend == Backend::CUDA)
+          MadeOnDevice = options.cudaDevice;
+      }
       if (fallback)
         Active = maker.backend;
       runFrame(*Backends[i], layout, tf, camera, options, image, stats);

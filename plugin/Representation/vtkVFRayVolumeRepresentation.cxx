@@ -116,10 +116,25 @@ int vtkVFRayVolumeRepresentation::GetNumberOfThreads()
   return this->Mapper->GetNumberOfThreads();
 }
 
+void vtkVFRayVolumeRepresentation::SetDeviceIndex(int device)
+{
+  this->Mapper->SetDeviceIndex(device);
+}
+
+int vtkVFRayVolumeRepresentation::GetDeviceIndex()
+{
+  return this->Mapper->GetDeviceIndex();
+}
+
 //------------------------------------------------------------------------------
 const char* vtkVFRayVolumeRepresentation::GetActiveBackendAsString()
 {
   return vtkVFRayMapper::GetBackendAsString(this->Mapper->GetActiveBackend());
+}
+
+int vtkVFRayVolumeRepresentation::GetActiveDevice()
+{
+  return this->Mapper->GetActiveDevice();
 }
 
 double vtkVFRayVolumeRepresentation::GetLastRenderTimeMs()

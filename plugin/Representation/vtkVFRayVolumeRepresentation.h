@@ -49,8 +49,9 @@ public:
   /**
    * Forwarded to vtkVFRayMapper: backend and integration mode (its BackendType and
    * IntegrationModeType), early ray termination opacity (1 disables it),
-   * image sample distance (pixels per ray, 1 casts one ray per pixel) and OpenMP threads
-   * (0: all). They change the mapper only, not this representation's data, so the next
+   * image sample distance (pixels per ray, 1 casts one ray per pixel), OpenMP threads
+   * (0: all) and the CUDA device (-1: Auto, the process's local rank modulo the node's
+   * devices; vtkVFRayMapper::SetDeviceIndex). They change the mapper only, not this representation's data, so the next
    * render uses them without re-running the pipeline or rebuilding the layout.
    */
   void SetBackend(int backend);
@@ -63,14 +64,18 @@ public:
   double GetImageSampleDistance();
   void SetNumberOfThreads(int threads);
   int GetNumberOfThreads();
+  void SetDeviceIndex(int device);
+  int GetDeviceIndex();
   ///@}
 
   ///@{
   /**
    * What the last frame of this process used: the backend that ran ("CUDA" or
-   * "OpenMP"), its time in milliseconds and the tets of this process's piece.
+   * "OpenMP"), the CUDA device it drew on (-1 where not on CUDA), its time in
+   * milliseconds and the tets of this process's piece.
    */
   const char* GetActiveBackendAsString();
+  int GetActiveDevice();
   double GetLastRenderTimeMs();
   vtkIdType GetNumberOfTets();
   ///@}

@@ -18,6 +18,10 @@ namespace vfray
 /// `reason` says why. Never throws.
 bool cudaUsable(int device, std::string* reason, std::string* name = nullptr);
 
+/// The CUDA devices this process sees (0 in a build without CUDA, without a driver or a
+/// device). Never throws.
+int cudaDeviceCount();
+
 class CudaRenderer : public FrameBackend
 {
 public:

@@ -31,8 +31,15 @@ public:
   Backend activeBackend() const { return Active; }
   /// Why Auto ran OpenMP (empty when it did not need to).
   const std::string& fallbackReason() const { return Reason; }
+  /// The CUDA device of the last frame where the CUDA backend drew it (the options'
+  /// cudaDevice), else -1.
+  int activeDevice() const
+  {
+    return Active == Backend::CUDA && Backends[std::size_t(Backend::CUDA)] ? MadeOnDevice : -1;
+  }
 
-  /// As FrameBackend::render. With Backend::CUDA a device failure throws DeviceError;
+  /// As FrameBackend::render, on the device RenderOptions::cudaDevice names (the CUDA
+  /// backend is made again where it changes). With Backend::CUDA a device failure throws DeviceError;
   /// with Auto it falls back to OpenMP for this frame, and tries the device again: every
   /// frame after a DeviceMemoryError (memory may be free now), and after any other
   /// failure on the next layout or kDeviceRetryFrames frames later.
@@ -72,6 +79,7 @@ private:
   /// tried again on that layout.
   std::array<uint64_t, kBackends.size()> FailedLayout{};
   std::array<uint32_t, kBackends.size()> RetryIn{};
+  int MadeOnDevice = -1; ///< the device the CUDA backend was made on
 };
 
 } // namespace vfray
