@@ -29,7 +29,7 @@ add_test(NAME vfray-bench.direct COMMAND sh -c
 add_test(NAME vfray-bench.direct.refused COMMAND vfray-bench --scene default --direct --n 600)
 set_tests_properties(vfray-bench.direct vfray-bench.direct.refused PROPERTIES LABELS core)
 set_tests_properties(vfray-bench.direct.refused PROPERTIES
-  PASS_REGULAR_EXPRESSION "5184000000 tets exceed the compact topology's 4294967295")
+  PASS_REGULAR_EXPRESSION "5184000000 tets exceed the layout's limit of 4294967295")
 
 # Out of memory (a virtual-memory limit): an error naming what ran out, never an abort,
 # for the frame's image, the layout build and mesh refinement.

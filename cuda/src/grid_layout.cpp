@@ -120,11 +120,12 @@ void checkGridCells(const GridCells& g)
   {
     std::ostringstream msg;
     msg << "grid: " << std::fixed << std::setprecision(0) << 6.0 * double(g.nx) * double(g.ny) * double(g.nz)
-        << " tets exceed the compact topology's " << kMaxTets << " (32-bit tet indices); take fewer cells";
+        << " tets exceed the layout's limit of " << kMaxTets << " (2^32 - 1: tet indices are 32-bit); take fewer cells";
     throw Error(msg.str());
   }
   if (g.numPoints() > kMaxPoints)
-    throw Error("grid: " + std::to_string(g.numPoints()) + " points exceed 32-bit vertex ids; take fewer cells");
+    throw Error("grid: " + std::to_string(g.numPoints()) + " points exceed the layout's limit of " +
+      std::to_string(kMaxPoints) + " (2^31 - 1: vertex ids are 31-bit); take fewer cells");
   const int64_t layer = 6 * int64_t(g.nx) * int64_t(g.ny) + 5;
   if (layer > kMaxDelta)
     throw Error("grid: a layer of " + std::to_string(g.nx) + " x " + std::to_string(g.ny) + " cells puts neighbours " +
