@@ -8,10 +8,13 @@
 #include "parallel_errors.h"
 #include "tet_orientation.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <new>
 #include <sstream>
 
@@ -129,19 +132,20 @@ int listedFaceWithout(int j, int local)
 }
 
 /// The tets listed under each vertex that is the smallest of one of their faces (a tet's
-/// two smallest ids), in tet order: 32 B a tet and 8 a point, where a sort of every
-/// face's key took 64 B a tet. A face's other tet is among those of its smallest vertex.
+/// two smallest ids): 32 B a tet and 8 a point, where a sort of every face's key took
+/// 64 B a tet. A face's other tet is among those of its smallest vertex. The threads
+/// fill the lists at once, in no set order: connectFaces gives the same conTet for any.
 struct SmallestVertexTets
 {
-  std::vector<uint64_t> offsets; ///< per point, and one past the last
-  std::vector<Incidence> tets;
+  std::unique_ptr<uint64_t[]> offsets; ///< per point, and one past the last
+  std::unique_ptr<Incidence[]> tets;   ///< not zeroed first: the fill writes each once
 
   explicit SmallestVertexTets(const Layout& L)
   {
     const std::size_t nt = L.tetList.size(), np = L.vertList.size();
-    // One array is the counts, each list's cursor while it is filled, and the offsets:
-    // 64-bit, since the lists hold two entries a tet.
-    offsets.assign(np + 1, 0);
+    // One array is the counts, each list's end (its cursor, going down, while it is
+    // filled) and the offsets: 64-bit, since the lists hold two entries a tet.
+    offsets.reset(new uint64_t[np + 1]);
     auto twoSmallest = [&](std::size_t t, int& a, int& b) {
       const glm::ivec4& v = L.tetList[t];
       a = 0;
@@ -151,26 +155,40 @@ struct SmallestVertexTets
       for (int k = 0; k < 4; ++k)
         b = k != a && v[k] < v[b] ? k : b;
     };
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+    std::vector<uint64_t> partial(std::size_t(omp_get_max_threads()) + 1, 0);
+#pragma omp parallel
     {
-      int a, b;
-      twoSmallest(std::size_t(t), a, b);
-      for (int local : { a, b })
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t i = 0; i <= std::ptrdiff_t(np); ++i)
+        offsets[std::size_t(i)] = 0;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
       {
+        int a, b;
+        twoSmallest(std::size_t(t), a, b);
+        for (int local : { a, b })
+        {
 #pragma omp atomic
-        ++offsets[std::size_t(L.tetList[std::size_t(t)][local])];
+          ++offsets[std::size_t(L.tetList[std::size_t(t)][local])];
+        }
       }
+      // Each list's end: a running sum, by a sum per thread's range of points first.
+      const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
+      const std::size_t lo = np * id / n, hi = np * (id + 1) / n;
+      uint64_t sum = 0;
+      for (std::size_t i = lo; i < hi; ++i)
+        sum += offsets[i];
+      partial[id + 1] = sum;
+#pragma omp barrier
+      sum = 0;
+      for (std::size_t k = 0; k <= id; ++k)
+        sum += partial[k];
+      for (std::size_t i = lo; i < hi; ++i)
+        offsets[i] = sum += offsets[i];
+      if (id + 1 == n)
+        offsets[np] = sum;
     }
-    uint64_t sum = 0;
-    for (std::size_t i = 0; i < np; ++i)
-    {
-      const uint64_t n = offsets[i];
-      offsets[i] = sum; // each list's start, its cursor while it is filled
-      sum += n;
-    }
-    offsets[np] = sum;
-    tets.resize(sum);
+    tets.reset(new Incidence[offsets[np]]);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t ti = 0; ti < std::ptrdiff_t(nt); ++ti)
     {
@@ -183,82 +201,173 @@ struct SmallestVertexTets
         const Incidence e(uint32_t(t), v, local);
         uint64_t slot;
 #pragma omp atomic capture
-        slot = offsets[std::size_t(v[local])]++;
+        slot = --offsets[std::size_t(v[local])];
         tets[slot] = e;
       }
     }
-    // Each cursor stopped at its list's end, the next list's start.
-    std::move_backward(offsets.begin(), offsets.end() - 1, offsets.end());
-    offsets[0] = 0;
-    // The threads filled each list in no set order: in tet order, so that the layout is
-    // the same for any thread count.
-#pragma omp parallel for schedule(dynamic, 4096)
-    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(np); ++i)
-      std::sort(tets.begin() + offsets[std::size_t(i)], tets.begin() + offsets[std::size_t(i) + 1],
-        [](const Incidence& x, const Incidence& y) { return x.tet < y.tet; });
+    // Each cursor stopped at its list's start.
   }
 };
 
+/// The ids of a listed tet, in local order, from its entry in the list of vertex a.
+glm::ivec4 idsOf(const Incidence& e, int a)
+{
+  glm::ivec4 v;
+  const int local = e.local();
+  for (int k = 0, o = 0; k < 4; ++k)
+    v[k] = k == local ? a : e.other(o++);
+  return v;
+}
+
+/// Whether tet tv's face f and its neighbour uv's side of it are wound outward the same
+/// way round (one a rotation of the other), where across a proper face they run
+/// opposite. Two outward normals of the triangle, in positively oriented tets, say the
+/// same: alike across a fold, opposite across a proper face; this asks the ids alone,
+/// exactly.
+bool windsAlike(const glm::ivec4& tv, int f, const glm::ivec4& uv)
+{
+  const glm::ivec3 a = outwardFaceIds(tv, f), b = outwardFaceIds(uv, faceAcross(tv, f, uv));
+  const int k = b.x == a.x ? 0 : b.x == a.y ? 1 : 2;
+  return b.y == a[(k + 1) % 3];
+}
+
+/// A face met in one list: its two ids past the list's vertex, the list (a stamp: the
+/// table is not cleared between lists), and where it was first met, as
+/// (entry - list start) << 3 | matched << 2 | j (the face leaves out the entry's other(j)).
+struct FaceSlot
+{
+  uint32_t p, q, list, first;
+};
+/// A thread's table of the faces of one list: 64 KB, for lists of up to kMaxHashed
+/// tets at most 3/8 full (a list's tet holds up to three of its faces); longer lists,
+/// which a mesh has few of, are matched pair by pair.
+constexpr std::size_t kTableSlots = 4096;
+constexpr uint64_t kMaxHashed = kTableSlots / 8;
+
 /// conTet: each face's other tet, found among the tets listed under the face's smallest
-/// vertex, each pair of a list tried once (a face is met in one list only, so each
-/// entry of conTet is written by one thread). Throws for a face of more than two tets.
-void connectFaces(Layout& L)
+/// vertex (a face is met in one list only, so each entry of conTet is written by one
+/// thread). A face has at most two tets, so the pairs found do not depend on the lists'
+/// order. Lists the folds met, as the lower tet's side of each: the faces whose two
+/// tets, neither of zero volume, lie on the same side of it (a tangled mesh's cells
+/// overlapping there; zero-volume tets have no side, and are oriented later). Throws for
+/// a face of more than two tets.
+void connectFaces(Layout& L, std::vector<uint64_t>& folds)
 {
   const std::size_t nt = L.tetList.size(), np = L.vertList.size();
   const SmallestVertexTets incident(L);
   L.conTet.assign(nt, glm::uvec4(kNoTet));
+  const MeshView view = L.view();
+  // The stamp of no list: vertex ids are below 2^31.
+  std::vector<FaceSlot> tables(std::size_t(omp_get_max_threads()) * kTableSlots, FaceSlot{ 0, 0, kNoTet, 0 });
   std::size_t crowded = nt; // the first tet with a face of three or more
-#pragma omp parallel for reduction(min : crowded) schedule(dynamic, 1024)
-  for (std::ptrdiff_t ai = 0; ai < std::ptrdiff_t(np); ++ai)
+  ParallelErrors errors;    // the lists of folds grow: out of memory is an error, not an abort
+#pragma omp parallel reduction(min : crowded)
   {
-    const int a = int(ai);
-    const uint64_t begin = incident.offsets[std::size_t(a)], end = incident.offsets[std::size_t(a) + 1];
-    for (uint64_t k = begin; k < end; ++k)
+    FaceSlot* table = tables.data() + std::size_t(omp_get_thread_num()) * kTableSlots;
+    std::vector<uint64_t> mine;
+    // Face jx of x and face jy of y, listed under vertex a, are one.
+    auto link = [&](int a, const Incidence& x, int jx, const Incidence& y, int jy) {
+      const uint32_t t = x.tet, u = y.tet;
+      const int f = listedFaceWithout(jx, x.local()), g = listedFaceWithout(jy, y.local());
+      L.conTet[t][f] = u;
+      L.conTet[u][g] = t;
+      if (view.isZeroVolume(t) || view.isZeroVolume(u))
+        return;
+      const glm::ivec4 tv = idsOf(x, a), uv = idsOf(y, a);
+      if (t < u ? windsAlike(tv, f, uv) : windsAlike(uv, g, tv))
+        errors.run([&] { mine.push_back(t < u ? uint64_t(t) << 2 | uint64_t(f) : uint64_t(u) << 2 | uint64_t(g)); });
+    };
+#pragma omp for schedule(dynamic, 1024)
+    for (std::ptrdiff_t ai = 0; ai < std::ptrdiff_t(np); ++ai)
     {
-      const Incidence& e = incident.tets[k];
-      const uint32_t t = e.tet;
-      const int tx = e.local();
-      const int other[3] = { e.other(0), e.other(1), e.other(2) };
-      // The faces of t through a whose smallest vertex is a: those that leave out the
-      // one of t's other ids below a, if there is one, else all three.
-      int below = -1;
-      for (int j = 0; j < 3; ++j)
-        below = other[j] < a ? j : below;
-      for (int j = 0; j < 3; ++j)
+      const int a = int(ai);
+      const uint64_t begin = incident.offsets[std::size_t(a)], end = incident.offsets[std::size_t(a) + 1];
+      const uint64_t n = end - begin;
+      if (n < 2)
+        continue;
+      int bits = 4; // the list's part of the table: at most 3/8 full
+      while (n <= kMaxHashed && (uint64_t(1) << bits) < 8 * n)
+        ++bits;
+      const uint32_t mask = (uint32_t(1) << bits) - 1;
+      for (uint64_t k = begin; k < end; ++k)
       {
-        if (below >= 0 && j != below)
-          continue;
-        const int p = other[(j + 1) % 3], q = other[(j + 2) % 3];
-        for (uint64_t m = k + 1; m < end; ++m)
+        const Incidence& e = incident.tets[k];
+        const int other[3] = { e.other(0), e.other(1), e.other(2) };
+        // The faces of t through a whose smallest vertex is a: those that leave out the
+        // one of t's other ids below a, if there is one, else all three.
+        int below = -1;
+        for (int j = 0; j < 3; ++j)
+          below = other[j] < a ? j : below;
+        for (int j = 0; j < 3; ++j)
         {
-          const Incidence& o = incident.tets[m];
-          int off = -1, held = 0; // o's other id off the face
-          for (int r = 0; r < 3; ++r)
-          {
-            const bool on = o.other(r) == p || o.other(r) == q;
-            held += on ? 1 : 0;
-            off = on ? off : r;
-          }
-          if (held != 2)
+          if (below >= 0 && j != below)
             continue;
-          const uint32_t u = o.tet;
-          uint32_t& mine = L.conTet[t][listedFaceWithout(j, tx)];
-          uint32_t& theirs = L.conTet[u][listedFaceWithout(off, o.local())];
-          if (mine != kNoTet || theirs != kNoTet)
+          const int p = other[(j + 1) % 3], q = other[(j + 2) % 3];
+          if (n > kMaxHashed)
           {
-            // A third tet on the face: the first of them all is reported.
-            crowded = std::min(crowded, std::size_t(std::min(t, u)));
-            for (const uint32_t c : { mine, theirs })
-              if (c != kNoTet)
-                crowded = std::min(crowded, std::size_t(c));
+            // Every later entry holding p and q.
+            for (uint64_t m = k + 1; m < end; ++m)
+            {
+              const Incidence& o = incident.tets[m];
+              int off = -1, held = 0; // o's other id off the face
+              for (int r = 0; r < 3; ++r)
+              {
+                const bool on = o.other(r) == p || o.other(r) == q;
+                held += on ? 1 : 0;
+                off = on ? off : r;
+              }
+              if (held != 2)
+                continue;
+              const uint32_t mine = L.conTet[e.tet][listedFaceWithout(j, e.local())],
+                             theirs = L.conTet[o.tet][listedFaceWithout(off, o.local())];
+              if (mine != kNoTet || theirs != kNoTet)
+              {
+                // A third tet on the face: the first of them all is reported.
+                crowded = std::min(crowded, std::size_t(std::min(e.tet, o.tet)));
+                for (const uint32_t c : { mine, theirs })
+                  if (c != kNoTet)
+                    crowded = std::min(crowded, std::size_t(c));
+                continue;
+              }
+              link(a, e, j, o, off);
+            }
             continue;
           }
-          mine = u;
-          theirs = t;
+          // The face's slot: empty, or where it was met first.
+          const uint32_t lo = uint32_t(std::min(p, q)), hi = uint32_t(std::max(p, q));
+          uint32_t i = uint32_t(((uint64_t(lo) << 32 | hi) * 0x9e3779b97f4a7c15ull) >> (64 - bits));
+          for (;; i = (i + 1) & mask)
+          {
+            FaceSlot& s = table[i];
+            if (s.list != uint32_t(a))
+            {
+              s = { lo, hi, uint32_t(a), uint32_t(k - begin) << 3 | uint32_t(j) };
+              break;
+            }
+            if (s.p != lo || s.q != hi)
+              continue;
+            const Incidence& first = incident.tets[begin + (s.first >> 3)];
+            const int jf = int(s.first & 3);
+            if (s.first & 4)
+            {
+              // A third tet on the face: the first of them all is reported.
+              const uint32_t partner = L.conTet[first.tet][listedFaceWithout(jf, first.local())];
+              crowded = std::min(crowded, std::size_t(std::min(e.tet, std::min(first.tet, partner))));
+            }
+            else
+            {
+              link(a, first, jf, e, j);
+              s.first |= 4;
+            }
+            break;
+          }
         }
       }
     }
+#pragma omp critical
+    errors.run([&] { folds.insert(folds.end(), mine.begin(), mine.end()); });
   }
+  errors.rethrow();
   if (crowded < nt)
   {
     // The first such face of the first such tet, with its tets in order.
@@ -275,6 +384,7 @@ void connectFaces(Layout& L)
       }
       if (sharing.size() < 3)
         continue;
+      std::sort(sharing.begin(), sharing.end());
       std::ostringstream s;
       s << "mesh: the face with points " << v[0] << ", " << v[1] << ", " << v[2] << " is shared by " << sharing.size()
         << " tets (first: tets " << sharing[0] << " and " << sharing[1]
@@ -320,19 +430,6 @@ std::size_t listBoundaryFaces(Layout& L)
   return (4 * nt + keys.size()) / 2;
 }
 
-/// Whether tet t's face f and its neighbour u's side of it are wound outward the same way
-/// round (one a rotation of the other), where across a proper face they run opposite.
-/// Two outward normals of the triangle, in positively oriented tets, say the same: alike
-/// across a fold, opposite across a proper face; this asks the ids alone, exactly.
-bool windsAlike(const Layout& L, uint32_t t, int f, uint32_t u)
-{
-  const glm::ivec4& tv = L.tetList[t];
-  const glm::ivec4& uv = L.tetList[u];
-  const glm::ivec3 a = outwardFaceIds(tv, f), b = outwardFaceIds(uv, faceAcross(tv, f, uv));
-  const int k = b.x == a.x ? 0 : b.x == a.y ? 1 : 2;
-  return b.y == a[(k + 1) % 3];
-}
-
 /// A zero-volume tet has no orientation of its own. Orient it as the limit of a tet
 /// lifted off its plane away from a proper neighbour, so that traversal and boundary
 /// entries treat it like any other tet. Returns how many were flipped.
@@ -340,65 +437,38 @@ std::size_t orientZeroVolumeTets(Layout& L)
 {
   const MeshView m = L.view();
   std::size_t flipped = 0;
-  for (std::size_t t = 0; t < L.tetList.size(); ++t)
-  {
-    if (!m.isZeroVolume(uint32_t(t)))
-      continue;
-    for (int f = 0; f < 4; ++f)
+  // The tets of the bitset's set bits, in order.
+  for (std::size_t w = 0; w < L.zeroVolume.size(); ++w)
+    for (int b = 0; b < 32 && L.zeroVolume[w] >> b; ++b)
     {
-      const uint32_t nb = L.conTet[t][f];
-      if (nb == kNoTet || m.isZeroVolume(nb))
+      const std::size_t t = 32 * w + std::size_t(b);
+      if (!m.isZeroVolume(uint32_t(t)))
         continue;
-      // Lifted away from the neighbour, the shared face is wound one way in each.
-      if (windsAlike(L, uint32_t(t), f, nb))
-      {
-        // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
-        // tet's conTet; its neighbours' entries name the tet alone, and stay.
-        std::swap(L.tetList[t].z, L.tetList[t].w);
-        std::swap(L.conTet[t].x, L.conTet[t].w);
-        ++flipped;
-      }
-      break;
-    }
-  }
-  return flipped;
-}
-/// Whether tet t and its neighbour u across its face f lie on the same side of that
-/// face: a fold, where a tangled mesh's cells overlap. Zero-volume tets have no side,
-/// and so never fold.
-bool folded(const Layout& L, uint32_t t, int f, uint32_t u)
-{
-  const MeshView m = L.view();
-  if (m.isZeroVolume(t) || m.isZeroVolume(u))
-    return false;
-  return windsAlike(L, t, f, u);
-}
-
-/// Cuts the connectivity at every folded face: both its sides become boundary faces, so
-/// that the parts overlapping there are separate intervals of a ray (cuda/README.md,
-/// "Tangled meshes"). Returns the number of faces cut.
-std::size_t cutFoldedFaces(Layout& L)
-{
-  const std::ptrdiff_t nt = std::ptrdiff_t(L.tetList.size());
-  std::vector<uint64_t> cut; // the side of the lower tet of each folded face, as extFaces lists it
-  // Every thread meets the loop and the critical section whatever fails: only the
-  // appends, which may run out of memory, run through `errors`.
-  ParallelErrors errors;
-#pragma omp parallel
-  {
-    std::vector<uint64_t> mine;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t t = 0; t < nt; ++t)
       for (int f = 0; f < 4; ++f)
       {
         const uint32_t nb = L.conTet[t][f];
-        if (nb != kNoTet && std::ptrdiff_t(nb) > t && folded(L, uint32_t(t), f, nb))
-          errors.run([&] { mine.push_back(uint64_t(t) << 2 | uint64_t(f)); });
+        if (nb == kNoTet || m.isZeroVolume(nb))
+          continue;
+        // Lifted away from the neighbour, the shared face is wound one way in each.
+        if (windsAlike(L.tetList[t], f, L.tetList[nb]))
+        {
+          // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
+          // tet's conTet; its neighbours' entries name the tet alone, and stay.
+          std::swap(L.tetList[t].z, L.tetList[t].w);
+          std::swap(L.conTet[t].x, L.conTet[t].w);
+          ++flipped;
+        }
+        break;
       }
-#pragma omp critical
-    errors.run([&] { cut.insert(cut.end(), mine.begin(), mine.end()); });
-  }
-  errors.rethrow();
+    }
+  return flipped;
+}
+
+/// Cuts the connectivity at every folded face (connectFaces lists them): both its sides
+/// become boundary faces, so that the parts overlapping there are separate intervals of
+/// a ray (cuda/README.md, "Tangled meshes"). Returns the number of faces cut.
+std::size_t cutFoldedFaces(Layout& L, std::vector<uint64_t>& cut)
+{
   std::sort(cut.begin(), cut.end()); // the same extFaces for any thread count
   for (const uint64_t p : cut)
   {
@@ -675,10 +745,11 @@ Layout build(const MeshArrays& m)
   if (zero == 0)
     L.zeroVolume = {}; // the bitset is held (and read) only where a tet needs it
 
-  connectFaces(L);
+  std::vector<uint64_t> folds;
+  connectFaces(L, folds);
   orientZeroVolumeTets(L);
   L.stats.numFaces = listBoundaryFaces(L);
-  L.stats.numFoldedFaces = cutFoldedFaces(L);
+  L.stats.numFoldedFaces = cutFoldedFaces(L, folds);
   L.stats.numBoundaryFaces = L.extFaces.size();
   if (L.extFaces.size() > kMaxBoundaryFaces)
     throw Error("mesh: " + std::to_string(L.extFaces.size()) + " boundary faces exceed the layout's limit of " +
