@@ -105,7 +105,7 @@ TEST(Layout, ConTetIsEveryFaceMatched)
   {
     const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(twice));
     EXPECT_EQ(L.stats.numFoldedFaces, 4u);
-    EXPECT_EQ(L.conTet, std::vector<glm::uvec4>(2, glm::uvec4(vfray::kNoTet)));
+    EXPECT_EQ(L.conTet, decltype(L.conTet)(2, glm::uvec4(vfray::kNoTet)));
     std::vector<uint64_t> sides = L.extFaces;
     std::sort(sides.begin(), sides.end());
     EXPECT_EQ(sides, (std::vector<uint64_t>{ 0, 1, 2, 3, 4, 5, 6, 7 }));
@@ -124,7 +124,7 @@ TEST(Layout, ConTetIsEveryFaceMatched)
         std::sort(key.begin(), key.end());
         faces[key].push_back(uint64_t(t) << 2 | uint64_t(f));
       }
-    std::vector<glm::uvec4> conTet(L.tetList.size(), glm::uvec4(vfray::kNoTet));
+    decltype(L.conTet) conTet(L.tetList.size(), glm::uvec4(vfray::kNoTet));
     std::vector<uint64_t> ext;
     for (const auto& [key, sides] : faces)
     {

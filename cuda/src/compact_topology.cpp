@@ -56,7 +56,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
   if (narrow)
     maxDelta = std::min(maxDelta, kMaxNarrowDelta);
   CompactTopology c;
-  c.resize(n, narrow);
+  c.resizeUnset(n, narrow); // the loop below sets every record
   // Escapes are rare: each thread lists its own, and they are merged and sorted after.
   std::vector<std::vector<std::pair<uint64_t, uint64_t>>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
   ParallelErrors errors; // the lists grow: out of memory is an error, not an abort

@@ -255,7 +255,10 @@ void connectFaces(Layout& L, std::vector<uint64_t>& folds)
 {
   const std::size_t nt = L.tetList.size(), np = L.vertList.size();
   const SmallestVertexTets incident(L);
-  L.conTet.assign(nt, glm::uvec4(kNoTet));
+  L.conTet.resize(nt); // unset: filled here, by the threads that will match the faces
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
+    L.conTet[std::size_t(t)] = glm::uvec4(kNoTet);
   const MeshView view = L.view();
   // The stamp of no list: vertex ids are below 2^31.
   std::vector<FaceSlot> tables(std::size_t(omp_get_max_threads()) * kTableSlots, FaceSlot{ 0, 0, kNoTet, 0 });

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "vfray/config.h"
+#include "vfray/default_init.h"
 
 #include <glm/glm.hpp>
 
@@ -194,7 +195,7 @@ static_assert(std::is_trivially_copyable_v<CompactView>);
 /// The encoded topology on the host.
 struct CompactTopology
 {
-  std::vector<uint32_t> words; ///< 3 (narrow) or 4 a tet
+  DefaultInitVector<uint32_t> words; ///< 3 (narrow) or 4 a tet
   bool narrow = false;
   std::vector<uint64_t> escapeSlots;
   std::vector<uint64_t> escapeTets;
@@ -207,6 +208,12 @@ struct CompactTopology
   {
     narrow = narrowRecords;
     words.assign(n * wordsPerTet(), 0u);
+  }
+  /// Sizes the records for n tets, unset: for a build that sets every one (setRecord).
+  void resizeUnset(std::size_t n, bool narrowRecords)
+  {
+    narrow = narrowRecords;
+    words.resize(n * wordsPerTet());
   }
   void setRecord(std::size_t t, const glm::uvec4& r)
   {

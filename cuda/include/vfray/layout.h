@@ -5,6 +5,7 @@
 
 #include "vfray/compact_topology.h"
 #include "vfray/config.h"
+#include "vfray/default_init.h"
 
 #include <glm/glm.hpp>
 
@@ -208,11 +209,11 @@ private:
 struct Layout
 {
   std::vector<glm::vec4> vertList; ///< x, y, z (in `frame`) and the point's scalar (0 with cell scalars)
-  std::vector<glm::ivec4> tetList;
-  std::vector<glm::uvec4> conTet;   ///< per face, the neighbour: kNoTet at the boundary (MeshView)
-  std::vector<uint64_t> extFaces;   ///< (tet << 2 | face), 64-bit: tets past 2^30 take more than 32
-  std::vector<uint32_t> zeroVolume; ///< empty when no tet has zero volume; the host's (the records hold it too)
-  std::vector<float> cellScalars;   ///< per tet with cell scalars, else empty
+  DefaultInitVector<glm::ivec4> tetList;
+  DefaultInitVector<glm::uvec4> conTet; ///< per face, the neighbour: kNoTet at the boundary (MeshView)
+  std::vector<uint64_t> extFaces;       ///< (tet << 2 | face), 64-bit: tets past 2^30 take more than 32
+  std::vector<uint32_t> zeroVolume;     ///< empty when no tet has zero volume; the host's (the records hold it too)
+  std::vector<float> cellScalars;       ///< per tet with cell scalars, else empty
   /// tetList, conTet and extFaces encoded (buildCompactTopology): what the backends hold
   /// and the rays read in their place.
   CompactTopology compact;
