@@ -209,14 +209,15 @@ struct SmallestVertexTets
   }
 };
 
-/// The ids of a listed tet, in local order, from its entry in the list of vertex a.
-glm::ivec4 idsOf(const Incidence& e, int a)
+/// The parity of the permutation from a listed tet's ids, in local order, to
+/// (a, lo, hi, off): a the list's vertex, off its other(j), lo < hi the face's other two.
+/// A positively oriented tet winds the face outward as (a, lo, hi) where it is odd, so
+/// two tets of the face wind it alike (windsAlike), and fold there, where it is the same.
+int faceParity(const Incidence& e, int j)
 {
-  glm::ivec4 v;
-  const int local = e.local();
-  for (int k = 0, o = 0; k < 4; ++k)
-    v[k] = k == local ? a : e.other(o++);
-  return v;
+  const int s0 = e.other(j == 0 ? 1 : 0), s1 = e.other(j == 2 ? 1 : 2);
+  // a to the front, off to the back, then lo before hi.
+  return (e.local() + 2 - j + (s0 > s1 ? 1 : 0)) & 1;
 }
 
 /// Whether tet tv's face f and its neighbour uv's side of it are wound outward the same
@@ -268,16 +269,15 @@ void connectFaces(Layout& L, std::vector<uint64_t>& folds)
   {
     FaceSlot* table = tables.data() + std::size_t(omp_get_thread_num()) * kTableSlots;
     std::vector<uint64_t> mine;
-    // Face jx of x and face jy of y, listed under vertex a, are one.
-    auto link = [&](int a, const Incidence& x, int jx, const Incidence& y, int jy) {
+    // Face jx of x and face jy of y, listed under one vertex, are one.
+    auto link = [&](const Incidence& x, int jx, const Incidence& y, int jy) {
       const uint32_t t = x.tet, u = y.tet;
       const int f = listedFaceWithout(jx, x.local()), g = listedFaceWithout(jy, y.local());
       L.conTet[t][f] = u;
       L.conTet[u][g] = t;
       if (view.isZeroVolume(t) || view.isZeroVolume(u))
         return;
-      const glm::ivec4 tv = idsOf(x, a), uv = idsOf(y, a);
-      if (t < u ? windsAlike(tv, f, uv) : windsAlike(uv, g, tv))
+      if (faceParity(x, jx) == faceParity(y, jy))
         errors.run([&] { mine.push_back(t < u ? uint64_t(t) << 2 | uint64_t(f) : uint64_t(u) << 2 | uint64_t(g)); });
     };
 #pragma omp for schedule(dynamic, 1024)
@@ -332,7 +332,7 @@ void connectFaces(Layout& L, std::vector<uint64_t>& folds)
                     crowded = std::min(crowded, std::size_t(c));
                 continue;
               }
-              link(a, e, j, o, off);
+              link(e, j, o, off);
             }
             continue;
           }
@@ -359,7 +359,7 @@ void connectFaces(Layout& L, std::vector<uint64_t>& folds)
             }
             else
             {
-              link(a, first, jf, e, j);
+              link(first, jf, e, j);
               s.first |= 4;
             }
             break;
@@ -688,20 +688,25 @@ Layout build(const MeshArrays& m)
   if (bad < np)
     throw Error("mesh: point " + std::to_string(bad) + " has a NaN or infinite coordinate");
   checkScalars(m.scalars ? m.scalars : m.cellScalars, m.scalars ? np : nt, !m.scalars);
-  bad = firstBad(nt, [&](std::size_t t) {
+  auto outside = [&](std::size_t t) {
     for (int k = 0; k < 4; ++k)
       if (m.tets[4 * t + k] < 0 || m.tets[4 * t + k] >= int64_t(np))
         return true;
     return false;
-  });
-  if (bad < nt)
-    throw Error("mesh: " + tetString(m, bad) + " has a point id outside [0, " + std::to_string(np) + ")");
+  };
+  // Both tests of the ids in one pass: one of a point outside, anywhere, is reported
+  // before a repeated point.
   bad = firstBad(nt, [&](std::size_t t) {
     const int64_t* v = m.tets + 4 * t;
-    return v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
+    return outside(t) || v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
   });
   if (bad < nt)
+  {
+    const std::size_t out = firstBad(nt, outside);
+    if (out < nt)
+      throw Error("mesh: " + tetString(m, out) + " has a point id outside [0, " + std::to_string(np) + ")");
     throw Error("mesh: " + tetString(m, bad) + " repeats a point");
+  }
 
   Layout L;
   L.stats.numPoints = np;
