@@ -40,11 +40,16 @@ bool narrowRecords(const Layout& layout, int64_t maxDelta)
       narrowFar += d < -narrowMax || d > narrowMax ? 1 : 0;
       wideFar += d < -wideMax || d > wideMax ? 1 : 0;
     }
-  const double escapeBytes = 2.0 * sizeof(uint64_t);
-  return narrowFar * kNarrowEscapeShare <= refs &&
-    12.0 * double(n) + escapeBytes * double(narrowFar) < 16.0 * double(n) + escapeBytes * double(wideFar);
+  return narrowRecordsPay(n, refs, narrowFar, wideFar);
 }
 } // namespace
+
+bool narrowRecordsPay(std::size_t numTets, std::size_t refs, std::size_t narrowFar, std::size_t wideFar)
+{
+  const double escapeBytes = 2.0 * sizeof(uint64_t);
+  return narrowFar * kNarrowEscapeShare <= refs &&
+    12.0 * double(numTets) + escapeBytes * double(narrowFar) < 16.0 * double(numTets) + escapeBytes * double(wideFar);
+}
 
 CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, RecordWidth width)
 {

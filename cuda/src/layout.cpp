@@ -397,30 +397,57 @@ void connectFaces(Layout& L, std::vector<uint64_t>& folds)
   }
 }
 
+/// The neighbour references of conTet, and how many of them a narrow and a wide record
+/// cannot hold (RecordWidth's choice, as buildCompactTopology's Auto makes it).
+struct NeighbourReach
+{
+  std::size_t refs = 0, narrowFar = 0, wideFar = 0;
+
+  /// Takes back the two references across a face cut after they were counted.
+  void takeBack(uint32_t t, uint32_t u)
+  {
+    const int64_t d = int64_t(u) - int64_t(t);
+    refs -= 2;
+    narrowFar -= d < -kMaxNarrowDelta || d > kMaxNarrowDelta ? 2 : 0;
+    wideFar -= d < -kMaxDelta || d > kMaxDelta ? 2 : 0;
+  }
+};
+
 /// extFaces: the faces of one tet, by their sorted vertex ids (as a sort of every
-/// face's key lists them). Returns the number of distinct faces.
-std::size_t listBoundaryFaces(Layout& L)
+/// face's key lists them), and the reach of the others. Returns the number of distinct
+/// faces.
+std::size_t listBoundaryFaces(Layout& L, NeighbourReach& reach)
 {
   const std::size_t nt = L.tetList.size();
   std::vector<FaceKey> keys;
   ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
+  std::size_t refs = 0, narrowFar = 0, wideFar = 0;
 #pragma omp parallel
   {
     std::vector<FaceKey> mine;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(+ : refs, narrowFar, wideFar)
     for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(nt); ++t)
       for (int f = 0; f < 4; ++f)
-        if (L.conTet[std::size_t(t)][f] == kNoTet)
+      {
+        const uint32_t nb = L.conTet[std::size_t(t)][f];
+        if (nb != kNoTet)
         {
-          FaceKey k;
-          sortedFace(L.tetList[std::size_t(t)], f, k.v);
-          k.tet = uint32_t(t);
-          errors.run([&] { mine.push_back(k); });
+          const int64_t d = int64_t(nb) - t;
+          ++refs;
+          narrowFar += d < -kMaxNarrowDelta || d > kMaxNarrowDelta ? 1 : 0;
+          wideFar += d < -kMaxDelta || d > kMaxDelta ? 1 : 0;
+          continue;
         }
+        FaceKey k;
+        sortedFace(L.tetList[std::size_t(t)], f, k.v);
+        k.tet = uint32_t(t);
+        errors.run([&] { mine.push_back(k); });
+      }
 #pragma omp critical
     errors.run([&] { keys.insert(keys.end(), mine.begin(), mine.end()); });
   }
   errors.rethrow();
+  reach = { refs, narrowFar, wideFar };
   parallelSort(keys.begin(), keys.end()); // the keys are distinct: one order for any thread count
   L.extFaces.resize(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
@@ -470,7 +497,7 @@ std::size_t orientZeroVolumeTets(Layout& L)
 /// Cuts the connectivity at every folded face (connectFaces lists them): both its sides
 /// become boundary faces, so that the parts overlapping there are separate intervals of
 /// a ray (cuda/README.md, "Tangled meshes"). Returns the number of faces cut.
-std::size_t cutFoldedFaces(Layout& L, std::vector<uint64_t>& cut)
+std::size_t cutFoldedFaces(Layout& L, std::vector<uint64_t>& cut, NeighbourReach& reach)
 {
   std::sort(cut.begin(), cut.end()); // the same extFaces for any thread count
   for (const uint64_t p : cut)
@@ -479,6 +506,7 @@ std::size_t cutFoldedFaces(Layout& L, std::vector<uint64_t>& cut)
     const int f = int(p & 3), g = faceAcross(L.tetList[t], f, L.tetList[u]);
     L.conTet[t][f] = kNoTet;
     L.conTet[u][g] = kNoTet;
+    reach.takeBack(t, u);
     L.extFaces.push_back(p);
     L.extFaces.push_back(uint64_t(u) << 2 | uint64_t(g));
   }
@@ -756,13 +784,16 @@ Layout build(const MeshArrays& m)
   std::vector<uint64_t> folds;
   connectFaces(L, folds);
   orientZeroVolumeTets(L);
-  L.stats.numFaces = listBoundaryFaces(L);
-  L.stats.numFoldedFaces = cutFoldedFaces(L, folds);
+  NeighbourReach reach;
+  L.stats.numFaces = listBoundaryFaces(L, reach);
+  L.stats.numFoldedFaces = cutFoldedFaces(L, folds, reach);
   L.stats.numBoundaryFaces = L.extFaces.size();
   if (L.extFaces.size() > kMaxBoundaryFaces)
     throw Error("mesh: " + std::to_string(L.extFaces.size()) + " boundary faces exceed the layout's limit of " +
       std::to_string(kMaxBoundaryFaces) + " (32-bit counts)");
-  L.compact = buildCompactTopology(L);
+  // Auto's width, from the counts above: no pass of its own over conTet.
+  const bool narrow = narrowRecordsPay(nt, reach.refs, reach.narrowFar, reach.wideFar);
+  L.compact = buildCompactTopology(L, kMaxDelta, narrow ? RecordWidth::Narrow : RecordWidth::Wide);
   return L;
 }
 } // namespace

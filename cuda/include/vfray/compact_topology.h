@@ -239,6 +239,11 @@ struct CompactTopology
 
 struct Layout;
 
+/// Auto's choice of width for numTets tets with `refs` neighbour references, narrowFar
+/// of them beyond kMaxNarrowDelta and wideFar beyond kMaxDelta: narrow where its escapes
+/// are few enough and it comes out smaller.
+bool narrowRecordsPay(std::size_t numTets, std::size_t refs, std::size_t narrowFar, std::size_t wideFar);
+
 /// Encodes the layout's tetList, conTet and extFaces in records of `width` (Auto: as
 /// RecordWidth says). Differences beyond maxDelta (capped at the width's largest; smaller
 /// in tests, to fill the escape table) are escaped.
