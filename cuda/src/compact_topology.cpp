@@ -40,11 +40,16 @@ bool narrowRecords(const Layout& layout, int64_t maxDelta)
       narrowFar += d < -narrowMax || d > narrowMax ? 1 : 0;
       wideFar += d < -wideMax || d > wideMax ? 1 : 0;
     }
-  const double escapeBytes = 2.0 * sizeof(uint64_t);
-  return narrowFar * kNarrowEscapeShare <= refs &&
-    12.0 * double(n) + escapeBytes * double(narrowFar) < 16.0 * double(n) + escapeBytes * double(wideFar);
+  return narrowRecordsPay(n, refs, narrowFar, wideFar);
 }
 } // namespace
+
+bool narrowRecordsPay(std::size_t numTets, std::size_t refs, std::size_t narrowFar, std::size_t wideFar)
+{
+  const double escapeBytes = 2.0 * sizeof(uint64_t);
+  return narrowFar * kNarrowEscapeShare <= refs &&
+    12.0 * double(numTets) + escapeBytes * double(narrowFar) < 16.0 * double(numTets) + escapeBytes * double(wideFar);
+}
 
 CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, RecordWidth width)
 {
@@ -56,7 +61,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
   if (narrow)
     maxDelta = std::min(maxDelta, kMaxNarrowDelta);
   CompactTopology c;
-  c.resize(n, narrow);
+  c.resizeUnset(n, narrow); // the loop below sets every record
   // Escapes are rare: each thread lists its own, and they are merged and sorted after.
   std::vector<std::vector<std::pair<uint64_t, uint64_t>>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
   ParallelErrors errors; // the lists grow: out of memory is an error, not an abort
