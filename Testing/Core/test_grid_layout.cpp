@@ -210,10 +210,10 @@ TEST(GridLayout, RefusesWhatItCannotMake)
   };
   // Refused before anything is made: these would take terabytes.
   EXPECT_NE(message({ 0, 4, 4 }, vfray::unitCube).find("at least one cell"), std::string::npos);
-  EXPECT_NE(message({ 900, 900, 900 }, vfray::unitCube).find("32-bit tet indices"), std::string::npos);
+  EXPECT_NE(message({ 900, 900, 900 }, vfray::unitCube).find("2^32 - 1: tet indices are 32-bit"), std::string::npos);
   // Products that would wrap 64 bits.
-  EXPECT_NE(
-    message({ 2000000000, 2000000000, 2000000000 }, vfray::unitCube).find("32-bit tet indices"), std::string::npos);
+  EXPECT_NE(message({ 2000000000, 2000000000, 2000000000 }, vfray::unitCube).find("2^32 - 1: tet indices are 32-bit"),
+    std::string::npos);
   EXPECT_NE(message({ 1200, 1200, 10 }, vfray::unitCube).find("fewer cells along x or y"), std::string::npos);
   EXPECT_NE(message({ 4, 4, 4 }, vfray::foldedCube).find("folds the grid"), std::string::npos);
   EXPECT_NE(message({ 4, 4, 4 }, [](const glm::dvec3& p) { return glm::dvec3(p.x, p.y, 0.0); }).find("zero volume"),
