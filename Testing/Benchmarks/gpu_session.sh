@@ -7,7 +7,7 @@
 # but the summary in $OUT/logs.tgz).
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
-#          records)
+#          records firstframe; with the VTK build: vtktests)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried; `unpack`
 # without its tests) and any of `vtkdemo vtkbench vtkwindow`, which run the programs of
@@ -129,6 +129,24 @@ for step in "$@"; do
           bench $name-new-$round ${scene#* }
         done
       done
+      ;;
+    firstframe)
+      # Time to first frame of about 1e8 tets through buildLayout (Blunt Fin x512), this
+      # build against another's (VFRAY_OLD_BENCH), in turns, ROUNDS rounds (2).
+      phase firstframe
+      OLD=${VFRAY_OLD_BENCH:?"VFRAY_OLD_BENCH: the vfray-bench of the other build"}
+      for round in $(seq "${ROUNDS:-2}"); do
+        BENCH=$OLD bench bfx512-old-$round --snapshot "$D/bf512.vfs" --refine 3 --size 1024x1024 --frames 3 --warmup 1
+        bench bfx512-new-$round --snapshot "$D/bf512.vfs" --refine 3 --size 1024x1024 --frames 3 --warmup 1
+      done
+      ;;
+    vtktests)
+      # The VTK build's tests that VTK_TESTS matches (a ctest -R), under the carried Xvfb.
+      phase vtktests
+      vtk_ready
+      (cd /work/main/build-gpupack && ctest -R "${VTK_TESTS:?VTK_TESTS: a ctest -R pattern}" --output-on-failure \
+        --timeout 300 > "$OUT/ctest-vtktests.log" 2>&1)
+      grep -E "tests passed|\(Failed\)|Not Run|Timeout|\(Skipped\)" "$OUT/ctest-vtktests.log" | tee -a "$SUMMARY"
       ;;
     billion)
       # Time to first frame for about 1e8 tets, built from a mesh (Blunt Fin x512, 96M)
