@@ -58,15 +58,21 @@ int maxStep(const std::vector<int>& a, const std::vector<int>& b, int channels)
   return m;
 }
 
-/// The C shell of the regression scenes, with silhouettes everywhere, at one ray a pixel.
+/// The C shell of the regression scenes, with silhouettes everywhere, at one ray a pixel;
+/// with `overContent`, in front of an opaque grey sphere over a coloured background.
 struct ShellStage
 {
   RegressionScene scene = regressionScene("Default");
   vtkSmartPointer<vtkVolumeProperty> property = propertyOf(scene.tf);
   Stage stage;
-  ShellStage(int w, int h)
+  ShellStage(int w, int h, bool overContent = false)
     : stage(scene.grid, property, w, h)
   {
+    if (overContent)
+    {
+      scene.sphere = Sphere{ { 0.2, 0.0, 0.0 }, 0.7, { 0.8, 0.8, 0.8 } };
+      stage.renderer->SetBackground(0.2, 0.3, 0.45);
+    }
     setUp(stage, scene);
   }
 };
@@ -189,12 +195,8 @@ TEST(MapperEightBit, OverOtherContentAtMostOneStep)
   // The C shell in front of an opaque grey sphere, over a coloured background: colour
   // and alpha each rounded before the blend, against the float texture rounded once
   // after it.
-  RegressionScene scene = regressionScene("Default");
-  scene.sphere = Sphere{ { 0.2, 0.0, 0.0 }, 0.7, { 0.8, 0.8, 0.8 } };
-  auto property = propertyOf(scene.tf);
-  Stage st(scene.grid, property, 140, 110);
-  st.renderer->SetBackground(0.2, 0.3, 0.45);
-  setUp(st, scene);
+  ShellStage s(140, 110, true);
+  Stage& st = s.stage;
   st.window->Render();
   ASSERT_TRUE(st.mapper->GetLastDisplayEightBit());
   const std::vector<int> eight = windowBytes(st.window);
@@ -218,12 +220,8 @@ TEST(MapperEightBit, OverOtherContentAtMostOneStep)
 // elsewhere (the OpenMP backend, Mesa's OpenGL), with the mapper's reason.
 TEST(MapperEightBit, ImageKeptOnTheDeviceShowsTheSameWindow)
 {
-  RegressionScene scene = regressionScene("Default");
-  scene.sphere = Sphere{ { 0.2, 0.0, 0.0 }, 0.7, { 0.8, 0.8, 0.8 } };
-  auto property = propertyOf(scene.tf);
-  Stage st(scene.grid, property, 160, 120);
-  st.renderer->SetBackground(0.2, 0.3, 0.45);
-  setUp(st, scene);
+  ShellStage s(160, 120, true);
+  Stage& st = s.stage;
   st.window->Render();
   ASSERT_TRUE(st.mapper->GetLastDisplayEightBit());
   if (!st.mapper->GetLastCudaOpenGLInterop())
