@@ -54,6 +54,22 @@ vtk_ready() {
   VFRAY_VTK_READY=1
 }
 
+# Part 2 of the VTK build, over an earlier one on this machine (part 1 must be there).
+unpack_vtk() {
+  . Testing/Benchmarks/gpu_env.sh
+  [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
+  vfray_unpack 2 / || exit 1
+  vtk_ready
+}
+
+# vtk_ctest LOG PATTERN: the VTK build's tests that PATTERN matches (ctest -R) under the
+# carried Xvfb, into $OUT/LOG.log, their outcome in the summary.
+vtk_ctest() {
+  vtk_ready
+  (cd /work/main/build-gpupack && ctest -R "$2" --output-on-failure --timeout 300 > "$OUT/$1.log" 2>&1)
+  grep -E "tests passed|\(Failed\)|Not Run|Timeout|\(Skipped\)" "$OUT/$1.log" | tee -a "$SUMMARY"
+}
+
 for step in "$@"; do
   case $step in
     build)
@@ -143,10 +159,7 @@ for step in "$@"; do
     vtktests)
       # The VTK build's tests that VTK_TESTS matches (a ctest -R), under the carried Xvfb.
       phase vtktests
-      vtk_ready
-      (cd /work/main/build-gpupack && ctest -R "${VTK_TESTS:?VTK_TESTS: a ctest -R pattern}" --output-on-failure \
-        --timeout 300 > "$OUT/ctest-vtktests.log" 2>&1)
-      grep -E "tests passed|\(Failed\)|Not Run|Timeout|\(Skipped\)" "$OUT/ctest-vtktests.log" | tee -a "$SUMMARY"
+      vtk_ctest ctest-vtktests "${VTK_TESTS:?VTK_TESTS: a ctest -R pattern}"
       ;;
     billion)
       # Time to first frame for about 1e8 tets, built from a mesh (Blunt Fin x512, 96M)
@@ -286,10 +299,7 @@ for step in "$@"; do
       ;;
     vtk)
       phase vtk
-      . Testing/Benchmarks/gpu_env.sh
-      [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
-      vfray_unpack 2 / || exit 1
-      vtk_ready
+      unpack_vtk
       VB=/work/main/build-gpupack
       # The VTK-labelled tests (Auto now resolves to CUDA; the cuda.* variants ask for it)
       # and the kernel library's, not the Python ones: Debian's Python and VTK's Python
@@ -310,10 +320,7 @@ for step in "$@"; do
       # Part 2 alone, over an earlier one on this machine, without the tests (a rebuilt
       # pack for vtkdemo, vtkbench or vtkwindow).
       phase unpack
-      . Testing/Benchmarks/gpu_env.sh
-      [ -x /opt/vfray/gl/bin/Xvfb ] || { say "part 1 is not on this machine: the step gl first, in the call before on the same machine"; exit 1; }
-      vfray_unpack 2 / || exit 1
-      vtk_ready
+      unpack_vtk
       ;;
     vtkdemo)
       phase vtkdemo
@@ -338,9 +345,7 @@ for step in "$@"; do
       vtk_ready
       # The 8-bit image kept on the GPU (CudaOpenGLInterop) needs OpenGL on the card:
       # its tests under NVIDIA's GLX (under Mesa's, in the step vtk, they skip).
-      (cd /work/main/build-gpupack && __GLX_VENDOR_LIBRARY_NAME=nvidia ctest -R "eight_bit|CudaBackend[.]" \
-        --output-on-failure --timeout 300 > "$OUT/ctest-interop.log" 2>&1)
-      grep -E "tests passed|\(Failed\)|Not Run|Timeout" "$OUT/ctest-interop.log" | tee -a "$SUMMARY"
+      __GLX_VENDOR_LIBRARY_NAME=nvidia vtk_ctest ctest-interop "eight_bit|CudaBackend[.]"
       grep -hE "shared with OpenGL|not shared with OpenGL|drawn by:" /work/main/build-gpupack/Testing/Temporary/LastTest.log |
         sort | uniq -c | tee -a "$SUMMARY"
       cp /work/main/build-gpupack/Testing/Temporary/LastTest.log "$OUT/ctest-interop-all.log" 2>/dev/null
