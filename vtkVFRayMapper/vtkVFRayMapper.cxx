@@ -468,11 +468,14 @@ void vtkVFRayMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (!in.Renderer.fallbackReason().empty())
     {
       vtkDebugMacro(<< "Auto backend on OpenMP: " << in.Renderer.fallbackReason());
-      // A device named by the user that could not be used is worth a word.
-      const std::string warning = "DeviceIndex " + std::to_string(this->DeviceIndex) +
-        " cannot be used, the volume is drawn on OpenMP: " + in.Renderer.fallbackReason();
-      if (this->DeviceIndex >= 0 && in.Warned.insert(warning).second)
-        vtkWarningMacro(<< warning);
+      // A device named by the user that could not be used is worth a word (once).
+      if (this->DeviceIndex >= 0)
+      {
+        const std::string warning = "DeviceIndex " + std::to_string(this->DeviceIndex) +
+          " cannot be used, the volume is drawn on OpenMP: " + in.Renderer.fallbackReason();
+        if (in.Warned.insert(warning).second)
+          vtkWarningMacro(<< warning);
+      }
     }
     const double castMs = msSince(castStart) - unmapMs;
     interopMs += unmapMs;
