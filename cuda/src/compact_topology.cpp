@@ -37,8 +37,8 @@ bool narrowRecords(const Layout& layout, int64_t maxDelta)
         continue;
       const int64_t d = nb - int64_t(ti);
       ++refs;
-      narrowFar += d < -narrowMax || d > narrowMax ? 1 : 0;
-      wideFar += d < -wideMax || d > wideMax ? 1 : 0;
+      narrowFar += withinDelta(d, narrowMax) ? 0 : 1;
+      wideFar += withinDelta(d, wideMax) ? 0 : 1;
     }
   return narrowRecordsPay(n, refs, narrowFar, wideFar);
 }
@@ -84,7 +84,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
       {
         const uint64_t neighbour = uint64_t(across);
         const int64_t delta = across - int64_t(t);
-        if (delta >= -maxDelta && delta <= maxDelta)
+        if (withinDelta(delta, maxDelta))
           field = int32_t(delta);
         else
         {

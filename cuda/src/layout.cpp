@@ -408,8 +408,8 @@ struct NeighbourReach
   {
     const int64_t d = int64_t(u) - int64_t(t);
     refs -= 2;
-    narrowFar -= d < -kMaxNarrowDelta || d > kMaxNarrowDelta ? 2 : 0;
-    wideFar -= d < -kMaxDelta || d > kMaxDelta ? 2 : 0;
+    narrowFar -= withinDelta(d, kMaxNarrowDelta) ? 0 : 2;
+    wideFar -= withinDelta(d, kMaxDelta) ? 0 : 2;
   }
 };
 
@@ -434,8 +434,8 @@ std::size_t listBoundaryFaces(Layout& L, NeighbourReach& reach)
         {
           const int64_t d = int64_t(nb) - t;
           ++refs;
-          narrowFar += d < -kMaxNarrowDelta || d > kMaxNarrowDelta ? 1 : 0;
-          wideFar += d < -kMaxDelta || d > kMaxDelta ? 1 : 0;
+          narrowFar += withinDelta(d, kMaxNarrowDelta) ? 0 : 1;
+          wideFar += withinDelta(d, kMaxDelta) ? 0 : 1;
           continue;
         }
         FaceKey k;

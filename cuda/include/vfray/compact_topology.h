@@ -32,6 +32,12 @@ constexpr int32_t kDeltaFar = -(1 << 23) + 1;  ///< in the escape table
 constexpr int64_t kMaxDelta = (int64_t(1) << 23) - 2;
 /// The same for a 16-bit field (a narrow record's).
 constexpr int64_t kMaxNarrowDelta = (int64_t(1) << 15) - 2;
+/// Whether a neighbour `delta` tets away fits a field of differences up to maxDelta
+/// (else it is escaped).
+constexpr bool withinDelta(int64_t delta, int64_t maxDelta)
+{
+  return delta >= -maxDelta && delta <= maxDelta;
+}
 /// Returned by CompactView::neighbour for a boundary face.
 constexpr uint64_t kNoNeighbour = ~uint64_t(0);
 /// Set in a record's x where the tet has zero volume: vertex ids are below 2^31, so
