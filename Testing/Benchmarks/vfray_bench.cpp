@@ -65,11 +65,13 @@ const char* kUsageTail = R"(  --threads T           OpenMP threads (default: all
   --no-skip-transparent integrate segments that meet only zero opacity too
   --no-specialise       run the unspecialised per-ray code (every feature tested at run
                         time) instead of the frame's specialisation
+  --no-packets          OpenMP: trace one ray at a time, not in SIMD packets
   --no-cull-footprint   keep faces outside the view, and give a face reaching behind the
                         eye the whole screen (RenderOptions::cullFootprint off)
   --interleave SAVING   time every frame also with SAVING off (the two in alternating
                         order) and print both medians and the per-frame ratio; SAVING:
-                        skip-transparent, specialise, cull-footprint
+                        skip-transparent, specialise, cull-footprint, packets (the
+                        OpenMP backend's rays in SIMD packets)
   --interleave-skip     --interleave skip-transparent
   --interleave-cull     --interleave cull-footprint
   --parallel            parallel projection (the view's height kept at the focal point)
@@ -143,7 +145,7 @@ struct Args
   std::string interleave; ///< a saving timed on and off, frame by frame
   bool reference = false, compareOpenMP = false, skipTransparent = true, specialise = true, parallel = false,
        depth = false, cellScalars = false, splitCells = false, cullFootprint = true, eyeInside = false, uploads = false,
-       direct = false;
+       direct = false, packets = true;
 };
 
 /// opt with the saving `name` turned off.
@@ -155,8 +157,10 @@ vfray::RenderOptions without(vfray::RenderOptions opt, const std::string& name)
     opt.specialise = false;
   else if (name == "cull-footprint")
     opt.cullFootprint = false;
+  else if (name == "packets")
+    opt.packets = false;
   else
-    throw vfray::Error("unknown saving '" + name + "' (skip-transparent, specialise, cull-footprint)");
+    throw vfray::Error("unknown saving '" + name + "' (skip-transparent, specialise, cull-footprint, packets)");
   return opt;
 }
 
@@ -233,6 +237,8 @@ Args parse(int argc, char** argv)
       a.interleave = value();
     else if (k == "--no-specialise")
       a.specialise = false;
+    else if (k == "--no-packets")
+      a.packets = false;
     else if (k == "--parallel")
       a.parallel = true;
     else if (k == "--depth")
@@ -630,6 +636,7 @@ int main(int argc, char** argv)
     opt.integration = a.integration;
     opt.skipTransparent = a.skipTransparent;
     opt.specialise = a.specialise;
+    opt.packets = a.packets;
     opt.cullFootprint = a.cullFootprint;
     opt.image = a.format;
     const bool eightBit = a.format == vfray::ImageFormat::Rgba8;

@@ -17,6 +17,7 @@ vfray_core_test(test_backend)
 vfray_core_test(test_residency)
 vfray_core_test(test_compact_topology)
 vfray_core_test(test_device_choice)
+vfray_core_test(test_packets)
 # The plugin XML's enumerations against the library's tables (no ParaView needed).
 vfray_core_test(test_plugin_xml)
 target_compile_definitions(test_plugin_xml PRIVATE VFRAY_PLUGIN_XML="${PROJECT_SOURCE_DIR}/xml/VFRay.xml")

@@ -233,8 +233,19 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
       if (!c.scene.mesh.cellScalars.empty())
         refScene.mesh = vfray::splitCells(c.scene.mesh, c.scene.mesh.cellScalars);
       ref = vfref::render(refScene);
-      img = vfray_test::renderLayout(layout, vfray::TFTable(c.scene.tf), vfray::Camera::fromDesc(c.scene.camera),
-        vfray::RenderOptions{}, nullptr, &ref.overlaps);
+      const vfray::TFTable tf(c.scene.tf);
+      img = vfray_test::renderLayout(
+        layout, tf, vfray::Camera::fromDesc(c.scene.camera), vfray::RenderOptions{}, nullptr, &ref.overlaps);
+      // The OpenMP backend's packets against its rays one at a time: bit for bit.
+      if (vfray_test::testBackend() != vfray::Backend::CUDA && !std::getenv("VFRAY_TEST_SCHEDULE"))
+      {
+        vfray::RenderOptions single;
+        single.packets = false;
+        vfray::Image one;
+        vfray::OpenMPRenderer().render(layout, tf, vfray::Camera::fromDesc(c.scene.camera), single, one);
+        EXPECT_EQ(vfray_test::flat(img), vfray_test::flat(one)) << "packets and one ray at a time differ";
+        EXPECT_EQ(img.depth, one.depth);
+      }
     }
     catch (const vfray::Error& e)
     {

@@ -2,6 +2,7 @@
 // CPU threads; the frame's order is runFrame's (frame_pipeline.cpp).
 #include "vfray/backend_openmp.h"
 #include "parallel_errors.h"
+#include "trace_packets.h"
 #include "vfray/error.h"
 #include "vfray/frame.h"
 #include "vfray/host_memory.h"
@@ -28,6 +29,7 @@ struct OpenMPRenderer::Buffers
   std::size_t total = 0; ///< entries
   std::size_t meshBytes = 0;
   bool faceSchedule = false;
+  bool packets = true;
   TraceCounts traced;
   glm::vec3 centre{ 0.0f }; ///< face schedule: the sphere holding the volume (FaceCache)
   float radius = 0.0f;
@@ -124,6 +126,7 @@ void OpenMPRenderer::beginFrame(const Layout& layout, const TFTable& tf, const R
   b.threads = opt.numThreads > 0 ? opt.numThreads : omp_get_max_threads();
   b.traced = TraceCounts{};
   b.faceSchedule = opt.schedule == Schedule::Face;
+  b.packets = opt.packets;
   const glm::vec3 lo = layout.frame.boundsMin, hi = layout.frame.boundsMax;
   b.centre = 0.5f * (lo + hi);
   b.radius = 0.5f * glm::length(hi - lo);
@@ -233,6 +236,22 @@ void OpenMPRenderer::tracePixels(const FrameParams& F)
   // Each mode and set of features runs its own compiled loop (frame_spec.h).
   withFrameSpec(F, [&](auto spec) {
     using S = decltype(spec);
+    if (b.packets && F.eyeTet == kNoTet)
+    {
+      // Rays in packets (trace_packets.h), each thread taking rows in turn.
+      std::atomic<int> nextRow{ 0 };
+      std::size_t hit = 0, steps = 0, truncated = 0;
+#pragma omp parallel num_threads(b.threads) reduction(+ : hit, steps, truncated)
+      {
+        packets::PacketTracer<S> tracer(F, b.offsets.data(), b.entries.data(), rgba, depth, nextRow);
+        const TraceCounts c = tracer.run();
+        hit += c.raysHit;
+        steps += c.tetSteps;
+        truncated += c.truncatedRays;
+      }
+      b.traced = { hit, steps, truncated };
+      return;
+    }
     b.traced = eachPixel(
       F, b.offsets, b.threads, rgba, depth, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
         tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, rgba[p], depth[p], n, cut);

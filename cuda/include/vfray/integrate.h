@@ -14,10 +14,12 @@ namespace vfray
 
 /// Compensated (Kahan) addition: a ray may add a million tiny contributions, whose
 /// rounding would otherwise pile up in one direction.
-VFRAY_HD_INLINE void kahanAdd(float& sum, float& comp, float x)
+/// Real: float, or a SIMD vector of floats (the OpenMP backend's packets).
+template <typename Real>
+VFRAY_HD_INLINE void kahanAdd(Real& sum, Real& comp, Real x)
 {
-  const float y = x - comp;
-  const float t = sum + y;
+  const Real y = x - comp;
+  const Real t = sum + y;
   comp = (t - sum) - y;
   sum = t;
 }

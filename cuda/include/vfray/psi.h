@@ -86,47 +86,71 @@ VFRAY_HD inline Real dawson(Real x)
   return Real(0.56418958354775628695) * math::exp(-xp * xp) * sum;
 }
 
-/// 1 - exp(-h) for 0 <= h < Limits::smallDepth as a polynomial of degree 4 or 7
-/// (math::Limits), to full relative precision.
+/// The scalar type of Real: Real itself, or a SIMD vector's element type (the OpenMP
+/// backend's packets evaluate the small-depth polynomials below on vectors of floats).
+template <typename Real>
+struct ScalarOf
+{
+  using type = Real;
+};
+
+/// 1 - exp(-h) for 0 <= h < Limits::smallDepth as a polynomial of degree 4 (below
+/// Limits::lowDegreeDepth) or 7, to full relative precision.
+template <typename Real>
+VFRAY_HD_INLINE Real lowDegreeOpacity(Real h)
+{
+  using C = typename ScalarOf<Real>::type;
+  return h * (C(1) - h * (C(0.5) - h * (C(1.0 / 6) - h * C(1.0 / 24))));
+}
+template <typename Real>
+VFRAY_HD_INLINE Real highDegreeOpacity(Real h)
+{
+  using C = typename ScalarOf<Real>::type;
+  return h *
+    (C(1) -
+      h *
+        (C(0.5) - h * (C(1.0 / 6) - h * (C(1.0 / 24) - h * (C(1.0 / 120) - h * (C(1.0 / 720) - h * C(1.0 / 5040)))))));
+}
+
+/// 1 - Psi = integral_0^1 (1 - T(u)) du for h = (a + b) / 2 < Limits::smallDepth,
+/// k = (b - a) / 2, |k| <= h, as a polynomial in (h, k) of total degree 3 (below
+/// Limits::lowDegreeDepth) or 5.
+template <typename Real>
+VFRAY_HD_INLINE Real lowDegreeFront(Real h, Real k)
+{
+  using C = typename ScalarOf<Real>::type;
+  return h * (C(1.0 / 2) - h * (C(1.0 / 6) - h * C(1.0 / 24))) +
+    k *
+    ((C(-1.0 / 6) + h * (C(1.0 / 12) - h * C(1.0 / 40))) + k * ((C(-1.0 / 60) + h * C(1.0 / 120)) + k * C(-1.0 / 840)));
+}
+template <typename Real>
+VFRAY_HD_INLINE Real highDegreeFront(Real h, Real k)
+{
+  using C = typename ScalarOf<Real>::type;
+  const Real f0 = h * (C(1.0 / 2) - h * (C(1.0 / 6) - h * (C(1.0 / 24) - h * (C(1.0 / 120) - h * C(1.0 / 720)))));
+  const Real f1 = C(-1.0 / 6) + h * (C(1.0 / 12) - h * (C(1.0 / 40) - h * (C(1.0 / 180) - h * C(1.0 / 1008))));
+  const Real f2 = C(-1.0 / 60) + h * (C(1.0 / 120) - h * (C(1.0 / 420) - h * C(1.0 / 2016)));
+  const Real f3 = C(-1.0 / 840) + h * (C(1.0 / 1680) - h * C(1.0 / 6048));
+  const Real f4 = C(-1.0 / 15120) + h * C(1.0 / 30240);
+  const C f5 = C(-1.0 / 332640);
+  return f0 + k * (f1 + k * (f2 + k * (f3 + k * (f4 + k * f5))));
+}
+
+/// 1 - exp(-h) for 0 <= h < Limits::smallDepth.
 template <typename Real>
 VFRAY_HD_INLINE Real smallDepthOpacity(Real h)
 {
-  if (h < math::Limits<Real>::lowDegreeDepth)
-    return h * (Real(1) - h * (Real(0.5) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))));
-  return h *
-    (Real(1) -
-      h *
-        (Real(0.5) -
-          h *
-            (Real(1.0 / 6) -
-              h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * (Real(1.0 / 720) - h * Real(1.0 / 5040)))))));
+  return h < math::Limits<Real>::lowDegreeDepth ? lowDegreeOpacity(h) : highDegreeOpacity(h);
 }
 
-/// Weights of a piece with h = (a + b) / 2 < Limits::smallDepth, k = (b - a) / 2:
-/// 1 - Psi = integral_0^1 (1 - T(u)) du as a polynomial in (h, k), |k| <= h, of total
-/// degree 3 or 5 (math::Limits); zeta needs only absolute precision.
+/// Weights of a piece with h = (a + b) / 2 < Limits::smallDepth, k = (b - a) / 2;
+/// zeta needs only absolute precision.
 template <typename Real>
 VFRAY_HD_INLINE PieceWeights<Real> smallDepthWeights(Real h, Real k)
 {
-  Real front;
-  if (h < math::Limits<Real>::lowDegreeDepth)
-    front = h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * Real(1.0 / 24))) +
-      k *
-        ((Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * Real(1.0 / 40))) +
-          k * ((Real(-1.0 / 60) + h * Real(1.0 / 120)) + k * Real(-1.0 / 840)));
-  else
-  {
-    const Real f0 =
-      h * (Real(1.0 / 2) - h * (Real(1.0 / 6) - h * (Real(1.0 / 24) - h * (Real(1.0 / 120) - h * Real(1.0 / 720)))));
-    const Real f1 =
-      Real(-1.0 / 6) + h * (Real(1.0 / 12) - h * (Real(1.0 / 40) - h * (Real(1.0 / 180) - h * Real(1.0 / 1008))));
-    const Real f2 = Real(-1.0 / 60) + h * (Real(1.0 / 120) - h * (Real(1.0 / 420) - h * Real(1.0 / 2016)));
-    const Real f3 = Real(-1.0 / 840) + h * (Real(1.0 / 1680) - h * Real(1.0 / 6048));
-    const Real f4 = Real(-1.0 / 15120) + h * Real(1.0 / 30240);
-    const Real f5 = Real(-1.0 / 332640);
-    front = f0 + k * (f1 + k * (f2 + k * (f3 + k * (f4 + k * f5))));
-  }
-  const Real oneMinusZeta = smallDepthOpacity(h);
+  const bool low = h < math::Limits<Real>::lowDegreeDepth;
+  Real front = low ? lowDegreeFront(h, k) : highDegreeFront(h, k);
+  const Real oneMinusZeta = low ? lowDegreeOpacity(h) : highDegreeOpacity(h);
   front = math::clamp(front, Real(0), oneMinusZeta);
   return { front, oneMinusZeta - front, Real(1) - oneMinusZeta, oneMinusZeta };
 }

@@ -56,6 +56,10 @@ struct RenderOptions
   bool specialise = true;
   /// OpenMP threads; 0: OpenMP's default.
   int numThreads = 0;
+  /// OpenMP backend, pixel schedule: rays traced in packets of SIMD lanes
+  /// (cuda/src/trace_packets.h); off: one ray at a time. The image is the same bit for
+  /// bit. A frame whose eye is inside the mesh runs one ray at a time either way.
+  bool packets = true;
   /// Per pixel, distance t along the ray to opaque geometry (width * height values), or
   /// null: rays stop there.
   const float* farDepth = nullptr;
