@@ -7,7 +7,7 @@
 # but the summary in $OUT/logs.tgz).
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
-#          records firstframe; with the VTK build: vtktests)
+#          records threads firstframe; with the VTK build: vtktests)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried; `unpack`
 # without its tests) and any of `vtkdemo vtkbench vtkwindow`, which run the programs of
@@ -175,6 +175,28 @@ for step in "$@"; do
       big=$(python3 -c "print(min(562, int(($free * 1048576 * 0.93 / 448) ** (1 / 3))))")
       for n in ${BILLION_N:-347 $big}; do
         bench billion-n$n --scene default --direct --n "$n" --size 1024x1024 --frames 20 --warmup 3
+      done
+      ;;
+    threads)
+      # The OpenMP backend on 1 to 16 host threads, rays in packets against one at a time
+      # in turns (--interleave packets), Blunt Fin and the default scene at 512^2, from a
+      # build without CUDA (build-cpu/, made here when missing).
+      phase threads
+      grep -m1 "model name" /proc/cpuinfo | tee -a "$SUMMARY"
+      say "cores: $(nproc); packets: $(grep -qw avx2 /proc/cpuinfo && echo 'AVX2, 8 lanes' || echo '4 lanes')"
+      CPU_BENCH=$PWD/build-cpu/Testing/Benchmarks/vfray-bench
+      if [ ! -x "$CPU_BENCH" ]; then
+        cmake -S . -B build-cpu -G Ninja -DVFRAY_CORE_ONLY=ON -DVFRAY_ENABLE_CUDA=OFF > "$OUT/configure-cpu.log" 2>&1 &&
+          ninja -C build-cpu vfray-bench > "$OUT/build-cpu.log" 2>&1 || { tail -30 "$OUT/build-cpu.log"; exit 1; }
+      fi
+      for scene in "bf512 --snapshot $D/bf512.vfs" "default --scene default"; do
+        for t in ${THREADS:-1 2 4 8 16}; do
+          # shellcheck disable=SC2086
+          "$CPU_BENCH" ${scene#* } --backend openmp --threads "$t" --frames 9 --warmup 1 --interleave packets \
+            > "$OUT/threads-${scene%% *}-$t.log" 2>&1
+          say "-- ${scene%% *}, $t threads (rc $?)"
+          grep -E "^(ms/frame|with/without|rays)" "$OUT/threads-${scene%% *}-$t.log" | tee -a "$SUMMARY"
+        done
       done
       ;;
     records)

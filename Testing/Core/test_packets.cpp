@@ -8,6 +8,7 @@
 #include "render_test_util.h"
 
 #include "vfray/backend_openmp.h"
+#include "vfray/compact_topology.h"
 #include "vfray/generate.h"
 
 #include <algorithm>
@@ -153,6 +154,24 @@ TEST(Packets, TheLanesRareCases)
     const Frame f = expectSame(s.layout, tf, cam, opt);
     EXPECT_GT(f.stats.truncatedRays, 0u);
   }
+}
+
+TEST(Packets, EveryRecordWidthAndEscapedNeighbours)
+{
+  // Differences beyond 3 tets escaped: most neighbours come from the escape table.
+  Shell s;
+  const vfray::TFTable tf(vfray::rainbowTF(s.lo, s.hi, 0.8f, 0.1f));
+  const vfray::Camera cam = s.camera(40, 32);
+  for (const vfray::RecordWidth width : { vfray::RecordWidth::Wide, vfray::RecordWidth::Narrow })
+    for (const int64_t maxDelta : { vfray::kMaxDelta, int64_t(3) })
+    {
+      SCOPED_TRACE(std::string(width == vfray::RecordWidth::Wide ? "wide" : "narrow") + " records, differences to " +
+        std::to_string(maxDelta));
+      s.layout.compact = vfray::buildCompactTopology(s.layout, maxDelta, width);
+      EXPECT_EQ(s.layout.compact.escapeSlots.empty(), maxDelta == vfray::kMaxDelta);
+      const Frame f = expectSame(s.layout, tf, cam, vfray::RenderOptions{});
+      EXPECT_GT(maxAlpha(f.image), 0.3f);
+    }
 }
 
 } // namespace

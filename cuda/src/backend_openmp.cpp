@@ -238,18 +238,7 @@ void OpenMPRenderer::tracePixels(const FrameParams& F)
     using S = decltype(spec);
     if (b.packets && F.eyeTet == kNoTet)
     {
-      // Rays in packets (trace_packets.h), each thread taking rows in turn.
-      std::atomic<int> nextRow{ 0 };
-      std::size_t hit = 0, steps = 0, truncated = 0;
-#pragma omp parallel num_threads(b.threads) reduction(+ : hit, steps, truncated)
-      {
-        packets::PacketTracer<S> tracer(F, b.offsets.data(), b.entries.data(), rgba, depth, nextRow);
-        const TraceCounts c = tracer.run();
-        hit += c.raysHit;
-        steps += c.tetSteps;
-        truncated += c.truncatedRays;
-      }
-      b.traced = { hit, steps, truncated };
+      b.traced = packets::tracePackets<S>(F, b.offsets.data(), b.entries.data(), rgba, depth, b.threads);
       return;
     }
     b.traced = eachPixel(
