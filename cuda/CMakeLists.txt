@@ -28,11 +28,15 @@ add_library(vfray_core STATIC
   src/psi_table.cpp
   src/renderer.cpp
   src/scene.cpp
+  src/trace_packets_averaged.cpp
+  src/trace_packets_exact.cpp
+  src/trace_packets_psitable.cpp
   src/transfer_function.cpp)
-# The OpenMP backend's packets (trace_packets.h) are vectors of 8 floats, which GCC warns
-# a baseline x86-64 passes otherwise than AVX does; they never cross a call that is not
-# inlined.
-set_source_files_properties(src/backend_openmp.cpp PROPERTIES
+# The OpenMP backend's packets (packet_tracer.h, one file per row of kIntegrationModes)
+# are vectors of 8 floats, which GCC warns a baseline x86-64 passes otherwise than AVX
+# does; they never cross a call that is not inlined.
+set_source_files_properties(src/trace_packets_averaged.cpp src/trace_packets_exact.cpp src/trace_packets_psitable.cpp
+  PROPERTIES
   COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 target_link_libraries(vfray_core PUBLIC vfray_core_headers PRIVATE OpenMP::OpenMP_CXX)
 target_compile_options(vfray_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VFRAY_WARNINGS}>)

@@ -233,14 +233,17 @@ void OpenMPRenderer::tracePixels(const FrameParams& F)
   Buffers& b = *B;
   glm::vec4* rgba = b.rgba.data();
   float* depth = b.depth.data();
+  if (b.packets && F.eyeTet == kNoTet)
+  {
+    withIntegrationMode(F.trace.integration, [&](auto mode) {
+      b.traced =
+        packets::tracePackets<decltype(mode)::value>(F, b.offsets.data(), b.entries.data(), rgba, depth, b.threads);
+    });
+    return;
+  }
   // Each mode and set of features runs its own compiled loop (frame_spec.h).
   withFrameSpec(F, [&](auto spec) {
     using S = decltype(spec);
-    if (b.packets && F.eyeTet == kNoTet)
-    {
-      b.traced = packets::tracePackets<S>(F, b.offsets.data(), b.entries.data(), rgba, depth, b.threads);
-      return;
-    }
     b.traced = eachPixel(
       F, b.offsets, b.threads, rgba, depth, [&](int i, int j, std::size_t p, int count, uint32_t& n, bool& cut) {
         tracePixel<S>(F, i, j, b.entries.data() + b.offsets[p], count, rgba[p], depth[p], n, cut);

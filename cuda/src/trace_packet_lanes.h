@@ -1,6 +1,6 @@
-// The packet tracer of trace_packets.h for one vector width: included by it once per
-// instruction set, with VFRAY_PACKET_ISA (the namespace), VFRAY_PACKET_LANES (4 or 8)
-// and, for a set beyond the baseline, GCC's target pragma in force.
+// The packet tracer of trace_packets.h for one vector width: packet_tracer.h includes
+// it once per instruction set, with VFRAY_PACKET_ISA (the namespace), VFRAY_PACKET_LANES
+// (4 or 8) and, for a set beyond the baseline, GCC's target pragma in force.
 
 namespace vfray
 {
@@ -258,16 +258,14 @@ private:
     const int W = F.camera.width, H = F.camera.height;
     for (;;)
     {
+      if (Row >= H)
+        return false; // every row is taken: a later call gives false at once
       if (Row < 0 || Column == W)
       {
         Row = NextRow.fetch_add(1, std::memory_order_relaxed);
         Column = 0;
         if (Row >= H)
-        {
-          Row = H; // every later call gives false at once
-          Column = W;
           return false;
-        }
       }
       p = std::size_t(Row) * std::size_t(W) + std::size_t(Column++);
       count = int(Offsets[p + 1] - Offsets[p]);

@@ -1,0 +1,8 @@
+// The OpenMP backend's packets in Exact mode (packet_tracer.h).
+#include "packet_tracer.h"
+
+namespace vfray::packets
+{
+template TraceCounts tracePackets<IntegrationMode::Exact>(
+  const FrameParams&, const uint32_t*, Entry*, glm::vec4*, float*, int);
+} // namespace vfray::packets
