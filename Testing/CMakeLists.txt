@@ -22,6 +22,8 @@ add_subdirectory(Benchmarks)
 if(VTK_FOUND)
   add_subdirectory(Tools)
 endif()
+# The build that SanitizedHostBuild (Core) and SanitizedMapperBuild (Mapper) share.
+set(VFRAY_SANITIZED_BUILD_DIR "${CMAKE_CURRENT_BINARY_DIR}/sanitized")
 if(BUILD_TESTING)
   add_subdirectory(Core)
   # Every relative link of the documentation resolves, and nothing cites a file outside

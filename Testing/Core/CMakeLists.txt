@@ -68,14 +68,23 @@ endif()
 # UBSan (flagged_build.sh); each skipped where the compiler or the CPU cannot.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
   add_test(NAME ContractedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh contracted
-    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/contracted ${CMAKE_CXX_COMPILER} core
     ${VFRAY_IMAGE_TESTS} test_face_schedule)
+  # Its build is configured with the mapper where this one has it: SanitizedMapperBuild
+  # (Testing/Mapper) runs after it in the same build (the fixture vfray_sanitized_build),
+  # so the kernel library is compiled once under the sanitizers.
+  if(TARGET VFRay::vtkVFRayMapper)
+    set(_vfray_sanitized_config mapper)
+  else()
+    set(_vfray_sanitized_config core)
+  endif()
   add_test(NAME SanitizedHostBuild COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flagged_build.sh sanitized
-    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
+    ${PROJECT_SOURCE_DIR} ${VFRAY_SANITIZED_BUILD_DIR} ${CMAKE_CXX_COMPILER} ${_vfray_sanitized_config}
     ${VFRAY_IMAGE_TESTS} test_image_format test_face_schedule test_layout test_integrate test_backend
     test_residency)
   set_tests_properties(ContractedHostBuild SanitizedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77
     PROCESSORS 2 TIMEOUT 1500)
+  set_tests_properties(SanitizedHostBuild PROPERTIES FIXTURES_SETUP vfray_sanitized_build)
 endif()
 
 if(VFRAY_HAVE_CUDA)

@@ -12,13 +12,18 @@
 #   sanitized-mapper: the same for vtkVFRayMapper and the given tests of Testing/Mapper
 #     (VTK itself as installed), which need a display. Leaks are not looked for: VTK's
 #     and Mesa's singletons outlive main.
-#   usage: flagged_build.sh contracted|sanitized|sanitized-mapper SOURCE_DIR BINARY_DIR CXX_COMPILER TEST...
+# CONFIG is what BINARY_DIR configures: `core` (the kernel library alone) or `mapper`
+# (vtkVFRayMapper too), so that sanitized and sanitized-mapper can share one build and
+# compile the kernel library once. The tests run from Testing/Core, or Testing/Mapper
+# for sanitized-mapper.
+#   usage: flagged_build.sh contracted|sanitized|sanitized-mapper SOURCE_DIR BINARY_DIR CXX_COMPILER core|mapper TEST...
 set -u
 mode=$1
 src=$2
 bin=$3
 cxx=$4
-shift 4
+what=$5
+shift 5
 targets="$*"
 [ -n "$targets" ] || { echo "no test executables given"; exit 1; }
 case $mode in
@@ -48,11 +53,15 @@ if ! echo 'int main() { return 0; }' | "$cxx" -x c++ $flags -o /dev/null - 2>/de
 fi
 linker=$([ "$mode" != contracted ] && echo "$flags")
 tests=Testing/Core
-config=(-DVFRAY_CORE_ONLY=ON)
-if [ "$mode" = sanitized-mapper ]; then
-  tests=Testing/Mapper
-  config=(-DVFRAY_CORE_ONLY=OFF -DVFRAY_ENABLE_PARAVIEW=OFF)
-fi
+[ "$mode" = sanitized-mapper ] && tests=Testing/Mapper
+case $what in
+  core) config=(-DVFRAY_CORE_ONLY=ON) ;;
+  mapper) config=(-DVFRAY_CORE_ONLY=OFF -DVFRAY_ENABLE_PARAVIEW=OFF) ;;
+  *)
+    echo "unknown configuration '$what' (core or mapper)"
+    exit 1
+    ;;
+esac
 cmake -S "$src" -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
   "${config[@]}" -DVFRAY_ENABLE_CUDA=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$linker" \
   -DCMAKE_SHARED_LINKER_FLAGS="$linker" -DCMAKE_MODULE_LINKER_FLAGS="$linker" > "$bin.configure.log" 2>&1 ||

@@ -104,13 +104,14 @@ vfray_mapper_test(test_mapper_eight_bit)
 # The mapper and its C++ tests built again with AddressSanitizer and
 # UndefinedBehaviorSanitizer and run (Testing/Core/flagged_build.sh sanitized-mapper),
 # every report an error; all but test_mapper_memory, whose address-space limit the
-# sanitizer's shadow memory would take.
+# sanitizer's shadow memory would take. In SanitizedHostBuild's build, after it.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja")
   vfray_add_x_test(SanitizedMapperBuild COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Core/flagged_build.sh
-    sanitized-mapper ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sanitized ${CMAKE_CXX_COMPILER}
+    sanitized-mapper ${PROJECT_SOURCE_DIR} ${VFRAY_SANITIZED_BUILD_DIR} ${CMAKE_CXX_COMPILER} mapper
     test_mapper_input test_mapper_state test_mapper_cell_types test_mapper_tangled test_mapper_vectors
     test_mapper_scene test_mapper_scale test_mapper_image test_mapper_display test_mapper_eight_bit)
-  set_tests_properties(SanitizedMapperBuild PROPERTIES LABELS vtk SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 2400)
+  set_tests_properties(SanitizedMapperBuild PROPERTIES LABELS vtk SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 2400
+    FIXTURES_REQUIRED vfray_sanitized_build)
 endif()
 
 # Regression images (vtkRegressionTestImage) against Testing/Data/Baseline/, and the check
