@@ -84,7 +84,7 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
     vfray_add_x_test(vfray-mappers.small COMMAND ${VFRAY_PYTHON}
       ${CMAKE_CURRENT_SOURCE_DIR}/test_mappers.py $<TARGET_FILE:vfray-mappers>
       ${CMAKE_CURRENT_SOURCE_DIR}/bench_report.py ${CMAKE_CURRENT_BINARY_DIR}/vfray-mappers-small)
-    set_tests_properties(vfray-mappers.small PROPERTIES LABELS "vtk;python" TIMEOUT 120)
+    set_tests_properties(vfray-mappers.small PROPERTIES LABELS "vtk;python" TIMEOUT 240)
     # It runs and prints both displays' rows, the 8-bit one drawn in 8 bits.
     vfray_add_x_test(vfray-window.small COMMAND vfray-window --scene default --sizes 24,32 --frames 2 --warmup 1)
     set_tests_properties(vfray-window.small PROPERTIES LABELS vtk

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Quick test of the benchmark: vfray-mappers on a tiny window with one frame, then
-bench_report.py; checks that the CSV holds every mapper's rows and the report was written.
+bench_report.py; checks that the CSV holds every mapper's rows and the report was written,
+and that VF-Ray's Exact rays on the crater (without early termination) are within the
+mapper image tests' bound.
 
     test_mappers.py VFRAY_MAPPERS REPORT_PY OUT_DIR
 """
@@ -10,7 +12,7 @@ import os
 import subprocess
 import sys
 
-SCENES = ["cube", "transparent"]
+SCENES = ["cube", "transparent", "crater"]
 RESAMPLE = [8, 12]
 
 
@@ -40,6 +42,13 @@ def main():
         for r in mine:
             if not (float(r["rmse_rgba"]) < 1.0 and float(r["ms_median"]) > 0.0):
                 failures.append(f"{s}: implausible row {r}")
+    # The crater is made by VTK's filters, collapsed and inverted cells included: VF-Ray's
+    # Exact rays there without early termination (which cuts rays short on purpose) must
+    # meet the bound of the mapper's image tests (test_mapper_image).
+    for r in rows:
+        if (r["scene"] == "crater" and r["mapper"] == "vtkVFRayMapper" and r["mode"] == "Exact"
+                and r["measured"] == "rays" and r["et"] == "1" and not float(r["rmse_rgba"]) < 1e-5):
+            failures.append(f"crater: VF-Ray's Exact RMSE {r['rmse_rgba']} against the reference, not below 1e-5")
     for name in ("report.md", "error_vs_time.png", "slab.csv"):
         if not os.path.getsize(os.path.join(out, name)):
             failures.append(f"{name} is empty")

@@ -5,7 +5,8 @@
 //     [--mappers vfray,pt,bunyk,zsweep,resample] [--out DIR]
 // Scenes: bluntfin (skipped with a message where the data is not there), cshell (the
 // embedded default scene), cube (a linear field on the unit cube: analytic reference),
-// stiff and transparent (the C shell at unit distance 1e-3 and 1e3).
+// stiff and transparent (the C shell at unit distance 1e-3 and 1e3), and crater (the
+// wavelet with a ball cut out, through VTK's filters; not in the default list).
 // Mappers: vtkVFRayMapper for each backend that runs here, integration mode,
 // ImageSampleDistance 1 and 2 and early-termination threshold; VTK's projected tetra,
 // Bunyk ray caster (default and linear integrator), Z sweep, and resampling to images
@@ -28,10 +29,14 @@
 #include "ref_analytic.h"
 #include "ref_transfer.h"
 
+#include <vtkClipDataSet.h>
+#include <vtkDataSetTriangleFilter.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
 #include <vtkProjectedTetrahedraMapper.h>
+#include <vtkRTAnalyticSource.h>
 #include <vtkResampleToImage.h>
+#include <vtkSphere.h>
 #include <vtkUnstructuredGridLinearRayIntegrator.h>
 #include <vtkUnstructuredGridVolumeRayCastMapper.h>
 #include <vtkUnstructuredGridVolumeZSweepMapper.h>
@@ -157,6 +162,29 @@ BenchScene makeScene(const std::string& name)
     char u[32];
     std::snprintf(u, sizeof u, "%g", double(s.tf.unitDistance));
     s.what += u;
+  }
+  else if (name == "crater")
+  {
+    // Made the way a user's mesh would be, by VTK's filters rather than the library's
+    // generators: the wavelet with a ball cut out through its +z face, off the centre
+    // (vtkClipDataSet keeps where the ball's function is positive), tetrahedralized.
+    // Non-convex: rays that graze the rim leave the volume and enter it again.
+    vtkNew<vtkRTAnalyticSource> src;
+    src->SetWholeExtent(-16, 16, -16, 16, -16, 16);
+    vtkNew<vtkSphere> ball;
+    ball->SetCenter(4.0, 3.0, 12.0);
+    ball->SetRadius(9.0);
+    vtkNew<vtkClipDataSet> clip;
+    clip->SetInputConnection(src->GetOutputPort());
+    clip->SetClipFunction(ball);
+    vtkNew<vtkDataSetTriangleFilter> tets;
+    tets->SetInputConnection(clip->GetOutputPort());
+    tets->TetrahedraOnlyOn();
+    tets->Update();
+    s.grid = tets->GetOutput();
+    s.tf = rainbowOf(s.grid, 0.7f, 6.0f);
+    s.what = "the wavelet (33^3 points) with a ball cut out through one face (vtkClipDataSet, "
+             "vtkDataSetTriangleFilter; non-convex), rainbow, opacity 0.7, unit distance 6";
   }
   else if (name == "cube")
   {
