@@ -74,6 +74,38 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
   target_link_libraries(vfray-window PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk})
   target_compile_options(vfray-window PRIVATE ${VFRAY_WARNINGS})
   vtk_module_autoinit(TARGETS vfray-window MODULES ${_vfray_demo_vtk})
+  # vfray-mpi: one volume over several MPI ranks, each on its own device, composited by
+  # VTK's own classes (vtkPDistributedDataFilter, vtkCompositeRGBAPass); where VTK has them.
+  set(_vfray_mpi_vtk VTK::ParallelMPI VTK::FiltersParallel VTK::FiltersParallelDIY2 VTK::RenderingParallel VTK::IOImage)
+  set(_vfray_mpi ON)
+  foreach(_m IN LISTS _vfray_mpi_vtk)
+    if(NOT TARGET ${_m})
+      set(_vfray_mpi OFF)
+    endif()
+  endforeach()
+  if(_vfray_mpi)
+    add_executable(vfray-mpi vfray_mpi.cxx)
+    target_include_directories(vfray-mpi PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+    target_link_libraries(vfray-mpi PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk}
+      ${_vfray_mpi_vtk})
+    target_compile_options(vfray-mpi PRIVATE ${VFRAY_WARNINGS})
+    vtk_module_autoinit(TARGETS vfray-mpi MODULES ${_vfray_demo_vtk} ${_vfray_mpi_vtk})
+    find_program(VFRAY_MPIEXEC mpiexec)
+    if(BUILD_TESTING AND VFRAY_MPIEXEC)
+      # 2, 4 and 8 ranks against 1, every pixel off the silhouette within the
+      # compositing's rounding (mpi_ranks.sh says why): the C shell, and Blunt Fin x8,
+      # refined after the split (skipped without the data). All ranks of a test share its
+      # X server.
+      set(_vfray_mpi_args --size 128 --frames 2 --warmup 0 --threads 1)
+      vfray_add_x_test(vfray-mpi.ranks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh $<TARGET_FILE:vfray-mpi>
+        ${VFRAY_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/vfray-mpi-ranks "2 4 8" --scene default ${_vfray_mpi_args})
+      vfray_add_x_test(vfray-mpi.ranks.bluntfin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh
+        $<TARGET_FILE:vfray-mpi> ${VFRAY_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/vfray-mpi-ranks-bluntfin "4 8"
+        --scene bluntfin --bluntfin "${VFRAY_BLUNTFIN_DIR}" --refine 1 ${_vfray_mpi_args})
+      set_tests_properties(vfray-mpi.ranks vfray-mpi.ranks.bluntfin PROPERTIES LABELS vtk SKIP_RETURN_CODE 77
+        PROCESSORS 2 TIMEOUT 300)
+    endif()
+  endif()
   if(BUILD_TESTING)
     # It runs and prints its table (small and short; make demo runs it at 512x512).
     vfray_add_x_test(vfray-demo.small COMMAND vfray-demo --size 64 --frames 1 --vtk-frames 1
