@@ -63,6 +63,10 @@ vfray_env() {
   # The X server that own_xvfb.sh starts for each test that opens a window: this one
   # (first on PATH), with its keymaps.
   export VFRAY_XVFB_ARGS="-xkbdir $p/gl/xkb"
+  # Open MPI's launcher (vfray-mpi), moved from the prefix it was built for; its ranks
+  # started on this node alone (no ssh).
+  export PATH=$p/vtk/mpi/bin:$PATH OPAL_PREFIX=$p/vtk/mpi PMIX_PREFIX=$p/vtk/mpi/lib/x86_64-linux-gnu/pmix2
+  export OMPI_MCA_plm=isolated
 }
 
 vfray_xvfb() {

@@ -7,14 +7,14 @@
 #                                libraries they load
 #   part 2, .gpu-vtk/vtk.tar.xz: build-gpupack/ (cmake --preset gpu-pack: sm_90 only, no
 #                                plugin) without objects, the VTK libraries and the rest
-#                                that it loads, Blunt Fin
+#                                that it loads, Open MPI's launcher, Blunt Fin
 # Neither holds the C library (the machine's is newer and must be used); the compiler's
 # runtime (libstdc++, libgcc_s, libgomp) goes in base/, used only where the machine lacks
 # it; nor the CUDA driver, which is the machine's.
 #   usage: Testing/Benchmarks/gpu_pack.sh STEP...   (build pack check; pack-gl, pack-vtk: one part)
 #   check: unpacks both parts into a bare root (the C library, libstdc++ and /bin/sh
 #   only), resolves every library of every program there (ld.so --list) and runs Xvfb,
-#   a mapper test and vfray-demo in it.
+#   a mapper test, vfray-demo and vfray-mpi on 2 ranks in it.
 set -eu
 cd "$(dirname "$0")/../.."
 B=build-gpupack
@@ -63,6 +63,22 @@ pack_gl() {
   echo "part 1: $(du -b "$GL/gl.tar.xz" | cut -f1) bytes ($(du -sb "$s/gl" | cut -f1) unpacked)"
 }
 
+# pack_mpi DEST: Open MPI's launcher for vfray-mpi in DEST/mpi, laid out as under the
+# prefix /usr it was built for (OPAL_PREFIX and PMIX_PREFIX move it: gpu_env.sh):
+# orterun as mpiexec, Open MPI's and PMIx's plugins, which they load by name so that no
+# closure finds them, and their help texts; the libraries those load in DEST/lib.
+pack_mpi() {
+  local m=$1/mpi o=lib/x86_64-linux-gnu
+  mkdir -p "$m/bin" "$m/$o/openmpi/lib" "$m/$o/pmix2/lib" "$m/share"
+  cp /usr/bin/orterun "$m/bin/mpiexec"
+  cp /usr/bin/orted "$m/bin/"
+  cp -r "$MULTIARCH/openmpi/lib/openmpi3" "$m/$o/openmpi/lib/"
+  cp -r "$MULTIARCH/pmix2/lib/pmix" "$m/$o/pmix2/lib/"
+  cp -r "$MULTIARCH/pmix2/share" "$m/$o/pmix2/"
+  cp -r /usr/share/openmpi "$m/share/"
+  closure "$1" /tmp/vfray-pack-gl/gl "$m"/bin/* "$m/$o"/openmpi/lib/openmpi3/*.so "$m/$o"/pmix2/lib/pmix/*.so
+}
+
 pack_vtk() {
   local s=/tmp/vfray-pack-vtk elves
   [ -d "$B" ] || { echo "gpu_pack: no $B (step build first)" >&2; return 1; }
@@ -70,6 +86,7 @@ pack_vtk() {
   rm -rf "$s" && mkdir -p "$s/vtk"
   mapfile -t elves < <(build_elves)
   closure "$s/vtk" /tmp/vfray-pack-gl/gl "${elves[@]}"
+  pack_mpi "$s/vtk"
   cp -r ../shared/data/bluntfin "$s/vtk/bluntfin"
   # The Delaunay cube's mesh, which needs SciPy and VTK's Python modules to make.
   /usr/bin/python3 Testing/Tools/delaunay_cube.py "$B/Testing/Tools/delaunay_cube.vtu" > /dev/null
@@ -133,6 +150,11 @@ check() {
   $run /work/main/$B/Testing/Mapper/TestVFRayMapperRegression Default -V /work/main/Testing/Data/Baseline/TestVFRayMapperDefault.png -T /tmp || rc=1
   $run /work/main/$B/Testing/Mapper/test_mapper_image --gtest_filter='*WaveletSquare*' || rc=1
   $run /work/main/$B/Testing/Benchmarks/vfray-demo --size 64 --frames 1 --vtk-frames 1 --out /tmp/demo || rc=1
+  # The carried launcher, as gpu_env.sh sets it up (HOME: PMIx looks there first).
+  $run HOME=/tmp OPAL_PREFIX=/opt/vfray/vtk/mpi PMIX_PREFIX=/opt/vfray/vtk/mpi/lib/x86_64-linux-gnu/pmix2 \
+    OMPI_MCA_plm=isolated OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl \
+    /opt/vfray/vtk/mpi/bin/mpiexec --oversubscribe -n 2 /work/main/$B/Testing/Benchmarks/vfray-mpi --scene default \
+    --size 64 --frames 1 --warmup 0 --threads 1 || rc=1
   kill $xvfb
   [ $missing = 0 ] && [ $rc = 0 ] && echo "bare root: all passed"
   return $((missing | rc))

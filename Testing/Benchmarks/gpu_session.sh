@@ -7,7 +7,7 @@
 # but the summary in $OUT/logs.tgz).
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
-#          records threads firstframe; with the VTK build: vtktests)
+#          records threads firstframe; with the VTK build: vtktests vtkmpi)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried; `unpack`
 # without its tests) and any of `vtkdemo vtkbench vtkwindow`, which run the programs of
@@ -376,6 +376,29 @@ for step in "$@"; do
           --bluntfin /work/shared/data/bluntfin --frames 50 --warmup 5 > "$OUT/window-$vendor.log" 2>&1
         say "vfray-window ($vendor GLX) rc $?"
         tee -a "$SUMMARY" < "$OUT/window-$vendor.log"
+      done
+      ;;
+    vtkmpi)
+      # vfray-mpi on 1 rank and on 2 and 4 (as many as the devices allow), each rank on
+      # its own device (DeviceIndex Auto: the local rank), Blunt Fin refined x64 and x512
+      # (MPI_REFINE "2 3"), at 2048x2048 (MPI_SIZE), each image against 1 rank's.
+      phase vtkmpi
+      vtk_ready
+      nvidia-smi -L | tee -a "$SUMMARY"
+      devices=$(nvidia-smi -L | grep -c "^GPU")
+      export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl
+      for refine in ${MPI_REFINE:-2 3}; do
+        for n in ${MPI_RANKS:-1 2 4}; do
+          [ "$n" -le "$devices" ] || { say "-- $n ranks: $devices device(s), skipped"; continue; }
+          log=$OUT/mpi-refine$refine-ranks$n
+          against=()
+          [ "$n" -gt 1 ] && against=(--compare "$OUT/mpi-refine$refine-ranks1.png")
+          mpiexec --oversubscribe -n "$n" /work/main/build-gpupack/Testing/Benchmarks/vfray-mpi \
+            --bluntfin /work/shared/data/bluntfin --refine "$refine" --size "${MPI_SIZE:-2048}" --frames 20 --warmup 3 \
+            --backend cuda --threads $(($(nproc) / n)) --image "$log.png" "${against[@]}" > "$log.log" 2>&1
+          say "-- $n rank(s), refine $refine: rc $?"
+          grep -E "^(vfray-mpi|rank|tets in all|against)" "$log.log" | tee -a "$SUMMARY"
+        done
       done
       ;;
     *)
