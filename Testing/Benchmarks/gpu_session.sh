@@ -382,6 +382,7 @@ for step in "$@"; do
       # vfray-mpi on 1 rank and on 2 and 4 (as many as the devices allow), each rank on
       # its own device (DeviceIndex Auto: the local rank), Blunt Fin refined x64 and x512
       # (MPI_REFINE "2 3"), at 2048x2048 (MPI_SIZE), each image against 1 rank's.
+      # MPI_SHARE=1 lets ranks share the devices (a check of the step on one GPU).
       phase vtkmpi
       vtk_ready
       nvidia-smi -L | tee -a "$SUMMARY"
@@ -389,7 +390,7 @@ for step in "$@"; do
       export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl
       for refine in ${MPI_REFINE:-2 3}; do
         for n in ${MPI_RANKS:-1 2 4}; do
-          [ "$n" -le "$devices" ] || { say "-- $n ranks: $devices device(s), skipped"; continue; }
+          [ "$n" -le "$devices" ] || [ -n "${MPI_SHARE:-}" ] || { say "-- $n ranks: $devices device(s), skipped"; continue; }
           log=$OUT/mpi-refine$refine-ranks$n
           against=()
           [ "$n" -gt 1 ] && against=(--compare "$OUT/mpi-refine$refine-ranks1.png")
