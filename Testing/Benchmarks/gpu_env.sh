@@ -65,8 +65,10 @@ vfray_env() {
   export VFRAY_XVFB_ARGS="-xkbdir $p/gl/xkb"
   # Open MPI's launcher (vfray-mpi), moved from the prefix it was built for; its ranks
   # started on this node alone (no ssh).
-  export PATH=$p/vtk/mpi/bin:$PATH OPAL_PREFIX=$p/vtk/mpi PMIX_PREFIX=$p/vtk/mpi/lib/x86_64-linux-gnu/pmix2
-  export OMPI_MCA_plm=isolated
+  local pmix=$p/vtk/mpi/lib/x86_64-linux-gnu/pmix2
+  export PATH=$p/vtk/mpi/bin:$PATH OPAL_PREFIX=$p/vtk/mpi PMIX_PREFIX=$pmix
+  # PMIx takes its plugins' and help texts' folders from the prefix it was built with.
+  export PMIX_PKGLIBDIR=$pmix/lib/pmix PMIX_PKGDATADIR=$pmix/share/pmix OMPI_MCA_plm=isolated
 }
 
 vfray_xvfb() {

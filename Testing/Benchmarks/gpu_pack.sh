@@ -64,7 +64,8 @@ pack_gl() {
 }
 
 # pack_mpi DEST: Open MPI's launcher for vfray-mpi in DEST/mpi, laid out as under the
-# prefix /usr it was built for (OPAL_PREFIX and PMIX_PREFIX move it: gpu_env.sh):
+# prefix /usr it was built for (OPAL_PREFIX and PMIx's folder variables move it:
+# gpu_env.sh):
 # orterun as mpiexec, Open MPI's and PMIx's plugins, which they load by name so that no
 # closure finds them, and their help texts; the libraries those load in DEST/lib.
 pack_mpi() {
@@ -151,8 +152,9 @@ check() {
   $run /work/main/$B/Testing/Mapper/test_mapper_image --gtest_filter='*WaveletSquare*' || rc=1
   $run /work/main/$B/Testing/Benchmarks/vfray-demo --size 64 --frames 1 --vtk-frames 1 --out /tmp/demo || rc=1
   # The carried launcher, as gpu_env.sh sets it up (HOME: PMIx looks there first).
-  $run HOME=/tmp OPAL_PREFIX=/opt/vfray/vtk/mpi PMIX_PREFIX=/opt/vfray/vtk/mpi/lib/x86_64-linux-gnu/pmix2 \
-    OMPI_MCA_plm=isolated OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl \
+  local pmix=/opt/vfray/vtk/mpi/lib/x86_64-linux-gnu/pmix2
+  $run HOME=/tmp OPAL_PREFIX=/opt/vfray/vtk/mpi PMIX_PREFIX=$pmix PMIX_PKGLIBDIR=$pmix/lib/pmix \
+    PMIX_PKGDATADIR=$pmix/share/pmix OMPI_MCA_plm=isolated OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl \
     /opt/vfray/vtk/mpi/bin/mpiexec --oversubscribe -n 2 /work/main/$B/Testing/Benchmarks/vfray-mpi --scene default \
     --size 64 --frames 1 --warmup 0 --threads 1 || rc=1
   kill $xvfb
