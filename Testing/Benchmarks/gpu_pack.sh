@@ -64,10 +64,10 @@ pack_gl() {
 }
 
 # pack_mpi DEST: Open MPI's launcher for vfray-mpi in DEST/mpi, laid out as under the
-# prefix /usr it was built for (OPAL_PREFIX and PMIx's folder variables move it:
-# gpu_env.sh):
-# orterun as mpiexec, Open MPI's and PMIx's plugins, which they load by name so that no
-# closure finds them, and their help texts; the libraries those load in DEST/lib.
+# prefix /usr it was built for (OPAL_PREFIX and PMIx's folder variables move it, in
+# gpu_env.sh): orterun as mpiexec, Open MPI's and PMIx's plugins, which they load by name
+# so that no closure finds them, and their help texts; the libraries those load in
+# DEST/lib.
 pack_mpi() {
   local m=$1/mpi o=lib/x86_64-linux-gnu
   mkdir -p "$m/bin" "$m/$o/openmpi/lib" "$m/$o/pmix2/lib" "$m/share"
