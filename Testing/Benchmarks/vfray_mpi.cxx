@@ -29,9 +29,7 @@
 #include "vfray/generate.h"
 
 #include <vtkCameraPass.h>
-#include <vtkCellArray.h>
 #include <vtkCompositeRGBAPass.h>
-#include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
 #include <vtkLightsPass.h>
 #include <vtkMPIController.h>
@@ -93,32 +91,6 @@ Args parse(int argc, char** argv)
   return a;
 }
 
-/// A HostMesh as a grid of tets with point scalars `name`, the cells in one array.
-vtkSmartPointer<vtkUnstructuredGrid> tetGrid(const vfray::HostMesh& m, const char* name)
-{
-  vtkNew<vtkPoints> pts;
-  pts->SetDataTypeToFloat();
-  pts->SetNumberOfPoints(vtkIdType(m.numPoints()));
-  std::copy(m.points.begin(), m.points.end(), static_cast<float*>(pts->GetVoidPointer(0)));
-  vtkNew<vtkFloatArray> s;
-  s->SetName(name);
-  s->SetNumberOfTuples(vtkIdType(m.numPoints()));
-  std::copy(m.scalars.begin(), m.scalars.end(), s->GetPointer(0));
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfTuples(vtkIdType(m.numTets() + 1));
-  for (std::size_t t = 0; t <= m.numTets(); ++t)
-    offsets->SetValue(vtkIdType(t), vtkIdType(4 * t));
-  connectivity->SetNumberOfTuples(vtkIdType(m.tets.size()));
-  std::copy(m.tets.begin(), m.tets.end(), connectivity->GetPointer(0));
-  vtkNew<vtkCellArray> cells;
-  cells->SetData(offsets, connectivity);
-  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  g->SetPoints(pts);
-  g->GetPointData()->SetScalars(s);
-  g->SetCells(VTK_TETRA, cells);
-  return g;
-}
-
 /// The piece's tets (a cut cell comes as tets) with its point scalars `name`, without
 /// those that repeat a point, refined `times` times.
 vtkSmartPointer<vtkUnstructuredGrid> refined(vtkUnstructuredGrid* piece, const char* name, int times)
@@ -144,7 +116,7 @@ vtkSmartPointer<vtkUnstructuredGrid> refined(vtkUnstructuredGrid* piece, const c
   m.tets = std::move(kept);
   for (int k = 0; k < times; ++k)
     m = vfray::refine8(m);
-  return tetGrid(m, name);
+  return gridOf(m, name);
 }
 
 /// Reads an RGB(A) PNG into 8-bit RGB triples.
@@ -202,7 +174,7 @@ int main(int argc, char** argv)
       mine.tets =
         std::vector<int64_t>(mine.tets.begin() + std::ptrdiff_t(4 * (n * std::size_t(rank) / std::size_t(ranks))),
           mine.tets.begin() + std::ptrdiff_t(4 * (n * std::size_t(rank + 1) / std::size_t(ranks))));
-      vtkSmartPointer<vtkUnstructuredGrid> share = tetGrid(mine, scalars);
+      vtkSmartPointer<vtkUnstructuredGrid> share = gridOf(mine, scalars);
       tree->SetController(mpi);
       tree->SetNumberOfRegionsOrLess(ranks);
       tree->SetNumberOfRegionsOrMore(ranks);

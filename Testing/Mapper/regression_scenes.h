@@ -9,6 +9,7 @@
 
 #include <vtkActor.h>
 #include <vtkCellType.h>
+#include <vtkIdTypeArray.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkSphereSource.h>
@@ -52,29 +53,32 @@ struct RegressionScene
   float sampleDistance = 1.0f; ///< the mapper's ImageSampleDistance
 };
 
-/// A vfray::HostMesh as a vtkUnstructuredGrid of tets with point scalars "s".
-inline vtkSmartPointer<vtkUnstructuredGrid> gridOf(const vfray::HostMesh& m)
+/// A vfray::HostMesh as a vtkUnstructuredGrid of tets with point scalars `name`, its
+/// cells in one array.
+inline vtkSmartPointer<vtkUnstructuredGrid> gridOf(const vfray::HostMesh& m, const char* name = "s")
 {
+  if (m.scalars.size() != m.numPoints())
+    throw std::invalid_argument("gridOf: the mesh has no scalar for every point");
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToFloat();
   pts->SetNumberOfPoints(vtkIdType(m.numPoints()));
+  std::copy(m.points.begin(), m.points.end(), static_cast<float*>(pts->GetVoidPointer(0)));
   vtkNew<vtkFloatArray> s;
-  s->SetName("s");
+  s->SetName(name);
   s->SetNumberOfTuples(vtkIdType(m.numPoints()));
-  for (std::size_t i = 0; i < m.numPoints(); ++i)
-  {
-    pts->SetPoint(vtkIdType(i), m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]);
-    s->SetValue(vtkIdType(i), m.scalars[i]);
-  }
+  std::copy(m.scalars.begin(), m.scalars.end(), s->GetPointer(0));
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfTuples(vtkIdType(m.numTets() + 1));
+  for (std::size_t t = 0; t <= m.numTets(); ++t)
+    offsets->SetValue(vtkIdType(t), vtkIdType(4 * t));
+  connectivity->SetNumberOfTuples(vtkIdType(m.tets.size()));
+  std::copy(m.tets.begin(), m.tets.end(), connectivity->GetPointer(0));
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, connectivity);
   auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
   g->SetPoints(pts);
   g->GetPointData()->SetScalars(s);
-  g->Allocate(vtkIdType(m.numTets()));
-  for (std::size_t t = 0; t < m.numTets(); ++t)
-  {
-    const vtkIdType ids[4] = { m.tets[4 * t], m.tets[4 * t + 1], m.tets[4 * t + 2], m.tets[4 * t + 3] };
-    g->InsertNextCell(VTK_TETRA, 4, ids);
-  }
+  g->SetCells(VTK_TETRA, cells);
   return g;
 }
 
