@@ -85,7 +85,8 @@ if(TARGET VFRay::vtkVFRayMapper AND TARGET VTK::RenderingVolumeOpenGL2)
   endforeach()
   if(_vfray_mpi)
     add_executable(vfray-mpi vfray_mpi.cxx)
-    target_include_directories(vfray-mpi PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper)
+    # The mapper's tests' scenes, and its private input conversion (mapper_input.h).
+    target_include_directories(vfray-mpi PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Mapper ${PROJECT_SOURCE_DIR}/vtkVFRayMapper)
     target_link_libraries(vfray-mpi PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference ${_vfray_demo_vtk}
       ${_vfray_mpi_vtk})
     target_compile_options(vfray-mpi PRIVATE ${VFRAY_WARNINGS})

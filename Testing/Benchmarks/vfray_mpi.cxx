@@ -22,6 +22,7 @@
 // scene's data.
 #include "bench_args.h"
 #include "bench_window.h"
+#include "mapper_input.h"
 #include "regression_scenes.h"
 
 #include "vfray/backend.h"
@@ -42,7 +43,6 @@
 #include <vtkRenderPassCollection.h>
 #include <vtkSequencePass.h>
 #include <vtkTranslucentPass.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkVolumetricPass.h>
 
 #include <mpi.h>
@@ -91,29 +91,15 @@ Args parse(int argc, char** argv)
   return a;
 }
 
-/// The piece's tets (a cut cell comes as tets) with its point scalars `name`, without
-/// those that repeat a point, refined `times` times.
+/// The piece through the mapper's own conversion (convertInput: cut cells split into
+/// tets, tets that repeat a point left out, as the cut leaves some; refining those would
+/// make faces shared by four tets), with its point scalars `name`, refined `times` times.
 vtkSmartPointer<vtkUnstructuredGrid> refined(vtkUnstructuredGrid* piece, const char* name, int times)
 {
-  piece->GetPointData()->SetActiveScalars(name);
-  if (!piece->GetPointData()->GetScalars())
+  vtkDataArray* s = piece->GetPointData()->GetArray(name);
+  if (!s)
     throw std::runtime_error(std::string("the piece lost its point scalars '") + name + "'");
-  for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
-    if (piece->GetCellType(c) != VTK_TETRA)
-      throw std::runtime_error(
-        "the piece holds a cell other than a tetrahedron (type " + std::to_string(piece->GetCellType(c)) + ")");
-  vfray::HostMesh m = hostMesh(piece);
-  // The cut leaves tets that repeat a point (no volume; the mapper leaves them out): they
-  // go before the refinement, whose pieces of them would share faces with their neighbours'.
-  std::vector<int64_t> kept;
-  kept.reserve(m.tets.size());
-  for (std::size_t t = 0; t < m.numTets(); ++t)
-  {
-    const int64_t* v = &m.tets[4 * t];
-    if (v[0] != v[1] && v[0] != v[2] && v[0] != v[3] && v[1] != v[2] && v[1] != v[3] && v[2] != v[3])
-      kept.insert(kept.end(), v, v + 4);
-  }
-  m.tets = std::move(kept);
+  vfray::HostMesh m = vtkvfray::convertInput(piece, s, false, 0, [](double) {});
   for (int k = 0; k < times; ++k)
     m = vfray::refine8(m);
   return gridOf(m, name);
@@ -202,12 +188,10 @@ int main(int argc, char** argv)
       split->UseExplicitCutsOn();
       split->SetExplicitCuts(regions); // region r to rank r
       split->SetBoundaryModeToSplitBoundaryCells();
-      // The cut cells come as wedges, pyramids and the like: tets again.
-      vtkNew<vtkDataSetTriangleFilter> tets;
-      tets->SetInputConnection(split->GetOutputPort());
-      tets->TetrahedraOnlyOn();
-      tets->Update();
-      piece = tets->GetOutput();
+      split->Update();
+      piece = vtkUnstructuredGrid::SafeDownCast(split->GetOutputDataObject(0));
+      if (!piece)
+        throw std::runtime_error("the redistribution gave no unstructured grid");
     }
     const auto t0 = std::chrono::steady_clock::now();
     vtkSmartPointer<vtkUnstructuredGrid> grid = refined(piece, scalars, a.refine);
@@ -279,25 +263,25 @@ int main(int argc, char** argv)
     const double firstMs = frame(0.0);
     for (int f = 0; f < a.warmup; ++f)
       frame(f % 2 ? -0.5 : 0.5);
-    std::vector<double> ms, rayCast;
+    std::vector<double> ms, rayCast, device;
     for (int f = 0; f < a.frames; ++f)
     {
       ms.push_back(frame(f % 2 ? -0.5 : 0.5));
       rayCast.push_back(mapper->GetLastRayCastTimeMs());
+      device.push_back(mapper->GetLastDeviceTimeMs());
     }
     // Back to the starting view for the image: each run of turns alternates +0.5, -0.5.
     frame(-0.5 * (a.warmup % 2 + a.frames % 2));
 
-    // Per rank: drawn by, device, local rank, tets, ray casting, refinement.
+    // Per rank: drawn by, device, local rank, tets, ray casting, conversion and refinement,
+    // the kernels' device time.
     char host[64] = {};
     gethostname(host, sizeof host - 1);
     const double mine[7] = { double(mapper->GetActiveBackend()), double(mapper->GetActiveDevice()),
       double(vfray::launcherLocalRank()), double(grid->GetNumberOfCells()), bench::median(rayCast), refineMs,
-      double(mapper->GetLastDeviceTimeMs()) };
+      bench::median(device) };
     std::vector<double> all(7 * std::size_t(ranks));
     mpi->Gather(mine, all.data(), 7, 0);
-    int drew = mapper->GetActiveBackend() >= 0 ? 1 : 0, allDrew = 0;
-    mpi->Reduce(&drew, &allDrew, 1, vtkCommunicator::MIN_OP, 0);
 
     if (rank == 0)
     {
@@ -307,12 +291,14 @@ int main(int argc, char** argv)
                               : "the embedded C shell, rainbow, opacity 0.6, unit distance 0.2",
         1 << (3 * a.refine), a.refine, ranks, host, a.size, a.size, a.backend.c_str(), a.threads);
       double tets = 0.0;
+      bool allDrew = true;
       for (int r = 0; r < ranks; ++r)
       {
         const double* v = &all[7 * std::size_t(r)];
         tets += v[3];
+        allDrew = allDrew && v[0] >= 0;
         std::printf("rank %d: drawn by %s, device %d, local rank %d, %.0f tets, ray casting %.3f ms (device %.3f), "
-                    "refinement %.0f ms\n",
+                    "conversion and refinement %.0f ms\n",
           r, v[0] >= 0 ? vtkVFRayMapper::GetBackendAsString(int(v[0])) : "nothing", int(v[1]), int(v[2]), v[3], v[4],
           v[6], v[5]);
       }
