@@ -385,8 +385,9 @@ for step in "$@"; do
       # MPI_SHARE=1 lets ranks share the devices (a check of the step on one GPU).
       phase vtkmpi
       vtk_ready
-      nvidia-smi -L | tee -a "$SUMMARY"
-      devices=$(nvidia-smi -L | grep -c "^GPU")
+      gpus=$(nvidia-smi -L)
+      say "$gpus"
+      devices=$(grep -c "^GPU" <<< "$gpus")
       export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HWLOC_COMPONENTS=-gl
       for refine in ${MPI_REFINE:-2 3}; do
         for n in ${MPI_RANKS:-1 2 4}; do
