@@ -32,11 +32,14 @@ function(vfray_image_test_executable name)
   target_compile_options(${name} PRIVATE ${VFRAY_WARNINGS})
 endfunction()
 
-# Image tests, on OpenMP and again on the device with each schedule.
+# Image tests, on OpenMP with each schedule (the face schedule's as "face.") and again on
+# the device with each schedule.
 set(VFRAY_IMAGE_TESTS test_render test_scale test_tangled test_fuzz test_stiff test_transparent test_cell_scalars test_specialise test_footprint test_grid_layout)
 foreach(name IN LISTS VFRAY_IMAGE_TESTS)
   vfray_image_test_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_PREFIX "face." PROPERTIES LABELS core
+    ENVIRONMENT "VFRAY_TEST_SCHEDULE=face")
   if(VFRAY_HAVE_CUDA)
     foreach(variant IN LISTS VFRAY_GPU_VARIANTS)
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${variant}."
@@ -44,10 +47,6 @@ foreach(name IN LISTS VFRAY_IMAGE_TESTS)
     endforeach()
   endif()
 endforeach()
-
-# The fuzz cases again on OpenMP's face schedule (the GPU variants run both schedules).
-gtest_discover_tests(test_fuzz DISCOVERY_TIMEOUT 30 TEST_PREFIX "face." PROPERTIES LABELS core
-  ENVIRONMENT "VFRAY_TEST_SCHEDULE=face")
 
 # The image a frame gives back (float or 8-bit), on OpenMP and on the device with each
 # schedule; its comparison of the CUDA backend's bytes with OpenMP's skips on OpenMP.

@@ -258,13 +258,15 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 
 /// The face schedule's last pass for one pixel: sorts its segments (in place) and
 /// composites them front to back after the eye's own segment, stopping where
-/// tracePixel would (S: the eye's own segment). A ray through a vertex or an edge
-/// shared by boundary faces of several planes, or from an eye on a boundary face,
-/// enters through several faces at one point and so has the same piece more than once;
-/// tracePixel integrates only what lies beyond its cursor. Here a piece that lies mostly
-/// before the end of those already composited is such a copy and is left out: in exact
-/// arithmetic pieces are the same or disjoint, so the half is a margin for rounding
-/// either way (a copy a little longer, a re-entry a little before the last exit).
+/// tracePixel would (S: the eye's own segment). Like tracePixel, it integrates each
+/// stretch of the ray once, up to a cursor: a piece wholly before the cursor is left
+/// out (a copy of one composited already: a ray through a vertex or an edge shared by
+/// boundary faces of several planes, or from an eye on a boundary face, enters through
+/// several faces at one point); a piece wholly past it is composited as it is; a piece
+/// that begins before the cursor and ends past it is traced again from its entry,
+/// integrating only past the cursor, as tracePixel traces every entry. Such pieces are
+/// the layers of a tangled mesh that pass through each other (the cut faces of
+/// folds), and copies a little longer by rounding.
 template <class S>
 VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count, glm::vec4& rgba,
   float& depth, uint32_t& steps, bool& truncated)
@@ -278,7 +280,6 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   const bool fromEye = F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st);
   if (fromEye)
     depth = 0.0f;
-  float cursor = fromEye ? st.tCursor : -INFINITY;
   for (int k = 0; k < count && !st.done; ++k)
   {
     const Segment& seg = segs[k];
@@ -289,13 +290,24 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
     if ((S::depth(F.trace.depth) && seg.t >= st.tFar) ||
       (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
       break;
-    // What the piece integrated starts at 0 where its entry lies behind a parallel
-    // view's plane.
-    const float start = math::max(seg.t, 0.0f);
-    if (start < cursor && cursor - start >= 0.5f * (seg.tEnd - start))
+    if (seg.tEnd <= st.tCursor)
       continue; // a copy of a piece composited already
-    st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
-    cursor = math::max(cursor, seg.tEnd);
+    // What the piece integrated starts at 0 where its entry lies behind a parallel
+    // view's plane (st.tCursor starts there too).
+    if (math::max(seg.t, 0.0f) >= st.tCursor)
+    {
+      st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
+      st.tCursor = seg.tEnd;
+      continue;
+    }
+    const BoundaryFace& b = F.trace.mesh.topo.boundary[seg.face];
+    CrossFace face;
+    float t, s;
+    if (compactBoundaryEntry(F.trace.mesh, r, b, face, t, s))
+    {
+      CompactFetch fetch;
+      traceFrom<S>(F.trace, r, b.tet, face, t, s, st, fetch);
+    }
   }
   rgba = st.acc.rgba();
   depth *= F.trace.lengthScale;
