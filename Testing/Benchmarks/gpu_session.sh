@@ -7,7 +7,7 @@
 # but the summary in $OUT/logs.tgz).
 #   usage: Testing/Benchmarks/gpu_session.sh STEP...  (build test gputest faults bench key
 #          large sanitize modes transparent cache savings uploads copyback profile ablation billion
-#          records threads firstframe; with the VTK build: vtktests vtkmpi)
+#          records threads firstframe sanitizers; with the VTK build: vtktests vtkmpi)
 # With the VTK build of gpu_pack.sh (README.md#the-vtk-build-on-the-gpu-machine), in two
 # calls on one machine: `gl` (part 1 carried), then `vtk` (part 2 carried; `unpack`
 # without its tests) and any of `vtkdemo vtkbench vtkwindow`, which run the programs of
@@ -16,7 +16,8 @@ set -u
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
 B=${VFRAY_BUILD:-$PWD/build-gpu} # the VTK build of gpu_pack.sh: VFRAY_BUILD=/work/main/build-gpupack
-D=$PWD/.data
+SRC=$PWD
+D=$SRC/.data
 BENCH=$B/Testing/Benchmarks/vfray-bench
 SUMMARY=$OUT/summary.txt
 say() { echo "$*" | tee -a "$SUMMARY"; }
@@ -101,6 +102,16 @@ for step in "$@"; do
           done
         done
       done
+      ;;
+    sanitizers)
+      # Every test of the gpu label under each of compute-sanitizer's tools (memcheck,
+      # racecheck, synccheck, initcheck; TOOLS overrides the list), several at a time.
+      phase sanitizers
+      (cd "$B" && VFRAY_BLUNTFIN_SNAPSHOT=$D/bf256.vfs VFRAY_DELAUNAY_SNAPSHOT=$D/delaunay_cube.vfs \
+        python3 "$SRC/Testing/Benchmarks/sanitize_tests.py" . "$OUT/sanitizers" --jobs "${SANITIZE_JOBS:-12}" \
+        --tools "${TOOLS:-memcheck,racecheck,synccheck,initcheck}") > "$OUT/sanitizers.log" 2>&1
+      say "sanitizers: rc $?"
+      tee -a "$SUMMARY" < "$OUT/sanitizers.log"
       ;;
     faults)
       # Device faults (test_device_faults, which runs alone), and the fuzz cases under

@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Runs every test of a ctest label under each of compute-sanitizer's tools.
+
+Each test (its command, environment and working directory as ctest lists them, `ctest
+--show-only=json-v1`) runs under `compute-sanitizer --tool TOOL`, several at a time. A
+run passes where the test itself passes (or skips with its skip code) and the tool
+reports no error. Prints a line per tool with its counts and every run that did not
+pass, and writes each run's output to OUTDIR/TOOL/TEST.log.
+
+The device-fault tests (DeviceFaults.*) make CUDA calls fail on purpose, so their runs
+leave the CUDA API errors out of the report (--report-api-errors no); every other run
+reports them, and the library's own check of each call fails the test anyway.
+
+Usage: sanitize_tests.py BUILD OUTDIR [--label gpu] [--tools memcheck,racecheck,...]
+       [--jobs N] [--timeout S] [--regex PATTERN]
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+TOOLS = ('memcheck', 'racecheck', 'synccheck', 'initcheck')
+SUMMARY = re.compile(r'========= (ERROR|RACECHECK) SUMMARY: (\d+) (errors?|hazards?)')
+
+
+def tests_of(build, label, regex):
+    """The tests of `label` (and `regex`, where given) with what ctest runs them with."""
+    cmd = ['ctest', '--show-only=json-v1', '-L', label] + (['-R', regex] if regex else [])
+    listing = json.loads(subprocess.run(cmd, cwd=build, check=True, stdout=subprocess.PIPE, text=True).stdout)
+    tests = []
+    for t in listing['tests']:
+        props = {p['name']: p['value'] for p in t.get('properties', [])}
+        if 'command' not in t or props.get('DISABLED'):
+            continue
+        env = dict(os.environ)
+        for kv in props.get('ENVIRONMENT', []):
+            key, _, value = kv.partition('=')
+            env[key] = value
+        tests.append({'name': t['name'], 'command': t['command'], 'env': env,
+                      'cwd': props.get('WORKING_DIRECTORY', build),
+                      'skip_code': props.get('SKIP_RETURN_CODE'),
+                      'skip_regex': props.get('SKIP_REGULAR_EXPRESSION', [])})
+    return tests
+
+
+def run(test, tool, out, timeout):
+    """One test under one tool: (outcome, errors, seconds), its output in a log."""
+    cmd = ['compute-sanitizer', '--tool', tool, '--error-exitcode', '99']
+    if test['name'].startswith('DeviceFaults.'):
+        cmd += ['--report-api-errors', 'no']
+    cmd += test['command']
+    start = time.time()
+    try:
+        p = subprocess.run(cmd, cwd=test['cwd'], env=test['env'], timeout=timeout,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors='replace')
+        text, code = p.stdout, p.returncode
+    except subprocess.TimeoutExpired as e:
+        text, code = (e.stdout or b'').decode(errors='replace') if isinstance(e.stdout, bytes) else (e.stdout or ''), None
+    seconds = time.time() - start
+    with open(os.path.join(out, tool, test['name'] + '.log'), 'w') as f:
+        f.write(' '.join(cmd) + '\n' + text)
+    found = [int(m.group(2)) for m in SUMMARY.finditer(text)]
+    errors = sum(found)
+    if code is None:
+        return 'timeout', errors, seconds
+    if errors or code == 99:
+        return 'errors', errors, seconds
+    if not found:
+        return 'no summary', 0, seconds
+    if code == 0:
+        skipped = any(re.search(rx, text) for rx in test['skip_regex'])
+        return ('skipped' if skipped else 'passed'), 0, seconds
+    if test['skip_code'] is not None and code == int(test['skip_code']):
+        return 'skipped', 0, seconds
+    return 'failed (exit %d)' % code, 0, seconds
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('build')
+    ap.add_argument('out')
+    ap.add_argument('--label', default='gpu')
+    ap.add_argument('--tools', default=','.join(TOOLS))
+    ap.add_argument('--jobs', type=int, default=8)
+    ap.add_argument('--timeout', type=float, default=600)
+    ap.add_argument('--regex', default=None)
+    args = ap.parse_args()
+    build = os.path.abspath(args.build)
+    tests = tests_of(build, args.label, args.regex)
+    tools = args.tools.split(',')
+    all_passed = True
+    for tool in tools:
+        os.makedirs(os.path.join(args.out, tool), exist_ok=True)
+        start = time.time()
+        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+            results = list(pool.map(lambda t: (t['name'],) + run(t, tool, args.out, args.timeout), tests))
+        counts = {}
+        for _, outcome, _, _ in results:
+            counts[outcome] = counts.get(outcome, 0) + 1
+        errors = sum(r[2] for r in results)
+        print('%s: %d tests, %s, %d errors reported, %.0f s' % (
+            tool, len(results), ', '.join('%d %s' % (n, k) for k, n in sorted(counts.items())), errors,
+            time.time() - start), flush=True)
+        for name, outcome, n, seconds in results:
+            if outcome not in ('passed', 'skipped'):
+                all_passed = False
+                print('  %s: %s (%d errors, %.0f s)' % (name, outcome, n, seconds), flush=True)
+    return 0 if all_passed else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
