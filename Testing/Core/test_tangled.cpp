@@ -111,11 +111,11 @@ TEST(Tangled, FoldedGridAgainstReference)
       const vfref::ImageError e = vfray_test::compareWithReference(s); // no pixel lost
       std::printf(
         "split %d view (%g, %g): RMSE %.3g max %.3g\n", int(split), view.first, view.second, e.rmseRGBA, e.maxRGBA);
-      // Where layers overlap, the scalar is that of the interval reaching a point first
-      // here and of the cell whose segment begins first in the reference: both linear
-      // interpolants of one smooth field, apart by its interpolation error. Measured on
-      // OpenMP: RMSE up to 1.3e-4, max 6e-3.
-      EXPECT_LT(e.rmseRGBA, 5e-4);
-      EXPECT_LT(e.maxRGBA, 2e-2);
+      // Where layers overlap, both draw each point once with the scalar of the interval
+      // that reached it first (the reference chains its cells into intervals). Measured
+      // on OpenMP, both schedules: RMSE up to 1.5e-5, max 9.7e-4 (1.3e-4 and 6e-3 when
+      // the reference took the cell whose segment begins first).
+      EXPECT_LT(e.rmseRGBA, 1e-4);
+      EXPECT_LT(e.maxRGBA, 5e-3);
     }
 }

@@ -31,8 +31,9 @@ struct PixelResult
   int overlaps;
 };
 
-PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const TileBins& bins, int i,
-  int j, double tMax, double tolerance, std::vector<Segment>& segs)
+PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const int64_t* ids,
+  const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs, std::vector<int>& next,
+  std::vector<char>& hasPrev)
 {
   Vec3 origin, dir;
   cam.ray(i, j, origin, dir);
@@ -65,19 +66,62 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
       ++r.overlaps;
     reach = std::max(reach, s.tOut);
   }
+  // Where cells overlap, which one's scalar counts is a convention, the renderer's: the
+  // ray's overlapping parts are intervals, each a chain of cells one beginning where the
+  // one before ends (a face or, across a zero-volume tet, a point between them), taken
+  // in the order they are entered and each integrated only past what those before
+  // covered. Tets of interpenetrating layers begin where another ends only by chance.
+  const std::size_t n = segs.size();
+  next.assign(n, -1);
+  std::vector<char>& chained = hasPrev;
+  chained.assign(n, 0);
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    const double end = segs[a].tOut, eps = 1e-9 * std::max(1.0, std::fabs(end));
+    auto b = std::size_t(std::lower_bound(segs.begin() + std::ptrdiff_t(a) + 1, segs.end(), end - eps,
+                           [](const Segment& x, double t) { return x.tIn < t; }) -
+      segs.begin());
+    int best = -1, bestShared = -1;
+    for (; b < n && segs[b].tIn <= end + eps; ++b)
+    {
+      if (chained[b])
+        continue;
+      int shared = 0;
+      for (int u = 0; u < 4; ++u)
+        for (int v = 0; v < 4; ++v)
+          shared += ids[4 * std::size_t(tets.source[segs[a].tet]) + std::size_t(u)] ==
+              ids[4 * std::size_t(tets.source[segs[b].tet]) + std::size_t(v)]
+            ? 1
+            : 0;
+      if (shared > bestShared)
+      {
+        best = int(b);
+        bestShared = shared;
+      }
+    }
+    if (best >= 0)
+    {
+      next[a] = best;
+      chained[std::size_t(best)] = 1;
+    }
+  }
   RayAccum acc;
   double cursor = 0.0;
-  for (const Segment& s : segs)
+  for (std::size_t head = 0; head < n && acc.depth <= kOpaqueDepth; ++head)
   {
-    if (acc.depth > kOpaqueDepth)
-      break;
-    const double t0 = std::max(s.tIn, cursor);
-    if (!(s.tOut > t0))
+    if (chained[head])
       continue;
-    const double len = s.tOut - s.tIn;
-    const double s0 = t0 == s.tIn ? s.sIn : s.sIn + (s.sOut - s.sIn) * ((t0 - s.tIn) / len);
-    integrateStretch(tf, s0, s.sOut, s.tOut - t0, tolerance, acc);
-    cursor = s.tOut;
+    for (int k = int(head); k >= 0 && acc.depth <= kOpaqueDepth; k = next[std::size_t(k)])
+    {
+      const Segment& s = segs[std::size_t(k)];
+      const double t0 = std::max(s.tIn, cursor);
+      if (!(s.tOut > t0))
+        continue;
+      const double len = s.tOut - s.tIn;
+      const double s0 = t0 == s.tIn ? s.sIn : s.sIn + (s.sOut - s.sIn) * ((t0 - s.tIn) / len);
+      integrateStretch(tf, s0, s.sOut, s.tOut - t0, tolerance, acc);
+      cursor = s.tOut;
+    }
   }
   r.rgba[0] = acc.rgb[0];
   r.rgba[1] = acc.rgb[1];
@@ -113,11 +157,14 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
   for (int j = 0; j < H; ++j)
   {
     std::vector<Segment> segs;
+    std::vector<int> next;
+    std::vector<char> hasPrev;
     for (int i = 0; i < W; ++i)
     {
       const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
       const double tMax = farT ? (*farT)[p] : std::numeric_limits<double>::infinity();
-      const PixelResult r = renderPixel(cam, tf, tets, bins, i, j, tMax, opt.tolerance, segs);
+      const PixelResult r =
+        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, hasPrev);
       std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
       img.depth[p] = r.depth;
       img.segments[p] = r.segments;

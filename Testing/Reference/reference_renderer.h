@@ -7,7 +7,10 @@
 // the eye, parallel rays on the plane through the camera position, t >= 0 only);
 // piecewise-linear colour and opacity, clamped, tau = opacity / unitDistance; scalar
 // linear in each tet; zero-volume tets contribute nothing, inverted tets are valid;
-// premultiplied C = int c tau T dt, alpha = 1 - T(end); overlapping segments count once.
+// premultiplied C = int c tau T dt, alpha = 1 - T(end); overlapping segments count once:
+// where cells overlap, the ray's cells are chained into intervals (a cell beginning where
+// another ends, which cells of interpenetrating layers do only by chance), taken in the
+// order they are entered, each integrated past what those before covered.
 #pragma once
 
 #include "vfray/scene.h"
@@ -31,7 +34,7 @@ struct Image
   std::vector<int> segments; ///< number of tet segments of positive length per pixel
   /// Per pixel, the segments that begin before those sorted ahead of them end: where
   /// cells overlap along the ray, and the choice of scalar is a convention (the first
-  /// segment's here).
+  /// interval's, above).
   std::vector<int> overlaps;
 };
 
