@@ -281,6 +281,49 @@ TEST(Layout, ZeroVolumeTetKeepsConnectivity)
   EXPECT_EQ(L.stats.numBoundaryFaces, 6u);
 }
 
+// A flat tet between the two triangulations of one quad (a cell cut through its vertices
+// or along its edges leaves such pieces), one vertex a hair's breadth below the quad's
+// plane, as rounding the cut's new points to float leaves them: folded over all four
+// neighbours by the rounding alone, it is taken as of zero volume and no face is cut.
+// Lifted above the plane by as much it fills a gap and is kept; 0.05 below, its folds
+// are cells that overlap, and are cut.
+TEST(Layout, TetsFlatWithinRoundingFoldNothing)
+{
+  auto build = [](float lift) {
+    vfray::HostMesh m;
+    m.points = { 0, 0, 0, 1, 0, 0, 1, 1, lift, 0, 1, 0, 0.5f, 0.5f, 1, 0.5f, 0.5f, -1 };
+    m.scalars = { 0, 1, 2, 3, 4, 5 };
+    // Two tets above the quad (0, 1, 2, 3) split along 0-2, two below along 1-3, and the
+    // flat tet between them, its ids in the order that inverts it below the plane.
+    m.tets = { 0, 1, 2, 4, 0, 2, 3, 4, 0, 3, 1, 5, 1, 3, 2, 5, 0, 1, 3, 2 };
+    return vfray::buildLayout(vfray::arraysOf(m));
+  };
+  {
+    const vfray::Layout L = build(-1e-7f);
+    EXPECT_EQ(L.stats.numFoldedFaces, 0u);
+    EXPECT_EQ(L.stats.numZeroVolume, 1u);
+    EXPECT_TRUE(L.view().isZeroVolume(4));
+    EXPECT_EQ(L.stats.numReoriented, 0u);
+    EXPECT_EQ(L.stats.numFaces, 14u);
+    EXPECT_EQ(L.stats.numBoundaryFaces, 8u);
+    for (int f = 0; f < 4; ++f)
+      EXPECT_NE(L.conTet[4][f], vfray::kNoTet);
+  }
+  {
+    const vfray::Layout L = build(1e-7f);
+    EXPECT_EQ(L.stats.numFoldedFaces, 0u);
+    EXPECT_EQ(L.stats.numZeroVolume, 0u);
+    EXPECT_EQ(L.stats.numReoriented, 0u);
+  }
+  {
+    const vfray::Layout L = build(-0.05f);
+    EXPECT_EQ(L.stats.numFoldedFaces, 4u);
+    EXPECT_EQ(L.stats.numZeroVolume, 0u);
+    EXPECT_EQ(L.stats.numReoriented, 1u);
+    EXPECT_EQ(L.stats.numBoundaryFaces, 16u);
+  }
+}
+
 TEST(Layout, SameResultForAnyThreadCount)
 {
   const vfray::HostMesh m = vfray::refine8(grid(3, vfray::HexSplit::Five));

@@ -494,6 +494,56 @@ std::size_t orientZeroVolumeTets(Layout& L)
   return flipped;
 }
 
+/// A fold needs both its tets' sides. A tet flat within the rounding of its float
+/// coordinates has none: a flat piece of a cell cut through its vertices or along its
+/// edges, whose new points, rounded to float, leave it a hair's breadth inverted and
+/// folded over its neighbours (ParaView's ordered compositing clips the cells at its
+/// regions' planes so). Each such tet on a folded face (connectFaces lists them) is taken
+/// as of zero volume: it keeps its connectivity, is oriented away from a proper neighbour
+/// and contributes nothing. The folds left are those between two tets with sides.
+/// Returns how many tets were taken so; those flipped as inverted are no longer counted.
+std::size_t flattenRoundedFolds(Layout& L, const MeshArrays& m, std::vector<uint64_t>& folds)
+{
+  auto flat = [&](uint32_t t) {
+    const glm::ivec4& v = L.tetList[t];
+    double longest2 = 0.0, largest = 0.0;
+    const double det = orientation(L.vertList.data(), v, longest2);
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 3; ++c)
+        largest = std::max(largest, std::fabs(double(L.vertList[std::size_t(v[k])][c])));
+    return flatWithinRounding(det, longest2, largest);
+  };
+  std::vector<uint32_t> flattened;
+  for (const uint64_t p : folds)
+  {
+    const uint32_t t = uint32_t(p >> 2), u = L.conTet[t][int(p & 3)];
+    for (const uint32_t x : { t, u })
+      if (flat(x))
+        flattened.push_back(x);
+  }
+  if (flattened.empty())
+    return 0;
+  std::sort(flattened.begin(), flattened.end());
+  flattened.erase(std::unique(flattened.begin(), flattened.end()), flattened.end());
+  if (L.zeroVolume.empty())
+    L.zeroVolume.assign((L.tetList.size() + 31) / 32, 0u);
+  for (const uint32_t t : flattened)
+  {
+    L.zeroVolume[t >> 5] |= 1u << (t & 31);
+    // Flipped as inverted where its third id is the input's fourth.
+    if (int64_t(L.tetList[t].z) != m.tets[4 * std::size_t(t) + 2])
+      --L.stats.numReoriented;
+  }
+  const MeshView view = L.view();
+  folds.erase(std::remove_if(folds.begin(), folds.end(),
+                [&](uint64_t p) {
+                  const uint32_t t = uint32_t(p >> 2);
+                  return view.isZeroVolume(t) || view.isZeroVolume(L.conTet[t][int(p & 3)]);
+                }),
+    folds.end());
+  return flattened.size();
+}
+
 /// Cuts the connectivity at every folded face (connectFaces lists them): both its sides
 /// become boundary faces, so that the parts overlapping there are separate intervals of
 /// a ray (cuda/README.md, "Tangled meshes"). Returns the number of faces cut.
@@ -783,6 +833,7 @@ Layout build(const MeshArrays& m)
 
   std::vector<uint64_t> folds;
   connectFaces(L, folds);
+  L.stats.numZeroVolume += flattenRoundedFolds(L, m, folds);
   orientZeroVolumeTets(L);
   NeighbourReach reach;
   L.stats.numFaces = listBoundaryFaces(L, reach);

@@ -28,4 +28,14 @@ inline bool hasZeroVolume(double det, double longest2)
   return std::fabs(det) <= 1e-10 * longest2 * std::sqrt(longest2);
 }
 
+/// Flat within the rounding of its float coordinates, `largest` the largest of their
+/// magnitudes: |det| no more than the first-order bound on how far rounding each
+/// coordinate to float (by up to 2^-24 of `largest`) moves it, 3 edges each moved by up
+/// to 2 sqrt(3) 2^-24 largest, times longest2; 12 rounds that up. The sign of such a
+/// tet's volume, and so the side of a face it lies on, is the rounding's.
+inline bool flatWithinRounding(double det, double longest2, double largest)
+{
+  return std::fabs(det) <= 12.0 * 0x1p-24 * largest * longest2;
+}
+
 } // namespace vfray
