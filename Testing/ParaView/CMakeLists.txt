@@ -70,13 +70,18 @@ if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
   vfray_paraview_test(distributed
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR} 512 5
     PROPERTIES SKIP_RETURN_CODE 125 TIMEOUT 900)
-  # 4 and 8 ranks against 1, one frame each: Blunt Fin (skipped without the data) and the
-  # coarse C shell, whose big cells the regions' planes cut.
+  # 4 and 8 ranks against 1, one frame each: Blunt Fin (skipped without the data), the
+  # coarse C shell, whose big cells the regions' planes cut, and the Wavelet.
   vfray_paraview_test(distributed_equal.bluntfin
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} ${VFRAY_BLUNTFIN_DIR} 4 8
     PROPERTIES SKIP_RETURN_CODE 125 TIMEOUT 1500)
   vfray_paraview_test(distributed_equal.cshell
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} cshell:4 4 8
+    PROPERTIES TIMEOUT 900)
+  # The Wavelet, made piece by piece on the ranks, whose regions' planes run along its
+  # cells' faces and edges: the cut leaves flat pieces that rounding folds.
+  vfray_paraview_test(distributed_equal.wavelet
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} wavelet 4 8
     PROPERTIES TIMEOUT 900)
 endif()
 

@@ -2,12 +2,13 @@
 ParaView spreads the cells over the ranks; each rank renders its piece and the pieces are
 composited in depth order. Writes IMAGE and, as JSON beside it, each rank's tets, the
 frame times, each rank's region of ordered compositing, the bounds and volume of its
-piece, and, as IMAGE's name with .rankR.npy, each rank's float image (premultiplied RGBA,
-row 0 at the bottom). Tets of a rank's piece that repeat a point (ParaView's
+piece, the faces its layout found folded, and, as IMAGE's name with .rankR.npy, each
+rank's float image (premultiplied RGBA, row 0 at the bottom). Tets of a rank's piece that repeat a point (ParaView's
 redistribution merges coincident points, and Blunt Fin has collapsed cells) are left out
 by the mapper and counted apart.
 
-SCENE is the folder of Blunt Fin, or cshell:N for vfray_pv.c_shell(N).
+SCENE is the folder of Blunt Fin, cshell:N for vfray_pv.c_shell(N), or wavelet for
+vfray_pv.wavelet_volume() (made piece by piece on the ranks).
 
 Usage: pvbatch --symmetric render_distributed.py IMAGE SCENE SIZE FRAMES THREADS
 """
@@ -50,8 +51,12 @@ def main():
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
 
     pvs.LoadPlugin(vfray_pv.plugin_path(), remote=False, ns=globals())
+    show = vfray_pv.show_vfray
     if scene.startswith('cshell'):
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.c_shell(int(scene.split(':')[1]))
+    elif scene == 'wavelet':
+        source, array, (lo, hi, opacity, unit), _ = vfray_pv.wavelet_volume()
+        show = vfray_pv.show_cool_to_warm
     else:
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.blunt_fin(scene)
     # In symmetric mode each rank sees its own piece's scalar range: the colour map spans
@@ -62,7 +67,7 @@ def main():
     controller.AllReduce(local, whole, vtkCommunicator.MAX_OP)
     lo, hi = -whole.GetValue(0), whole.GetValue(1)
     view = vfray_pv.new_view(size)
-    display = vfray_pv.show_vfray(source, view, array, (lo, hi, opacity, unit))
+    display = show(source, view, array, (lo, hi, opacity, unit))
     display.VFRayNumberOfThreads = threads
     camera = pvs.GetActiveCamera()
 
@@ -97,7 +102,7 @@ def main():
     for value in [mapper.GetNumberOfTets(), mapper.GetNumberOfCollapsedTets(),
                   statistics.median(ray_cast) if ray_cast else 0.0, piece_volume(piece)]:
         local.InsertNextValue(value)
-    for value in region + bounds:
+    for value in region + bounds + [mapper.GetNumberOfFoldedFaces()]:
         local.InsertNextValue(value)
     gathered = vtkDoubleArray()
     controller.AllGather(local, gathered)
@@ -113,6 +118,7 @@ def main():
             'volume_per_rank': [v[3] for v in values],
             'region_per_rank': [v[4:10] for v in values],
             'piece_bounds_per_rank': [v[10:16] for v in values],
+            'folded_faces_per_rank': [int(v[16]) for v in values],
             'camera_position': list(view.CameraPosition),
             'frame_ms_median': statistics.median(times) if times else 0.0, 'frame_ms': times,
             'backend': vfray.vtkVFRayMapper.GetBackendAsString(mapper.GetActiveBackend()),

@@ -6,15 +6,17 @@ one frame each, render_distributed.py), each run against the 1-rank one:
 - the ranks' float images blended in the regions' order equal the 1-rank float image
   (max 5e-4 a channel, an eighth of an 8-bit step);
 - ParaView's image equals IceT's 8-bit blend of those images (vfray_pv_images.
-  composite_8bit) within one 8-bit step at every pixel: nothing else changes it;
+  composite_8bit, in IceT's order and grouping, icet_order) within one 8-bit step at
+  every pixel: nothing else changes it;
 - against the 1-rank image, RMSE(RGB) <= 2e-3, and no channel more than 2/255 off at any
   pixel where at most two ranks' images overlap. Where three or more do, IceT's
   truncating 8-bit blend alone can take a pixel further: such pixels are counted and
   printed, and so is the largest difference of the same 8-bit images blended exactly.
 
 Usage: python3 test_distributed_equal.py OUTDIR SCENE RANKS...
-SCENE: the folder of Blunt Fin, or cshell:N. Exits 125 (a ctest skip) where Blunt Fin is
-missing."""
+SCENE: the folder of Blunt Fin (512x512), cshell:N (512x512), or wavelet (the Wavelet made
+piece by piece on the ranks, vfray_pv.wavelet_volume, 200x200). Exits 125 (a ctest skip)
+where Blunt Fin is missing."""
 import json
 import os
 import subprocess
@@ -29,7 +31,12 @@ MAX_FLOAT = 5e-4
 MAX_ICET_STEPS = 1
 MAX_STEPS_TWO_RANKS = 2
 MAX_RMSE = 2e-3
-SIZE = 512
+SIZES = {'wavelet': 200}  # the other scenes: 512
+
+
+def size_of(scene):
+    """The image's side for `scene`."""
+    return SIZES.get(scene, 512)
 
 
 def render(out, name, scene, ranks):
@@ -39,7 +46,7 @@ def render(out, name, scene, ranks):
     image = os.path.join(out, '%s%d.png' % (name, ranks))
     threads = max(1, (os.cpu_count() or 1) // ranks)
     cmd = ['mpiexec', '--oversubscribe', '-n', str(ranks), 'pvbatch', '--symmetric', script,
-           image, scene, str(SIZE), '0', str(threads)]
+           image, scene, str(size_of(scene)), '0', str(threads)]
     print(' '.join(cmd), flush=True)
     run = subprocess.run(cmd, env=env, timeout=900, stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True)
@@ -70,7 +77,8 @@ def check(one, many):
     float_max = float(abs(images.composite(many['floats'], order) - one['floats'][0]).max())
 
     png, png_one = images.read_png_bytes(many['image']), images.read_png_bytes(one['image'])
-    icet = int(abs(images.composite_8bit(many['floats'], order) - png).max())
+    icet_order = images.icet_order(many['region_per_rank'], many['camera_position'])
+    icet = int(abs(images.composite_8bit(many['floats'], icet_order) - png).max())
     exact = int(abs(images.composite_8bit(many['floats'], order, truncate=False) -
                     png_one).max())
     rmse, _ = images.difference(one['image'], many['image'])
@@ -83,7 +91,7 @@ def check(one, many):
     ok = (inside and covered and float_max <= MAX_FLOAT and icet <= MAX_ICET_STEPS and
           rmse <= MAX_RMSE and two_max <= MAX_STEPS_TWO_RANKS)
 
-    print('%d ranks vs 1, %s, %dx%d:' % (n, many['scene'], SIZE, SIZE))
+    print('%d ranks vs 1, %s, %dx%d:' % (n, many['scene'], many['size'], many['size']))
     print('  pieces inside their regions: %s; volumes %s add up to %.6g: %s'
           % ('yes' if inside else 'NO', ', '.join('%.6g' % v for v in volumes), volume,
              'yes' if covered else 'NO'))
@@ -96,19 +104,20 @@ def check(one, many):
                                             two_max, MAX_STEPS_TWO_RANKS))
     print('  pixels off by k steps (of %d drawn): %s%s'
           % ((overlap > 0).sum(), counts or 'none', '; beyond 2: ' + beyond if beyond else ''))
-    print('  tets per rank %s (and left out: %s)'
-          % (many['tets_per_rank'], many['collapsed_per_rank']))
+    print('  tets per rank %s (and left out: %s); folded faces per rank %s'
+          % (many['tets_per_rank'], many['collapsed_per_rank'], many['folded_faces_per_rank']))
     print('  %s' % ('ok' if ok else 'FAILED'), flush=True)
     return ok
 
 
 def main():
     out, scene, counts = sys.argv[1], sys.argv[2], [int(n) for n in sys.argv[3:]]
-    shell = scene.startswith('cshell')
-    if not shell and not os.path.exists(os.path.join(scene, 'bluntfinxyz.bin')):
+    kind = 'cshell' if scene.startswith('cshell') else 'wavelet' if scene == 'wavelet' else \
+        'bluntfin'
+    if kind == 'bluntfin' and not os.path.exists(os.path.join(scene, 'bluntfinxyz.bin')):
         print('Blunt Fin not found in %r: skipped' % scene)
         sys.exit(125)
-    name = 'equal_%s_' % ('cshell' if shell else 'bluntfin')
+    name = 'equal_%s_' % kind
     one = render(out, name, scene, 1)
     results = [check(one, render(out, name, scene, n)) for n in counts]
     sys.exit(0 if all(results) else 1)

@@ -83,6 +83,39 @@ def wavelet():
     return pvs.Tetrahedralize(registrationName='wavelet', Input=src), 'RTData', (37.0, 277.0, 0.7, 4.0), 200
 
 
+def wavelet_volume():
+    """The Wavelet of extent [-12, 12]^3 made piece by piece on the ranks that run it (as
+    ParaView's Wavelet source is), tetrahedralized, coloured by RTData in "Cool to Warm"
+    (show_cool_to_warm), 200x200."""
+    src = pvs.Wavelet(WholeExtent=[-12, 12, -12, 12, -12, 12])
+    tets = pvs.Tetrahedralize(registrationName='wavelet', Input=src)
+    tets.UpdatePipeline()
+    lo, hi = tets.PointData['RTData'].GetRange()
+    return tets, 'RTData', (lo, hi, 0.8, 3.0), 200
+
+
+def show_cool_to_warm(source, view, array, tf, backend='OpenMP'):
+    """Shows `source` in `view` as "VF-Ray Volume" in the preset "Cool to Warm" over
+    [lo, hi], opacity 0 to max_opacity, seen from (38, 27, 52) towards the origin."""
+    lo, hi, max_opacity, unit_distance = tf
+    display = pvs.Show(source, view)
+    pvs.ColorBy(display, ('POINTS', array))
+    display.Representation = 'VF-Ray Volume'
+    display.VFRayBackend = backend
+    lut = pvs.GetColorTransferFunction(array)
+    lut.ApplyPreset('Cool to Warm', True)
+    lut.AutomaticRescaleRangeMode = 'Never'
+    lut.RescaleTransferFunction(lo, hi)
+    pwf = pvs.GetOpacityTransferFunction(array)
+    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, max_opacity, 0.5, 0.0]
+    display.ScalarOpacityUnitDistance = unit_distance
+    view.CameraPosition = [38.0, 27.0, 52.0]
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraViewAngle = 30.0
+    return display
+
+
 def blunt_fin(folder):
     """The scene "BluntFin": PLOT3D density, tetrahedralized, 256x256; None without data."""
     xyz = os.path.join(folder, 'bluntfinxyz.bin')

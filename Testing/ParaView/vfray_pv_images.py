@@ -48,6 +48,26 @@ def region_order(regions, eye):
     return sorted(range(len(regions)), key=functools.cmp_to_key(compare))
 
 
+def icet_order(regions, eye):
+    """The ranks front to back as IceT blends them in ParaView 5.11 (measured): the k-d
+    tree of their regions, each set of regions parted by the plane of the highest axis
+    (z, then y, then x) that parts them, the side of the eye first. One of the orders
+    region_order allows."""
+    def order(ranks):
+        if len(ranks) == 1:
+            return list(ranks)
+        for axis in (2, 1, 0):
+            lo, hi = 2 * axis, 2 * axis + 1
+            for plane in sorted(set(regions[r][hi] for r in ranks)):
+                below = [r for r in ranks if regions[r][hi] <= plane]
+                above = [r for r in ranks if regions[r][lo] >= plane]
+                if below and above and len(below) + len(above) == len(ranks):
+                    first, second = (below, above) if eye[axis] < plane else (above, below)
+                    return order(first) + order(second)
+        raise RuntimeError('regions %s are parted by no plane' % ranks)
+    return order(list(range(len(regions))))
+
+
 def composite(images, order):
     """Premultiplied float RGBA images blended front to back in `order`, in float64."""
     result = numpy.zeros(images[0].shape, numpy.float64)
@@ -58,18 +78,20 @@ def composite(images, order):
 
 def composite_8bit(images, order, truncate=True):
     """What IceT makes of the same images in ParaView 5.11: each rounded to 8 bits, as the
-    rank's framebuffer holds it, then blended front to back in integers with IceT's
-    ICET_BLEND_UBYTE (back * (255 - front alpha) / 255, truncated, + front). RGB, 0 to 255.
-    IceT groups the blends its own way (radix-k), which truncates at other places: the same
-    to within one 8-bit step (measured). truncate=False: the same 8-bit images blended
-    exactly, then rounded, to tell the truncation's share."""
+    rank's framebuffer holds it, then blended in integers with IceT's ICET_BLEND_UBYTE
+    (back * (255 - front alpha) / 255, truncated, + front) in `order` (icet_order), each
+    image over its neighbour in pairs, then the pairs' results so, up to one (how its
+    radix-k blends up to 8 ranks: where three or more images overlap, another grouping
+    truncates at other places). RGB, 0 to 255. truncate=False: the same 8-bit images
+    blended exactly, front to back, then rounded, to tell the truncation's share."""
     rounded = [numpy.floor(numpy.clip(image, 0.0, 1.0) * 255.0 + 0.5).astype(numpy.int64)
                for image in images]
     if truncate:
-        result = rounded[order[0]].copy()
-        for rank in order[1:]:
-            result = rounded[rank] * (255 - result[:, :, 3:4]) // 255 + result
-        return result[:, :, :3]
+        layers = [rounded[rank] for rank in order]
+        while len(layers) > 1:
+            layers = [layers[i + 1] * (255 - layers[i][:, :, 3:4]) // 255 + layers[i]
+                      if i + 1 < len(layers) else layers[i] for i in range(0, len(layers), 2)]
+        return layers[0][:, :, :3]
     result = rounded[order[0]].astype(numpy.float64)
     for rank in order[1:]:
         result = rounded[rank] * (255.0 - result[:, :, 3:4]) / 255.0 + result
