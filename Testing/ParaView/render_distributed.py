@@ -3,9 +3,9 @@ ParaView spreads the cells over the ranks; each rank renders its piece and the p
 composited in depth order. Writes IMAGE and, as JSON beside it, each rank's tets, the
 frame times, each rank's region of ordered compositing, the bounds and volume of its
 piece, the faces its layout found folded, and, as IMAGE's name with .rankR.npy, each
-rank's float image (premultiplied RGBA, row 0 at the bottom). Tets of a rank's piece that repeat a point (ParaView's
-redistribution merges coincident points, and Blunt Fin has collapsed cells) are left out
-by the mapper and counted apart.
+rank's float image (premultiplied RGBA, row 0 at the bottom). Tets of a rank's piece
+that repeat a point (ParaView's redistribution merges coincident points, and Blunt Fin
+has collapsed cells) are left out by the mapper and counted apart.
 
 SCENE is the folder of Blunt Fin, cshell:N for vfray_pv.c_shell(N), or wavelet for
 vfray_pv.wavelet_volume() (made piece by piece on the ranks).
