@@ -1,10 +1,13 @@
-// vtkVFRayMapper on a tangled mesh of hexahedra, as a crash simulation's folded region
-// gives: the grid of vfray::foldedCube, folded in its middle and pushed through its top
-// face, so that cells overlap and some tets are inverted after the split. The mapper
+// vtkVFRayMapper on tangled meshes of hexahedra, as a crash simulation's folded regions
+// give. The grid of vfray::foldedCube, folded in its middle and pushed through its top
+// face, so that cells overlap and some tets are inverted after the split: the mapper
 // warns once with the counts, and draws what the independent reference renderer draws
-// of the same tets (cuda/README.md, "Tangled meshes"). On the backend under test
-// (VFRAY_TEST_BACKEND).
+// of the same tets (cuda/README.md, "Tangled meshes"). The crushed shell
+// (crushed_shell.h), a tube crushed into folds whose layers pass through each other,
+// against the reference the same way. On the backend under test (VFRAY_TEST_BACKEND).
 #include "mapper_test_util.h"
+
+#include "crushed_shell.h"
 
 #include "vfray/generate.h"
 
@@ -103,5 +106,111 @@ TEST(MapperTangled, FoldedHexahedraAgainstTheReference)
     // the at 8 bits (rounding alone gives about 1.1e-3).
     EXPECT_LE(rays.rmse, 5e-4);
     EXPECT_LE(window.rmse, 2e-3);
+  }
+}
+
+namespace
+{
+
+/// RMSE over RGB of two flat RGBA images at the pixels where `mask` is `which`; the
+/// number of those pixels in `count`.
+Error maskedError(const std::vector<float>& a, const std::vector<float>& b, const std::vector<int>& mask, bool which,
+  std::size_t& count)
+{
+  Error e;
+  double sum = 0.0;
+  count = 0;
+  for (std::size_t p = 0; p < mask.size(); ++p)
+    if ((mask[p] > 0) == which)
+    {
+      ++count;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double d = double(a[4 * p + k]) - double(b[4 * p + k]);
+        sum += d * d;
+        e.max = std::max(e.max, std::fabs(d));
+      }
+    }
+  e.rmse = count ? std::sqrt(sum / (3.0 * double(count))) : 0.0;
+  return e;
+}
+
+} // namespace
+
+TEST(MapperTangled, CrushedShellAgainstTheReference)
+{
+  const CrushedShell shell;
+  auto crushed = shell.grid();
+  vtkNew<vtkDataSetTriangleFilter> split;
+  split->SetInputData(crushed);
+  split->TetrahedraOnlyOn();
+  split->Update();
+  const Tangledness tangle = tangledness(hostMesh(split->GetOutput()));
+  std::printf("crushed shell: %lld hexahedra, %zu tets, %zu inverted; tets by the layers that hold their centroid:",
+    static_cast<long long>(crushed->GetNumberOfCells()), tangle.tets, tangle.inverted);
+  for (std::size_t d = 1; d < tangle.tetsAtDepth.size(); ++d)
+    std::printf(" %zu deep %zu,", d, tangle.tetsAtDepth[d]);
+  std::printf(" at most %d deep\n", tangle.maxDepth);
+  EXPECT_GT(tangle.inverted, tangle.tets / 4) << "the crushed shell should be tangled";
+  EXPECT_GE(tangle.maxDepth, 3) << "its folds should overlap three layers deep";
+
+  for (const char* array : { "linear", "von_mises" })
+  {
+    vtkNew<vtkUnstructuredGrid> grid;
+    grid->ShallowCopy(crushed);
+    grid->GetPointData()->SetActiveScalars(array);
+    const vfray::TransferFunction tf = crushedShellTF(grid);
+    auto property = propertyOf(tf);
+    split->SetInputData(grid);
+    split->Update();
+    vfray::Scene scene;
+    scene.mesh = hostMesh(split->GetOutput());
+    scene.tf = tf;
+    const bool linear = std::string(array) == "linear";
+    for (const auto& view : kCrushedShellViews)
+    {
+      Stage st(grid, property, kCrushedShellSize, kCrushedShellSize);
+      st.orbit(view[0], view[1]);
+      EventLog errors(st.mapper);
+      EventLog warnings(st.mapper, vtkCommand::WarningEvent);
+      st.window->Render();
+      EXPECT_DRAWN_BY(st.mapper);
+      EXPECT_TRUE(errors.messages.empty()) << errors.all();
+      EXPECT_EQ(st.mapper->GetNumberOfReorientedTets(), vtkIdType(tangle.inverted));
+      EXPECT_GT(st.mapper->GetNumberOfFoldedFaces(), 1000);
+      EXPECT_TRUE(warnings.contains("the mesh is tangled")) << warnings.all();
+      scene.camera = cameraOf(st.renderer, st.mapper->GetLastImageSize()[0], st.mapper->GetLastImageSize()[1]);
+      const vfref::Image ref = vfref::render(scene);
+      const std::vector<float> expected = toFloat(ref.rgba), rays = lastImage(st.mapper), window = grab(st.window);
+      // Pixels whose ray the reference found crossing overlapping cells, and the rest.
+      std::size_t overlapped = 0, single = 0;
+      const Error raysOver = maskedError(expected, rays, ref.overlaps, true, overlapped);
+      const Error raysSingle = maskedError(expected, rays, ref.overlaps, false, single);
+      const Error windowOver = maskedError(expected, window, ref.overlaps, true, overlapped);
+      const Error windowSingle = maskedError(expected, window, ref.overlaps, false, single);
+      const Error raysAll = rgbError(expected, rays), windowAll = rgbError(expected, window);
+      std::printf("%s, view (%g, %g): %lld folded faces; RMSE(RGB) vs reference, rays / window: all %zu pixels %.3g "
+                  "/ %.3g (max %.3g / %.3g); the %zu where cells overlap %.3g / %.3g (max %.3g / %.3g), the others "
+                  "%.3g / %.3g\n",
+        array, view[0], view[1], static_cast<long long>(st.mapper->GetNumberOfFoldedFaces()), overlapped + single,
+        raysAll.rmse, windowAll.rmse, raysAll.max, windowAll.max, overlapped, raysOver.rmse, windowOver.rmse,
+        raysOver.max, windowOver.max, raysSingle.rmse, windowSingle.rmse);
+      EXPECT_GT(overlapped, std::size_t(kCrushedShellSize * kCrushedShellSize / 10));
+      EXPECT_GT(maxAlpha(rays), 0.5f);
+      // The bounds of the folded cube above. Where cells overlap, each renderer draws
+      // each point once with the scalar of one of the layers there: here the interval
+      // that reached it first, in the reference the cell whose segment begins first,
+      // which changes from layer to layer at the cells' faces. The layers agree on the
+      // linear field, which is therefore held to the bounds everywhere; on the stress
+      // they do not (a crash mesh's field is its material's, each layer its own), so
+      // there the bounds hold where cells do not overlap, and the rest is printed.
+      EXPECT_LE(raysSingle.rmse, 5e-4);
+      EXPECT_LE(windowSingle.rmse, 2e-3);
+      if (linear)
+      {
+        EXPECT_LE(raysAll.rmse, 5e-4);
+        EXPECT_LE(windowAll.rmse, 2e-3);
+      }
+    }
   }
 }
