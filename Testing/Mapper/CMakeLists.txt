@@ -89,8 +89,23 @@ vfray_mapper_test(test_mapper_input)
 vfray_mapper_test(test_mapper_vectors)
 # Cells that are not 3D left out; quadratic tetrahedra split.
 vfray_mapper_test(test_mapper_cell_types)
-# A tangled mesh of hexahedra: folded faces cut and warned of, against the reference.
+# Tangled meshes of hexahedra (the folded cube, the crushed shell): folded faces cut and
+# warned of, against the reference.
 vfray_mapper_test(test_mapper_tangled)
+# The crushed shell for the ParaView tests (fixture vfray_crushed_shell): its grid as .vtu,
+# its views and their reference images, in the folder of the global property
+# VFRAY_CRUSHED_SHELL_DIR.
+add_executable(write_crushed_shell write_crushed_shell.cpp)
+target_link_libraries(write_crushed_shell PRIVATE VFRay::vtkVFRayMapper vfray_core vfray_reference
+  ${_vfray_mapper_test_vtk} VTK::IOXML)
+target_compile_options(write_crushed_shell PRIVATE ${VFRAY_WARNINGS})
+vtk_module_autoinit(TARGETS write_crushed_shell MODULES ${_vfray_mapper_test_vtk} VTK::IOXML)
+set(_vfray_crushed_shell_dir "${CMAKE_CURRENT_BINARY_DIR}/crushed_shell")
+file(MAKE_DIRECTORY "${_vfray_crushed_shell_dir}")
+set_property(GLOBAL PROPERTY VFRAY_CRUSHED_SHELL_DIR "${_vfray_crushed_shell_dir}")
+vfray_add_x_test(vtkVFRayMapper.crushed_shell.files COMMAND write_crushed_shell "${_vfray_crushed_shell_dir}")
+set_tests_properties(vtkVFRayMapper.crushed_shell.files PROPERTIES LABELS "vtk;paraview"
+  FIXTURES_SETUP vfray_crushed_shell)
 # Units of every size and meshes far from the origin, against the reference at unit scale.
 vfray_mapper_test(test_mapper_scale)
 # A volume out of host memory under an address-space limit: an error, the rest drawn.

@@ -37,6 +37,12 @@ if(VFRAY_PVBATCH)
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_no_array.py ${_pv_out})
   vfray_paraview_test(settings
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_settings.py ${_pv_out})
+  # The crushed shell, a tangled mesh, against the reference renderer's images that its
+  # fixture (Testing/Mapper) wrote beside its .vtu.
+  get_property(_pv_crushed_shell GLOBAL PROPERTY VFRAY_CRUSHED_SHELL_DIR)
+  vfray_paraview_test(crushed_shell
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_crushed_shell.py ${_pv_out} ${_pv_crushed_shell}
+    PROPERTIES FIXTURES_REQUIRED vfray_crushed_shell)
   vfray_paraview_test(state_file.save
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_state_file.py save ${_pv_out}
     PROPERTIES FIXTURES_SETUP vfray_state)

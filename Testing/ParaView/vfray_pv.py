@@ -5,6 +5,7 @@ built with ParaView's own sources and filters, so a ParaView render must match t
 mapper's baselines, which a test checks against the independent reference renderer.
 Runs inside pvpython / pvbatch / paraview (paraview.simple).
 """
+import json
 import math
 import os
 import sys
@@ -140,6 +141,23 @@ def c_shell(n):
     tets = pvs.Tetrahedralize(Input=producer)
     tets.UpdatePipeline()
     return tets, 'f', (lo, hi, 0.6, 0.2), 512
+
+
+def crushed_shell(folder, array='von_mises'):
+    """The crushed shell of the mapper's tangled test (Testing/Mapper/crushed_shell.h) as
+    its fixture writes it into `folder` (write_crushed_shell): the hexahedra read from
+    crushed_shell.vtu and tetrahedralized by ParaView, coloured by the point array
+    `array` ('von_mises' or 'linear') with the rainbow and size of crushed_shell.json;
+    also that JSON, whose views name their reference images. In parallel rank 0 reads
+    the whole grid and the other ranks none."""
+    with open(os.path.join(folder, 'crushed_shell.json')) as f:
+        info = json.load(f)
+    reader = pvs.XMLUnstructuredGridReader(
+        registrationName='crushed_shell', FileName=[os.path.join(folder, 'crushed_shell.vtu')])
+    tets = pvs.Tetrahedralize(Input=reader)
+    tets.UpdatePipeline()
+    lo, hi = info['arrays'][array]
+    return (tets, array, (lo, hi, info['opacity'], info['unit_distance']), info['size']), info
 
 
 def plot3d(folder):
