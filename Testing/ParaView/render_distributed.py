@@ -7,7 +7,8 @@ row 0 at the bottom). Tets of a rank's piece that repeat a point (ParaView's
 redistribution merges coincident points, and Blunt Fin has collapsed cells) are left out
 by the mapper and counted apart.
 
-SCENE is the folder of Blunt Fin, or cshell:N for vfray_pv.c_shell(N).
+SCENE is the folder of Blunt Fin, cshell:N for vfray_pv.c_shell(N), or crushed:FOLDER and
+crushed.ARRAY:FOLDER for vfray_pv.crushed_shell(FOLDER) coloured by its stress or by ARRAY.
 
 Usage: pvbatch --symmetric render_distributed.py IMAGE SCENE SIZE FRAMES THREADS
 """
@@ -52,6 +53,10 @@ def main():
     pvs.LoadPlugin(vfray_pv.plugin_path(), remote=False, ns=globals())
     if scene.startswith('cshell'):
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.c_shell(int(scene.split(':')[1]))
+    elif scene.startswith('crushed'):
+        kind, _, folder = scene.partition(':')
+        (source, array, (lo, hi, opacity, unit), _), _ = vfray_pv.crushed_shell(
+            folder, kind.partition('.')[2] or 'von_mises')
     else:
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.blunt_fin(scene)
     # In symmetric mode each rank sees its own piece's scalar range: the colour map spans

@@ -13,8 +13,8 @@ one frame each, render_distributed.py), each run against the 1-rank one:
   printed, and so is the largest difference of the same 8-bit images blended exactly.
 
 Usage: python3 test_distributed_equal.py OUTDIR SCENE RANKS...
-SCENE: the folder of Blunt Fin, or cshell:N. Exits 125 (a ctest skip) where Blunt Fin is
-missing."""
+SCENE: the folder of Blunt Fin, cshell:N, crushed:FOLDER or crushed.ARRAY:FOLDER
+(render_distributed.py). Exits 125 (a ctest skip) where Blunt Fin is missing."""
 import json
 import os
 import subprocess
@@ -104,11 +104,11 @@ def check(one, many):
 
 def main():
     out, scene, counts = sys.argv[1], sys.argv[2], [int(n) for n in sys.argv[3:]]
-    shell = scene.startswith('cshell')
-    if not shell and not os.path.exists(os.path.join(scene, 'bluntfinxyz.bin')):
+    kind = next((k for k in ('cshell', 'crushed') if scene.startswith(k)), 'bluntfin')
+    if kind == 'bluntfin' and not os.path.exists(os.path.join(scene, 'bluntfinxyz.bin')):
         print('Blunt Fin not found in %r: skipped' % scene)
         sys.exit(125)
-    name = 'equal_%s_' % ('cshell' if shell else 'bluntfin')
+    name = 'equal_%s_' % (scene.partition(':')[0] if kind == 'crushed' else kind)
     one = render(out, name, scene, 1)
     results = [check(one, render(out, name, scene, n)) for n in counts]
     sys.exit(0 if all(results) else 1)
