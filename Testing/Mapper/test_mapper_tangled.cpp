@@ -13,6 +13,8 @@
 
 #include <vtkCellType.h>
 #include <vtkIdList.h>
+#include <vtkPlane.h>
+#include <vtkTableBasedClipDataSet.h>
 
 #include <gtest/gtest.h>
 
@@ -211,6 +213,56 @@ TEST(MapperTangled, CrushedShellAgainstTheReference)
         EXPECT_LE(raysAll.rmse, 5e-4);
         EXPECT_LE(windowAll.rmse, 2e-3);
       }
+    }
+  }
+}
+
+// The crushed shell's tets cut by the plane x = 0, as ParaView cuts the pieces of its
+// ranks at their regions' planes: vtkTableBasedClipDataSet leaves zero-volume slivers in
+// the plane, where the grid's points lie within rounding of it. Also the same tube folded
+// less (overfold 0.5: no tet inverted, no face folded), cut the same way.
+TEST(MapperTangled, DISABLED_CrushedShellCutAgainstTheReference)
+{
+  for (double overfold : { 0.5, CrushedShell().overfold })
+  {
+    CrushedShell shell;
+    shell.overfold = overfold;
+    auto crushed = shell.grid();
+    crushed->GetPointData()->SetActiveScalars("linear");
+    vtkNew<vtkDataSetTriangleFilter> split;
+    split->SetInputData(crushed);
+    split->TetrahedraOnlyOn();
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(0.0, 0.0, 0.0);
+    plane->SetNormal(1.0, 0.0, 0.0);
+    vtkNew<vtkTableBasedClipDataSet> clip;
+    clip->SetInputConnection(split->GetOutputPort());
+    clip->SetClipFunction(plane);
+    clip->InsideOutOn();
+    vtkNew<vtkDataSetTriangleFilter> tets;
+    tets->SetInputConnection(clip->GetOutputPort());
+    tets->TetrahedraOnlyOn();
+    tets->Update();
+    vtkUnstructuredGrid* grid = tets->GetOutput();
+    const vfray::TransferFunction tf = crushedShellTF(grid);
+    auto property = propertyOf(tf);
+    vfray::Scene scene;
+    scene.mesh = hostMesh(grid);
+    scene.tf = tf;
+    for (const auto& view : kCrushedShellViews)
+    {
+      Stage st(grid, property, kCrushedShellSize, kCrushedShellSize);
+      st.orbit(view[0], view[1]);
+      st.window->Render();
+      scene.camera = cameraOf(st.renderer, st.mapper->GetLastImageSize()[0], st.mapper->GetLastImageSize()[1]);
+      const Error rays = rgbError(toFloat(vfref::render(scene).rgba), lastImage(st.mapper));
+      std::printf("overfold %g cut at x = 0, view (%g, %g): %lld tets, %lld of zero volume, %lld inverted, %lld "
+                  "folded faces; RMSE(RGB) %.3g, max %.3g\n",
+        overfold, view[0], view[1], static_cast<long long>(st.mapper->GetNumberOfTets()),
+        static_cast<long long>(st.mapper->GetNumberOfZeroVolumeTets()),
+        static_cast<long long>(st.mapper->GetNumberOfReorientedTets()),
+        static_cast<long long>(st.mapper->GetNumberOfFoldedFaces()), rays.rmse, rays.max);
+      EXPECT_LE(rays.rmse, 5e-4);
     }
   }
 }
