@@ -9,6 +9,7 @@ Usage: pvbatch test_crushed_shell.py OUTDIR SCENE_DIR."""
 import os
 import sys
 
+import numpy
 from paraview import simple as pvs
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -43,7 +44,7 @@ for array in ('linear', 'von_mises'):
         image = vfray_pv.read_png(png)
         reference = vfray_pv.read_png(os.path.join(folder, v[array]))
         overlap = vfray_pv.read_png(os.path.join(folder, v['overlap']))[:, :, 0] > 0.5
-        every, over, single = (rmse(image, reference, image[:, :, 0] >= 0.0),
+        every, over, single = (rmse(image, reference, numpy.ones_like(overlap)),
                                rmse(image, reference, overlap), rmse(image, reference, ~overlap))
         ok = backend == 'OpenMP' and single <= MAX_RMSE and (array != 'linear' or every <= MAX_RMSE)
         failed = failed or not ok
