@@ -46,7 +46,8 @@ for array in ('linear', 'von_mises'):
         overlap = vfray_pv.read_png(os.path.join(folder, v['overlap']))[:, :, 0] > 0.5
         every, over, single = (rmse(image, reference, numpy.ones_like(overlap)),
                                rmse(image, reference, overlap), rmse(image, reference, ~overlap))
-        ok = backend == 'OpenMP' and single <= MAX_RMSE and (array != 'linear' or every <= MAX_RMSE)
+        held = every if array == 'linear' else single
+        ok = backend == 'OpenMP' and single <= MAX_RMSE and held <= MAX_RMSE
         failed = failed or not ok
         print('%s, view (%g, %g): backend %s, %s vs the reference %s: RMSE %.3g; at the %d '
               'pixels where cells overlap %.3g, at the others %.3g (%s)'
