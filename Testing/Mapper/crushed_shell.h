@@ -100,8 +100,8 @@ struct CrushedShell
 };
 
 /// The views of the tests (azimuth and elevation after VTK's ResetCamera, Stage::orbit
-/// and vfray_pv.orbit_camera): from the side across the folds, along the axis through
-/// the accordion, and obliquely.
+/// and vfray_pv.orbit_camera): along the axis through the accordion, from 15 degrees
+/// above the side across the folds, and obliquely.
 constexpr std::array<std::array<double, 2>, 3> kCrushedShellViews = { { { 0.0, 0.0 }, { 0.0, 75.0 }, { 30.0, 20.0 } } };
 /// The window's size in pixels (square), and the rainbow's opacity and unit distance.
 constexpr int kCrushedShellSize = 128;
