@@ -37,6 +37,12 @@ if(VFRAY_PVBATCH)
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_no_array.py ${_pv_out})
   vfray_paraview_test(settings
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_settings.py ${_pv_out})
+  # The crushed shell, a tangled mesh, against the reference renderer's images that its
+  # fixture (Testing/Mapper) wrote beside its .vtu.
+  get_property(_pv_crushed_shell GLOBAL PROPERTY VFRAY_CRUSHED_SHELL_DIR)
+  vfray_paraview_test(crushed_shell
+    COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_crushed_shell.py ${_pv_out} ${_pv_crushed_shell}
+    PROPERTIES FIXTURES_REQUIRED vfray_crushed_shell)
   vfray_paraview_test(state_file.save
     COMMAND ${VFRAY_PVBATCH} ${_pv_dir}/test_state_file.py save ${_pv_out}
     PROPERTIES FIXTURES_SETUP vfray_state)
@@ -83,6 +89,13 @@ if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
   vfray_paraview_test(distributed_equal.wavelet
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} wavelet 4 8
     PROPERTIES TIMEOUT 900)
+  # The crushed shell (its fixture's .vtu, read on rank 0), a tangled mesh, on 4 ranks,
+  # coloured by its linear field: where layers overlap, each rank draws the layer whose
+  # part in its region the ray enters first, which for the stress need not be the one
+  # a single rank draws (test_mapper_tangled), but for the linear field gives the same.
+  vfray_paraview_test(distributed_equal.crushed_shell
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} crushed.linear:${_pv_crushed_shell} 4
+    PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED vfray_crushed_shell)
 endif()
 
 if(VFRAY_PVSERVER AND VFRAY_PVPYTHON)

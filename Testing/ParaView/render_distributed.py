@@ -7,8 +7,9 @@ rank's float image (premultiplied RGBA, row 0 at the bottom). Tets of a rank's p
 that repeat a point (ParaView's redistribution merges coincident points, and Blunt Fin
 has collapsed cells) are left out by the mapper and counted apart.
 
-SCENE is the folder of Blunt Fin, cshell:N for vfray_pv.c_shell(N), or wavelet for
-vfray_pv.wavelet_volume() (made piece by piece on the ranks).
+SCENE is the folder of Blunt Fin, cshell:N for vfray_pv.c_shell(N), wavelet for
+vfray_pv.wavelet_volume() (made piece by piece on the ranks), or crushed:FOLDER and
+crushed.ARRAY:FOLDER for vfray_pv.crushed_shell(FOLDER) coloured by its stress or by ARRAY.
 
 Usage: pvbatch --symmetric render_distributed.py IMAGE SCENE SIZE FRAMES THREADS
 """
@@ -57,6 +58,10 @@ def main():
     elif scene == 'wavelet':
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.wavelet_volume()
         show = vfray_pv.show_cool_to_warm
+    elif scene.startswith('crushed'):
+        kind, _, folder = scene.partition(':')
+        (source, array, (lo, hi, opacity, unit), _), _ = vfray_pv.crushed_shell(
+            folder, kind.partition('.')[2] or 'von_mises')
     else:
         source, array, (lo, hi, opacity, unit), _ = vfray_pv.blunt_fin(scene)
     # In symmetric mode each rank sees its own piece's scalar range: the colour map spans
