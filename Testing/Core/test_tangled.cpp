@@ -112,10 +112,11 @@ TEST(Tangled, FoldedGridAgainstReference)
       std::printf(
         "split %d view (%g, %g): RMSE %.3g max %.3g\n", int(split), view.first, view.second, e.rmseRGBA, e.maxRGBA);
       // Where layers overlap, both draw each point once with the scalar of the interval
-      // that reached it first (the reference chains its cells into intervals). Measured
-      // on OpenMP, both schedules: RMSE up to 1.5e-5, max 9.7e-4 (1.3e-4 and 6e-3 when
-      // the reference took the cell whose segment begins first).
-      EXPECT_LT(e.rmseRGBA, 1e-4);
-      EXPECT_LT(e.maxRGBA, 5e-3);
+      // that reached it first, and take the two layers of a cut fold, which begin at
+      // one point, in the order of their tets' ids: what is left is float rounding.
+      // Measured on OpenMP, both schedules: RMSE up to 1.8e-7, max 1.8e-5 (1.3e-4 and
+      // 6e-3 when the reference took the cell whose segment begins first).
+      EXPECT_LT(e.rmseRGBA, 2e-5);
+      EXPECT_LT(e.maxRGBA, 2e-3);
     }
 }

@@ -33,7 +33,7 @@ struct PixelResult
 
 PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const int64_t* ids,
   const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs, std::vector<int>& next,
-  std::vector<char>& hasPrev)
+  std::vector<char>& hasPrev, std::vector<int>& heads)
 {
   Vec3 origin, dir;
   cam.ray(i, j, origin, dir);
@@ -105,13 +105,28 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
       chained[std::size_t(best)] = 1;
     }
   }
+  // Intervals that begin at one point (the two layers of a cut fold) are entered in the
+  // order of their first cells' ids.
+  heads.clear();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!chained[k])
+      heads.push_back(int(k));
+  for (std::size_t a = 0, b; a < heads.size(); a = b)
+  {
+    const double t = segs[std::size_t(heads[a])].tIn, eps = 1e-9 * std::max(1.0, std::fabs(t));
+    for (b = a + 1; b < heads.size() && segs[std::size_t(heads[b])].tIn <= t + eps; ++b)
+    {
+    }
+    std::sort(heads.begin() + std::ptrdiff_t(a), heads.begin() + std::ptrdiff_t(b),
+      [&](int x, int y) { return tets.source[segs[std::size_t(x)].tet] < tets.source[segs[std::size_t(y)].tet]; });
+  }
   RayAccum acc;
   double cursor = 0.0;
-  for (std::size_t head = 0; head < n && acc.depth <= kOpaqueDepth; ++head)
+  for (const int head : heads)
   {
-    if (chained[head])
-      continue;
-    for (int k = int(head); k >= 0 && acc.depth <= kOpaqueDepth; k = next[std::size_t(k)])
+    if (acc.depth > kOpaqueDepth)
+      break;
+    for (int k = head; k >= 0 && acc.depth <= kOpaqueDepth; k = next[std::size_t(k)])
     {
       const Segment& s = segs[std::size_t(k)];
       const double t0 = std::max(s.tIn, cursor);
@@ -159,12 +174,13 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
     std::vector<Segment> segs;
     std::vector<int> next;
     std::vector<char> hasPrev;
+    std::vector<int> heads;
     for (int i = 0; i < W; ++i)
     {
       const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
       const double tMax = farT ? (*farT)[p] : std::numeric_limits<double>::infinity();
       const PixelResult r =
-        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, hasPrev);
+        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, hasPrev, heads);
       std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
       img.depth[p] = r.depth;
       img.segments[p] = r.segments;

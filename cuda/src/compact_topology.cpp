@@ -106,7 +106,7 @@ CompactTopology buildCompactTopology(const Layout& layout, int64_t maxDelta, Rec
   for (const uint64_t ext : layout.extFaces)
   {
     const uint32_t t = uint32_t(ext >> 2);
-    const glm::ivec3 v = outwardFaceIds(layout.tetList[t], int(ext & 3));
+    const glm::ivec3 v = boundaryFaceIds(layout.tetList[t], int(ext & 3));
     c.boundary.push_back({ { v.x, v.y, v.z }, t });
   }
   // Listed in no set order: sorted by slot, for the bisection.

@@ -285,9 +285,8 @@ Layout gridLayout(const GridCells& g, const GridMap& map, const ScalarField& fie
           // opposite q is face (q + 1) & 3.
           const int q = swap && i >= 2 ? 5 - i : i;
           const int f = (q + 1) & 3;
-          const BoundaryFace b{ { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
-                                  component(tv, outwardFaceVertex(f, 2)) },
-            uint32_t(t) };
+          const glm::ivec3 v = boundaryFaceIds(tv, f);
+          const BoundaryFace b{ { v.x, v.y, v.z }, uint32_t(t) };
           errors.run([&] { mine.push_back(b); });
         }
       }

@@ -52,6 +52,19 @@ inline glm::ivec3 outwardFaceIds(const glm::ivec4& tv, int f)
     component(tv, outwardFaceVertex(f, 2)) };
 }
 
+/// A boundary face's vertex ids: face f of the tet of ids tv wound outward, turned to
+/// begin at its smallest id. The two sides of a cut fold lie on one side of their face
+/// and so wind it alike: they get the same ids in the same order, hence bit for bit
+/// the same entry distance, and the ray enters them in their faces' order.
+VFRAY_HD inline glm::ivec3 boundaryFaceIds(const glm::ivec4& tv, int f)
+{
+  const int a = component(tv, outwardFaceVertex(f, 0)), b = component(tv, outwardFaceVertex(f, 1)),
+            c = component(tv, outwardFaceVertex(f, 2));
+  if (a < b && a < c)
+    return { a, b, c };
+  return b < c ? glm::ivec3(b, c, a) : glm::ivec3(c, a, b);
+}
+
 /// A tet index that names no tet: the neighbour across a boundary face (conTet), and
 /// what a step's fetch gives there. Tet indices are 32-bit, so a layout holds at most
 /// kMaxTets = kNoTet tets (indices 0 to kNoTet - 1).

@@ -164,7 +164,8 @@ VFRAY_HD_INLINE bool allNegative(const float w[3])
 /// the scalar there.
 VFRAY_HD inline bool boundaryEntry(const MeshView& m, const RayFrame& r, uint64_t ext, CrossFace& F, float& t, float& s)
 {
-  outwardFace(m, r, uint32_t(ext >> 2), int(ext & 3), F);
+  const glm::ivec3 v = boundaryFaceIds(m.tets[uint32_t(ext >> 2)], int(ext & 3));
+  faceOf(m, r, v.x, v.y, v.z, F);
   return allNegative(F.w) && F.hit(t, s);
 }
 
