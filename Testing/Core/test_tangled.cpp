@@ -119,3 +119,39 @@ TEST(Tangled, FoldedGridAgainstReference)
       EXPECT_LT(e.maxRGBA, 5e-3);
     }
 }
+
+// A flat tet on the quad (0, 1, 2, 3), a tet above its triangle (0, 1, 2) and one below
+// its triangle (0, 2, 3), given inverted, as the layers of a crushed tube cut at a plane
+// leave them: both proper neighbours lie across faces that face the same way, so no lift
+// of the flat tet keeps both on the far side of their face. Connected to the one folded
+// over the flat tet, that tet's face was no boundary face, and the rays that enter the
+// layer there were lost (the whole triangle (0, 2, 3) seen from above left empty).
+TEST(Tangled, ProperNeighboursOnBothSidesOfAFlatTet)
+{
+  for (const bool swapped : { false, true })
+  {
+    vfray::Scene s;
+    s.mesh.points = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.7f, 0.3f, 1, 0.3f, 0.7f, -1 };
+    for (std::size_t p = 0; p < 6; ++p)
+      s.mesh.scalars.push_back(s.mesh.points[3 * p] + s.mesh.points[3 * p + 2]);
+    // The tet below inverted; the flat tet in either order: its own tells nothing.
+    s.mesh.tets = { 0, 1, 2, 4, 0, 2, 3, 5, swapped ? 2 : 0, 1, swapped ? 0 : 2, 3 };
+    const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
+    EXPECT_EQ(L.stats.numZeroVolume, 1u);
+    EXPECT_EQ(L.stats.numReoriented, 1u);
+    EXPECT_EQ(L.stats.numFoldedFaces, 1u);
+    EXPECT_EQ(L.stats.numBoundaryFaces, 10u);
+    s.tf = vfray::rainbowTF(-1.0f, 2.0f, 0.8f, 0.4f);
+    s.camera.focalPoint = { 0.5, 0.5, 0.0 };
+    s.camera.width = s.camera.height = 32;
+    for (const double z : { 5.0, -5.0 })
+    {
+      s.camera.position = { 0.5, 0.5, z };
+      const vfref::ImageError e = vfray_test::compareWithReference(s); // no pixel lost
+      std::printf("flat tet %s, seen from z = %g: RMSE %.3g max %.3g\n", swapped ? "swapped" : "as given", z,
+        e.rmseRGBA, e.maxRGBA);
+      EXPECT_LT(e.rmseRGBA, 1e-4);
+      EXPECT_LT(e.maxRGBA, 5e-3);
+    }
+  }
+}

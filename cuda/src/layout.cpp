@@ -461,35 +461,83 @@ std::size_t listBoundaryFaces(Layout& L, NeighbourReach& reach)
 }
 
 /// A zero-volume tet has no orientation of its own. Orient it as the limit of a tet
-/// lifted off its plane away from a proper neighbour, so that traversal and boundary
-/// entries treat it like any other tet. Returns how many were flipped.
-std::size_t orientZeroVolumeTets(Layout& L)
+/// lifted off its plane away from a proper neighbour, or, where it has none, away from a
+/// flat neighbour oriented before it (breadth first from those with one), so that
+/// traversal and boundary entries treat it like any other tet. Where layers pass through
+/// each other, no lift keeps every neighbour on the far side of its face: two proper
+/// neighbours on opposite sides across faces that face the same way (a fold through the
+/// flat tet), or two flat tets oriented from such layers that meet wound alike. Each
+/// face that the lifts leave wound alike is a fold, listed in `folds` to be cut:
+/// connected, it hides the faces by which rays enter the layer beyond it. Returns how
+/// many were flipped.
+std::size_t orientZeroVolumeTets(Layout& L, std::vector<uint64_t>& folds)
 {
   const MeshView m = L.view();
+  const std::size_t nt = L.tetList.size();
   std::size_t flipped = 0;
-  // The tets of the bitset's set bits, in order.
-  for (std::size_t w = 0; w < L.zeroVolume.size(); ++w)
-    for (int b = 0; b < 32 && L.zeroVolume[w] >> b; ++b)
+  // Lifted away from neighbour nb across face f, the shared face is wound one way in each.
+  auto orientFrom = [&](std::size_t t, int f, uint32_t nb) {
+    if (windsAlike(L.tetList[t], f, L.tetList[nb]))
     {
-      const std::size_t t = 32 * w + std::size_t(b);
-      if (!m.isZeroVolume(uint32_t(t)))
-        continue;
+      // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
+      // tet's conTet; its neighbours' entries name the tet alone, and stay.
+      std::swap(L.tetList[t].z, L.tetList[t].w);
+      std::swap(L.conTet[t].x, L.conTet[t].w);
+      ++flipped;
+    }
+  };
+  std::vector<bool> oriented(L.zeroVolume.empty() ? 0 : nt, false);
+  std::vector<uint32_t> queue; // the flat tets oriented, in the order they were
+  auto spread = [&](std::size_t from) {
+    for (std::size_t i = from; i < queue.size(); ++i)
+    {
+      const uint32_t t = queue[i];
       for (int f = 0; f < 4; ++f)
       {
         const uint32_t nb = L.conTet[t][f];
-        if (nb == kNoTet || m.isZeroVolume(nb))
+        if (nb == kNoTet || !m.isZeroVolume(nb) || oriented[nb])
           continue;
-        // Lifted away from the neighbour, the shared face is wound one way in each.
-        if (windsAlike(L.tetList[t], f, L.tetList[nb]))
-        {
-          // (v0, v1, v3, v2): faces 1 and 2 keep their numbers, 0 and 3 trade them, in the
-          // tet's conTet; its neighbours' entries name the tet alone, and stay.
-          std::swap(L.tetList[t].z, L.tetList[t].w);
-          std::swap(L.conTet[t].x, L.conTet[t].w);
-          ++flipped;
-        }
-        break;
+        orientFrom(nb, faceAcross(L.tetList[t], f, L.tetList[nb]), t);
+        oriented[nb] = true;
+        queue.push_back(nb);
       }
+    }
+  };
+  // The flat tets, by the bitset's set bits in order.
+  auto eachFlat = [&](auto&& visit) {
+    for (std::size_t w = 0; w < L.zeroVolume.size(); ++w)
+      for (int b = 0; b < 32 && L.zeroVolume[w] >> b; ++b)
+        if (L.zeroVolume[w] >> b & 1u)
+          visit(32 * w + std::size_t(b));
+  };
+  // Those with a proper neighbour, then the flat tets beside them, breadth first.
+  eachFlat([&](std::size_t t) {
+    for (int f = 0; f < 4; ++f)
+    {
+      const uint32_t nb = L.conTet[t][f];
+      if (nb == kNoTet || m.isZeroVolume(nb))
+        continue;
+      orientFrom(t, f, nb);
+      oriented[t] = true;
+      queue.push_back(uint32_t(t));
+      break;
+    }
+  });
+  spread(0);
+  // Groups of flat tets with no proper neighbour: each from its first tet, as it is.
+  eachFlat([&](std::size_t t) {
+    if (oriented[t])
+      return;
+    oriented[t] = true;
+    queue.push_back(uint32_t(t));
+    spread(queue.size() - 1);
+  });
+  for (const uint32_t t : queue)
+    for (int f = 0; f < 4; ++f)
+    {
+      const uint32_t nb = L.conTet[t][f];
+      if (nb != kNoTet && (!m.isZeroVolume(nb) || t < nb) && windsAlike(L.tetList[t], f, L.tetList[nb]))
+        folds.push_back(uint64_t(t) << 2 | uint64_t(f));
     }
   return flipped;
 }
@@ -834,7 +882,7 @@ Layout build(const MeshArrays& m)
   std::vector<uint64_t> folds;
   connectFaces(L, folds);
   L.stats.numZeroVolume += flattenRoundedFolds(L, m, folds);
-  orientZeroVolumeTets(L);
+  orientZeroVolumeTets(L, folds);
   NeighbourReach reach;
   L.stats.numFaces = listBoundaryFaces(L, reach);
   L.stats.numFoldedFaces = cutFoldedFaces(L, folds, reach);
