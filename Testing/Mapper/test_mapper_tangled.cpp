@@ -220,8 +220,10 @@ TEST(MapperTangled, CrushedShellAgainstTheReference)
 // The crushed shell's tets cut by the plane x = 0, as ParaView cuts the pieces of its
 // ranks at their regions' planes: vtkTableBasedClipDataSet leaves zero-volume slivers in
 // the plane, where the grid's points lie within rounding of it. Also the same tube folded
-// less (overfold 0.5: no tet inverted, no face folded), cut the same way.
-TEST(MapperTangled, DISABLED_CrushedShellCutAgainstTheReference)
+// less (overfold 0.5: no tet inverted, no face folded), cut the same way. Before the
+// faces that the flat tets fold over were cut, rays were lost there (RMSE up to 0.018,
+// max 0.79).
+TEST(MapperTangled, CrushedShellCutAgainstTheReference)
 {
   for (double overfold : { 0.5, CrushedShell().overfold })
   {
