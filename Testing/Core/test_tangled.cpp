@@ -120,12 +120,34 @@ TEST(Tangled, FoldedGridAgainstReference)
     }
 }
 
+namespace
+{
+
+/// The scene's image from z = 5 and z = -5 against the reference, with no pixel lost.
+void expectSeenFromBothSides(vfray::Scene s, const glm::dvec3& centre, const char* what)
+{
+  s.tf = vfray::rainbowTF(-1.0f, 2.5f, 0.8f, 0.4f);
+  s.camera.focalPoint = centre;
+  s.camera.width = s.camera.height = 32;
+  for (const double z : { 5.0, -5.0 })
+  {
+    s.camera.position = centre + glm::dvec3(0.0, 0.0, z);
+    const vfref::ImageError e = vfray_test::compareWithReference(s);
+    std::printf("%s, seen from z = %g: RMSE %.3g max %.3g\n", what, z, e.rmseRGBA, e.maxRGBA);
+    EXPECT_LT(e.rmseRGBA, 1e-4);
+    EXPECT_LT(e.maxRGBA, 5e-3);
+  }
+}
+
+} // namespace
+
 // A flat tet on the quad (0, 1, 2, 3), a tet above its triangle (0, 1, 2) and one below
 // its triangle (0, 2, 3), given inverted, as the layers of a crushed tube cut at a plane
 // leave them: both proper neighbours lie across faces that face the same way, so no lift
 // of the flat tet keeps both on the far side of their face. Connected to the one folded
 // over the flat tet, that tet's face was no boundary face, and the rays that enter the
-// layer there were lost (the whole triangle (0, 2, 3) seen from above left empty).
+// layer there were lost (the triangle (0, 2, 3) seen from above left empty: RMSE 0.035,
+// max 0.37).
 TEST(Tangled, ProperNeighboursOnBothSidesOfAFlatTet)
 {
   for (const bool swapped : { false, true })
@@ -141,17 +163,26 @@ TEST(Tangled, ProperNeighboursOnBothSidesOfAFlatTet)
     EXPECT_EQ(L.stats.numReoriented, 1u);
     EXPECT_EQ(L.stats.numFoldedFaces, 1u);
     EXPECT_EQ(L.stats.numBoundaryFaces, 10u);
-    s.tf = vfray::rainbowTF(-1.0f, 2.0f, 0.8f, 0.4f);
-    s.camera.focalPoint = { 0.5, 0.5, 0.0 };
-    s.camera.width = s.camera.height = 32;
-    for (const double z : { 5.0, -5.0 })
-    {
-      s.camera.position = { 0.5, 0.5, z };
-      const vfref::ImageError e = vfray_test::compareWithReference(s); // no pixel lost
-      std::printf("flat tet %s, seen from z = %g: RMSE %.3g max %.3g\n", swapped ? "swapped" : "as given", z,
-        e.rmseRGBA, e.maxRGBA);
-      EXPECT_LT(e.rmseRGBA, 1e-4);
-      EXPECT_LT(e.maxRGBA, 5e-3);
-    }
+    expectSeenFromBothSides(s, { 0.5, 0.5, 0.0 }, swapped ? "flat tet swapped" : "flat tet as given");
   }
+}
+
+// The same through two flat tets: the quad's (0, 1, 2, 3) and, on its face (1, 2, 3),
+// the triangle (1, 3, 6) with 2 inside it, a tet above (0, 1, 2) on the first and an
+// inverted one below (2, 3, 6) on the second. Each flat tet is lifted away from its
+// own, which leaves their shared face wound alike in both: connected, it held the only
+// face by which rays from below enter the tet above there (RMSE 0.042, max 0.71).
+TEST(Tangled, FlatTetsFoldedOverEachOther)
+{
+  vfray::Scene s;
+  s.mesh.points = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.7f, 0.3f, 1, 0.85f, 1.15f, -1, 1.5f, 1.5f, 0 };
+  for (std::size_t p = 0; p < 7; ++p)
+    s.mesh.scalars.push_back(s.mesh.points[3 * p] + s.mesh.points[3 * p + 2]);
+  s.mesh.tets = { 0, 1, 2, 4, 0, 1, 2, 3, 1, 2, 3, 6, 2, 6, 3, 5 };
+  const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(s.mesh));
+  EXPECT_EQ(L.stats.numZeroVolume, 2u);
+  EXPECT_EQ(L.stats.numReoriented, 1u);
+  EXPECT_EQ(L.stats.numFoldedFaces, 1u);
+  EXPECT_EQ(L.conTet[1][vfray::faceWithout(L.tetList[1], 0)], vfray::kNoTet);
+  expectSeenFromBothSides(s, { 0.75, 0.75, 0.0 }, "two flat tets");
 }
