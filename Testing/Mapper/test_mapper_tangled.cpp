@@ -168,7 +168,6 @@ TEST(MapperTangled, CrushedShellAgainstTheReference)
     vfray::Scene scene;
     scene.mesh = hostMesh(split->GetOutput());
     scene.tf = tf;
-    const bool linear = std::string(array) == "linear";
     for (const auto& view : kCrushedShellViews)
     {
       Stage st(grid, property, kCrushedShellSize, kCrushedShellSize);
@@ -199,20 +198,13 @@ TEST(MapperTangled, CrushedShellAgainstTheReference)
         raysOver.max, windowOver.max, raysSingle.rmse, windowSingle.rmse);
       EXPECT_GT(overlapped, std::size_t(kCrushedShellSize * kCrushedShellSize / 10));
       EXPECT_GT(maxAlpha(rays), 0.5f);
-      // The bounds of the folded cube above. Where cells overlap, each renderer draws
-      // each point once with the scalar of one of the layers there: here the interval
-      // that reached it first, in the reference the cell whose segment begins first,
-      // which changes from layer to layer at the cells' faces. The layers agree on the
-      // linear field, which is therefore held to the bounds everywhere; on the stress
-      // they do not (a crash mesh's field is its material's, each layer its own), so
-      // there the bounds hold where cells do not overlap, and the rest is printed.
-      EXPECT_LE(raysSingle.rmse, 5e-4);
-      EXPECT_LE(windowSingle.rmse, 2e-3);
-      if (linear)
-      {
-        EXPECT_LE(raysAll.rmse, 5e-4);
-        EXPECT_LE(windowAll.rmse, 2e-3);
-      }
+      // The bounds of the folded cube above, at every pixel. Where cells overlap, both
+      // draw each point once with the scalar of the interval that reached it first,
+      // the two layers of a cut fold in the order of their tets, so the stress, which
+      // differs from layer to layer (each its own material's), is held as the linear
+      // field is.
+      EXPECT_LE(raysAll.rmse, 5e-4);
+      EXPECT_LE(windowAll.rmse, 2e-3);
     }
   }
 }

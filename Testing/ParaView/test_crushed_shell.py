@@ -2,9 +2,8 @@
 hexahedra as a crash simulation leaves a buckled tube, read from the .vtu its fixture
 wrote, tetrahedralized by ParaView and shown as "VF-Ray Volume" coloured by each of its
 point arrays from each of its views; each screenshot against the independent reference
-renderer's image. Where the reference found the ray crossing overlapping cells, the two
-draw the stress of different layers (Testing/Mapper/test_mapper_tangled.cpp says why):
-there the linear field is held to the bar and the stress only printed.
+renderer's image, every pixel held to the bar; the error where the reference found the
+ray crossing overlapping cells, and elsewhere, is printed apart.
 Usage: pvbatch test_crushed_shell.py OUTDIR SCENE_DIR."""
 import os
 import sys
@@ -46,8 +45,7 @@ for array in ('linear', 'von_mises'):
         overlap = vfray_pv.read_png(os.path.join(folder, v['overlap']))[:, :, 0] > 0.5
         every, over, single = (rmse(image, reference, numpy.ones_like(overlap)),
                                rmse(image, reference, overlap), rmse(image, reference, ~overlap))
-        held = every if array == 'linear' else single
-        ok = backend == 'OpenMP' and single <= MAX_RMSE and held <= MAX_RMSE
+        ok = backend == 'OpenMP' and every <= MAX_RMSE
         failed = failed or not ok
         print('%s, view (%g, %g): backend %s, %s vs the reference %s: RMSE %.3g; at the %d '
               'pixels where cells overlap %.3g, at the others %.3g (%s)'
