@@ -48,49 +48,66 @@ private:
   std::ofstream Out;
 };
 
+/// Reads a snapshot's fields in order. Every count is checked against the bytes left
+/// before anything is allocated for it, so a file cut short or corrupt is refused with
+/// what it claims and what it holds, and memory never exceeds what the file justifies.
 class Reader
 {
 public:
-  explicit Reader(const std::string& path)
-    : Path(path)
-    , In(path, std::ios::binary)
+  Reader(std::istream& in, const std::string& name)
+    : Path(name)
+    , In(in)
   {
-    if (!In)
-      throw Error("snapshot: cannot open '" + path + "'");
+    const std::istream::pos_type start = In.tellg();
     In.seekg(0, std::ios::end);
-    Remaining = uint64_t(In.tellg());
-    In.seekg(0);
+    const std::istream::pos_type end = In.tellg();
+    In.seekg(start);
+    if (!In || start < 0 || end < start)
+      throw Error(
+        "snapshot: cannot tell the size of '" + name + "' (a snapshot is read from a file or a seekable stream)");
+    Remaining = uint64_t(end - start);
   }
+  /// Throws "snapshot: 'NAME' " + what.
+  [[noreturn]] void fail(const std::string& what) const { throw Error("snapshot: '" + Path + "' " + what); }
   template <typename T>
-  T get()
+  T get(const char* what)
   {
     T v;
+    if (sizeof(T) > Remaining)
+      fail("is truncated: it ends at byte " + std::to_string(Offset + Remaining) + " in " + what + " (" +
+        std::to_string(sizeof(T)) + " bytes at byte " + std::to_string(Offset) + "); " + kRewrite);
     bytes(&v, sizeof(T));
     return v;
   }
+  /// `count` elements, with `after` bytes that must still follow them.
   template <typename T>
-  void array(std::vector<T>& v, uint64_t count, const char* what)
+  void array(std::vector<T>& v, uint64_t count, const char* what, uint64_t after)
   {
-    if (count > Remaining / sizeof(T))
-      throw Error("snapshot: '" + Path + "' is truncated in " + what);
+    if (Remaining < after || count > (Remaining - after) / sizeof(T))
+      fail("is truncated or corrupt: it gives " + std::to_string(count) + " " + what + " of " +
+        std::to_string(sizeof(T)) + " bytes at byte " + std::to_string(Offset) + ", but " + std::to_string(Remaining) +
+        " bytes are left for them and the " + std::to_string(after) + " that follow; " + kRewrite);
     v.resize(count);
     bytes(v.data(), count * sizeof(T));
   }
   void bytes(void* p, uint64_t n)
   {
-    if (n > Remaining)
-      throw Error("snapshot: '" + Path + "' is truncated");
     In.read(static_cast<char*>(p), std::streamsize(n));
-    Remaining -= n;
     if (!In)
-      throw Error("snapshot: read from '" + Path + "' failed");
+      fail("could not be read at byte " + std::to_string(Offset) + " (an input error)");
+    Remaining -= n;
+    Offset += n;
   }
   uint64_t remaining() const { return Remaining; }
+  uint64_t offset() const { return Offset; }
+
+  static constexpr const char* kRewrite = "write the snapshot again (vfray-convert -o, vfray-bench --save-snapshot)";
 
 private:
   std::string Path;
-  std::ifstream In;
+  std::istream& In;
   uint64_t Remaining = 0;
+  uint64_t Offset = 0;
 };
 
 void putVec(Writer& w, const glm::dvec3& v)
@@ -100,13 +117,23 @@ void putVec(Writer& w, const glm::dvec3& v)
   w.put(v.z);
 }
 
-glm::dvec3 getVec(Reader& r)
+glm::dvec3 getVec(Reader& r, const char* what)
 {
   glm::dvec3 v;
-  v.x = r.get<double>();
-  v.y = r.get<double>();
-  v.z = r.get<double>();
+  v.x = r.get<double>(what);
+  v.y = r.get<double>(what);
+  v.z = r.get<double>(what);
   return v;
+}
+
+/// An image size as the camera holds it (int).
+int getSize(Reader& r, const char* what)
+{
+  const uint32_t v = r.get<uint32_t>(what);
+  if (v > uint32_t(std::numeric_limits<int>::max()))
+    r.fail("has " + std::string(what) + " " + std::to_string(v) + ", past the limit of " +
+      std::to_string(std::numeric_limits<int>::max()) + " pixels: the camera is corrupt; " + Reader::kRewrite);
+  return int(v);
 }
 } // namespace
 
@@ -142,40 +169,71 @@ void writeSnapshot(const std::string& path, const Scene& s)
 
 Scene readSnapshot(const std::string& path)
 {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error("snapshot: cannot open '" + path + "'");
+  return readSnapshot(in, path);
+}
+
+Scene readSnapshot(std::istream& in, const std::string& path)
+{
   static_assert(sizeof(ColorPoint) == 16 && sizeof(OpacityPoint) == 8);
-  Reader r(path);
+  Reader r(in, path);
   char magic[8];
+  if (r.remaining() < sizeof(magic))
+    r.fail("is not a VF-Ray snapshot: " + std::to_string(r.remaining()) + " bytes, fewer than its 8-byte magic");
   r.bytes(magic, sizeof(magic));
   if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw Error("snapshot: '" + path + "' is not a VF-Ray snapshot");
-  const uint32_t version = r.get<uint32_t>();
+    r.fail("is not a VF-Ray snapshot (its first 8 bytes are not \"VFRAYSNP\")");
+  const uint32_t version = r.get<uint32_t>("the version");
   if (version != kPointScalars && version != kCellScalars)
-    throw Error(
-      "snapshot: '" + path + "' has version " + std::to_string(version) + ", this build reads versions 1 and 2");
+    r.fail("has version " + std::to_string(version) + ", this build reads versions 1 and 2");
   const bool cells = version == kCellScalars;
   Scene s;
-  const uint64_t np = r.get<uint64_t>();
-  const uint64_t nt = r.get<uint64_t>();
+  const uint64_t np = r.get<uint64_t>("the point count");
+  const uint64_t nt = r.get<uint64_t>("the tet count");
+  // The layout's limits, before the sizes below are computed from the counts (which
+  // then cannot overflow).
+  if (np > kMaxPoints)
+    r.fail("gives " + std::to_string(np) + " points, past the layout's limit of " + std::to_string(kMaxPoints) +
+      ": its header is corrupt; " + Reader::kRewrite);
+  if (nt > kMaxTets)
+    r.fail("gives " + std::to_string(nt) + " tets, past the layout's limit of " + std::to_string(kMaxTets) +
+      ": its header is corrupt; " + Reader::kRewrite);
+  // The transfer function's counts, unit distance and camera (with no transfer
+  // function points): what follows the mesh at least.
+  constexpr uint64_t kTail = 4 + 4 + 4 + 11 * 8 + 3 * 4;
   // Bytes per point and per tet: a float scalar goes with each point or each tet.
-  if (np > r.remaining() / (cells ? 12 : 16) || nt > r.remaining() / (cells ? 36 : 32))
-    throw Error("snapshot: '" + path + "' is truncated (header claims more data than the file holds)");
-  r.array(s.mesh.points, 3 * np, "points");
+  const uint64_t mesh = np * (cells ? 12 : 16) + nt * (cells ? 36 : 32);
+  if (mesh + kTail > r.remaining())
+    r.fail("is truncated or corrupt: its header gives " + std::to_string(np) + " points and " + std::to_string(nt) +
+      " tets, which take " + std::to_string(mesh) + " bytes and the scene's " + std::to_string(kTail) + " more, but " +
+      std::to_string(r.remaining()) + " bytes follow the header; " + Reader::kRewrite);
+  r.array(s.mesh.points, 3 * np, "point coordinates", 0);
   if (cells)
-    r.array(s.mesh.cellScalars, nt, "cell scalars");
+    r.array(s.mesh.cellScalars, nt, "cell scalars", 0);
   else
-    r.array(s.mesh.scalars, np, "scalars");
-  r.array(s.mesh.tets, 4 * nt, "tets");
-  r.array(s.tf.color, r.get<uint32_t>(), "colour points");
-  r.array(s.tf.opacity, r.get<uint32_t>(), "opacity points");
-  s.tf.unitDistance = r.get<float>();
-  s.camera.position = getVec(r);
-  s.camera.focalPoint = getVec(r);
-  s.camera.viewUp = getVec(r);
-  s.camera.viewAngle = r.get<double>();
-  s.camera.parallelScale = r.get<double>();
-  s.camera.parallel = r.get<uint32_t>() != 0;
-  s.camera.width = int(r.get<uint32_t>());
-  s.camera.height = int(r.get<uint32_t>());
+    r.array(s.mesh.scalars, np, "point scalars", 0);
+  r.array(s.mesh.tets, 4 * nt, "tet point ids", 0);
+  r.array(s.tf.color, r.get<uint32_t>("the colour point count"), "colour points", kTail - 4);
+  r.array(s.tf.opacity, r.get<uint32_t>("the opacity point count"), "opacity points", kTail - 8);
+  s.tf.unitDistance = r.get<float>("the unit distance");
+  s.camera.position = getVec(r, "the camera position");
+  s.camera.focalPoint = getVec(r, "the focal point");
+  s.camera.viewUp = getVec(r, "the view up");
+  s.camera.viewAngle = r.get<double>("the view angle");
+  s.camera.parallelScale = r.get<double>("the parallel scale");
+  const uint32_t parallel = r.get<uint32_t>("the projection");
+  if (parallel > 1)
+    r.fail("has projection " + std::to_string(parallel) + " (0 perspective, 1 parallel): the camera is corrupt; " +
+      Reader::kRewrite);
+  s.camera.parallel = parallel == 1;
+  s.camera.width = getSize(r, "image width");
+  s.camera.height = getSize(r, "image height");
+  if (r.remaining() != 0)
+    r.fail("has " + std::to_string(r.remaining()) + " bytes past the end of the scene (byte " +
+      std::to_string(r.offset()) + "): it is corrupt, or not a snapshot of version " + std::to_string(version) + "; " +
+      Reader::kRewrite);
   return s;
 }
 

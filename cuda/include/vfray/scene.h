@@ -20,6 +20,7 @@
 #include "vfray/layout.h"
 #include "vfray/transfer_function.h"
 
+#include <istream>
 #include <string>
 
 namespace vfray
@@ -34,9 +35,17 @@ struct Scene
 
 /// Throw vfray::Error naming the file and what is wrong with it. A mesh with point
 /// scalars is written as version 1 (which every reader of snapshots reads), one with cell
-/// scalars as version 2; both are read.
+/// scalars as version 2; both are read. The reader refuses, before it allocates for
+/// them, counts past kMaxPoints or kMaxTets or past what the file's bytes hold; and a
+/// projection other than 0 or 1, an image size past INT_MAX and bytes after the scene.
+/// What the mesh, transfer function and camera hold is checked where they are used
+/// (buildLayout, TFTable, Camera::fromDesc).
 void writeSnapshot(const std::string& path, const Scene& scene);
 Scene readSnapshot(const std::string& path);
+/// The same from a stream positioned at a snapshot's first byte, which ends where the
+/// stream does (a seekable one: std::ifstream, std::istringstream for bytes in memory);
+/// `name` stands for it in messages.
+Scene readSnapshot(std::istream& in, const std::string& name);
 
 /// Axis-aligned bounds (xmin, xmax, ymin, ymax, zmin, zmax) of a mesh's points.
 void meshBounds(const HostMesh& mesh, double bounds[6]);
