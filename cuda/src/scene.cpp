@@ -84,9 +84,10 @@ public:
   void array(std::vector<T>& v, uint64_t count, const char* what, uint64_t after)
   {
     if (Remaining < after || count > (Remaining - after) / sizeof(T))
-      fail("is truncated or corrupt: it gives " + std::to_string(count) + " " + what + " of " +
-        std::to_string(sizeof(T)) + " bytes at byte " + std::to_string(Offset) + ", but " + std::to_string(Remaining) +
-        " bytes are left for them and the " + std::to_string(after) + " that follow; " + kRewrite);
+      fail("is truncated or corrupt: at byte " + std::to_string(Offset) + " it gives " + std::to_string(count) + " " +
+        what + " (" + std::to_string(sizeof(T)) + " bytes each), which with the " + std::to_string(after) +
+        " bytes that follow them take " + std::to_string(count * sizeof(T) + after) + ", but " +
+        std::to_string(Remaining) + " are left; " + kRewrite);
     v.resize(count);
     bytes(v.data(), count * sizeof(T));
   }
@@ -131,8 +132,9 @@ int getSize(Reader& r, const char* what)
 {
   const uint32_t v = r.get<uint32_t>(what);
   if (v > uint32_t(std::numeric_limits<int>::max()))
-    r.fail("has " + std::string(what) + " " + std::to_string(v) + ", past the limit of " +
-      std::to_string(std::numeric_limits<int>::max()) + " pixels: the camera is corrupt; " + Reader::kRewrite);
+    r.fail("has " + std::string(what) + " " + std::to_string(v) + " at byte " + std::to_string(r.offset() - 4) +
+      ", past the limit of " + std::to_string(std::numeric_limits<int>::max()) + " pixels: it is corrupt; " +
+      Reader::kRewrite);
   return int(v);
 }
 } // namespace
@@ -215,8 +217,18 @@ Scene readSnapshot(std::istream& in, const std::string& path)
   else
     r.array(s.mesh.scalars, np, "point scalars", 0);
   r.array(s.mesh.tets, 4 * nt, "tet point ids", 0);
-  r.array(s.tf.color, r.get<uint32_t>("the colour point count"), "colour points", kTail - 4);
-  r.array(s.tf.opacity, r.get<uint32_t>("the opacity point count"), "opacity points", kTail - 8);
+  const uint32_t nc = r.get<uint32_t>("the colour point count");
+  r.array(s.tf.color, nc, "colour points", kTail - 4);
+  const uint32_t no = r.get<uint32_t>("the opacity point count");
+  // Every count read: the file must end where the fields end. (A count that is wrong
+  // but fits in the file would otherwise show as a misplaced field further on.)
+  const uint64_t rest = 8 * uint64_t(no) + kTail - 8, size = r.offset() + r.remaining(), want = r.offset() + rest;
+  if (r.remaining() != rest)
+    r.fail(std::string(want > size ? "is truncated or corrupt" : "is corrupt") + ": its counts (" + std::to_string(np) +
+      " points, " + std::to_string(nt) + " tets, " + std::to_string(nc) + " colour and " + std::to_string(no) +
+      " opacity points) make a version-" + std::to_string(version) + " snapshot of " + std::to_string(want) +
+      " bytes, but the file has " + std::to_string(size) + "; " + Reader::kRewrite);
+  r.array(s.tf.opacity, no, "opacity points", kTail - 8);
   s.tf.unitDistance = r.get<float>("the unit distance");
   s.camera.position = getVec(r, "the camera position");
   s.camera.focalPoint = getVec(r, "the focal point");
@@ -225,15 +237,11 @@ Scene readSnapshot(std::istream& in, const std::string& path)
   s.camera.parallelScale = r.get<double>("the parallel scale");
   const uint32_t parallel = r.get<uint32_t>("the projection");
   if (parallel > 1)
-    r.fail("has projection " + std::to_string(parallel) + " (0 perspective, 1 parallel): the camera is corrupt; " +
-      Reader::kRewrite);
+    r.fail("has projection " + std::to_string(parallel) + " at byte " + std::to_string(r.offset() - 4) +
+      " (0 perspective, 1 parallel): it is corrupt; " + Reader::kRewrite);
   s.camera.parallel = parallel == 1;
   s.camera.width = getSize(r, "image width");
   s.camera.height = getSize(r, "image height");
-  if (r.remaining() != 0)
-    r.fail("has " + std::to_string(r.remaining()) + " bytes past the end of the scene (byte " +
-      std::to_string(r.offset()) + "): it is corrupt, or not a snapshot of version " + std::to_string(version) + "; " +
-      Reader::kRewrite);
   return s;
 }
 

@@ -35,9 +35,10 @@ struct Scene
 
 /// Throw vfray::Error naming the file and what is wrong with it. A mesh with point
 /// scalars is written as version 1 (which every reader of snapshots reads), one with cell
-/// scalars as version 2; both are read. The reader refuses, before it allocates for
-/// them, counts past kMaxPoints or kMaxTets or past what the file's bytes hold; and a
-/// projection other than 0 or 1, an image size past INT_MAX and bytes after the scene.
+/// scalars as version 2; both are read. The reader refuses counts past kMaxPoints or
+/// kMaxTets or past what the file's bytes hold, before it allocates for them; a file
+/// whose size is not the one its counts give; a projection other than 0 or 1 and an
+/// image size past INT_MAX.
 /// What the mesh, transfer function and camera hold is checked where they are used
 /// (buildLayout, TFTable, Camera::fromDesc).
 void writeSnapshot(const std::string& path, const Scene& scene);
