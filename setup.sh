@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ make          # build
   clang-format                        # the format check of make test
+  clang libclang-rt-14-dev libomp-dev # the snapshot fuzzer (libFuzzer, Clang's OpenMP)
   libglm-dev libgtest-dev             # math, unit tests
   paraview-dev python3-paraview       # ParaView 5.11 SDK (its VTK 9.2), VTK Python
   paraview openmpi-bin                # paraview, pvbatch, pvserver, mpiexec (plugin tests)

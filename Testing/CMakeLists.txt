@@ -41,6 +41,15 @@ if(BUILD_TESTING AND VFRAY_HAVE_PARAVIEW)
   add_subdirectory(ParaView)
 endif()
 
+# The snapshot reader's fuzzer (Fuzz/fuzz_snapshot.sh): built with Clang in a tree of its
+# own, then 30 s from a fixed seed over the committed corpus and regression inputs;
+# skipped (77) where Clang cannot build a libFuzzer target.
+if(BUILD_TESTING)
+  add_test(NAME FuzzSnapshot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/fuzz_snapshot.sh ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/fuzz-snapshot 30)
+  set_tests_properties(FuzzSnapshot PROPERTIES LABELS core SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
+endif()
+
 # The sources as .clang-format has them (clang-format 14; skipped where it is missing).
 if(BUILD_TESTING)
   add_test(NAME FormatCheck COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
