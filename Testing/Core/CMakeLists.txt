@@ -12,6 +12,8 @@ endfunction()
 
 vfray_core_test(test_integrate)
 vfray_core_test(test_layout)
+# The snapshot fuzzer's corpus and regression inputs, read back by Snapshot.*.
+target_compile_definitions(test_layout PRIVATE VFRAY_FUZZ_DIR="${PROJECT_SOURCE_DIR}/Testing/Fuzz")
 vfray_core_test(test_face_schedule)
 vfray_core_test(test_backend)
 vfray_core_test(test_residency)

@@ -1,10 +1,12 @@
 // The compact layout: counts on generated meshes, symmetric connectivity, orientation,
 // and a clear error for each kind of bad input. Also the snapshot format (vfray/scene.h):
 // point scalars as version 1, cell scalars as version 2, read back as written.
+#include "vfray/camera.h"
 #include "vfray/error.h"
 #include "vfray/generate.h"
 #include "vfray/layout.h"
 #include "vfray/scene.h"
+#include "vfray/transfer_function.h"
 
 #include <gtest/gtest.h>
 
@@ -14,11 +16,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace
@@ -545,4 +550,153 @@ TEST(Snapshot, BadMeshesAndFilesAreRefused)
   bytes[8] = 3;
   std::ofstream(path, std::ios::binary) << bytes;
   expectThrow([&] { vfray::readSnapshot(path); }, "has version 3, this build reads versions 1 and 2");
+}
+
+namespace
+{
+/// What a renderer does with a snapshot file: read it, build the layout of its mesh,
+/// the table of its transfer function and its camera. The first error's message, or
+/// "" where all four succeed.
+std::string loadAll(const std::string& path)
+{
+  try
+  {
+    const vfray::Scene s = vfray::readSnapshot(path);
+    vfray::buildLayout(vfray::arraysOf(s.mesh));
+    vfray::TFTable table(s.tf);
+    vfray::Camera::fromDesc(s.camera);
+    return "";
+  }
+  catch (const vfray::Error& e)
+  {
+    EXPECT_NE(std::string(e.what()), "") << path;
+    return e.what();
+  }
+}
+
+std::vector<std::string> filesIn(const std::string& dir)
+{
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+} // namespace
+
+// The fuzzer's seed corpus (Testing/Fuzz): each valid file loads whole; each file cut
+// short is refused by the reader, and each corrupted in one field is refused by the
+// reader or where that field is used, with a message naming the field and its value.
+TEST(Snapshot, FuzzCorpusLoadsOrIsRefusedWithTheField)
+{
+  const std::map<std::string, std::string> corrupt = {
+    { "camera_height_zero", "camera: image size must be positive, got 16x0" },
+    { "camera_parallel_2", "has projection 2 at byte 288 (0 perspective, 1 parallel)" },
+    { "camera_position_nan", "camera: position and focal point coincide or are not finite" },
+    { "camera_width_huge", "has image width 4294967295 at byte 292, past the limit of 2147483647 pixels" },
+    { "colour_count_huge",
+      "at byte 128 it gives 4294967295 colour points (16 bytes each), which with the 108 bytes "
+      "that follow them take 68719476828, but 172 are left" },
+    { "colour_count_zero",
+      "is corrupt: its counts (4 points, 1 tets, 0 colour and 0 opacity points) make a "
+      "version-1 snapshot of 236 bytes, but the file has 300" },
+    { "colour_nan", "transfer function: the colour function has a NaN or infinite value" },
+    { "id_negative", "mesh: tet 0 (points -1, 1, 2, 3) has a point id outside [0, 4)" },
+    { "id_past_int32", "mesh: tet 0 (points 0, 1, 4294967296, 3) has a point id outside [0, 4)" },
+    { "id_past_points", "mesh: tet 0 (points 0, 4, 2, 3) has a point id outside [0, 4)" },
+    { "id_repeated", "mesh: tet 0 (points 0, 1, 2, 0) repeats a point" },
+    { "magic", "is not a VF-Ray snapshot (its first 8 bytes are not \"VFRAYSNP\")" },
+    { "point_far", "mesh: its extent of 3e+38 exceeds 1e+38" },
+    { "point_inf", "mesh: point 0 has a NaN or infinite coordinate" },
+    { "point_nan", "mesh: point 0 has a NaN or infinite coordinate" },
+    { "points_huge", "gives 1099511627776 points, past the layout's limit of 2147483647" },
+    { "points_past_limit", "gives 2147483648 points, past the layout's limit of 2147483647" },
+    { "points_zero",
+      "its counts (0 points, 1 tets, 0 colour and 0 opacity points) make a version-1 snapshot of "
+      "172 bytes, but the file has 300" },
+    { "scalar_nan", "mesh: the scalar of point 0 is NaN or infinite" },
+    { "tets_huge", "gives 18446744073709551615 tets, past the layout's limit of 4294967295" },
+    { "tets_past_limit", "gives 4294967296 tets, past the layout's limit of 4294967295" },
+    { "tets_zero",
+      "its counts (4 points, 0 tets, 0 colour and 0 opacity points) make a version-1 snapshot of 204 "
+      "bytes, but the file has 300" },
+    { "trailing_bytes",
+      "is corrupt: its counts (4 points, 1 tets, 3 colour and 2 opacity points) make a version-1 "
+      "snapshot of 300 bytes, but the file has 305" },
+    { "unit_distance_zero", "transfer function: unit distance must be positive and finite" },
+    { "version_0", "has version 0, this build reads versions 1 and 2" },
+    { "version_2_of_point_scalars",
+      "its counts (4 points, 1 tets, 0 colour and 3 opacity points) make a version-2 "
+      "snapshot of 248 bytes, but the file has 300" },
+    { "version_3", "has version 3, this build reads versions 1 and 2" },
+  };
+  std::size_t valid = 0, truncated = 0, corrupted = 0;
+  for (const std::string& path : filesIn(std::string(VFRAY_FUZZ_DIR) + "/corpus"))
+  {
+    const std::string name = std::filesystem::path(path).stem().string();
+    const std::string error = loadAll(path);
+    if (name.rfind("valid_", 0) == 0)
+    {
+      EXPECT_EQ(error, "") << name;
+      ++valid;
+    }
+    else if (name.rfind("truncated_", 0) == 0)
+    {
+      EXPECT_TRUE(error.find("' is truncated") != std::string::npos ||
+        error.find("' is not a VF-Ray snapshot: 4 bytes, fewer than its 8-byte magic") != std::string::npos)
+        << name << ": " << error;
+      ++truncated;
+    }
+    else
+    {
+      ASSERT_EQ(name.rfind("corrupt_", 0), 0u) << "a corpus file of no known kind: " << path;
+      const auto it = corrupt.find(name.substr(8));
+      ASSERT_NE(it, corrupt.end()) << "no expected error for " << name << " (it gave: " << error << ")";
+      EXPECT_NE(error.find(it->second), std::string::npos) << name << ": " << error;
+      ++corrupted;
+    }
+  }
+  EXPECT_EQ(valid, 6u);
+  EXPECT_EQ(truncated, 18u);
+  EXPECT_EQ(corrupted, corrupt.size());
+}
+
+// Inputs the fuzzer found (Testing/Fuzz/regressions), each refused with its message.
+TEST(Snapshot, FuzzRegressionsAreRefused)
+{
+  const std::map<std::string, std::string> regressions = {};
+  std::size_t seen = 0;
+  const std::string dir = std::string(VFRAY_FUZZ_DIR) + "/regressions";
+  for (const std::string& path : std::filesystem::exists(dir) ? filesIn(dir) : std::vector<std::string>{})
+  {
+    const std::string name = std::filesystem::path(path).filename().string();
+    const auto it = regressions.find(name);
+    ASSERT_NE(it, regressions.end()) << "no expected error for " << name << " (it gave: " << loadAll(path) << ")";
+    const std::string error = loadAll(path);
+    EXPECT_NE(error.find(it->second), std::string::npos) << name << ": " << error;
+    ++seen;
+  }
+  EXPECT_EQ(seen, regressions.size());
+}
+
+// The reader from memory is the reader from a file.
+TEST(Snapshot, StreamAndFileReadTheSame)
+{
+  const std::string path = std::string(VFRAY_FUZZ_DIR) + "/corpus/valid_grid_cells.vfs";
+  std::istringstream in(fileBytes(path));
+  const vfray::Scene a = vfray::readSnapshot(path), b = vfray::readSnapshot(in, "bytes");
+  EXPECT_EQ(a.mesh.points, b.mesh.points);
+  EXPECT_EQ(a.mesh.tets, b.mesh.tets);
+  EXPECT_EQ(a.mesh.cellScalars, b.mesh.cellScalars);
+  EXPECT_EQ(a.camera.position, b.camera.position);
+  std::istringstream cut(fileBytes(path).substr(0, 100));
+  try
+  {
+    vfray::readSnapshot(cut, "bytes");
+    ADD_FAILURE() << "a snapshot cut short was read";
+  }
+  catch (const vfray::Error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("snapshot: 'bytes' is truncated or corrupt"), std::string::npos) << e.what();
+  }
 }
