@@ -2,7 +2,8 @@
 # Builds the snapshot reader's fuzzer (CMakeLists.txt here, with clang++ or
 # $VFRAY_FUZZ_CXX) in BINARY_DIR and runs it single-process for SECONDS (default 30)
 # from a fixed seed, on a copy of the committed corpus and the regression inputs. Exits
-# 77 (skipped) where the compiler cannot build a libFuzzer target with ASan and UBSan.
+# 77 (skipped) where the compiler cannot build a libFuzzer target with ASan, UBSan and
+# OpenMP.
 #   usage: fuzz_snapshot.sh SOURCE_DIR BINARY_DIR [SECONDS]
 #          fuzz_snapshot.sh --remake-corpus SOURCE_DIR BINARY_DIR
 # A finding leaves its input in BINARY_DIR/artifacts/ and fails the run (status 1).
@@ -17,10 +18,12 @@ bin=$2
 seconds=${3:-30}
 here=$src/Testing/Fuzz
 cxx=${VFRAY_FUZZ_CXX:-clang++}
-flags="-fsanitize=fuzzer,address,undefined"
-probe='extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }'
+flags="-fsanitize=fuzzer,address,undefined -fopenmp"
+probe='#include <omp.h>
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return omp_get_max_threads() - 1; }'
+# shellcheck disable=SC2086
 if ! command -v "$cxx" > /dev/null || ! echo "$probe" | "$cxx" -x c++ $flags -o /dev/null - 2> /dev/null; then
-  echo "$cxx cannot build a libFuzzer target ($flags; Debian: clang, libclang-rt-14-dev): skipped"
+  echo "$cxx cannot build a libFuzzer target with OpenMP ($flags; Debian: clang, libclang-rt-14-dev, libomp-dev): skipped"
   exit 77
 fi
 mkdir -p "$bin"
