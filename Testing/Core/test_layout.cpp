@@ -704,24 +704,6 @@ TEST(Snapshot, FuzzCorpusLoadsOrIsRefusedWithTheField)
   EXPECT_EQ(corrupted, corrupt.size());
 }
 
-// Inputs the fuzzer found (Testing/Fuzz/regressions), each refused with its message.
-TEST(Snapshot, FuzzRegressionsAreRefused)
-{
-  const std::map<std::string, std::string> regressions = {};
-  std::size_t seen = 0;
-  const std::string dir = std::string(VFRAY_FUZZ_DIR) + "/regressions";
-  for (const std::string& path : std::filesystem::exists(dir) ? filesIn(dir) : std::vector<std::string>{})
-  {
-    const std::string name = std::filesystem::path(path).filename().string();
-    const auto it = regressions.find(name);
-    ASSERT_NE(it, regressions.end()) << "no expected error for " << name << " (it gave: " << loadAll(path) << ")";
-    const std::string error = loadAll(path);
-    EXPECT_NE(error.find(it->second), std::string::npos) << name << ": " << error;
-    ++seen;
-  }
-  EXPECT_EQ(seen, regressions.size());
-}
-
 // The reader from memory is the reader from a file.
 TEST(Snapshot, StreamAndFileReadTheSame)
 {

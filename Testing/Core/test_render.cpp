@@ -352,6 +352,10 @@ TEST(Render, RejectsBadCameraAndOptions)
   d = {};
   d.width = 0;
   EXPECT_THROW(vfray::Camera::fromDesc(d), vfray::Error);
+  d = {};
+  d.position = { 1e300, 0.0, 0.0 }; // finite in double, infinite in float
+  d.focalPoint = { 0.0, 0.0, 0.0 };
+  EXPECT_THROW(vfray::Camera::fromDesc(d), vfray::Error);
   vfray::Scene s = cubeScene(vfray::structuredTets(1, 1, 1, vfray::HexSplit::Six, vfray::unitCube, linearField), 8);
   vfray::RenderOptions opt;
   opt.earlyTermination = 0.0f;

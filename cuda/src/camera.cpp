@@ -84,6 +84,9 @@ Camera Camera::fromDesc(const CameraDesc& d)
 
   Camera c;
   c.eye = glm::vec3(d.position);
+  if (!std::isfinite(c.eye.x) || !std::isfinite(c.eye.y) || !std::isfinite(c.eye.z))
+    throw Error("camera: the position is beyond float's range (|x| < 3.4e38) where the rays are cast; bring the "
+                "camera nearer the mesh");
   c.forward = glm::vec3(forward);
   c.right = glm::vec3(right);
   c.up = glm::vec3(up);
