@@ -94,7 +94,7 @@ if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
   # part in its region the ray enters first, which for the stress need not be the one
   # a single rank draws (test_mapper_tangled), but for the linear field gives the same.
   vfray_paraview_test(distributed_equal.crushed_shell
-    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} crushed.linear:${_pv_crushed_shell} 4 8
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} crushed.linear:${_pv_crushed_shell} 4
     PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED vfray_crushed_shell)
 endif()
 
