@@ -31,9 +31,16 @@ struct PixelResult
   int overlaps;
 };
 
+/// How far apart two distances along a ray may be and still name one point (a shared
+/// face's two ends, to rounding).
+double sameTolerance(double t)
+{
+  return 1e-9 * std::max(1.0, std::fabs(t));
+}
+
 PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const int64_t* ids,
   const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs, std::vector<int>& next,
-  std::vector<char>& hasPrev, std::vector<int>& heads)
+  std::vector<char>& chained, std::vector<int>& heads)
 {
   Vec3 origin, dir;
   cam.ray(i, j, origin, dir);
@@ -62,7 +69,7 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
   double reach = -std::numeric_limits<double>::infinity();
   for (const Segment& s : segs)
   {
-    if (s.tOut > s.tIn && s.tIn < reach - 1e-9 * std::max(1.0, std::fabs(reach)))
+    if (s.tOut > s.tIn && s.tIn < reach - sameTolerance(reach))
       ++r.overlaps;
     reach = std::max(reach, s.tOut);
   }
@@ -73,11 +80,10 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
   // covered. Tets of interpenetrating layers begin where another ends only by chance.
   const std::size_t n = segs.size();
   next.assign(n, -1);
-  std::vector<char>& chained = hasPrev;
   chained.assign(n, 0);
   for (std::size_t a = 0; a < n; ++a)
   {
-    const double end = segs[a].tOut, eps = 1e-9 * std::max(1.0, std::fabs(end));
+    const double end = segs[a].tOut, eps = sameTolerance(end);
     auto b = std::size_t(std::lower_bound(segs.begin() + std::ptrdiff_t(a) + 1, segs.end(), end - eps,
                            [](const Segment& x, double t) { return x.tIn < t; }) -
       segs.begin());
@@ -113,7 +119,7 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
       heads.push_back(int(k));
   for (std::size_t a = 0, b; a < heads.size(); a = b)
   {
-    const double t = segs[std::size_t(heads[a])].tIn, eps = 1e-9 * std::max(1.0, std::fabs(t));
+    const double t = segs[std::size_t(heads[a])].tIn, eps = sameTolerance(t);
     for (b = a + 1; b < heads.size() && segs[std::size_t(heads[b])].tIn <= t + eps; ++b)
     {
     }
@@ -173,14 +179,14 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
   {
     std::vector<Segment> segs;
     std::vector<int> next;
-    std::vector<char> hasPrev;
+    std::vector<char> chained;
     std::vector<int> heads;
     for (int i = 0; i < W; ++i)
     {
       const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
       const double tMax = farT ? (*farT)[p] : std::numeric_limits<double>::infinity();
       const PixelResult r =
-        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, hasPrev, heads);
+        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, chained, heads);
       std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
       img.depth[p] = r.depth;
       img.segments[p] = r.segments;
