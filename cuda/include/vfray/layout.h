@@ -46,7 +46,7 @@ VFRAY_HD_INLINE uint32_t component(const glm::uvec4& v, int i)
   return i == 0 ? v.x : i == 1 ? v.y : i == 2 ? v.z : v.w;
 }
 /// The vertex ids of face f of the tet of ids tv, wound outward (outwardFaceVertex).
-inline glm::ivec3 outwardFaceIds(const glm::ivec4& tv, int f)
+VFRAY_HD inline glm::ivec3 outwardFaceIds(const glm::ivec4& tv, int f)
 {
   return { component(tv, outwardFaceVertex(f, 0)), component(tv, outwardFaceVertex(f, 1)),
     component(tv, outwardFaceVertex(f, 2)) };
@@ -58,11 +58,10 @@ inline glm::ivec3 outwardFaceIds(const glm::ivec4& tv, int f)
 /// the same entry distance, and the ray enters them in their faces' order.
 VFRAY_HD inline glm::ivec3 boundaryFaceIds(const glm::ivec4& tv, int f)
 {
-  const int a = component(tv, outwardFaceVertex(f, 0)), b = component(tv, outwardFaceVertex(f, 1)),
-            c = component(tv, outwardFaceVertex(f, 2));
-  if (a < b && a < c)
-    return { a, b, c };
-  return b < c ? glm::ivec3(b, c, a) : glm::ivec3(c, a, b);
+  const glm::ivec3 v = outwardFaceIds(tv, f);
+  if (v.x < v.y && v.x < v.z)
+    return v;
+  return v.y < v.z ? glm::ivec3(v.y, v.z, v.x) : glm::ivec3(v.z, v.x, v.y);
 }
 
 /// A tet index that names no tet: the neighbour across a boundary face (conTet), and
