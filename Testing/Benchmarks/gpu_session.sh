@@ -105,11 +105,13 @@ for step in "$@"; do
       ;;
     sanitizers)
       # Every test of the gpu label under each of compute-sanitizer's tools (memcheck,
-      # racecheck, synccheck, initcheck; TOOLS overrides the list), several at a time.
+      # racecheck, synccheck, initcheck; TOOLS overrides the list), several at a time;
+      # SANITIZE_REGEX picks tests, SANITIZE_BUDGET (s) starts no run after that long.
       phase sanitizers
       (cd "$B" && VFRAY_BLUNTFIN_SNAPSHOT=$D/bf256.vfs VFRAY_DELAUNAY_SNAPSHOT=$D/delaunay_cube.vfs \
         python3 "$SRC/Testing/Benchmarks/sanitize_tests.py" . "$OUT/sanitizers" --jobs "${SANITIZE_JOBS:-12}" \
-        --tools "${TOOLS:-memcheck,racecheck,synccheck,initcheck}") > "$OUT/sanitizers.log" 2>&1
+        --tools "${TOOLS:-memcheck,racecheck,synccheck,initcheck}" ${SANITIZE_BUDGET:+--budget "$SANITIZE_BUDGET"} \
+        ${SANITIZE_REGEX:+--regex "$SANITIZE_REGEX"}) > "$OUT/sanitizers.log" 2>&1 < /dev/null
       say "sanitizers: rc $?"
       tee -a "$SUMMARY" < "$OUT/sanitizers.log"
       ;;

@@ -11,8 +11,12 @@ The device-fault tests (DeviceFaults.*) make CUDA calls fail on purpose, so thei
 leave the CUDA API errors out of the report (--report-api-errors no); every other run
 reports them, and the library's own check of each call fails the test anyway.
 
+A run that does not pass prints its test's own failure lines too, so that the summary
+says what failed where the logs cannot be read. --budget S starts no run after S
+seconds: the runs left out are counted as "not run (budget)", and the exit status is 1.
+
 Usage: sanitize_tests.py BUILD OUTDIR [--label gpu] [--tools memcheck,racecheck,...]
-       [--jobs N] [--timeout S] [--regex PATTERN]
+       [--jobs N] [--timeout S] [--regex PATTERN] [--budget S]
 """
 import argparse
 import concurrent.futures
@@ -25,6 +29,8 @@ import time
 
 TOOLS = ('memcheck', 'racecheck', 'synccheck', 'initcheck')
 SUMMARY = re.compile(r'========= (ERROR|RACECHECK) SUMMARY: (\d+) (errors?|hazards?)')
+# A test's own account of a failure: GoogleTest's and the tests' messages.
+FAILURE = re.compile(r'Failure|Expected|Which is|Value of|error|Error')
 
 
 def tests_of(build, label, regex):
@@ -47,8 +53,14 @@ def tests_of(build, label, regex):
     return tests
 
 
+def failure_lines(text, limit=12):
+    """The lines of a run's output that say what failed, the sanitizer's own left out."""
+    lines = [l for l in text.splitlines() if FAILURE.search(l) and not l.startswith('=========')]
+    return lines[:limit]
+
+
 def run(test, tool, out, timeout):
-    """One test under one tool: (outcome, errors, seconds), its output in a log."""
+    """One test under one tool: (outcome, errors, seconds, failure lines), its output in a log."""
     cmd = ['compute-sanitizer', '--tool', tool, '--error-exitcode', '99']
     if test['name'].startswith('DeviceFaults.'):
         cmd += ['--report-api-errors', 'no']
@@ -65,18 +77,19 @@ def run(test, tool, out, timeout):
         f.write(' '.join(cmd) + '\n' + text)
     found = [int(m.group(2)) for m in SUMMARY.finditer(text)]
     errors = sum(found)
+    why = failure_lines(text)
     if code is None:
-        return 'timeout', errors, seconds
+        return 'timeout', errors, seconds, why
     if errors or code == 99:
-        return 'errors', errors, seconds
+        return 'errors', errors, seconds, why
     if not found:
-        return 'no summary', 0, seconds
+        return 'no summary', 0, seconds, why
     if code == 0:
         skipped = any(re.search(rx, text) for rx in test['skip_regex'])
-        return ('skipped' if skipped else 'passed'), 0, seconds
+        return ('skipped' if skipped else 'passed'), 0, seconds, []
     if test['skip_code'] is not None and code == int(test['skip_code']):
-        return 'skipped', 0, seconds
-    return 'failed (exit %d)' % code, 0, seconds
+        return 'skipped', 0, seconds, []
+    return 'failed (exit %d)' % code, 0, seconds, why
 
 
 def main():
@@ -88,7 +101,15 @@ def main():
     ap.add_argument('--jobs', type=int, default=8)
     ap.add_argument('--timeout', type=float, default=600)
     ap.add_argument('--regex', default=None)
+    ap.add_argument('--budget', type=float, default=None, help='seconds after which no run starts')
     args = ap.parse_args()
+    deadline = time.time() + args.budget if args.budget else None
+
+    def run_in_budget(test, tool):
+        if deadline is not None and time.time() > deadline:
+            return test['name'], 'not run (budget)', 0, 0.0, []
+        return (test['name'],) + run(test, tool, args.out, args.timeout)
+
     build = os.path.abspath(args.build)
     tests = tests_of(build, args.label, args.regex)
     tools = args.tools.split(',')
@@ -97,18 +118,21 @@ def main():
         os.makedirs(os.path.join(args.out, tool), exist_ok=True)
         start = time.time()
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            results = list(pool.map(lambda t: (t['name'],) + run(t, tool, args.out, args.timeout), tests))
+            results = list(pool.map(lambda t: run_in_budget(t, tool), tests))
         counts = {}
-        for _, outcome, _, _ in results:
+        for _, outcome, _, _, _ in results:
             counts[outcome] = counts.get(outcome, 0) + 1
         errors = sum(r[2] for r in results)
         print('%s: %d tests, %s, %d errors reported, %.0f s' % (
             tool, len(results), ', '.join('%d %s' % (n, k) for k, n in sorted(counts.items())), errors,
             time.time() - start), flush=True)
-        for name, outcome, n, seconds in results:
+        for name, outcome, n, seconds, why in results:
             if outcome not in ('passed', 'skipped'):
                 all_passed = False
-                print('  %s: %s (%d errors, %.0f s)' % (name, outcome, n, seconds), flush=True)
+                if outcome != 'not run (budget)':
+                    print('  %s: %s (%d errors, %.0f s)' % (name, outcome, n, seconds), flush=True)
+                for line in why:
+                    print('    ' + line.strip()[:160], flush=True)
     return 0 if all_passed else 1
 
 
