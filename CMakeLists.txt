@@ -51,12 +51,12 @@ if(NOT VFRAY_CORE_ONLY)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS "${VFRAY_PYTHON}")
     set(Python3_EXECUTABLE "${VFRAY_PYTHON}")
   endif()
-  # Debian's ParaView 5.11 SDK ships its VTK 9.2 under paraview-5.11/vtk.
-  find_package(VTK CONFIG QUIET
+  # The SDKs VF-Ray builds against, and their differences.
+  include(vtkVFRayMapper/platform.cmake)
+  vfray_find_vtk(
     COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOParallel RenderingCore
     OPTIONAL_COMPONENTS RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 InteractionStyle
-      TestingRendering IOImage Python WrappingPythonCore
-    HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
+      TestingRendering IOImage Python WrappingPythonCore)
   if(VTK_FOUND)
     # ParaView's package finds VTK again with its own components, so keep this list.
     set(VFRAY_VTK_LIBRARIES ${VTK_LIBRARIES})
@@ -102,19 +102,17 @@ endif()
 option(VFRAY_ENABLE_PARAVIEW "Build the ParaView plugin when ParaView is found" ON)
 set(VFRAY_HAVE_PARAVIEW OFF)
 if(VFRAY_ENABLE_PARAVIEW AND TARGET VFRay::vtkVFRayMapper)
-  # The plugin's GUI part (plugin/CMakeLists.txt) needs ParaView's Qt client and Qt 5's
+  # The plugin's GUI part (plugin/CMakeLists.txt) needs ParaView's Qt client and Qt's
   # development files; found here, where VTK's and ParaView's targets are.
   # Its libraries link VTK modules whose own packages the first find of VTK did not look
-  # for (libhdf5-dev, libnetcdf-dev, libboost-dev, libqt5opengl5-dev).
-  find_package(Qt5 5.15 QUIET COMPONENTS Widgets Network Svg Help OpenGL)
+  # for (setup.sh names them).
+  vfray_find_qt()
   set(_vfray_paraview_optional)
-  if(Qt5_FOUND)
-    find_package(VTK CONFIG QUIET OPTIONAL_COMPONENTS libxml2 hdf5 netcdf xdmf3 GUISupportQt
-      HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11/vtk)
+  if(VFRAY_QT_FOUND)
+    vfray_find_vtk(OPTIONAL_COMPONENTS libxml2 hdf5 netcdf xdmf3 GUISupportQt)
     set(_vfray_paraview_optional OPTIONAL_COMPONENTS pqComponents)
   endif()
-  find_package(ParaView 5.11 CONFIG QUIET COMPONENTS RemotingViews ${_vfray_paraview_optional}
-    HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11)
+  vfray_find_paraview(COMPONENTS RemotingViews ${_vfray_paraview_optional})
   if(ParaView_FOUND)
     include(plugin/plugin.cmake)
   endif()

@@ -1,11 +1,11 @@
 # The ParaView plugin VFRay: the representation module and the server-manager XML that
 # adds "VF-Ray Volume" to the representations of unstructured grids, and, where the SDK
-# has ParaView's Qt client (Qt 5's development files: qtbase5-dev, libqt5svg5-dev,
-# qttools5-dev), the GUI's part: an auto-start component that picks an array when a
+# has ParaView's Qt client (Qt's development files, vtkVFRayMapper/platform.cmake), the
+# GUI's part: an auto-start component that picks an array when a
 # display in Solid Color becomes VF-Ray Volume, as ParaView does for Volume.
 set(_vfray_ui_interfaces)
 set(_vfray_ui_sources)
-if(PARAVIEW_USE_QT AND Qt5_FOUND AND TARGET ParaView::pqComponents)
+if(PARAVIEW_USE_QT AND VFRAY_QT_FOUND AND TARGET ParaView::pqComponents)
   paraview_plugin_add_auto_start(
     CLASS_NAME pqVFRayArrayPicker
     INTERFACES _vfray_ui_interfaces
@@ -14,10 +14,10 @@ if(PARAVIEW_USE_QT AND Qt5_FOUND AND TARGET ParaView::pqComponents)
     ${CMAKE_CURRENT_SOURCE_DIR}/Client/pqVFRayArrayPicker.cxx
     ${CMAKE_CURRENT_SOURCE_DIR}/Client/pqVFRayArrayPicker.h)
   set_property(GLOBAL PROPERTY VFRAY_PLUGIN_GUI ON)
-  message(STATUS "VF-Ray: the plugin's GUI part (the array pick) with Qt ${Qt5_VERSION}")
+  message(STATUS "VF-Ray: the plugin's GUI part (the array pick) with Qt ${VFRAY_QT_VERSION}")
 else()
   set_property(GLOBAL PROPERTY VFRAY_PLUGIN_GUI OFF)
-  message(STATUS "VF-Ray: the plugin without its GUI part (no Qt 5 development files): "
+  message(STATUS "VF-Ray: the plugin without its GUI part (no Qt development files): "
     "VF-Ray Volume will not pick an array itself")
 endif()
 

@@ -1,8 +1,8 @@
 # Builds the ParaView plugin VFRay (plugin/CMakeLists.txt) with ParaView's plugin
-# macros. In the build tree it lands in lib/paraview-5.11/plugins/VFRay/, with
-# lib/paraview-5.11/plugins/vfray.plugins.xml naming it; `cmake --install` puts both
-# under <prefix>/<libdir>/paraview-5.11/plugins, which is ParaView's own plugin folder
-# for the prefix /usr and libdir lib/<arch> (Debian's ParaView).
+# macros. In the build tree it lands in lib/paraview-X.Y/plugins/VFRay/ (X.Y: ParaView's
+# version), with lib/paraview-X.Y/plugins/vfray.plugins.xml naming it; `cmake --install`
+# puts both under <prefix>/<libdir>/paraview-X.Y/plugins, which is ParaView's own plugin
+# folder for the prefix /usr and libdir lib/<arch> (Debian's ParaView).
 set(VFRAY_PARAVIEW_PLUGIN_SUBDIR "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
 # The installed plugin finds libvtkVFRay three folders up.
 list(APPEND CMAKE_INSTALL_RPATH "$ORIGIN/../../..")

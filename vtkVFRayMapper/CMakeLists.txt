@@ -19,7 +19,8 @@ vtk_module_add_module(VFRay::vtkVFRayMapper
     mapper_display.h
     mapper_input.h
     mapper_interop.h
-    mapper_view.h)
+    mapper_view.h
+    vtk_compat.h)
 vtk_module_link(VFRay::vtkVFRayMapper PRIVATE vfray_core)
 if(VFRAY_HAVE_CUDA)
   # The same static runtime as the kernel library's, so one CUDA context serves both.

@@ -1,9 +1,9 @@
 #include "mapper_interop.h"
 
 #include <vtkOpenGLRenderWindow.h>
-#include <vtk_glew.h>
+#include "vtk_compat.h"
 
-// After GLEW, whose header stands in for OpenGL's.
+// After VTK's OpenGL loader (vtk_compat.h), whose header stands in for OpenGL's.
 #include <cuda_gl_interop.h>
 #include <cuda_runtime_api.h>
 

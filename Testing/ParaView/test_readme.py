@@ -12,10 +12,11 @@ block = re.search(r'<!-- paraview\.py: begin.*?```python\n(.*?)```\n<!-- paravie
 if not block:
     sys.exit('no paraview.py block in %s' % readme)
 script = block.group(1)
-path = 'build/lib/paraview-5.11/plugins/VFRay/VFRay.so'
-if path not in script:
-    sys.exit('the README example does not load %s' % path)
-exec(compile(script.replace(path, os.environ['VFRAY_PLUGIN']), readme, 'exec'))
+# The build tree's plugin, in the folder of the ParaView it was built for (X.Y).
+path = re.compile(r'build/lib/paraview-[0-9]+\.[0-9]+/plugins/VFRay/VFRay\.so')
+if not path.search(script):
+    sys.exit('the README example does not load %s' % path.pattern)
+exec(compile(path.sub(os.environ['VFRAY_PLUGIN'], script), readme, 'exec'))
 
 from paraview import simple as pvs  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

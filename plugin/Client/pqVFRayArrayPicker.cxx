@@ -103,9 +103,11 @@ void pqVFRayArrayPicker::pickPending()
 void pqVFRayArrayPicker::pick(pqDataRepresentation* display)
 {
   vtkSMProxy* proxy = display->getProxy();
+  // The member functions: ParaView 5.13 and later no longer have the static ones.
+  auto* representation = vtkSMPVRepresentationProxy::SafeDownCast(proxy);
   vtkSMProperty* type = proxy->GetProperty("Representation");
   const char* name = type ? vtkSMPropertyHelper(type).GetAsString() : nullptr;
-  if (!name || std::strcmp(name, kVFRayVolume) != 0 || vtkSMPVRepresentationProxy::GetUsingScalarColoring(proxy))
+  if (!representation || !name || std::strcmp(name, kVFRayVolume) != 0 || representation->GetUsingScalarColoring())
   {
     return;
   }
@@ -126,11 +128,10 @@ void pqVFRayArrayPicker::pick(pqDataRepresentation* display)
     }
   }
   pqScopedUndoSet undo(QString("Colour by %1 for %2").arg(arrays->GetString(index)).arg(kVFRayVolume));
-  if (vtkSMPVRepresentationProxy::SetScalarColoring(
-        proxy, arrays->GetString(index), arrays->GetFieldAssociation(index)))
+  if (representation->SetScalarColoring(arrays->GetString(index), arrays->GetFieldAssociation(index)))
   {
     // As if the array had been chosen in the colour toolbar; extends the range only.
-    vtkSMPVRepresentationProxy::RescaleTransferFunctionToDataRange(proxy, true);
+    representation->RescaleTransferFunctionToDataRange(true);
     proxy->UpdateVTKObjects();
     display->renderViewEventually();
   }
