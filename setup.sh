@@ -28,7 +28,7 @@ case "$release" in
   trixie)
     packages+=(qt6-base-dev qt6-base-dev-tools qt6-svg-dev qt6-tools-dev qt6-5compat-dev libglew-dev) ;;
   forky)
-    packages+=(qt6-base-dev qt6-base-dev-tools qt6-svg-dev qt6-tools-dev qt6-5compat-dev libvtk9-dev) ;;
+    packages+=(qt6-base-dev qt6-base-dev-tools qt6-svg-dev qt6-tools-dev qt6-5compat-dev libvtk9-dev libvtk9-qt-dev) ;;
   *)
     echo "setup: Debian 12 (bookworm), 13 (trixie) or testing (forky) expected, not '${PRETTY_NAME:-$release}'" >&2
     exit 1 ;;

@@ -1,6 +1,7 @@
 #include "mapper_display.h"
 
 #include "mapper_view.h"
+#include "vtk_compat.h"
 
 #include "vfray/error.h"
 
@@ -16,7 +17,6 @@
 #include <vtkShaderProgram.h>
 #include <vtkTextureObject.h>
 #include <vtkVolume.h>
-#include "vtk_compat.h"
 
 #include <string>
 

@@ -2,11 +2,11 @@
 
 #include "vfray/error.h"
 #include "vfray/host_memory.h"
+#include "vtk_compat.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
-#include <vtkCellTypes.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDataSetAttributes.h>
@@ -34,7 +34,7 @@ namespace
 
 std::string cellTypeName(int type)
 {
-  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+  const char* name = vtkVFRayCellTypes::GetClassNameFromTypeId(type);
   return std::string(name ? name : "unknown") + " (type " + std::to_string(type) + ")";
 }
 
@@ -151,13 +151,13 @@ bool checkCells(vtkUnstructuredGridBase* grid, std::size_t& flat, std::string& f
         break;
       }
       default:
-        if (type >= 0 && type < VTK_NUMBER_OF_CELL_TYPES && vtkCellTypes::GetDimension((unsigned char)type) < 3)
+        if (type >= 0 && type < VTK_NUMBER_OF_CELL_TYPES && vtkVFRayCellTypes::GetDimension((unsigned char)type) < 3)
         {
           ++flat;
           if (!seen[std::size_t(type)])
           {
             seen[std::size_t(type)] = true;
-            const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+            const char* name = vtkVFRayCellTypes::GetClassNameFromTypeId(type);
             flatTypes += std::string(flatTypes.empty() ? "" : ", ") + (name ? name : "unknown");
           }
           continue;
@@ -395,7 +395,7 @@ vfray::HostMesh convertInput(vtkUnstructuredGridBase* grid, vtkDataArray* scalar
     for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
     {
       const int type = grid->GetCellType(c);
-      if (vtkCellTypes::GetDimension((unsigned char)type) < 3)
+      if (vtkVFRayCellTypes::GetDimension((unsigned char)type) < 3)
         continue; // left out
       if (type == VTK_POLYHEDRON)
         vtkUnstructuredGrid::SafeDownCast(grid)->GetFaceStream(c, ids); // checked by checkCells

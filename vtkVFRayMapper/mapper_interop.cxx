@@ -1,7 +1,8 @@
 #include "mapper_interop.h"
 
-#include <vtkOpenGLRenderWindow.h>
 #include "vtk_compat.h"
+
+#include <vtkOpenGLRenderWindow.h>
 
 // After VTK's OpenGL loader (vtk_compat.h), whose header stands in for OpenGL's.
 #include <cuda_gl_interop.h>

@@ -140,8 +140,10 @@ macro(vfray_find_paraview)
   endif()
   # The GUI test's path to the plugin manager's file dialog
   # (Testing/ParaView/gui_select_vfray.xml.in): ParaView 5.12 put the dialog's view in
-  # a tab.
-  if(ParaView_VERSION VERSION_GREATER_EQUAL 5.12)
+  # a tab, ParaView 6 names the tab's page by its file system (tried on 5.11, 5.13, 6.1).
+  if(ParaView_VERSION VERSION_GREATER_EQUAL 6.0)
+    set(VFRAY_PARAVIEW_FILE_DIALOG "pqFileDialog/tabWidget/qt_tabwidget_stackedwidget/Filesystem_0")
+  elseif(ParaView_VERSION VERSION_GREATER_EQUAL 5.12)
     set(VFRAY_PARAVIEW_FILE_DIALOG "1pqFileDialog0/tabWidget/qt_tabwidget_stackedwidget/pqFileDialog")
   else()
     set(VFRAY_PARAVIEW_FILE_DIALOG "pqFileDialog")
