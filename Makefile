@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc)
 # (Testing/Benchmarks/own_xvfb.sh).
 XVFB ?= xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
 
-.PHONY: setup configure build demo test bench clean
+.PHONY: setup configure build demo test bench clean test-debian13 test-forky
 
 setup:
 	@./setup.sh
@@ -44,6 +44,15 @@ bench: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The whole ctest (but the host-only label) on another Debian release, in a root of its
+# own made with debootstrap and kept under VFRAY_ROOTS (Testing/Platforms/test_in_root.sh).
+# As root.
+test-debian13:
+	@Testing/Platforms/test_in_root.sh trixie
+
+test-forky:
+	@Testing/Platforms/test_in_root.sh forky
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -47,11 +47,11 @@ endif()
 if(BUILD_TESTING)
   add_test(NAME FuzzSnapshot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/fuzz_snapshot.sh ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/fuzz-snapshot 30)
-  set_tests_properties(FuzzSnapshot PROPERTIES LABELS core SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
+  set_tests_properties(FuzzSnapshot PROPERTIES LABELS "core;host" SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
 endif()
 
 # The sources as .clang-format has them (clang-format 14; skipped where it is missing).
 if(BUILD_TESTING)
   add_test(NAME FormatCheck COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(FormatCheck PROPERTIES LABELS core SKIP_RETURN_CODE 77)
+  set_tests_properties(FormatCheck PROPERTIES LABELS "core;host" SKIP_RETURN_CODE 77)
 endif()

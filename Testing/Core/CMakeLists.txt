@@ -83,7 +83,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja
     ${PROJECT_SOURCE_DIR} ${VFRAY_SANITIZED_BUILD_DIR} ${CMAKE_CXX_COMPILER} ${_vfray_sanitized_config}
     ${VFRAY_IMAGE_TESTS} test_image_format test_face_schedule test_layout test_integrate test_backend
     test_residency)
-  set_tests_properties(ContractedHostBuild SanitizedHostBuild PROPERTIES LABELS core SKIP_RETURN_CODE 77
+  set_tests_properties(ContractedHostBuild SanitizedHostBuild PROPERTIES LABELS "core;host" SKIP_RETURN_CODE 77
     PROCESSORS 2 TIMEOUT 1500)
   set_tests_properties(SanitizedHostBuild PROPERTIES FIXTURES_SETUP vfray_sanitized_build)
 endif()

@@ -125,7 +125,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_GENERATOR STREQUAL "Ninja
     sanitized-mapper ${PROJECT_SOURCE_DIR} ${VFRAY_SANITIZED_BUILD_DIR} ${CMAKE_CXX_COMPILER} mapper
     test_mapper_input test_mapper_state test_mapper_cell_types test_mapper_tangled test_mapper_vectors
     test_mapper_scene test_mapper_scale test_mapper_image test_mapper_display test_mapper_eight_bit)
-  set_tests_properties(SanitizedMapperBuild PROPERTIES LABELS vtk SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 2400
+  set_tests_properties(SanitizedMapperBuild PROPERTIES LABELS "vtk;host" SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 2400
     FIXTURES_REQUIRED vfray_sanitized_build)
 endif()
 

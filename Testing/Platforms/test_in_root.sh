@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Builds a clean copy of this checkout in a Debian root of another release and runs its
+# ctest there under Xvfb: `make test-debian13` (trixie: ParaView 5.13, VTK 9.3) and
+# `make test-forky` (forky: ParaView 6.1, VTK 9.6).
+#
+#   usage: Testing/Platforms/test_in_root.sh RELEASE   (trixie or forky; as root)
+#
+# The root is made once with debootstrap, from the Debian mirror this machine's apt
+# uses, under VFRAY_ROOTS (default /var/tmp/vfray-roots), and kept for the next run.
+# In it setup.sh installs the release's packages, as on the host. The build has no
+# CUDA (the roots have no nvcc: the host's build compiles the CUDA code); the tests
+# labelled `host` (sanitized and contracted builds, the fuzzer, the format check) run on
+# the host alone. The log, which names ParaView's and VTK's versions, is
+# VFRAY_ROOTS/RELEASE-test.log; the exit status is ctest's.
+set -euo pipefail
+
+release=${1:?usage: $0 trixie|forky}
+case "$release" in
+  trixie | forky) ;;
+  *) echo "test_in_root: trixie or forky, not '$release'" >&2; exit 2 ;;
+esac
+if [ "$(id -u)" -ne 0 ]; then
+  echo "test_in_root: debootstrap and chroot need root: run it as root (sudo make test-...)" >&2
+  exit 2
+fi
+src=$(cd "$(dirname "$0")/../.." && pwd)
+roots=${VFRAY_ROOTS:-/var/tmp/vfray-roots}
+root=$roots/$release
+log=$roots/$release-test.log
+mkdir -p "$roots"
+
+# The mirror of the host's own Debian archive, from its apt sources (deb822 or one-line).
+mirror() {
+  local uri
+  uri=$(grep -hs '^URIs:' /etc/apt/sources.list.d/*.sources | awk '{print $2}' | grep -v security | head -1)
+  [ -n "$uri" ] || uri=$(grep -hs '^deb ' /etc/apt/sources.list /etc/apt/sources.list.d/*.list |
+    awk '{print $2}' | grep -v security | head -1)
+  [ -n "$uri" ] || { echo "test_in_root: no Debian mirror in /etc/apt's sources" >&2; exit 1; }
+  echo "$uri"
+}
+
+if [ ! -f "$root/.vfray-root" ]; then
+  command -v debootstrap > /dev/null || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq debootstrap
+  # A debootstrap older than the release names no script for it: testing's is sid's.
+  script=/usr/share/debootstrap/scripts/$release
+  [ -e "$script" ] || script=/usr/share/debootstrap/scripts/sid
+  rm -rf "$root"
+  echo "test_in_root: making the $release root in $root from $(mirror)"
+  debootstrap --variant=minbase "$release" "$root" "$(mirror)" "$script" > "$roots/$release-debootstrap.log" 2>&1 ||
+    { tail -20 "$roots/$release-debootstrap.log"; exit 1; }
+  touch "$root/.vfray-root"
+fi
+
+mounted=()
+cleanup() {
+  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do umount -l "${mounted[i]}" 2> /dev/null || true; done
+}
+trap cleanup EXIT
+bind() { # bind SOURCE TARGET [ro]
+  mkdir -p "$2"
+  mountpoint -q "$2" || { mount --bind "$1" "$2" && mounted+=("$2"); }
+  [ "${3:-}" != ro ] || mount -o remount,bind,ro "$2"
+}
+mountpoint -q "$root/proc" || { mount -t proc proc "$root/proc" && mounted+=("$root/proc"); }
+bind /dev "$root/dev"
+bind /dev/pts "$root/dev/pts"
+bind /sys "$root/sys"
+mkdir -p "$root/dev/shm"
+mountpoint -q "$root/dev/shm" || { mount -t tmpfs shm "$root/dev/shm" && mounted+=("$root/dev/shm"); }
+cp /etc/resolv.conf "$root/etc/resolv.conf" 2> /dev/null || true
+# An archive served from a snapshot says its release files expired; apt then refuses
+# them unless told not to check.
+echo 'Acquire::Check-Valid-Until "false";' > "$root/etc/apt/apt.conf.d/99vfray-snapshot"
+
+# A clean copy of the checkout (what git tracks, and new files it does not ignore), with
+# the real data beside it where the host has it (read-only).
+rm -rf "$root/src/vfray"
+mkdir -p "$root/src/vfray"
+(cd "$src" && git ls-files -co --exclude-standard -z | tar --null -cf - -T -) | tar -xf - -C "$root/src/vfray"
+[ ! -d "$src/../shared/data" ] || bind "$(cd "$src/../shared" && pwd)" "$root/src/shared" ro
+
+set +e
+{
+  echo "test_in_root: $release, checkout $(git -C "$src" rev-parse --short HEAD), $(date -u '+%F %T') UTC"
+  chroot "$root" bash -c "cd /src/vfray && ./setup.sh > /var/log/vfray-setup.log 2>&1" ||
+    { tail -30 "$root/var/log/vfray-setup.log"; exit 1; }
+  grep "^setup:" "$root/var/log/vfray-setup.log" || true
+  chroot "$root" bash -c '
+    set -e
+    cd /src/vfray
+    echo "versions: ParaView $(dpkg-query -W -f="\${Version}" paraview), VTK $(python3 -c \
+      "from vtkmodules.vtkCommonCore import vtkVersion; print(vtkVersion.GetVTKVersion())"), \
+      $(cmake --version | head -1), $(g++ --version | head -1)"
+    start=$(date +%s)
+    cmake --preset no-cuda > configure.log 2>&1 || { cat configure.log; exit 1; }
+    grep "VF-Ray" configure.log
+    cmake --build build-nocuda -j "$(nproc)" > build.log 2>&1 ||
+      { grep -E "error|FAILED" -A5 build.log | head -80; exit 1; }
+    echo "build: $(( $(date +%s) - start )) s, $(grep -c "warning:" build.log) compiler warnings"
+    grep -A3 "warning:" build.log | head -40
+    cd build-nocuda
+    ctest --output-on-failure -j "$(nproc)" -LE host'
+} 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+echo "test_in_root: log in $log"
+exit "$status"
