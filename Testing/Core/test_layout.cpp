@@ -98,15 +98,12 @@ TEST(Layout, ConnectivityIsSymmetricAndTetsPositive)
 TEST(Layout, ConTetIsEveryFaceMatched)
 {
   std::vector<vfray::HostMesh> meshes = { vfray::refine8(grid(3, vfray::HexSplit::Five)), vfray::defaultSceneMesh(5) };
-  vfray::HostMesh flat;
-  flat.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 };
-  flat.scalars = { 0, 1, 2, 3, 4 };
-  flat.tets = { 0, 1, 2, 3, 4, 2, 1, 0 };
+  // Built whole (points, scalars, tets, cell scalars): GCC 16 warns (-Wnonnull) on the
+  // copy inside a vector's assignment from a list.
+  const vfray::HostMesh flat{ { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 }, { 0, 1, 2, 3, 4 },
+    { 0, 1, 2, 3, 4, 2, 1, 0 }, {} };
   meshes.push_back(flat);
-  vfray::HostMesh twice;
-  twice.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-  twice.scalars = { 0, 1, 2, 3 };
-  twice.tets = { 0, 1, 2, 3, 3, 2, 1, 0 };
+  const vfray::HostMesh twice{ { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 }, { 0, 1, 2, 3 }, { 0, 1, 2, 3, 3, 2, 1, 0 }, {} };
   {
     const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(twice));
     EXPECT_EQ(L.stats.numFoldedFaces, 4u);
@@ -274,10 +271,8 @@ TEST(Layout, InvertedTetsAreReoriented)
 TEST(Layout, ZeroVolumeTetKeepsConnectivity)
 {
   // A tet and a flat tet on its face (0, 1, 2): point 4 lies in that face's plane.
-  vfray::HostMesh m;
-  m.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 };
-  m.scalars = { 0, 1, 2, 3, 4 };
-  m.tets = { 0, 1, 2, 3, 0, 1, 2, 4 };
+  const vfray::HostMesh m{ { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.3f, 0.3f, 0 }, { 0, 1, 2, 3, 4 },
+    { 0, 1, 2, 3, 0, 1, 2, 4 }, {} };
   const vfray::Layout L = vfray::buildLayout(vfray::arraysOf(m));
   EXPECT_EQ(L.stats.numZeroVolume, 1u);
   EXPECT_TRUE(L.view().isZeroVolume(1));
