@@ -25,6 +25,16 @@ def plugin_path():
     return os.environ['VFRAY_PLUGIN']
 
 
+def color_by(display, array):
+    """Colours `display` by the point array `array` with its colour and opacity maps, as
+    ColorBy does, but without ColorBy's look at the data's range (the callers set the
+    maps' ranges): in ParaView 6.1.1 that look aborts pvbatch --symmetric with
+    MPI_ERR_TRUNCATE where the dataset's cells lie on one rank (plain Surface too)."""
+    display.ColorArrayName = ['POINTS', array]
+    display.LookupTable = pvs.GetColorTransferFunction(array)
+    display.ScalarOpacityFunction = pvs.GetOpacityTransferFunction(array)
+
+
 def rainbow(view_display, array, lo, hi, max_opacity, unit_distance):
     """vfray::rainbowTF: blue, green, red over [lo, hi] in RGB, opacity 0 to max_opacity."""
     lut = pvs.GetColorTransferFunction(array)
@@ -100,7 +110,7 @@ def show_cool_to_warm(source, view, array, tf, backend='OpenMP'):
     [lo, hi], opacity 0 to max_opacity, seen from (38, 27, 52) towards the origin."""
     lo, hi, max_opacity, unit_distance = tf
     display = pvs.Show(source, view)
-    pvs.ColorBy(display, ('POINTS', array))
+    color_by(display, array)
     display.Representation = 'VF-Ray Volume'
     display.VFRayBackend = backend
     lut = pvs.GetColorTransferFunction(array)
@@ -210,7 +220,7 @@ def plot3d(folder):
 def show_vfray(source, view, array, tf, backend='OpenMP'):
     """Shows `source` in `view` as "VF-Ray Volume", coloured by a point array."""
     display = pvs.Show(source, view)
-    pvs.ColorBy(display, ('POINTS', array))
+    color_by(display, array)
     display.Representation = 'VF-Ray Volume'
     display.VFRayBackend = backend
     rainbow(display, array, *tf)
