@@ -20,6 +20,7 @@ packages=(
   libhdf5-dev libnetcdf-dev libboost-dev   # the plugin's GUI part: ParaView's Qt client, its VTK
   xvfb xauth                          # offscreen rendering for VTK tests
   python3-numpy python3-matplotlib    # benchmark scripts and plots
+  python3-pip                         # PyVista for the vfray.pyvista test, from the package index
 )
 # What differs between the releases: the Qt of ParaView's client, VTK's OpenGL loader.
 case "$release" in

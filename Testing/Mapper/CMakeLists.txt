@@ -9,8 +9,8 @@ if(VFRAY_WRAP_PYTHON)
     COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_import.py)
   set_tests_properties(vtkVFRayMapper.python.import PROPERTIES
     LABELS "vtk;python" ENVIRONMENT "${_vfray_py_env}")
-  # vfray.pyvista with PyVista 0.44, which the test installs into the build tree from
-  # the package index (skipped where it cannot).
+  # vfray.pyvista with the PyVista the platform's VTK supports (0.49 or 0.44), which the
+  # test installs into the build tree from the package index (skipped where it cannot).
   vfray_add_x_test(vtkVFRayMapper.python.pyvista
     COMMAND ${VFRAY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_pyvista.py
       ${CMAKE_CURRENT_BINARY_DIR}/pyvista-site ${PROJECT_SOURCE_DIR}/vtkVFRayMapper/README.md)

@@ -1,5 +1,7 @@
-"""vfray.pyvista with PyVista 0.44 (installed from the package index into a folder of the
-build tree on first run; skipped, exit 77, where that fails): add_volume on the
+"""vfray.pyvista with the PyVista release the platform's VTK supports: 0.49 where VTK is
+9.3.1 or later (and not 9.4.0 or 9.4.1, which it refuses), else 0.44, the last for older
+VTK (installed from the package index into a folder of the build tree on first run,
+over the platform's VTK; skipped, exit 77, where that fails): add_volume on the
 tetrahedralized wavelet, with PyVista's colour map, opacity and colour limits, draws
 what a plain VTK scene of vtkVFRayMapper draws with PyVista's transfer functions moved
 back to the data's scalars; the naive swap (the original grid under PyVista's
@@ -7,14 +9,23 @@ functions) does not; an image volume and a MultiBlock are converted first; the R
 example (between its pyvista.py markers) runs as written, off screen.
 Usage: python3 test_pyvista.py SITE_DIR README."""
 import importlib
+import os
 import subprocess
 import sys
 
 import numpy as np
+from vtkmodules.vtkCommonCore import vtkVersion
 
 site, readme = sys.argv[1], sys.argv[2]
-PACKAGES = ["pyvista==0.44.2", "scooby==0.12.1", "pooch==1.9.0", "platformdirs==4.15.1",
-            "typing_extensions==4.12.2"]
+vtk = (vtkVersion.GetVTKMajorVersion(), vtkVersion.GetVTKMinorVersion(), vtkVersion.GetVTKBuildVersion())
+if vtk >= (9, 3, 1) and not (vtk[:2] == (9, 4) and vtk[2] < 2):
+    PACKAGES = ["pyvista==0.49.3", "pyvista-validation==0.2.2", "scooby==0.12.1", "pooch==1.9.0",
+                "platformdirs==4.16.0", "typing_extensions==4.16.0"]
+else:
+    PACKAGES = ["pyvista==0.44.2", "scooby==0.12.1", "pooch==1.9.0", "platformdirs==4.15.1",
+                "typing_extensions==4.12.2"]
+# One folder per release, so that a build tree never mixes them.
+site = os.path.join(site, PACKAGES[0].replace("==", "-"))
 sys.path.insert(0, site)
 try:
     import pyvista as pv
