@@ -1,4 +1,5 @@
-"""VF-Ray in PyVista (0.44, the last release that imports with VTK 9.2).
+"""VF-Ray in PyVista (0.49 on VTK 9.3.1 or later; 0.44, the last release that imports
+with VTK 9.2).
 
     import pyvista as pv
     from vfray.pyvista import add_volume
@@ -9,11 +10,12 @@
 
 ``add_volume`` takes ``Plotter.add_volume``'s arguments and gives the image VF-Ray draws
 of the volume PyVista builds. PyVista forces its own unstructured-grid mapper on such a
-grid, and it also rescales the scalars to the colour table's indices (0 to n_colors - 1)
-and puts its transfer functions in those indices: a mapper swapped onto the actor with
-the original grid as input reads the wrong values and draws black. So the VF-Ray mapper
-takes PyVista's own copy of the data (tetrahedralized, cell data moved to the points,
-scalars rescaled), which its transfer functions were made for.
+grid, and 0.44 also rescales the scalars to the colour table's indices (0 to
+n_colors - 1) and puts its transfer functions in those indices: a mapper swapped onto the
+actor with the original grid as input reads the wrong values and draws black. So the
+VF-Ray mapper takes PyVista's own copy of the data (tetrahedralized, cell data moved to
+the points, scalars rescaled where PyVista does), which its transfer functions were made
+for.
 """
 from vtkmodules.vtkRenderingCore import vtkVolume
 from vtkmodules.vtkRenderingVolume import vtkUnstructuredGridVolumeMapper

@@ -68,10 +68,20 @@ def rmse(a, b):
     return float(np.sqrt(((a - b) ** 2).mean())), float(np.abs(a - b).max())
 
 
+def rescales(prop, n):
+    """Whether PyVista put its transfer functions at the colour table's indices 0..n-1
+    and rescaled the scalars to them, as 0.44 does; 0.49 keeps both at the data's values."""
+    lo_c, hi_c = prop.GetRGBTransferFunction(0).GetRange()
+    return lo_c == 0.0 and hi_c == n - 1
+
+
 def data_space_property(prop, lo, hi, n):
-    """PyVista's transfer functions (nodes at the colour table's indices 0..n-1, which
-    PyVista maps the scalars to) at the data's scalars: index k is lo + k (hi - lo) / (n - 1)."""
-    to_data = lambda k: lo + k * (hi - lo) / (n - 1)  # noqa: E731
+    """PyVista's transfer functions at the data's scalars: where PyVista rescales
+    (rescales()), index k is lo + k (hi - lo) / (n - 1); else they are there already."""
+    if rescales(prop, n):
+        to_data = lambda k: lo + k * (hi - lo) / (n - 1)  # noqa: E731
+    else:
+        to_data = lambda k: k  # noqa: E731
     color, opacity = vtkColorTransferFunction(), vtkPiecewiseFunction()
     src_c, src_o = prop.GetRGBTransferFunction(0), prop.GetScalarOpacity(0)
     node = [0.0] * 6
@@ -144,8 +154,15 @@ swapped.SetInputData(grid)
 swapped.AutoAdjustSampleDistancesOff()
 naive.SetMapper(swapped)
 n = rmse(screenshot(p2), expected)
-print("naive swap onto the original grid: RMSE %.3g against the plain VTK scene (should be far)" % n[0])
-failed = failed or n[0] < 0.02
+# Where PyVista rescales the scalars, the original grid's values miss its functions;
+# where it does not, the naive swap is right too.
+if rescales(actor.GetProperty(), 256):
+    print("naive swap onto the original grid: RMSE %.3g against the plain VTK scene (should be far)" % n[0])
+    failed = failed or n[0] < 0.02
+else:
+    print("naive swap onto the original grid: RMSE %.3g against the plain VTK scene (PyVista keeps the "
+          "scalars: should be near)" % n[0])
+    failed = failed or n[0] > 2e-3
 
 # use_vfray on what Plotter.add_volume returned (PyVista's own mapper first).
 p3 = plotter()

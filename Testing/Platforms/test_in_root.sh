@@ -85,6 +85,12 @@ set +e
   chroot "$root" bash -c "cd /src/vfray && ./setup.sh > /var/log/vfray-setup.log 2>&1" ||
     { tail -30 "$root/var/log/vfray-setup.log"; exit 1; }
   grep "^setup:" "$root/var/log/vfray-setup.log" || true
+} 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+if [ "$status" -eq 0 ]; then
+  # The host's certificates (read-only, after setup.sh, whose packages may write there),
+  # so that pip in the root reaches the package index through what the host trusts.
+  bind /etc/ssl/certs "$root/etc/ssl/certs" ro
   chroot "$root" bash -c '
     set -e
     cd /src/vfray
@@ -99,9 +105,9 @@ set +e
     echo "build: $(( $(date +%s) - start )) s, $(grep -c "warning:" build.log) compiler warnings"
     grep -A3 "warning:" build.log | head -40
     cd build-nocuda
-    ctest --output-on-failure -j "$(nproc)" -LE host'
-} 2>&1 | tee "$log"
-status=${PIPESTATUS[0]}
+    ctest --output-on-failure -j "$(nproc)" -LE host' 2>&1 | tee -a "$log"
+  status=${PIPESTATUS[0]}
+fi
 set -e
 echo "test_in_root: log in $log"
 exit "$status"
