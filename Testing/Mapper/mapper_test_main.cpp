@@ -28,6 +28,15 @@ constexpr bool kNeedsCuda = true; // the program compares the CUDA backend with 
 constexpr bool kNeedsCuda = false;
 #endif
 
+// What the environment found, outside it: GoogleTest 1.18 (Debian testing) deletes its
+// environments at the end of RUN_ALL_TESTS, before main reads this.
+struct BackendOutcome
+{
+  bool Skipped = false;
+  std::string Reason, Error;
+};
+BackendOutcome outcome;
+
 class BackendEnvironment : public testing::Environment
 {
 public:
@@ -40,20 +49,19 @@ public:
     }
     catch (const std::exception& e)
     {
-      Error = e.what();
-      FAIL() << Error;
+      outcome.Error = e.what();
+      FAIL() << outcome.Error;
     }
     std::string why;
     if ((kNeedsCuda || backend == vfray::Backend::CUDA) && !mapper_test::cudaHere(&why))
     {
-      Reason = std::string(kNeedsCuda ? "this program needs the CUDA backend" : "VFRAY_TEST_BACKEND asks for CUDA") +
+      outcome.Reason =
+        std::string(kNeedsCuda ? "this program needs the CUDA backend" : "VFRAY_TEST_BACKEND asks for CUDA") +
         ", which cannot draw here: " + why;
-      Skipped = true;
-      GTEST_SKIP() << Reason;
+      outcome.Skipped = true;
+      GTEST_SKIP() << outcome.Reason;
     }
   }
-  bool Skipped = false;
-  std::string Reason, Error;
 };
 
 } // namespace
@@ -61,18 +69,17 @@ public:
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
-  auto* environment = new BackendEnvironment; // owned by GoogleTest
-  testing::AddGlobalTestEnvironment(environment);
+  testing::AddGlobalTestEnvironment(new BackendEnvironment); // owned by GoogleTest
   const int status = RUN_ALL_TESTS();
-  if (!environment->Error.empty())
-    std::printf("failed: %s\n", environment->Error.c_str());
+  if (!outcome.Error.empty())
+    std::printf("failed: %s\n", outcome.Error.c_str());
   if (status != 0 || GTEST_FLAG_GET(list_tests))
     return status;
   const testing::UnitTest& unit = *testing::UnitTest::GetInstance();
-  if (environment->Skipped)
+  if (outcome.Skipped)
   {
     // GoogleTest 1.12 counts the tests a global skip stopped as passed; none ran.
-    std::printf("skipped: %d tests not run: %s\n", unit.test_to_run_count(), environment->Reason.c_str());
+    std::printf("skipped: %d tests not run: %s\n", unit.test_to_run_count(), outcome.Reason.c_str());
     return 77;
   }
   if (unit.test_to_run_count() == 0)
