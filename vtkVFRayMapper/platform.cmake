@@ -19,7 +19,7 @@ foreach(_dir IN LISTS _vfray_sdk_dirs)
   list(APPEND VFRAY_VTK_HINTS "${_dir}/vtk")
 endforeach()
 
-# Debian 13's SDK names its Python modules' files without Python's ABI tag
+# Debian 13's and forky's SDKs name their Python modules' files without Python's ABI tag
 # (vtkmodules/vtkCommonCore.so for vtkCommonCore.cpython-313-x86_64-linux-gnu.so), so VTK's
 # and ParaView's packages refuse to load. Where an export set of such modules (its
 # <set>-targets.cmake: VTKPython, ParaViewPython, ParaViewPythonIncubator) names files that
