@@ -40,14 +40,12 @@ struct RayState
   bool truncated = false; ///< stopped by the step bound
 };
 
-/// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
-/// Every function from here up to the kernels takes the frame's FrameSpec S as a
-/// template parameter: each mode, and each set of features, compiled on its own.
+/// Integrates [ta, tb] of the segment [t0, t1] (scalars s0, s1), when not empty: the
+/// scalars at its ends by interpolation, unless they are the segment's own.
 template <class S>
-VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
+VFRAY_HD_INLINE void integrateBetween(
+  const TraceParams& P, float t0, float s0, float t1, float s1, float ta, float tb, RayState& st)
 {
-  const float ta = math::max(t0, st.tCursor);
-  const float tb = S::depth(P.depth) ? math::min(t1, st.tFar) : t1;
   if (tb > ta)
   {
     float sa = s0, sb = s1;
@@ -62,6 +60,17 @@ VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, 
     if (S::stop(P.stopAlpha) && st.acc.alpha >= P.stopAlpha)
       st.done = true;
   }
+}
+
+/// Integrates the part of [t0, t1] (scalars s0, s1) not yet integrated and before tFar.
+/// Every function from here up to the kernels takes the frame's FrameSpec S as a
+/// template parameter: each mode, and each set of features, compiled on its own.
+template <class S>
+VFRAY_HD_INLINE void integrateClipped(const TraceParams& P, float t0, float s0, float t1, float s1, RayState& st)
+{
+  const float ta = math::max(t0, st.tCursor);
+  const float tb = S::depth(P.depth) ? math::min(t1, st.tFar) : t1;
+  integrateBetween<S>(P, t0, s0, t1, s1, ta, tb, st);
   if (S::depth(P.depth) && t1 >= st.tFar)
     st.done = true;
 }
@@ -178,11 +187,11 @@ VFRAY_HD_INLINE bool compactBoundaryEntry(
   return allNegative(F.w) && F.hit(t, s);
 }
 
-/// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
-/// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
+/// The segment of `tet` from (t0, s0) to where the ray leaves it through face F: that
+/// point (t1, s1), and with cell scalars the tet's own scalar at both ends.
 template <class S>
-VFRAY_HD_INLINE bool crossTet(
-  const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1, float& s1, RayState& st)
+VFRAY_HD_INLINE void segmentOf(
+  const TraceParams& P, uint32_t tet, const CrossFace& F, float& t0, float& s0, float& t1, float& s1)
 {
   if (!F.hit(t1, s1))
   {
@@ -197,6 +206,15 @@ VFRAY_HD_INLINE bool crossTet(
     s0 = P.mesh.cellScalars[tet];
     s1 = s0;
   }
+}
+
+/// Integrates `tet` from (t0, s0) to where the ray leaves it through face F, and gives
+/// that point (t1, s1). A zero-volume tet adds nothing. Returns false once the ray stops.
+template <class S>
+VFRAY_HD_INLINE bool crossTet(
+  const TraceParams& P, uint32_t tet, const CrossFace& F, float t0, float s0, float& t1, float& s1, RayState& st)
+{
+  segmentOf<S>(P, tet, F, t0, s0, t1, s1);
   if (!P.mesh.isZeroVolume(tet))
     integrateClipped<S>(P, t0, s0, t1, s1, st);
   else if (S::depth(P.depth) && t1 >= st.tFar)
@@ -316,15 +334,61 @@ struct CompactFetch
   }
 };
 
+/// The step's exit from `tet`, entered through F (Plücker traversal: three new side
+/// values per tet). With F = (v0, v1, v2), d the tet's fourth vertex and x_k the side of
+/// d -> v_k, the ray leaves through the face keeping F's edge (v_k, v_(k+1)) for the k
+/// with x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with
+/// sides F.w[k] (known), -x_(k+1) and x_k: all negative again. F becomes it, in place;
+/// returns the vertex it leaves out. `fetch` reads what the step needs of the tet.
+template <class Fetch>
+VFRAY_HD_INLINE int exitFace(const MeshView& m, const RayFrame& r, uint32_t tet, CrossFace& F, Fetch& fetch)
+{
+  int d;
+  glm::vec4 vd;
+  fetch(m, tet, F, d, vd);
+  const glm::vec3 pd = glm::vec3(vd) - r.origin;
+  const float td = glm::dot(pd, r.dir), sd = vd.w;
+  float x[3];
+  VFRAY_UNROLL
+  for (int k = 0; k < 3; ++k)
+    x[k] = edgeSide(r, d, pd, F.id[k], F.p[k]);
+
+  const bool neg[3] = { !positive(x[0]), !positive(x[1]), !positive(x[2]) };
+  int k = neg[0] && !neg[1] ? 0 : neg[1] && !neg[2] ? 1 : neg[2] && !neg[0] ? 2 : -1;
+  const bool clean = k >= 0;
+  if (!clean)
+    k = closestExit(x, F.w);
+  // In place: the omitted vertex's slot takes d, which keeps the winding cyclic:
+  // (v_k, v_(k+1), d) with sides F.w[k], -x_(k+1), x_k. Slots are chosen by selects
+  // over constant indices, so the face stays in registers on the device.
+  const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
+  const float xk = k == 0 ? x[0] : k == 1 ? x[1] : x[2];
+  const float xk1 = k1 == 0 ? x[0] : k1 == 1 ? x[1] : x[2];
+  int omitted = 0;
+  VFRAY_UNROLL
+  for (int q = 0; q < 3; ++q)
+  {
+    if (q == k2)
+    {
+      omitted = F.id[q];
+      F.id[q] = d;
+      F.p[q] = pd;
+      F.t[q] = td;
+      F.s[q] = sd;
+      F.w[q] = xk;
+    }
+    else if (q == k1)
+      F.w[q] = -xk1;
+  }
+  if (!clean)
+    for (float& w : F.w)
+      w = math::min(w, -0.0f); // the fallback may carry a wrong sign
+  return omitted;
+}
+
 /// Walks from `tet`, entered through F at t0 with scalar s0, to where the ray leaves the
-/// mesh or stops (Plücker traversal: three new side values per tet).
-///
-/// With F = (v0, v1, v2), d the tet's fourth vertex and x_k the side of d -> v_k, the ray
-/// leaves through the face keeping F's edge (v_k, v_(k+1)) for the k with
-/// x_k < 0 <= x_(k+1). Seen from the next tet that face is (v_k, v_(k+1), d), with sides
-/// F.w[k] (known), -x_(k+1) and x_k: all negative again.
-/// `fetch` reads what a step needs of the tet it enters and gives the neighbour across
-/// its exit (DirectFetch: the layout).
+/// mesh or stops, a step (exitFace) per tet. `fetch` reads what a step needs of the tet
+/// it enters and gives the neighbour across its exit (DirectFetch: the layout).
 template <class S, class Fetch>
 VFRAY_HD inline void traceFrom(
   const TraceParams& P, const RayFrame& r, uint32_t tet, CrossFace F, float t0, float s0, RayState& st, Fetch& fetch)
@@ -338,46 +402,7 @@ VFRAY_HD inline void traceFrom(
       return;
     }
     ++st.steps;
-    int d;
-    glm::vec4 vd;
-    fetch(m, tet, F, d, vd);
-    const glm::vec3 pd = glm::vec3(vd) - r.origin;
-    const float td = glm::dot(pd, r.dir), sd = vd.w;
-    float x[3];
-    VFRAY_UNROLL
-    for (int k = 0; k < 3; ++k)
-      x[k] = edgeSide(r, d, pd, F.id[k], F.p[k]);
-
-    const bool neg[3] = { !positive(x[0]), !positive(x[1]), !positive(x[2]) };
-    int k = neg[0] && !neg[1] ? 0 : neg[1] && !neg[2] ? 1 : neg[2] && !neg[0] ? 2 : -1;
-    const bool clean = k >= 0;
-    if (!clean)
-      k = closestExit(x, F.w);
-    // In place: the omitted vertex's slot takes d, which keeps the winding cyclic:
-    // (v_k, v_(k+1), d) with sides F.w[k], -x_(k+1), x_k. Slots are chosen by selects
-    // over constant indices, so the face stays in registers on the device.
-    const int k1 = k == 2 ? 0 : k + 1, k2 = k1 == 2 ? 0 : k1 + 1;
-    const float xk = k == 0 ? x[0] : k == 1 ? x[1] : x[2];
-    const float xk1 = k1 == 0 ? x[0] : k1 == 1 ? x[1] : x[2];
-    int omitted = 0;
-    VFRAY_UNROLL
-    for (int q = 0; q < 3; ++q)
-    {
-      if (q == k2)
-      {
-        omitted = F.id[q];
-        F.id[q] = d;
-        F.p[q] = pd;
-        F.t[q] = td;
-        F.s[q] = sd;
-        F.w[q] = xk;
-      }
-      else if (q == k1)
-        F.w[q] = -xk1;
-    }
-    if (!clean)
-      for (float& w : F.w)
-        w = math::min(w, -0.0f); // the fallback may carry a wrong sign
+    const int omitted = exitFace(m, r, tet, F, fetch);
     float t1, s1;
     if (!crossTet<S>(P, tet, F, t0, s0, t1, s1, st))
       return;
@@ -400,16 +425,12 @@ VFRAY_HD inline void traceFrom(
   traceFrom<S>(P, r, tet, F, t0, s0, st, fetch);
 }
 
-/// Starts a ray inside `tet` (the eye's), whose vertex ids are tv in the layout's order,
-/// at t0 with scalar s0: its exit is the face with all outward sides positive (or, after
-/// rounding, the closest to it). `fetch` gives the neighbour across it (enter, then next)
-/// and the rest of the walk.
-template <class S, class Fetch>
-VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, const glm::ivec4& tv,
-  float t0, float s0, RayState& st, Fetch& fetch)
+/// The face by which a ray starting inside the tet of vertex ids tv (in the layout's
+/// order) leaves it: the face with all outward sides positive (or, after rounding, the
+/// closest to it), its sides clamped to that. Returns the face's local index f, which
+/// leaves out local vertex (f + 3) & 3.
+VFRAY_HD inline int insideExit(const MeshView& m, const RayFrame& r, const glm::ivec4& tv, CrossFace& best)
 {
-  const MeshView& m = P.mesh;
-  CrossFace best;
   int bestFace = -1;
   float bestScore = 0.0f;
   for (int f = 0; f < 4; ++f)
@@ -424,13 +445,25 @@ VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, ui
       best = F;
     }
   }
-  ++st.steps;
   for (float& w : best.w)
     w = math::max(w, 0.0f);
+  return bestFace;
+}
+
+/// Starts a ray inside `tet` (the eye's), whose vertex ids are tv in the layout's order,
+/// at t0 with scalar s0, leaving it by insideExit. `fetch` gives the neighbour across
+/// that face (enter, then next) and the rest of the walk.
+template <class S, class Fetch>
+VFRAY_HD inline void traceFromInside(const TraceParams& P, const RayFrame& r, uint32_t tet, const glm::ivec4& tv,
+  float t0, float s0, RayState& st, Fetch& fetch)
+{
+  const MeshView& m = P.mesh;
+  CrossFace best;
+  const int bestFace = insideExit(m, r, tv, best);
+  ++st.steps;
   float t1, s1;
   if (!crossTet<S>(P, tet, best, t0, s0, t1, s1, st))
     return;
-  // Face f leaves out local vertex (f + 3) & 3.
   fetch.enter(m, tet, tv);
   const uint32_t next = fetch.next(m, component(tv, (bestFace + 3) & 3));
   if (next == kNoTet)
