@@ -653,8 +653,8 @@ double vtkVFRayMapper::UpdateLayout(vtkUnstructuredGridBase* input, vtkDataArray
         vtkWarningMacro(<< "the mesh is tangled: " << st.numFoldedFaces
                         << " faces are folded (both their cells lie on one side, so cells overlap) and "
                         << st.numReoriented
-                        << " tetrahedra are inverted; overlapping parts are drawn as separate layers, each "
-                           "point of a ray once. Untangle the mesh where this is not intended");
+                        << " tetrahedra are inverted; where cells overlap, each point shows the largest value "
+                           "of the cells holding it. Untangle the mesh where this is not intended");
       else if (st.numReoriented)
         vtkWarningMacro(<< "the input has " << st.numReoriented
                         << " inverted tetrahedra (negative volume in VTK's point order): they are reoriented and "

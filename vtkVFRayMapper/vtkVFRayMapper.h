@@ -63,9 +63,9 @@
  * are not errors: they are kept (and reoriented) by the layout and counted
  * (GetNumberOfZeroVolumeTets, GetNumberOfReorientedTets), each reported with one
  * vtkWarningMacro per layout build. Nor are tangled meshes, whose cells overlap: a face
- * whose two cells lie on one side of it is folded and cut (GetNumberOfFoldedFaces), the
- * overlapping parts are drawn as separate layers and each point of a ray is integrated
- * once (cuda/README.md, "Tangled meshes"), with one warning per layout build giving the
+ * whose two cells lie on one side of it is folded and cut (GetNumberOfFoldedFaces), and
+ * where cells overlap each point of a ray takes the largest scalar of the cells holding
+ * it, integrated once (cuda/README.md, "Tangled meshes"), with one warning per layout build giving the
  * counts of folded faces and inverted tets. Nor are tets that repeat a point
  * id (collapsed cells, which merging coincident points makes, as ParaView's parallel
  * redistribution does): they are left out, with one warning per layout build

@@ -48,6 +48,10 @@ struct Case
 {
   vfray::Scene scene;
   std::string what; ///< how it was made, for the failure message
+  /// A perspective eye inside, on a vertex or on a face, which may sit in cells that
+  /// overlap: the renderer follows the layer of the one tet it starts in, the reference
+  /// every cell holding the point.
+  bool eyeInMesh = false;
 };
 
 Case makeCase(uint64_t seed)
@@ -196,6 +200,7 @@ Case makeCase(uint64_t seed)
   cam.parallel = chance(0.2);
   cam.parallelScale = 0.5 * size;
   c.what += " camera " + std::to_string(where) + (cam.parallel ? " parallel" : "");
+  c.eyeInMesh = where != 0 && std::isfinite(size) && !cam.parallel;
   return c;
 }
 
@@ -262,13 +267,14 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
 
     tangled += folded ? 1 : 0;
     // Where cells overlap along a ray (a tangled mesh, a soup, segments tied at the
-    // start), which cell's scalar counts is a convention the two need not share: those
-    // pixels are left out.
+    // start), both take the largest scalar of the cells holding each point; but from an
+    // eye in the mesh the renderer follows one cell's layer (Case::eyeInMesh): there
+    // those pixels are left out.
     double d = 0.0;
     std::size_t pixels = 0;
     for (std::size_t p = 0; p < img.rgba.size(); ++p)
     {
-      if (ref.overlaps[p] > 0)
+      if (ref.overlaps[p] > 0 && c.eyeInMesh)
       {
         ++overlapping;
         continue;
@@ -286,8 +292,9 @@ TEST(Fuzz, EveryCaseIsAnImageOrAnError)
     // Float geometry against double, and the Exact mode's own error (~1e-6).
     EXPECT_LE(d, 2e-3) << "a pixel differs from the reference by " << d;
   }
-  std::printf("%zu cases from seed %zu: %zu errors, %zu images (%zu of tangled meshes); %zu pixels against the "
-              "reference, %zu where cells overlap left out; largest difference %.3g (%s)\n",
+  std::printf(
+    "%zu cases from seed %zu: %zu errors, %zu images (%zu of tangled meshes); %zu pixels against the "
+    "reference, %zu where cells overlap seen from an eye in the mesh left out; largest difference %.3g (%s)\n",
     seeds.size(), first, errors, images, tangled, compared, overlapping, worst, worstCase.c_str());
   for (const auto& k : kinds)
     std::printf("  %5zu x %s\n", k.second, k.first.c_str());

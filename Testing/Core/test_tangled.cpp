@@ -111,10 +111,10 @@ TEST(Tangled, FoldedGridAgainstReference)
       const vfref::ImageError e = vfray_test::compareWithReference(s); // no pixel lost
       std::printf(
         "split %d view (%g, %g): RMSE %.3g max %.3g\n", int(split), view.first, view.second, e.rmseRGBA, e.maxRGBA);
-      // Where layers overlap, both draw each point once with the scalar of the interval
-      // that reached it first, and take the two layers of a cut fold, which begin at
-      // one point, in the order of their tets' ids: what is left is float rounding.
-      // Measured on OpenMP, both schedules: RMSE up to 1.8e-7, max 1.8e-5 (1.3e-4 and
+      // Where layers overlap (up to nine cells hold a point here, each layer's scalar
+      // its own: the grid's x before the fold), both draw each point once with the
+      // largest scalar of the cells holding it: what is left is float rounding.
+      // Measured on OpenMP, both schedules: RMSE up to 1.3e-7, max 1.8e-5 (1.3e-4 and
       // 6e-3 when the reference took the cell whose segment begins first).
       EXPECT_LT(e.rmseRGBA, 2e-5);
       EXPECT_LT(e.maxRGBA, 2e-3);
@@ -186,4 +186,65 @@ TEST(Tangled, FlatTetsFoldedOverEachOther)
   EXPECT_EQ(L.stats.numFoldedFaces, 1u);
   EXPECT_EQ(L.conTet[1][vfray::faceWithout(L.tetList[1], 0)], vfray::kNoTet);
   expectSeenFromBothSides(s, { 0.75, 0.75, 0.0 }, "two flat tets");
+}
+
+// Two tets that share no point and overlap, their scalars running opposite ways along
+// the view (one rising from 0 to 2 with z, the other falling), so that along each ray
+// through both the larger switches from one to the other where they cross. Each point
+// takes the larger, whichever tet the ray enters first and whichever comes first in the
+// mesh: the image is the reference's from both sides and in both orders, and differs
+// from either tet's alone.
+TEST(Tangled, OverlappingTetsTakeTheLargerScalar)
+{
+  const std::vector<float> a = { -1, -1, -1, 2, -1, -1, -1, 2, -1, -0.4f, -0.4f, 1.2f };
+  const std::vector<float> b = { -1.1f, -1.1f, 1.1f, 1.9f, -1.1f, 1.1f, -1.1f, 1.9f, 1.1f, -0.3f, -0.3f, -1.3f };
+  auto scene = [&](bool aFirst, bool withA, bool withB) {
+    vfray::Scene s;
+    auto add = [&](const std::vector<float>& p, bool rising) {
+      const int64_t base = int64_t(s.mesh.points.size() / 3);
+      for (std::size_t k = 0; k < 4; ++k)
+      {
+        s.mesh.points.insert(
+          s.mesh.points.end(), p.begin() + std::ptrdiff_t(3 * k), p.begin() + std::ptrdiff_t(3 * k + 3));
+        s.mesh.scalars.push_back(rising ? 1.0f + p[3 * k + 2] : 1.0f - p[3 * k + 2]);
+        s.mesh.tets.push_back(base + int64_t(k));
+      }
+    };
+    if (aFirst && withA)
+      add(a, true);
+    if (withB)
+      add(b, false);
+    if (!aFirst && withA)
+      add(a, true);
+    s.tf = vfray::rainbowTF(0.0f, 2.0f, 0.9f, 0.5f);
+    s.camera.width = s.camera.height = 48;
+    s.camera.focalPoint = glm::dvec3(-0.3, -0.3, 0.0);
+    return s;
+  };
+  for (const double z : { 6.0, -6.0 })
+  {
+    std::vector<float> both[2];
+    for (const bool aFirst : { true, false })
+    {
+      vfray::Scene s = scene(aFirst, true, true);
+      s.camera.position = s.camera.focalPoint + glm::dvec3(0.4, 0.3, z);
+      const vfref::ImageError e = vfray_test::compareWithReference(s);
+      std::printf(
+        "seen from z = %g, %s first: RMSE %.3g max %.3g\n", z, aFirst ? "rising" : "falling", e.rmseRGBA, e.maxRGBA);
+      EXPECT_LT(e.rmseRGBA, 1e-5);
+      EXPECT_LT(e.maxRGBA, 1e-4);
+      both[aFirst ? 0 : 1] = vfray_test::flat(vfray_test::renderLibrary(s, {}));
+    }
+    EXPECT_EQ(both[0], both[1]) << "the order of the tets in the mesh changed the image";
+    for (const bool onlyA : { true, false })
+    {
+      vfray::Scene s = scene(true, onlyA, !onlyA);
+      s.camera.position = s.camera.focalPoint + glm::dvec3(0.4, 0.3, z);
+      const std::vector<float> alone = vfray_test::flat(vfray_test::renderLibrary(s, {}));
+      double d = 0.0;
+      for (std::size_t k = 0; k < alone.size(); ++k)
+        d = std::max(d, double(std::fabs(alone[k] - both[0][k])));
+      EXPECT_GT(d, 0.05) << "one tet alone draws what both draw: the test shows nothing";
+    }
+  }
 }

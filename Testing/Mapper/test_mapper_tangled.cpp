@@ -199,10 +199,9 @@ TEST(MapperTangled, CrushedShellAgainstTheReference)
       EXPECT_GT(overlapped, std::size_t(kCrushedShellSize * kCrushedShellSize / 10));
       EXPECT_GT(maxAlpha(rays), 0.5f);
       // The bounds of the folded cube above, at every pixel. Where cells overlap, both
-      // draw each point once with the scalar of the interval that reached it first,
-      // the two layers of a cut fold in the order of their tets, so the stress, which
-      // differs from layer to layer (each its own material's), is held as the linear
-      // field is.
+      // draw each point once with the largest scalar of the cells holding it, so the
+      // stress, which differs from layer to layer (each its own material's), is held as
+      // the linear field is.
       EXPECT_LE(raysAll.rmse, 5e-4);
       EXPECT_LE(windowAll.rmse, 2e-3);
     }

@@ -90,11 +90,10 @@ if(VFRAY_PVBATCH AND VFRAY_MPIEXEC)
     COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} wavelet 4 8
     PROPERTIES TIMEOUT 900)
   # The crushed shell (its fixture's .vtu, read on rank 0), a tangled mesh, on 4 ranks,
-  # coloured by its linear field: where layers overlap, each rank draws the layer whose
-  # part in its region the ray enters first, which for the stress need not be the one
-  # a single rank draws (test_mapper_tangled), but for the linear field gives the same.
+  # coloured by its stress, which differs from layer to layer where they overlap: each
+  # point takes the largest of the cells holding it, whatever rank holds them.
   vfray_paraview_test(distributed_equal.crushed_shell
-    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} crushed.linear:${_pv_crushed_shell} 4
+    COMMAND ${VFRAY_PYTHON} ${_pv_dir}/test_distributed_equal.py ${_pv_out} crushed:${_pv_crushed_shell} 4
     PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED vfray_crushed_shell)
 endif()
 

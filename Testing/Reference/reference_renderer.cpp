@@ -38,9 +38,57 @@ double sameTolerance(double t)
   return 1e-9 * std::max(1.0, std::fabs(t));
 }
 
-PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const int64_t* ids,
-  const TileBins& bins, int i, int j, double tMax, double tolerance, std::vector<Segment>& segs, std::vector<int>& next,
-  std::vector<char>& chained, std::vector<int>& heads)
+/// The scalar at t of segment s (linear along it).
+double scalarAt(const Segment& s, double t)
+{
+  return s.sIn + (s.sOut - s.sIn) * ((t - s.tIn) / (s.tOut - s.tIn));
+}
+
+/// Integrates [a, b], which every segment of `held` holds: the upper envelope of their
+/// scalars (lines over [a, b]), piece by piece where one rises above another.
+void integrateEnvelope(const TransferEval& tf, const std::vector<Segment>& segs, const std::vector<int>& held, double a,
+  double b, double tolerance, RayAccum& acc)
+{
+  const std::size_t n = held.size();
+  std::vector<double> va(n), vb(n);
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    va[i] = scalarAt(segs[std::size_t(held[i])], a);
+    vb[i] = scalarAt(segs[std::size_t(held[i])], b);
+    if (va[i] > va[w] || (va[i] == va[w] && vb[i] > vb[w]))
+      w = i;
+  }
+  double x = a;
+  for (std::size_t piece = 0; piece <= n; ++piece)
+  {
+    double c = b;
+    std::size_t next = n;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (i == w || !(vb[i] > vb[w]))
+        continue;
+      const double da = va[w] - va[i], db = vb[i] - vb[w];
+      const double tc = da > 0.0 ? std::clamp(a + (b - a) * (da / (da + db)), x, b) : x;
+      if (next == n || tc < c)
+      {
+        c = tc;
+        next = i;
+      }
+    }
+    const double len = b - a;
+    const double sx = va[w] + (vb[w] - va[w]) * ((x - a) / len), sc = va[w] + (vb[w] - va[w]) * ((c - a) / len);
+    if (c > x)
+      integrateStretch(tf, sx, sc, c - x, tolerance, acc);
+    if (next == n)
+      return;
+    x = c;
+    w = next;
+  }
+}
+
+PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetSet& tets, const TileBins& bins, int i,
+  int j, double tMax, double tolerance, std::vector<Segment>& segs, std::vector<double>& events, std::vector<int>& held)
 {
   Vec3 origin, dir;
   cam.ray(i, j, origin, dir);
@@ -73,76 +121,35 @@ PixelResult renderPixel(const RayCamera& cam, const TransferEval& tf, const TetS
       ++r.overlaps;
     reach = std::max(reach, s.tOut);
   }
-  // Where cells overlap, which one's scalar counts is a convention, the renderer's: the
-  // ray's overlapping parts are intervals, each a chain of cells one beginning where the
-  // one before ends (a face or, across a zero-volume tet, a point between them), taken
-  // in the order they are entered and each integrated only past what those before
-  // covered. Tets of interpenetrating layers begin where another ends only by chance.
-  const std::size_t n = segs.size();
-  next.assign(n, -1);
-  chained.assign(n, 0);
-  for (std::size_t a = 0; a < n; ++a)
+  // Where cells overlap, each point takes the largest scalar of the cells holding it,
+  // and counts once. The ray is cut at every cell's ends; each stretch between two cuts
+  // is held by the cells that begin at or before it and end at or after it.
+  events.clear();
+  for (const Segment& s : segs)
   {
-    const double end = segs[a].tOut, eps = sameTolerance(end);
-    auto b = std::size_t(std::lower_bound(segs.begin() + std::ptrdiff_t(a) + 1, segs.end(), end - eps,
-                           [](const Segment& x, double t) { return x.tIn < t; }) -
-      segs.begin());
-    int best = -1, bestShared = -1;
-    for (; b < n && segs[b].tIn <= end + eps; ++b)
-    {
-      if (chained[b])
-        continue;
-      int shared = 0;
-      for (int u = 0; u < 4; ++u)
-        for (int v = 0; v < 4; ++v)
-          shared += ids[4 * std::size_t(tets.source[segs[a].tet]) + std::size_t(u)] ==
-              ids[4 * std::size_t(tets.source[segs[b].tet]) + std::size_t(v)]
-            ? 1
-            : 0;
-      if (shared > bestShared)
-      {
-        best = int(b);
-        bestShared = shared;
-      }
-    }
-    if (best >= 0)
-    {
-      next[a] = best;
-      chained[std::size_t(best)] = 1;
-    }
+    events.push_back(s.tIn);
+    events.push_back(s.tOut);
   }
-  // Intervals that begin at one point (the two layers of a cut fold) are entered in the
-  // order of their first cells' ids.
-  heads.clear();
-  for (std::size_t k = 0; k < n; ++k)
-    if (!chained[k])
-      heads.push_back(int(k));
-  for (std::size_t a = 0, b; a < heads.size(); a = b)
-  {
-    const double t = segs[std::size_t(heads[a])].tIn, eps = sameTolerance(t);
-    for (b = a + 1; b < heads.size() && segs[std::size_t(heads[b])].tIn <= t + eps; ++b)
-    {
-    }
-    std::sort(heads.begin() + std::ptrdiff_t(a), heads.begin() + std::ptrdiff_t(b),
-      [&](int x, int y) { return tets.source[segs[std::size_t(x)].tet] < tets.source[segs[std::size_t(y)].tet]; });
-  }
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
   RayAccum acc;
-  double cursor = 0.0;
-  for (const int head : heads)
+  std::size_t begun = 0; // segments with tIn at or before the stretch's start
+  held.clear();
+  for (std::size_t e = 0; e + 1 < events.size() && acc.depth <= kOpaqueDepth; ++e)
   {
-    if (acc.depth > kOpaqueDepth)
-      break;
-    for (int k = head; k >= 0 && acc.depth <= kOpaqueDepth; k = next[std::size_t(k)])
+    const double a = events[e], b = events[e + 1];
+    for (; begun < segs.size() && segs[begun].tIn <= a; ++begun)
+      held.push_back(int(begun));
+    held.erase(
+      std::remove_if(held.begin(), held.end(), [&](int k) { return segs[std::size_t(k)].tOut < b; }), held.end());
+    if (held.size() == 1)
     {
-      const Segment& s = segs[std::size_t(k)];
-      const double t0 = std::max(s.tIn, cursor);
-      if (!(s.tOut > t0))
-        continue;
-      const double len = s.tOut - s.tIn;
-      const double s0 = t0 == s.tIn ? s.sIn : s.sIn + (s.sOut - s.sIn) * ((t0 - s.tIn) / len);
-      integrateStretch(tf, s0, s.sOut, s.tOut - t0, tolerance, acc);
-      cursor = s.tOut;
+      const Segment& s = segs[std::size_t(held[0])];
+      integrateStretch(
+        tf, a == s.tIn ? s.sIn : scalarAt(s, a), b == s.tOut ? s.sOut : scalarAt(s, b), b - a, tolerance, acc);
     }
+    else if (!held.empty())
+      integrateEnvelope(tf, segs, held, a, b, tolerance, acc);
   }
   r.rgba[0] = acc.rgb[0];
   r.rgba[1] = acc.rgb[1];
@@ -178,15 +185,13 @@ Image render(const vfray::Scene& scene, const Options& opt, const std::vector<do
   for (int j = 0; j < H; ++j)
   {
     std::vector<Segment> segs;
-    std::vector<int> next;
-    std::vector<char> chained;
-    std::vector<int> heads;
+    std::vector<double> events;
+    std::vector<int> held;
     for (int i = 0; i < W; ++i)
     {
       const std::size_t p = std::size_t(j) * std::size_t(W) + std::size_t(i);
       const double tMax = farT ? (*farT)[p] : std::numeric_limits<double>::infinity();
-      const PixelResult r =
-        renderPixel(cam, tf, tets, scene.mesh.tets.data(), bins, i, j, tMax, opt.tolerance, segs, next, chained, heads);
+      const PixelResult r = renderPixel(cam, tf, tets, bins, i, j, tMax, opt.tolerance, segs, events, held);
       std::copy(r.rgba, r.rgba + 4, &img.rgba[4 * p]);
       img.depth[p] = r.depth;
       img.segments[p] = r.segments;

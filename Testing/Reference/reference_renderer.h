@@ -7,10 +7,8 @@
 // the eye, parallel rays on the plane through the camera position, t >= 0 only);
 // piecewise-linear colour and opacity, clamped, tau = opacity / unitDistance; scalar
 // linear in each tet; zero-volume tets contribute nothing, inverted tets are valid;
-// premultiplied C = int c tau T dt, alpha = 1 - T(end); overlapping segments count once:
-// where cells overlap, the ray's cells are chained into intervals (a cell beginning where
-// another ends, which cells of interpenetrating layers do only by chance), taken in the
-// order they are entered, each integrated past what those before covered.
+// premultiplied C = int c tau T dt, alpha = 1 - T(end); where cells overlap, each point
+// of the ray takes the largest scalar of the cells holding it and counts once.
 #pragma once
 
 #include "vfray/scene.h"
@@ -33,8 +31,7 @@ struct Image
   std::vector<double> depth; ///< t of the first non-empty segment, +infinity where none
   std::vector<int> segments; ///< number of tet segments of positive length per pixel
   /// Per pixel, the segments that begin before those sorted ahead of them end: where
-  /// cells overlap along the ray, and the choice of scalar is a convention (the first
-  /// interval's, above).
+  /// cells overlap along the ray, and the scalar is the largest of theirs (above).
   std::vector<int> overlaps;
 };
 

@@ -137,6 +137,7 @@ struct CudaRenderer::Impl
   struct FrameBuffers
   {
     DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
+    DeviceBuffer<uint32_t> Overlapped; ///< pixels whose rays' layers overlap (kernels::OverlapList)
     DeviceBuffer<glm::ivec4> Bounds;
     DeviceBuffer<unsigned long long> Areas, Starts;
     DeviceBuffer<Entry> Entries;
@@ -150,8 +151,8 @@ struct CudaRenderer::Impl
     std::size_t bytes() const
     {
       return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() + Numbers.bytes() +
-        Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() + Rgba.bytes() +
-        Rgba8.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
+        Overlapped.bytes() + Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() +
+        Rgba.bytes() + Rgba8.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
     }
   } Frame;
   /// Where an Rgba8 frame's bytes come back to (Image::rgba8 points here until the next
@@ -391,7 +392,7 @@ void CudaRenderer::beginFrame(const Layout& layout, const TFTable& tf, const Ren
     b.Rgba8.release();
     d.HostRgba8.release();
   }
-  b.Numbers.reserve(2, d.Budget, "counts");
+  b.Numbers.reserve(3, d.Budget, "counts");
   b.Counters.reserve(1, d.Budget, "counters");
   b.Scratch.reserve(kernels::scratchBytes(numExt, numPixels, d.Tiled), d.Budget, "CUB scratch");
   if (plan.farDepth)
@@ -459,8 +460,10 @@ void CudaRenderer::tracePixels(const FrameParams& F)
   kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet != kNoTet, b.Active.data(),
     b.Numbers.data() + 1, b.Scratch.data(), b.Scratch.bytes(), s);
   const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
+  b.Overlapped.reserve(std::max<std::size_t>(numActive, 1), d.Budget, "pixels of overlapping layers");
+  VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Numbers.data() + 2, 0, sizeof(uint32_t), s));
   kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(), b.Depth.data(),
-    b.Counters.data(), s);
+    b.Counters.data(), { b.Overlapped.data(), b.Numbers.data() + 2, numActive }, s);
   kernels::injectedFault(s);
 }
 
@@ -478,9 +481,13 @@ void CudaRenderer::traceSegments(const FrameParams& F)
 
 void CudaRenderer::compositeSegments(const FrameParams& F)
 {
-  Impl::FrameBuffers& b = P->Frame;
-  kernels::compositePixels(
-    F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(), b.Counters.data(), P->Stream.get());
+  Impl& d = *P;
+  Impl::FrameBuffers& b = d.Frame;
+  cudaStream_t s = d.Stream.get();
+  b.Overlapped.reserve(d.NumPixels, d.Budget, "pixels of overlapping layers");
+  VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Numbers.data() + 2, 0, sizeof(uint32_t), s));
+  kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(), b.Counters.data(),
+    { b.Overlapped.data(), b.Numbers.data() + 2, uint32_t(d.NumPixels) }, s);
 }
 
 void CudaRenderer::awaitTrace()

@@ -177,8 +177,8 @@ __global__ void __launch_bounds__(kFaceScheduleBlock)
 }
 
 template <IntegrationMode M>
-__global__ void __launch_bounds__(kPixelBlock) compositeKernel(
-  FrameParams F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth, Counters* counters)
+__global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, const uint32_t* offsets,
+  Segment* segments, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps)
 {
   const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
   const std::size_t p = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -195,11 +195,52 @@ __global__ void __launch_bounds__(kPixelBlock) compositeKernel(
     else
     {
       const int i = int(p % std::size_t(F.camera.width)), j = int(p / std::size_t(F.camera.width));
-      compositeSegments<Unspecialised<M>>(F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated);
+      if (compositeSegmentIntervals<Unspecialised<M>>(
+            F, i, j, segments + offsets[p], count, rgba[p], depth[p], steps, truncated))
+        overlaps.pixels[atomicAdd(overlaps.count, 1u)] = uint32_t(p);
       hit = depth[p] < INFINITY;
     }
   }
   addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
+}
+
+/// The pixels the trace or composite kernel left (their rays' layers overlap), a thread
+/// each over a grid sized for the most there can be: traceOverlappingPixel over their
+/// items (entries or segments, sorted by that kernel).
+template <IntegrationMode M, class Item>
+__global__ void __launch_bounds__(kPixelBlock) overlapsKernel(
+  FrameParams F, OverlapList overlaps, const uint32_t* offsets, const Item* items, glm::vec4* rgba, Counters* counters)
+{
+  const uint32_t n = *overlaps.count;
+  unsigned long long steps = 0, truncated = 0;
+  for (uint32_t q = blockIdx.x * blockDim.x + threadIdx.x; q < n; q += gridDim.x * blockDim.x)
+  {
+    const uint32_t p = overlaps.pixels[q];
+    const int i = int(p % uint32_t(F.camera.width)), j = int(p / uint32_t(F.camera.width));
+    uint32_t more = 0;
+    bool cut = false;
+    traceOverlappingPixel<Unspecialised<M>>(
+      F, i, j, items + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], more, cut);
+    steps += more;
+    truncated += cut ? 1 : 0;
+  }
+  addCounters(counters, steps, 0, truncated);
+}
+
+template <class Item>
+void launchOverlaps(const FrameParams& F, OverlapList overlaps, const uint32_t* offsets, const Item* items,
+  glm::vec4* rgba, Counters* counters, cudaStream_t stream)
+{
+  // Rays meet overlaps rarely: a grid of at most 1024 blocks, each thread taking the
+  // pixels a grid apart, without reading the count back to the host.
+  const unsigned grid = std::min(blocksFor(overlaps.capacity, kPixelBlock), 1024u);
+  if (grid == 0)
+    return;
+  withIntegrationMode(F.trace.integration, [&](auto mode) {
+    overlapsKernel<decltype(mode)::value, Item>
+      <<<grid, kPixelBlock, 0, stream>>>(F, overlaps, offsets, items, rgba, counters);
+  });
+  VFRAY_CUDA_CHECK_LAUNCH();
 }
 } // namespace
 
@@ -296,13 +337,16 @@ void convertRgba8(const glm::vec4* rgba, uchar4* out, std::size_t numPixels, cud
 }
 
 void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
-  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream)
+  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps, cudaStream_t stream)
 {
   if (numActive == 0)
     return;
   withIntegrationMode(F.trace.integration, [&](auto mode) {
-    launchTracePixels<decltype(mode)::value>(F, active, numActive, offsets, entries, rgba, depth, counters, stream);
+    launchTracePixels<decltype(mode)::value>(
+      F, active, numActive, offsets, entries, rgba, depth, counters, overlaps, stream);
   });
+  overlaps.capacity = std::min(overlaps.capacity, numActive);
+  launchOverlaps<Entry>(F, overlaps, offsets, entries, rgba, counters, stream);
 }
 
 void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
@@ -329,14 +373,15 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
 }
 
 void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
-  Counters* counters, cudaStream_t stream)
+  Counters* counters, OverlapList overlaps, cudaStream_t stream)
 {
   const std::size_t numPixels = std::size_t(F.camera.width) * std::size_t(F.camera.height);
   withIntegrationMode(F.trace.integration, [&](auto mode) {
-    compositeKernel<decltype(mode)::value>
-      <<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(F, offsets, segments, rgba, depth, counters);
+    compositeKernel<decltype(mode)::value><<<blocksFor(numPixels, kPixelBlock), kPixelBlock, 0, stream>>>(
+      F, offsets, segments, rgba, depth, counters, overlaps);
   });
   VFRAY_CUDA_CHECK_LAUNCH();
+  launchOverlaps<Segment>(F, overlaps, offsets, segments, rgba, counters, stream);
 }
 
 } // namespace vfray::kernels

@@ -19,6 +19,15 @@ struct Counters
   unsigned long long truncated;
 };
 
+/// Pixels whose rays' layers overlap, which the trace kernels leave to overlapping(): at
+/// most `capacity`, their number at *count (zeroed by the caller).
+struct OverlapList
+{
+  uint32_t* pixels = nullptr;
+  uint32_t* count = nullptr;
+  uint32_t capacity = 0;
+};
+
 /// Screen tiles of one warp: 8 x 4 pixels.
 constexpr int kTileW = 8, kTileH = 4;
 inline std::size_t tiledPixels(int w, int h)
@@ -61,18 +70,19 @@ void convertRgba8(const glm::vec4* rgba, uchar4* out, std::size_t numPixels, cud
 /// instantiated in its trace_pixels_<mode>.cu (a missing one fails at link time).
 template <IntegrationMode M>
 void launchTracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
-  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream);
+  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps, cudaStream_t stream);
 
-/// Stage 3c, pixel schedule: tracePixel for each active pixel, in the frame's FrameSpec.
+/// Stage 3c, pixel schedule: tracePixelIntervals for each active pixel, in the frame's
+/// FrameSpec, then traceOverlappingPixel for those it leaves.
 void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
-  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, cudaStream_t stream);
+  Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps, cudaStream_t stream);
 /// Stage 3c, face schedule: one block per visible face traces its entries into segments
 /// (cursor zeroed by the caller), then each pixel composites its segments.
 void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
   const glm::vec3& centre, float radius, const uint32_t* offsets, uint32_t* cursor, Segment* segments,
   Counters* counters, cudaStream_t stream);
 void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
-  Counters* counters, cudaStream_t stream);
+  Counters* counters, OverlapList overlaps, cudaStream_t stream);
 
 /// For tests of device faults: a launch that fails as a kernel that cannot run does
 /// (cudaErrorInvalidConfiguration, through the launch check), when the environment sets

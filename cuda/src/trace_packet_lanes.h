@@ -186,6 +186,7 @@ private:
   // The pixel: its index, entries (sorted), the entry being traced, its first depth.
   std::size_t Pixel[kPacketLanes] = {};
   int EntryAt[kPacketLanes] = {};
+  int FirstTraced[kPacketLanes] = {}; ///< the first entry traced from, or -1
   int Count[kPacketLanes] = {};
   float FirstDepth[kPacketLanes] = {};
   // What a step reads of each lane's tet: its record's fields, its fourth vertex.
@@ -301,6 +302,7 @@ private:
       Pixel[j] = p;
       Count[j] = count;
       EntryAt[j] = -1;
+      FirstTraced[j] = -1;
       FirstDepth[j] = INFINITY;
       if (nextEntry(j))
         return true;
@@ -312,17 +314,37 @@ private:
   /// loop); false when the pixel is done, whose results are then written.
   bool nextEntry(int j)
   {
-    while (!Done[j] && ++EntryAt[j] < Count[j])
+    while (++EntryAt[j] < Count[j])
     {
-      const BoundaryFace& b = M.topo.boundary[Entries[Offsets[Pixel[j]] + std::size_t(EntryAt[j])].face];
+      Entry* entries = Entries + Offsets[Pixel[j]];
+      const BoundaryFace& b = M.topo.boundary[entries[EntryAt[j]].face];
       CrossFace face;
       float t, s;
       if (!compactBoundaryEntry(M, Ray[j], b, face, t, s) || (t < 0.0f && !S::parallel(F.camera)))
         continue;
       if (FirstDepth[j] == INFINITY)
         FirstDepth[j] = math::max(t, 0.0f);
-      if (S::depth(P.depth) && t >= Far[j])
+      if (FirstTraced[j] >= 0 && t < Cursor[j] && !Truncated[j])
+      {
+        // Layers that overlap: the ray again, as tracePixel traces it then.
+        const std::size_t p = Pixel[j];
+        const int W = F.camera.width;
+        uint32_t steps = 0;
+        bool truncated = false;
+        glm::vec4 rgba;
+        traceOverlappingPixel<S>(
+          F, int(p % std::size_t(W)), int(p / std::size_t(W)), entries, Count[j], rgba, steps, truncated);
+        Rgba[p] = rgba;
+        Depth[p] = FirstDepth[j] * P.lengthScale;
+        Counts.raysHit += Depth[p] < INFINITY ? 1 : 0;
+        Counts.tetSteps += Steps[j] + steps;
+        Counts.truncatedRays += truncated ? 1 : 0;
+        return false;
+      }
+      if (Done[j] || (S::depth(P.depth) && t >= Far[j]))
         break;
+      if (FirstTraced[j] < 0)
+        FirstTraced[j] = EntryAt[j];
       for (int k = 0; k < 3; ++k)
       {
         Id[k][j] = face.id[k];

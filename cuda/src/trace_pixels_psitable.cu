@@ -3,6 +3,6 @@
 
 namespace vfray::kernels
 {
-template void launchTracePixels<IntegrationMode::PsiTable>(
-  const FrameParams&, const uint32_t*, uint32_t, const uint32_t*, Entry*, glm::vec4*, float*, Counters*, cudaStream_t);
+template void launchTracePixels<IntegrationMode::PsiTable>(const FrameParams&, const uint32_t*, uint32_t,
+  const uint32_t*, Entry*, glm::vec4*, float*, Counters*, OverlapList, cudaStream_t);
 } // namespace vfray::kernels

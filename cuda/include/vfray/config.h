@@ -19,6 +19,16 @@
 #define VFRAY_HD_INLINE inline
 #endif
 
+// Rare paths kept out of the traversal loop's code, so that what they hold (in local
+// memory on the device) does not weigh on the loop's registers.
+#if defined(__CUDACC__)
+#define VFRAY_HD_NOINLINE __host__ __device__ __noinline__
+#elif defined(__GNUC__)
+#define VFRAY_HD_NOINLINE __attribute__((noinline))
+#else
+#define VFRAY_HD_NOINLINE
+#endif
+
 // Loops over a face's three slots are unrolled so the slots stay in registers on the
 // device (a run-time index into a local array puts it in local memory). Only the device
 // pass sees the pragma; host compilers would warn about it.

@@ -13,6 +13,7 @@
 #include "vfray/camera.h"
 #include "vfray/footprint.h"
 #include "vfray/frame_params.h"
+#include "vfray/layers.h"
 #include "vfray/traverse.h"
 
 namespace vfray
@@ -176,10 +177,14 @@ VFRAY_HD inline bool traceEyePiece(const FrameParams& F, const RayFrame& r, RayS
   return true;
 }
 
-/// Stage 3 for one pixel: sorts its entries (in place) and traces them as the frame's
-/// FrameSpec S says (see withFrameSpec).
+/// Stage 3 for one pixel, interval by interval: sorts its entries (in place) and traces
+/// them as the frame's FrameSpec S says (see withFrameSpec). Returns true, with depth
+/// written but not rgba, where an entry begins inside what is integrated (layers that
+/// overlap, layers.h): the pixel is then traced again by traceOverlappingPixel, in a
+/// pass of its own on the device, so that the layers' state does not weigh on this
+/// loop's registers.
 template <class S>
-VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count, glm::vec4& rgba,
+VFRAY_HD inline bool tracePixelIntervals(const FrameParams& F, int i, int j, Entry* entries, int count, glm::vec4& rgba,
   float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(entries, count);
@@ -188,9 +193,11 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
   RayState st;
   st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
   depth = INFINITY;
-  if (F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st))
+  const bool fromEye = F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st);
+  if (fromEye)
     depth = 0.0f;
-  for (int k = 0; k < count && !st.done; ++k)
+  bool traced = fromEye, overlap = false;
+  for (int k = 0; k < count; ++k)
   {
     const BoundaryFace& b = F.trace.mesh.topo.boundary[entries[k].face];
     CrossFace face;
@@ -201,15 +208,57 @@ VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entri
       continue;
     if (depth == INFINITY)
       depth = math::max(t, 0.0f);
-    if (S::depth(F.trace.depth) && t >= st.tFar)
+    if (traced && t < st.tCursor && !st.truncated)
+    {
+      overlap = true;
+      break;
+    }
+    if (st.done || (S::depth(F.trace.depth) && t >= st.tFar))
       break;
     CompactFetch fetch;
     traceFrom<S>(F.trace, r, b.tet, face, t, s, st, fetch);
+    traced = true;
   }
-  rgba = st.acc.rgba();
+  if (!overlap)
+    rgba = st.acc.rgba();
   depth *= F.trace.lengthScale;
   steps = st.steps;
   truncated = st.truncated;
+  return overlap;
+}
+
+/// A pixel whose ray's layers overlap, traced from its start (the eye's tet where the
+/// frame's eye is in the mesh) following them side by side (traceLayers), over its
+/// `count` items (its Entry or Segment list, sorted): its colour, and the steps and
+/// truncation of this pass.
+template <class S, class Item>
+VFRAY_HD inline void traceOverlappingPixel(
+  const FrameParams& F, int i, int j, const Item* items, int count, glm::vec4& rgba, uint32_t& steps, bool& truncated)
+{
+  const int pixel = j * F.camera.width + i;
+  const RayFrame r = rayFrame<S>(F.camera, i, j);
+  RayState st;
+  st.tFar = S::depth(F.trace.depth) ? F.farDepth[pixel] / F.trace.lengthScale : INFINITY;
+  glm::ivec4 ids{ 0 };
+  float scalar = 0.0f;
+  const uint32_t eyeTet = F.eyeTet != kNoTet ? eyeTetOf(F, r, ids, scalar) : kNoTet;
+  traceLayers<S>(F.trace, r, eyeTet, ids, scalar, items, count, !S::parallel(F.camera), st);
+  rgba = st.acc.rgba();
+  steps = st.steps;
+  truncated = st.truncated;
+}
+
+/// Stage 3 for one pixel, both passes: the host's backends.
+template <class S>
+VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count, glm::vec4& rgba,
+  float& depth, uint32_t& steps, bool& truncated)
+{
+  if (tracePixelIntervals<S>(F, i, j, entries, count, rgba, depth, steps, truncated))
+  {
+    uint32_t more = 0;
+    traceOverlappingPixel<S>(F, i, j, entries, count, rgba, more, truncated);
+    steps += more;
+  }
 }
 
 } // namespace vfray
@@ -258,18 +307,12 @@ VFRAY_HD inline Segment traceSegment(const FrameParams& F, const RayFrame& r, in
 
 /// The face schedule's last pass for one pixel: sorts its segments (in place) and
 /// composites them front to back after the eye's own segment, stopping where
-/// tracePixel would (S: the eye's own segment). Like tracePixel, it integrates each
-/// stretch of the ray once, up to a cursor: a piece wholly before the cursor is left
-/// out (a copy of one composited already: a ray through a vertex or an edge shared by
-/// boundary faces of several planes, or from an eye on a boundary face, enters through
-/// several faces at one point); a piece wholly past it is composited as it is; a piece
-/// that begins before the cursor and ends past it is traced again from its entry,
-/// integrating only past the cursor, as tracePixel traces every entry. Such pieces are
-/// the layers of a tangled mesh that pass through each other (the cut faces of
-/// folds), and copies a little longer by rounding.
+/// tracePixel would (S: the eye's own segment). As tracePixelIntervals, returns true,
+/// with depth written but not rgba, where a piece begins inside what is composited
+/// (layers that overlap): the pixel is then traced again by traceOverlappingPixel.
 template <class S>
-VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count, glm::vec4& rgba,
-  float& depth, uint32_t& steps, bool& truncated)
+VFRAY_HD inline bool compositeSegmentIntervals(const FrameParams& F, int i, int j, Segment* segs, int count,
+  glm::vec4& rgba, float& depth, uint32_t& steps, bool& truncated)
 {
   sortByDepth(segs, count);
   const int pixel = j * F.camera.width + i;
@@ -280,39 +323,47 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   const bool fromEye = F.eyeTet != kNoTet && traceEyePiece<S>(F, r, st);
   if (fromEye)
     depth = 0.0f;
-  for (int k = 0; k < count && !st.done; ++k)
+  bool traced = fromEye, overlap = false;
+  for (int k = 0; k < count; ++k)
   {
     const Segment& seg = segs[k];
     if (seg.t == INFINITY)
       break; // only unused entries follow
     if (depth == INFINITY)
       depth = math::max(seg.t, 0.0f);
-    if ((S::depth(F.trace.depth) && seg.t >= st.tFar) ||
-      (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha))
+    if (traced && seg.t < st.tCursor && !st.truncated)
+    {
+      overlap = true;
       break;
-    if (seg.tEnd <= st.tCursor)
-      continue; // a copy of a piece composited already
+    }
+    if ((S::depth(F.trace.depth) && seg.t >= st.tFar) ||
+      (S::stop(F.trace.stopAlpha) && st.acc.alpha >= F.trace.stopAlpha) || st.done)
+      break;
     // What the piece integrated starts at 0 where its entry lies behind a parallel
     // view's plane (st.tCursor starts there too).
-    if (math::max(seg.t, 0.0f) >= st.tCursor)
-    {
-      st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
-      st.tCursor = seg.tEnd;
-      continue;
-    }
-    const BoundaryFace& b = F.trace.mesh.topo.boundary[seg.face];
-    CrossFace face;
-    float t, s;
-    if (compactBoundaryEntry(F.trace.mesh, r, b, face, t, s))
-    {
-      CompactFetch fetch;
-      traceFrom<S>(F.trace, r, b.tet, face, t, s, st, fetch);
-    }
+    st.acc.add(glm::vec3(seg.rgba), seg.rgba.w);
+    st.tCursor = math::max(st.tCursor, seg.tEnd);
+    traced = true;
   }
-  rgba = st.acc.rgba();
+  if (!overlap)
+    rgba = st.acc.rgba();
   depth *= F.trace.lengthScale;
   steps = st.steps;
   truncated = st.truncated;
+  return overlap;
+}
+
+/// The face schedule's last pass, both passes: the host's backends.
+template <class S>
+VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segment* segs, int count, glm::vec4& rgba,
+  float& depth, uint32_t& steps, bool& truncated)
+{
+  if (compositeSegmentIntervals<S>(F, i, j, segs, count, rgba, depth, steps, truncated))
+  {
+    uint32_t more = 0;
+    traceOverlappingPixel<S>(F, i, j, segs, count, rgba, more, truncated);
+    steps += more;
+  }
 }
 
 } // namespace vfray
