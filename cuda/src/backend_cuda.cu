@@ -137,7 +137,6 @@ struct CudaRenderer::Impl
   struct FrameBuffers
   {
     DeviceBuffer<uint32_t> Visible, Counts, Offsets, Cursor, Active, Numbers;
-    DeviceBuffer<uint32_t> Overlapped; ///< pixels whose rays' layers overlap (kernels::OverlapList)
     DeviceBuffer<glm::ivec4> Bounds;
     DeviceBuffer<unsigned long long> Areas, Starts;
     DeviceBuffer<Entry> Entries;
@@ -151,8 +150,8 @@ struct CudaRenderer::Impl
     std::size_t bytes() const
     {
       return Visible.bytes() + Counts.bytes() + Offsets.bytes() + Cursor.bytes() + Active.bytes() + Numbers.bytes() +
-        Overlapped.bytes() + Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() +
-        Rgba.bytes() + Rgba8.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
+        Bounds.bytes() + Areas.bytes() + Starts.bytes() + Entries.bytes() + Segments.bytes() + Rgba.bytes() +
+        Rgba8.bytes() + Depth.bytes() + Far.bytes() + Scratch.bytes() + Counters.bytes();
     }
   } Frame;
   /// Where an Rgba8 frame's bytes come back to (Image::rgba8 points here until the next
@@ -460,10 +459,14 @@ void CudaRenderer::tracePixels(const FrameParams& F)
   kernels::selectActivePixels(b.Counts.data(), F.camera.width, F.camera.height, F.eyeTet != kNoTet, b.Active.data(),
     b.Numbers.data() + 1, b.Scratch.data(), b.Scratch.bytes(), s);
   const uint32_t numActive = d.readCount(b.Numbers.data() + 1);
-  b.Overlapped.reserve(std::max<std::size_t>(numActive, 1), d.Budget, "pixels of overlapping layers");
+  // The pixels whose rays' layers overlap are listed in Cursor, whose count of entries
+  // filled is spent, and traced again only where there are any.
   VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Numbers.data() + 2, 0, sizeof(uint32_t), s));
   kernels::tracePixels(F, b.Active.data(), numActive, b.Offsets.data(), b.Entries.data(), b.Rgba.data(), b.Depth.data(),
-    b.Counters.data(), { b.Overlapped.data(), b.Numbers.data() + 2, numActive }, s);
+    b.Counters.data(), { b.Cursor.data(), b.Numbers.data() + 2 }, s);
+  if (numActive)
+    kernels::traceOverlaps(F, b.Cursor.data(), d.readCount(b.Numbers.data() + 2), b.Offsets.data(), b.Entries.data(),
+      b.Rgba.data(), b.Counters.data(), s);
   kernels::injectedFault(s);
 }
 
@@ -484,10 +487,12 @@ void CudaRenderer::compositeSegments(const FrameParams& F)
   Impl& d = *P;
   Impl::FrameBuffers& b = d.Frame;
   cudaStream_t s = d.Stream.get();
-  b.Overlapped.reserve(d.NumPixels, d.Budget, "pixels of overlapping layers");
+  // As in tracePixels: Cursor, spent on the segments, lists the pixels to trace again.
   VFRAY_CUDA_CHECK(cudaMemsetAsync(b.Numbers.data() + 2, 0, sizeof(uint32_t), s));
   kernels::compositePixels(F, b.Offsets.data(), b.Segments.data(), b.Rgba.data(), b.Depth.data(), b.Counters.data(),
-    { b.Overlapped.data(), b.Numbers.data() + 2, uint32_t(d.NumPixels) }, s);
+    { b.Cursor.data(), b.Numbers.data() + 2 }, s);
+  kernels::traceOverlaps(F, b.Cursor.data(), d.readCount(b.Numbers.data() + 2), b.Offsets.data(), b.Segments.data(),
+    b.Rgba.data(), b.Counters.data(), s);
 }
 
 void CudaRenderer::awaitTrace()

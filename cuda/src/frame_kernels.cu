@@ -204,41 +204,35 @@ __global__ void __launch_bounds__(kPixelBlock) compositeKernel(FrameParams F, co
   addCounters(counters, steps, hit ? 1 : 0, truncated ? 1 : 0);
 }
 
-/// The pixels the trace or composite kernel left (their rays' layers overlap), a thread
-/// each over a grid sized for the most there can be: traceOverlappingPixel over their
-/// items (entries or segments, sorted by that kernel).
+/// The n pixels the trace or composite kernel left (their rays' layers overlap), a
+/// thread each: traceOverlappingPixel over their items (entries or segments, sorted by
+/// that kernel). Its layers live in local memory, so it runs only where there are any.
 template <IntegrationMode M, class Item>
-__global__ void __launch_bounds__(kPixelBlock) overlapsKernel(
-  FrameParams F, OverlapList overlaps, const uint32_t* offsets, const Item* items, glm::vec4* rgba, Counters* counters)
+__global__ void __launch_bounds__(kPixelBlock) overlapsKernel(FrameParams F, const uint32_t* pixels, uint32_t n,
+  const uint32_t* offsets, const Item* items, glm::vec4* rgba, Counters* counters)
 {
-  const uint32_t n = *overlaps.count;
-  unsigned long long steps = 0, truncated = 0;
-  for (uint32_t q = blockIdx.x * blockDim.x + threadIdx.x; q < n; q += gridDim.x * blockDim.x)
+  const uint32_t q = blockIdx.x * blockDim.x + threadIdx.x;
+  uint32_t steps = 0;
+  bool truncated = false;
+  if (q < n)
   {
-    const uint32_t p = overlaps.pixels[q];
+    const uint32_t p = pixels[q];
     const int i = int(p % uint32_t(F.camera.width)), j = int(p / uint32_t(F.camera.width));
-    uint32_t more = 0;
-    bool cut = false;
     traceOverlappingPixel<Unspecialised<M>>(
-      F, i, j, items + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], more, cut);
-    steps += more;
-    truncated += cut ? 1 : 0;
+      F, i, j, items + offsets[p], int(offsets[p + 1] - offsets[p]), rgba[p], steps, truncated);
   }
-  addCounters(counters, steps, 0, truncated);
+  addCounters(counters, steps, 0, truncated ? 1 : 0);
 }
 
 template <class Item>
-void launchOverlaps(const FrameParams& F, OverlapList overlaps, const uint32_t* offsets, const Item* items,
-  glm::vec4* rgba, Counters* counters, cudaStream_t stream)
+void launchOverlaps(const FrameParams& F, const uint32_t* pixels, uint32_t n, const uint32_t* offsets,
+  const Item* items, glm::vec4* rgba, Counters* counters, cudaStream_t stream)
 {
-  // Rays meet overlaps rarely: a grid of at most 1024 blocks, each thread taking the
-  // pixels a grid apart, without reading the count back to the host.
-  const unsigned grid = std::min(blocksFor(overlaps.capacity, kPixelBlock), 1024u);
-  if (grid == 0)
+  if (n == 0)
     return;
   withIntegrationMode(F.trace.integration, [&](auto mode) {
     overlapsKernel<decltype(mode)::value, Item>
-      <<<grid, kPixelBlock, 0, stream>>>(F, overlaps, offsets, items, rgba, counters);
+      <<<blocksFor(n, kPixelBlock), kPixelBlock, 0, stream>>>(F, pixels, n, offsets, items, rgba, counters);
   });
   VFRAY_CUDA_CHECK_LAUNCH();
 }
@@ -345,8 +339,6 @@ void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActiv
     launchTracePixels<decltype(mode)::value>(
       F, active, numActive, offsets, entries, rgba, depth, counters, overlaps, stream);
   });
-  overlaps.capacity = std::min(overlaps.capacity, numActive);
-  launchOverlaps<Entry>(F, overlaps, offsets, entries, rgba, counters, stream);
 }
 
 void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4* bounds, uint32_t n,
@@ -381,7 +373,18 @@ void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* seg
       F, offsets, segments, rgba, depth, counters, overlaps);
   });
   VFRAY_CUDA_CHECK_LAUNCH();
-  launchOverlaps<Segment>(F, overlaps, offsets, segments, rgba, counters, stream);
+}
+
+void traceOverlaps(const FrameParams& F, const uint32_t* pixels, uint32_t n, const uint32_t* offsets,
+  const Entry* entries, glm::vec4* rgba, Counters* counters, cudaStream_t stream)
+{
+  launchOverlaps(F, pixels, n, offsets, entries, rgba, counters, stream);
+}
+
+void traceOverlaps(const FrameParams& F, const uint32_t* pixels, uint32_t n, const uint32_t* offsets,
+  const Segment* segments, glm::vec4* rgba, Counters* counters, cudaStream_t stream)
+{
+  launchOverlaps(F, pixels, n, offsets, segments, rgba, counters, stream);
 }
 
 } // namespace vfray::kernels

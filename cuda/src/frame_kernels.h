@@ -19,13 +19,12 @@ struct Counters
   unsigned long long truncated;
 };
 
-/// Pixels whose rays' layers overlap, which the trace kernels leave to overlapping(): at
-/// most `capacity`, their number at *count (zeroed by the caller).
+/// Pixels whose rays' layers overlap, which the trace and composite kernels list for
+/// traceOverlaps (room for every pixel), their number at *count (zeroed by the caller).
 struct OverlapList
 {
   uint32_t* pixels = nullptr;
   uint32_t* count = nullptr;
-  uint32_t capacity = 0;
 };
 
 /// Screen tiles of one warp: 8 x 4 pixels.
@@ -73,7 +72,7 @@ void launchTracePixels(const FrameParams& F, const uint32_t* active, uint32_t nu
   Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps, cudaStream_t stream);
 
 /// Stage 3c, pixel schedule: tracePixelIntervals for each active pixel, in the frame's
-/// FrameSpec, then traceOverlappingPixel for those it leaves.
+/// FrameSpec; the pixels it leaves go to `overlaps`.
 void tracePixels(const FrameParams& F, const uint32_t* active, uint32_t numActive, const uint32_t* offsets,
   Entry* entries, glm::vec4* rgba, float* depth, Counters* counters, OverlapList overlaps, cudaStream_t stream);
 /// Stage 3c, face schedule: one block per visible face traces its entries into segments
@@ -83,6 +82,12 @@ void traceFaces(const FrameParams& F, const uint32_t* visible, const glm::ivec4*
   Counters* counters, cudaStream_t stream);
 void compositePixels(const FrameParams& F, const uint32_t* offsets, Segment* segments, glm::vec4* rgba, float* depth,
   Counters* counters, OverlapList overlaps, cudaStream_t stream);
+/// The n pixels of `pixels` that the trace or composite kernel left: traceOverlappingPixel
+/// over their entries or segments.
+void traceOverlaps(const FrameParams& F, const uint32_t* pixels, uint32_t n, const uint32_t* offsets,
+  const Entry* entries, glm::vec4* rgba, Counters* counters, cudaStream_t stream);
+void traceOverlaps(const FrameParams& F, const uint32_t* pixels, uint32_t n, const uint32_t* offsets,
+  const Segment* segments, glm::vec4* rgba, Counters* counters, cudaStream_t stream);
 
 /// For tests of device faults: a launch that fails as a kernel that cannot run does
 /// (cudaErrorInvalidConfiguration, through the launch check), when the environment sets
