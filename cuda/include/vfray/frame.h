@@ -248,17 +248,24 @@ VFRAY_HD inline void traceOverlappingPixel(
   truncated = st.truncated;
 }
 
+/// The second pass where the first left the pixel, in the host's backends: its colour,
+/// its steps added to the first pass's, and its truncation.
+template <class S, class Item>
+VFRAY_HD inline void traceOverlapsToo(
+  const FrameParams& F, int i, int j, const Item* items, int count, glm::vec4& rgba, uint32_t& steps, bool& truncated)
+{
+  uint32_t more = 0;
+  traceOverlappingPixel<S>(F, i, j, items, count, rgba, more, truncated);
+  steps += more;
+}
+
 /// Stage 3 for one pixel, both passes: the host's backends.
 template <class S>
 VFRAY_HD inline void tracePixel(const FrameParams& F, int i, int j, Entry* entries, int count, glm::vec4& rgba,
   float& depth, uint32_t& steps, bool& truncated)
 {
   if (tracePixelIntervals<S>(F, i, j, entries, count, rgba, depth, steps, truncated))
-  {
-    uint32_t more = 0;
-    traceOverlappingPixel<S>(F, i, j, entries, count, rgba, more, truncated);
-    steps += more;
-  }
+    traceOverlapsToo<S>(F, i, j, entries, count, rgba, steps, truncated);
 }
 
 } // namespace vfray
@@ -359,11 +366,7 @@ VFRAY_HD inline void compositeSegments(const FrameParams& F, int i, int j, Segme
   float& depth, uint32_t& steps, bool& truncated)
 {
   if (compositeSegmentIntervals<S>(F, i, j, segs, count, rgba, depth, steps, truncated))
-  {
-    uint32_t more = 0;
-    traceOverlappingPixel<S>(F, i, j, segs, count, rgba, more, truncated);
-    steps += more;
-  }
+    traceOverlapsToo<S>(F, i, j, segs, count, rgba, steps, truncated);
 }
 
 } // namespace vfray
