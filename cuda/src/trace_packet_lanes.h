@@ -186,7 +186,7 @@ private:
   // The pixel: its index, entries (sorted), the entry being traced, its first depth.
   std::size_t Pixel[kPacketLanes] = {};
   int EntryAt[kPacketLanes] = {};
-  int FirstTraced[kPacketLanes] = {}; ///< the first entry traced from, or -1
+  bool Traced[kPacketLanes] = {}; ///< a ray has been traced from one of the entries
   int Count[kPacketLanes] = {};
   float FirstDepth[kPacketLanes] = {};
   // What a step reads of each lane's tet: its record's fields, its fourth vertex.
@@ -302,7 +302,7 @@ private:
       Pixel[j] = p;
       Count[j] = count;
       EntryAt[j] = -1;
-      FirstTraced[j] = -1;
+      Traced[j] = false;
       FirstDepth[j] = INFINITY;
       if (nextEntry(j))
         return true;
@@ -324,7 +324,7 @@ private:
         continue;
       if (FirstDepth[j] == INFINITY)
         FirstDepth[j] = math::max(t, 0.0f);
-      if (FirstTraced[j] >= 0 && t < Cursor[j] && !Truncated[j])
+      if (Traced[j] && t < Cursor[j] && !Truncated[j])
       {
         // Layers that overlap: the ray again, as tracePixel traces it then.
         const std::size_t p = Pixel[j];
@@ -334,17 +334,12 @@ private:
         glm::vec4 rgba;
         traceOverlappingPixel<S>(
           F, int(p % std::size_t(W)), int(p / std::size_t(W)), entries, Count[j], rgba, steps, truncated);
-        Rgba[p] = rgba;
-        Depth[p] = FirstDepth[j] * P.lengthScale;
-        Counts.raysHit += Depth[p] < INFINITY ? 1 : 0;
-        Counts.tetSteps += Steps[j] + steps;
-        Counts.truncatedRays += truncated ? 1 : 0;
+        writePixel(j, rgba, Steps[j] + steps, truncated);
         return false;
       }
       if (Done[j] || (S::depth(P.depth) && t >= Far[j]))
         break;
-      if (FirstTraced[j] < 0)
-        FirstTraced[j] = EntryAt[j];
+      Traced[j] = true;
       for (int k = 0; k < 3; ++k)
       {
         Id[k][j] = face.id[k];
@@ -360,14 +355,20 @@ private:
       Tet[j] = b.tet;
       return true;
     }
-    const std::size_t p = Pixel[j];
     const RayState st = state(j);
-    Rgba[p] = st.acc.rgba();
+    writePixel(j, st.acc.rgba(), st.steps, st.truncated);
+    return false;
+  }
+
+  /// Lane j's pixel is done: its colour and first depth, and what it adds to the counts.
+  void writePixel(int j, const glm::vec4& rgba, uint32_t steps, bool truncated)
+  {
+    const std::size_t p = Pixel[j];
+    Rgba[p] = rgba;
     Depth[p] = FirstDepth[j] * P.lengthScale;
     Counts.raysHit += Depth[p] < INFINITY ? 1 : 0;
-    Counts.tetSteps += st.steps;
-    Counts.truncatedRays += st.truncated ? 1 : 0;
-    return false;
+    Counts.tetSteps += steps;
+    Counts.truncatedRays += truncated ? 1 : 0;
   }
 
   /// Lane j's ray left its tet: the next entry, or the next pixel. False when neither

@@ -30,13 +30,9 @@ struct Layer
   float t0 = 0.0f, s0 = 0.0f, t1 = 0.0f, s1 = 0.0f;
   bool zero = false; ///< a zero-volume tet: holds no point
 
-  /// The scalar at t of [t0, t1], as integrateBetween interpolates it.
-  VFRAY_HD_INLINE float at(float t) const
-  {
-    if (t == t0)
-      return s0;
-    return s0 + (s1 - s0) * ((t - t0) * (1.0f / (t1 - t0)));
-  }
+  /// The scalar at t of [t0, t1], as integrateBetween interpolates it; at t0 its own,
+  /// which a tet of zero length along the ray has too.
+  VFRAY_HD_INLINE float at(float t) const { return t == t0 ? s0 : scalarAlong(t0, s0, t1, s1, t); }
 
   VFRAY_HD_INLINE void keep(const CrossFace& F)
   {

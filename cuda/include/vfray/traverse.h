@@ -40,6 +40,14 @@ struct RayState
   bool truncated = false; ///< stopped by the step bound
 };
 
+/// The scalar at t of the segment [t0, t1] (scalars s0, s1), interpolated linearly. Every
+/// caller interpolates with this one formula, so that layers compared at one t agree bit
+/// for bit with what is integrated.
+VFRAY_HD_INLINE float scalarAlong(float t0, float s0, float t1, float s1, float t)
+{
+  return s0 + (s1 - s0) * ((t - t0) * (1.0f / (t1 - t0)));
+}
+
 /// Integrates [ta, tb] of the segment [t0, t1] (scalars s0, s1), when not empty: the
 /// scalars at its ends by interpolation, unless they are the segment's own.
 template <class S>
@@ -51,9 +59,8 @@ VFRAY_HD_INLINE void integrateBetween(
     float sa = s0, sb = s1;
     if (ta > t0 || tb < t1)
     {
-      const float inv = 1.0f / (t1 - t0);
-      sa = s0 + (s1 - s0) * ((ta - t0) * inv);
-      sb = s0 + (s1 - s0) * ((tb - t0) * inv);
+      sa = scalarAlong(t0, s0, t1, s1, ta);
+      sb = scalarAlong(t0, s0, t1, s1, tb);
     }
     integrateSegment<S::mode>(P.tf, P.psi, sa, sb, (tb - ta) * P.lengthScale, st.acc, st.piece, P.skipTransparent);
     st.tCursor = tb;
