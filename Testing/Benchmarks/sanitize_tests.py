@@ -15,6 +15,11 @@ A run that does not pass prints its test's own failure lines too, so that the su
 says what failed where the logs cannot be read. --budget S starts no run after S
 seconds: the runs left out are counted as "not run (budget)", and the exit status is 1.
 
+Every tool's runs share one pool, the longest tests first by the times of ctest's last
+run in BUILD (Testing/Temporary/CTestCostData.txt; tests it has no time for go first), so
+that the few long tests overlap the many short ones and the tools take about the sum of
+their work over the jobs rather than each the longest test.
+
 Usage: sanitize_tests.py BUILD OUTDIR [--label gpu] [--tools memcheck,racecheck,...]
        [--jobs N] [--timeout S] [--regex PATTERN] [--budget S]
 """
@@ -51,6 +56,22 @@ def tests_of(build, label, regex):
                       'skip_code': props.get('SKIP_RETURN_CODE'),
                       'skip_regex': props.get('SKIP_REGULAR_EXPRESSION', [])})
     return tests
+
+
+def last_times(build):
+    """Each test's time in ctest's last run in `build`, as ctest keeps it for -j's order."""
+    times = {}
+    try:
+        with open(os.path.join(build, 'Testing', 'Temporary', 'CTestCostData.txt')) as f:
+            for line in f:
+                if line.startswith('---'):
+                    break  # the failed tests of the last run follow
+                fields = line.split()
+                if len(fields) == 3:
+                    times[fields[0]] = float(fields[2])
+    except OSError:
+        pass
+    return times
 
 
 def failure_lines(text, limit=12):
@@ -113,20 +134,31 @@ def main():
     build = os.path.abspath(args.build)
     tests = tests_of(build, args.label, args.regex)
     tools = args.tools.split(',')
-    all_passed = True
     for tool in tools:
         os.makedirs(os.path.join(args.out, tool), exist_ok=True)
-        start = time.time()
-        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            results = list(pool.map(lambda t: run_in_budget(t, tool), tests))
+    times = last_times(build)
+    order = sorted(tests, key=lambda t: -times.get(t['name'], float('inf')))
+    runs = [(tool, t) for t in order for tool in tools]
+    start = time.time()
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        results = list(pool.map(lambda r: (r[0],) + run_in_budget(r[1], r[0]), runs))
+    print('%d tools over %d tests, %d at a time, longest first: %.0f s' % (
+        len(tools), len(tests), args.jobs, time.time() - start), flush=True)
+    all_passed = True
+    for tool in tools:
+        mine = [r[1:] for r in results if r[0] == tool]
         counts = {}
-        for _, outcome, _, _, _ in results:
+        for _, outcome, _, _, _ in mine:
             counts[outcome] = counts.get(outcome, 0) + 1
-        errors = sum(r[2] for r in results)
-        print('%s: %d tests, %s, %d errors reported, %.0f s' % (
-            tool, len(results), ', '.join('%d %s' % (n, k) for k, n in sorted(counts.items())), errors,
-            time.time() - start), flush=True)
-        for name, outcome, n, seconds, why in results:
+        errors = sum(r[2] for r in mine)
+        print('%s: %d tests, %s, %d errors reported, %.0f s of runs' % (
+            tool, len(mine), ', '.join('%d %s' % (n, k) for k, n in sorted(counts.items())), errors,
+            sum(r[3] for r in mine)), flush=True)
+        left = [name for name, outcome, _, _, _ in mine if outcome == 'not run (budget)']
+        if left:
+            # As a --regex that runs them.
+            print('  not run: ^(%s)$' % '|'.join(re.escape(n) for n in left), flush=True)
+        for name, outcome, n, seconds, why in mine:
             if outcome not in ('passed', 'skipped'):
                 all_passed = False
                 if outcome != 'not run (budget)':
