@@ -92,6 +92,7 @@ if(BUILD_TESTING)
     "has no active point or cell scalars; choose an array with --array NAME \\(point arrays: 'q'; cell arrays: none\\)"
     ${_cases_dir}/inactive.vtu)
   vfray_convert_refuses(no-arrays "has no point or cell array to render" ${_cases_dir}/no_arrays.vtu)
+  vfray_convert_refuses(truncated "VTK's reader could not read '.*truncated.vtu'" ${_cases_dir}/truncated.vtu)
   vfray_convert_refuses(no-3d-cells "the input has no 3D cell \\(its 1 cells are vtkTriangle\\)" ${_cases_dir}/flat.vtp)
   vfray_convert_refuses(bad-ids "cell 0 refers to point id 99, outside \\[0, 8\\)" ${_cases_dir}/bad_ids.vtu)
   vfray_convert_refuses(nan-point "point 2 has a NaN or infinite coordinate" ${_cases_dir}/nan_point.vtu)

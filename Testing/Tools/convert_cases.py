@@ -189,6 +189,11 @@ def make(out):
     f.SetName("f")
     large.GetPointData().SetScalars(f)
     write(vtkXMLImageDataWriter(), os.path.join(out, "large.vti"), large)
+    # A file cut short, as a copy interrupted leaves it: the reader fails on it.
+    with open(os.path.join(out, "cells.vtu"), "rb") as f:
+        whole = f.read()
+    with open(os.path.join(out, "truncated.vtu"), "wb") as f:
+        f.write(whole[: len(whole) // 2])
     print(f"convert_cases: test files in {out}")
 
 

@@ -37,6 +37,7 @@
 #include <vtkDataSet.h>
 #include <vtkDataSetReader.h>
 #include <vtkDataSetTriangleFilter.h>
+#include <vtkExecutive.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkMultiBlockPLOT3DReader.h>
 #include <vtkNew.h>
@@ -301,7 +302,11 @@ vtkSmartPointer<vtkDataObject> readInput(const Options& o, std::string& descript
     vtkNew<vtkXMLGenericDataObjectReader> reader;
     errors.watch(reader);
     reader->SetFileName(o.input.c_str());
-    reader->Update();
+    // The reader it delegates to reports its errors itself, not through this one: the
+    // pipeline's outcome says whether it read the file.
+    if (!reader->GetExecutive()->Update(0))
+      fail("VTK's reader could not read '" + o.input + "' (its messages above say where): is the file whole, " +
+        "and of the format its name says?");
     out = reader->GetOutputDataObject(0);
   }
   errors.check("reading '" + o.input + "'");
