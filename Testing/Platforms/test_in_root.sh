@@ -6,7 +6,8 @@
 #   usage: Testing/Platforms/test_in_root.sh RELEASE   (trixie or forky; as root)
 #
 # The root is made once with debootstrap, from the Debian mirror this machine's apt
-# uses, under VFRAY_ROOTS (default /var/tmp/vfray-roots), and kept for the next run.
+# uses, under VFRAY_ROOTS (default /var/tmp/vfray-roots), and kept for the next run
+# (roots.sh).
 # In it setup.sh installs the release's packages, as on the host. The build has no
 # CUDA (the roots have no nvcc: the host's build compiles the CUDA code); the tests
 # labelled `host` (sanitized and contracted builds, the fuzzer, the format check) run on
@@ -19,65 +20,22 @@ case "$release" in
   trixie | forky) ;;
   *) echo "test_in_root: trixie or forky, not '$release'" >&2; exit 2 ;;
 esac
-if [ "$(id -u)" -ne 0 ]; then
-  echo "test_in_root: debootstrap and chroot need root: run it as root (sudo make test-...)" >&2
-  exit 2
-fi
 src=$(cd "$(dirname "$0")/../.." && pwd)
-roots=${VFRAY_ROOTS:-/var/tmp/vfray-roots}
+# shellcheck source=Testing/Platforms/roots.sh
+. "$src/Testing/Platforms/roots.sh"
+vfray_need_root test_in_root
 root=$roots/$release
 log=$roots/$release-test.log
-mkdir -p "$roots"
-
-# The mirror of the host's own Debian archive, from its apt sources (deb822 or one-line).
-mirror() {
-  local uri
-  uri=$(grep -hs '^URIs:' /etc/apt/sources.list.d/*.sources | awk '{print $2}' | grep -v security | head -1)
-  [ -n "$uri" ] || uri=$(grep -hs '^deb ' /etc/apt/sources.list /etc/apt/sources.list.d/*.list |
-    awk '{print $2}' | grep -v security | head -1)
-  [ -n "$uri" ] || { echo "test_in_root: no Debian mirror in /etc/apt's sources" >&2; exit 1; }
-  echo "$uri"
-}
-
-if [ ! -f "$root/.vfray-root" ]; then
-  command -v debootstrap > /dev/null || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq debootstrap
-  # A debootstrap older than the release names no script for it: testing's is sid's.
-  script=/usr/share/debootstrap/scripts/$release
-  [ -e "$script" ] || script=/usr/share/debootstrap/scripts/sid
-  rm -rf "$root"
-  echo "test_in_root: making the $release root in $root from $(mirror)"
-  debootstrap --variant=minbase "$release" "$root" "$(mirror)" "$script" > "$roots/$release-debootstrap.log" 2>&1 ||
-    { tail -20 "$roots/$release-debootstrap.log"; exit 1; }
-  touch "$root/.vfray-root"
-fi
-
-mounted=()
-cleanup() {
-  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do umount -l "${mounted[i]}" 2> /dev/null || true; done
-}
-trap cleanup EXIT
-bind() { # bind SOURCE TARGET [ro]
-  mkdir -p "$2"
-  mountpoint -q "$2" || { mount --bind "$1" "$2" && mounted+=("$2"); }
-  [ "${3:-}" != ro ] || mount -o remount,bind,ro "$2"
-}
-mountpoint -q "$root/proc" || { mount -t proc proc "$root/proc" && mounted+=("$root/proc"); }
-bind /dev "$root/dev"
-bind /dev/pts "$root/dev/pts"
-bind /sys "$root/sys"
-mkdir -p "$root/dev/shm"
-mountpoint -q "$root/dev/shm" || { mount -t tmpfs shm "$root/dev/shm" && mounted+=("$root/dev/shm"); }
-cp /etc/resolv.conf "$root/etc/resolv.conf" 2> /dev/null || true
-# An archive served from a snapshot says its release files expired; apt then refuses
-# them unless told not to check.
-echo 'Acquire::Check-Valid-Until "false";' > "$root/etc/apt/apt.conf.d/99vfray-snapshot"
+vfray_make_root "$release"
+trap vfray_unmount EXIT
+vfray_mount_root "$root"
 
 # A clean copy of the checkout (what git tracks, and new files it does not ignore), with
 # the real data beside it where the host has it (read-only).
 rm -rf "$root/src/vfray"
 mkdir -p "$root/src/vfray"
 (cd "$src" && git ls-files -co --exclude-standard -z | tar --null -cf - -T -) | tar -xf - -C "$root/src/vfray"
-[ ! -d "$src/../shared/data" ] || bind "$(cd "$src/../shared" && pwd)" "$root/src/shared" ro
+[ ! -d "$src/../shared/data" ] || vfray_bind "$(cd "$src/../shared" && pwd)" "$root/src/shared" ro
 
 set +e
 {
@@ -90,7 +48,7 @@ status=${PIPESTATUS[0]}
 if [ "$status" -eq 0 ]; then
   # The host's certificates (read-only, after setup.sh, whose packages may write there),
   # so that pip in the root reaches the package index through what the host trusts.
-  bind /etc/ssl/certs "$root/etc/ssl/certs" ro
+  vfray_bind /etc/ssl/certs "$root/etc/ssl/certs" ro
   chroot "$root" bash -c '
     set -e
     cd /src/vfray
