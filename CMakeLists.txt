@@ -120,4 +120,8 @@ endif()
 
 add_subdirectory(Testing)
 
+if(NOT VFRAY_CORE_ONLY)
+  include(plugin/package.cmake)
+endif()
+
 message(STATUS "VF-Ray: CUDA ${VFRAY_HAVE_CUDA}, core only ${VFRAY_CORE_ONLY}, ParaView plugin ${VFRAY_HAVE_PARAVIEW}")

@@ -21,6 +21,7 @@ packages=(
   xvfb xauth                          # offscreen rendering for VTK tests
   python3-numpy python3-matplotlib    # benchmark scripts and plots
   python3-pip                         # PyVista for the vfray.pyvista test, from the package index
+  dpkg-dev debootstrap                # make package (dpkg-shlibdeps), the platform roots
 )
 # What differs between the releases: the Qt of ParaView's client, VTK's OpenGL loader.
 case "$release" in

@@ -22,6 +22,8 @@ paraview_plugin_build(
   LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   LIBRARY_SUBDIRECTORY "${VFRAY_PARAVIEW_PLUGIN_SUBDIR}"
   PLUGINS_FILE_NAME "vfray.plugins.xml"
+  # Marked to load at start where a list of lists names it (the package's, package.cmake).
+  AUTOLOAD VFRay
   INSTALL_HEADERS OFF
   ADD_INSTALL_RPATHS ON)
 set(BUILD_SHARED_LIBS "${_vfray_shared}")

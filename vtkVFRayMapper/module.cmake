@@ -72,6 +72,7 @@ if(VFRAY_WRAP_PYTHON)
   install(FILES "${_vfray_init}" "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}/vfray/pyvista.py"
     DESTINATION "${VFRAY_PYTHON_MODULE_DESTINATION}/vfray")
   set(VFRAY_PYTHONPATH "${PROJECT_BINARY_DIR}/${VFRAY_PYTHON_MODULE_DESTINATION}")
+  set(VFRAY_PYTHON_VERSION "${_vfray_py_version}") # the package's dependency (plugin/package.cmake)
 endif()
 set(BUILD_SHARED_LIBS "${_vfray_shared}")
 message(STATUS "VF-Ray: vtkVFRayMapper module, Python wrapping ${VFRAY_WRAP_PYTHON}")

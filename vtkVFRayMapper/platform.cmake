@@ -149,3 +149,20 @@ macro(vfray_find_paraview)
     set(VFRAY_PARAVIEW_FILE_DIALOG "pqFileDialog")
   endif()
 endmacro()
+
+# The list of plugin lists that ParaView reads at start (vtkPVPluginTracker reads the first
+# `paraview.conf` it finds, one plugin list's path a line), where the package adds the
+# plugin's (plugin/package.cmake): Debian 13's and forky's ParaView read the one in its
+# library folder, which their package ships; Debian 12's reads the one beside its programs,
+# which no package ships. Sets VFRAY_PARAVIEW_CONF and VFRAY_PARAVIEW_CONF_SHIPPED (ON
+# where ParaView's package ships it, so that the plugin's package diverts it).
+function(vfray_paraview_conf)
+  set(_libdir_conf "${ParaView_PREFIX_PATH}/lib/${CMAKE_LIBRARY_ARCHITECTURE}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/paraview.conf")
+  if(EXISTS "${_libdir_conf}")
+    set(VFRAY_PARAVIEW_CONF "${_libdir_conf}" PARENT_SCOPE)
+    set(VFRAY_PARAVIEW_CONF_SHIPPED ON PARENT_SCOPE)
+  else()
+    set(VFRAY_PARAVIEW_CONF "${ParaView_PREFIX_PATH}/bin/paraview.conf" PARENT_SCOPE)
+    set(VFRAY_PARAVIEW_CONF_SHIPPED OFF PARENT_SCOPE)
+  endif()
+endfunction()

@@ -1,6 +1,8 @@
 add_executable(vfray-bench vfray_bench.cpp image_io.cpp)
 target_link_libraries(vfray-bench PRIVATE vfray_core vfray_reference OpenMP::OpenMP_CXX)
 target_compile_options(vfray-bench PRIVATE ${VFRAY_WARNINGS})
+include(GNUInstallDirs)
+install(TARGETS vfray-bench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # Its choices take any of a table row's names (--list exits after the options before it
 # parsed), and an unknown one is refused with the names it could have been.
 add_test(NAME vfray-bench.names COMMAND vfray-bench --integration psitable --integration "Psi Table"

@@ -10,6 +10,7 @@ add_executable(vfray-convert vfray_convert.cxx)
 target_link_libraries(vfray-convert PRIVATE VFRay::vtkVFRayMapper vfray_core ${VFRAY_VTK_LIBRARIES})
 # The mapper's private headers: its input conversion and camera conversion.
 target_include_directories(vfray-convert PRIVATE ${PROJECT_SOURCE_DIR}/vtkVFRayMapper)
+install(TARGETS vfray-convert RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 target_compile_options(vfray-convert PRIVATE ${VFRAY_WARNINGS})
 vtk_module_autoinit(TARGETS vfray-convert MODULES ${VFRAY_VTK_LIBRARIES})
 
