@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc)
 # (Testing/Benchmarks/own_xvfb.sh).
 XVFB ?= xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
 
-.PHONY: setup configure build demo test bench clean test-debian13 test-forky
+.PHONY: setup configure build demo test bench package clean test-debian13 test-forky test-package
 
 setup:
 	@./setup.sh
@@ -44,6 +44,16 @@ bench: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The Debian package of this platform (plugin/package.cmake): $(BUILD)/vfray_*.deb.
+package: build
+	cd $(BUILD) && cpack -G DEB > cpack.log 2>&1 || (cat cpack.log; exit 1)
+	@ls -l $(BUILD)/vfray_*.deb
+
+# The package installed with apt in a clean Debian 12 root, checked, then removed
+# (Testing/Platforms/test_package.sh). As root.
+test-package: package
+	@Testing/Platforms/test_package.sh $(BUILD)
 
 # The whole ctest (but the host-only label) on another Debian release, in a root of its
 # own made with debootstrap and kept under VFRAY_ROOTS (Testing/Platforms/test_in_root.sh).
