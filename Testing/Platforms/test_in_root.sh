@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds a clean copy of this checkout in a Debian root of another release and runs its
-# ctest there under Xvfb: `make test-debian13` (trixie: ParaView 5.13, VTK 9.3) and
-# `make test-forky` (forky: ParaView 6.1, VTK 9.6).
+# ctest there under Xvfb, then `make demo` on that build: `make test-debian13` (trixie:
+# ParaView 5.13, VTK 9.3) and `make test-forky` (forky: ParaView 6.1, VTK 9.6).
 #
 #   usage: Testing/Platforms/test_in_root.sh RELEASE   (trixie or forky; as root)
 #
@@ -12,7 +12,8 @@
 # CUDA (the roots have no nvcc: the host's build compiles the CUDA code); the tests
 # labelled `host` (sanitized and contracted builds, the fuzzer, the format check) run on
 # the host alone. The log, which names ParaView's and VTK's versions, is
-# VFRAY_ROOTS/RELEASE-test.log; the exit status is ctest's.
+# VFRAY_ROOTS/RELEASE-test.log; the exit status is ctest's, or make demo's where that
+# failed.
 set -euo pipefail
 
 release=${1:?usage: $0 trixie|forky}
@@ -63,7 +64,12 @@ if [ "$status" -eq 0 ]; then
     echo "build: $(( $(date +%s) - start )) s, $(grep -c "warning:" build.log) compiler warnings"
     grep -A3 "warning:" build.log | head -40
     cd build-nocuda
-    ctest --output-on-failure -j "$(nproc)" -LE host' 2>&1 | tee -a "$log"
+    tests=0
+    ctest --output-on-failure -j "$(nproc)" -LE host || tests=$?
+    cd ..
+    # The README'"'"'s first command, on the build just tested.
+    make demo PRESET=no-cuda BUILD=build-nocuda
+    exit $tests' 2>&1 | tee -a "$log"
   status=${PIPESTATUS[0]}
 fi
 set -e
